@@ -1,0 +1,6 @@
+add_library(graspga_app_options offline_options.cc)
+target_include_directories(graspga_app_options PUBLIC ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(graspga_app_options PUBLIC graspga_core)
+
+add_executable(graspga-offline graspga_offline.cc)
+target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json)

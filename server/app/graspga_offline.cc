@@ -1,0 +1,104 @@
+// graspga-offline: plans grasps on one object without any service, printing progress and the
+// best grasps, optionally writing the graspga.run/1 record and the sampled points.
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/offline_options.h"
+#include "core/grasp_evaluator.h"
+#include "core/search.h"
+#include "io/object_source.h"
+#include "io/point_file.h"
+#include "io/run_json.h"
+
+namespace {
+
+using graspga::GenerationReport;
+
+std::string format_grasp(const graspga::Grasp& grasp) {
+  char text[64];
+  std::snprintf(text, sizeof text, "[%d %d %d %d]", grasp[0], grasp[1], grasp[2], grasp[3]);
+  return text;
+}
+
+void print_progress(const GenerationReport& g, int generations) {
+  std::fprintf(stderr, "gen %4d/%d  evals %7lld  best eps %.6e  mean %.3e  unique %6zu  %s\n",
+               g.generation, generations, static_cast<long long>(g.evaluations), g.best_epsilon,
+               g.mean_fitness, g.unique_force_closure, format_grasp(g.best_grasp).c_str());
+}
+
+int run(const graspga::OfflineOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  graspga::Random sampling_rng(graspga::derive_seed(options.search.seed, graspga::kSamplingStream));
+  const graspga::LoadedObject object =
+      graspga::load_object(options.object, options.points, sampling_rng);
+  std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
+               object.source.c_str(), static_cast<long long>(object.points.size()),
+               object.normals_origin.c_str());
+  if (!options.points_out_path.empty()) {
+    graspga::write_ply(options.points_out_path, object.points);
+    std::fprintf(stderr, "wrote %s\n", options.points_out_path.c_str());
+  }
+
+  const graspga::GraspProblem problem(object.points, options.contact_model);
+  graspga::QhullGraspEvaluator evaluator(problem);
+  graspga::Random search_rng(options.search.seed);
+  const int generations = options.search.generations;
+  const auto start = Clock::now();
+  const graspga::SearchResult result = graspga::run_search(
+      evaluator, problem.size(), options.search, search_rng, [&](const GenerationReport& g) {
+        if (!options.quiet) print_progress(g, generations);
+        return true;
+      });
+  const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+
+  // The summary goes where it does not mix with a JSON record on standard output.
+  FILE* summary = options.json_path == "-" ? stderr : stdout;
+  std::fprintf(summary,
+               "%s on %s: %lld evaluations in %.3f s, %zu unique force-closure grasps "
+               "(%zu in the final population)\n",
+               graspga::to_string(options.search.method).c_str(), object.name.c_str(),
+               static_cast<long long>(result.evaluations), elapsed, result.archive.size(),
+               result.final_population_force_closure);
+  const auto best = result.archive.best(options.top_k);
+  if (!best.empty()) std::fprintf(summary, "rank  epsilon        contacts\n");
+  for (std::size_t i = 0; i < best.size(); ++i) {
+    std::fprintf(summary, "%4zu  %.6e  %s\n", i + 1, best[i].epsilon,
+                 format_grasp(best[i].indices).c_str());
+  }
+
+  if (!options.json_path.empty()) {
+    graspga::write_run_json(
+        graspga::make_run_record(object.name, object.source, problem.points(), problem.frame(),
+                                 options.contact_model, options.search, result, elapsed,
+                                 options.top_k),
+        options.json_path);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  graspga::OfflineOptions options;
+  try {
+    options = graspga::parse_offline_options(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const graspga::UsageError& error) {
+    std::cerr << "graspga-offline: " << error.what() << "\n";
+    return 2;
+  }
+  if (options.help) {
+    std::cout << graspga::offline_usage();
+    return 0;
+  }
+  try {
+    return run(options);
+  } catch (const std::exception& error) {
+    std::cerr << "graspga-offline: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,18 @@
+# graspga_core: the method itself. Pure C++ over Eigen and reentrant Qhull;
+# no transport, no file formats, no global state.
+add_library(graspga_core
+  point_set.cc
+  triangle_mesh.cc
+  shapes.cc
+  contact_model.cc
+  qhull_quality.cc
+  grasp_evaluator.cc
+  archive.cc
+  genetic_algorithm.cc
+  random_search.cc
+  search.cc
+  search_progress.cc
+)
+target_include_directories(graspga_core PUBLIC ${PROJECT_SOURCE_DIR}/server)
+target_link_libraries(graspga_core PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r)
+set_target_properties(graspga_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

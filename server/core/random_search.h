@@ -1,0 +1,19 @@
+#pragma once
+/// @file
+/// The paper's baseline: random grasps with the GA's evaluation budget.
+
+#include "core/search.h"
+
+namespace graspga {
+
+/// Four distinct uniform indices in [0, num_points). @pre num_points >= 4.
+Grasp random_distinct_grasp(Eigen::Index num_points, Random& rng);
+
+/// Evaluates population x (generations + 1) random grasps of 4 distinct contacts, reported as
+/// generations + 1 blocks of `population` (block 0 is "generation 0").
+/// @throws std::invalid_argument for invalid parameters or num_points < 4.
+SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_points,
+                               const SearchParameters& parameters, Random& rng,
+                               const GenerationCallback& on_generation = {});
+
+}  // namespace graspga

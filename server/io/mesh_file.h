@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// Reads triangle meshes from the files assimp understands (OBJ, STL, PLY, COLLADA, glTF, ...).
+
+#include <string>
+
+#include "core/triangle_mesh.h"
+
+namespace graspga {
+
+/// Reads every mesh of the file's scene into one TriangleMesh, in the file's own units.
+/// Polygons are triangulated, identical vertices joined and node transforms applied (a COLLADA
+/// scene, for instance, places and scales its meshes by its nodes and its `<unit>`). Point and
+/// line primitives are dropped. The winding is kept as the file has it.
+/// @param path  the file.
+/// @return 3 x V vertices, 3 x F faces (F >= 1).
+/// @throws std::invalid_argument if the file does not exist, assimp cannot read it (the message
+///         carries assimp's), it has no triangle faces, or validate_mesh() fails.
+TriangleMesh load_mesh(const std::string& path);
+
+/// Whether assimp reads the file and finds at least one face with 3 or more corners. A PLY
+/// point cloud (no `face` element) reads fine and has none.
+/// @throws std::invalid_argument if the file does not exist or assimp cannot read it.
+bool mesh_file_has_faces(const std::string& path);
+
+}  // namespace graspga

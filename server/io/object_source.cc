@@ -1,0 +1,127 @@
+#include "io/object_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <stdexcept>
+
+#include "core/shapes.h"
+#include "core/triangle_mesh.h"
+#include "io/mesh_file.h"
+#include "io/normal_estimation.h"
+#include "io/point_file.h"
+
+namespace graspga {
+namespace {
+
+// The COLLADA duck of Debian's assimp-testmodels. The file is in centimetres with a
+// <unit meter="0.01">, which assimp applies: the loaded duck is in metres.
+const char* const kDuckPath = GRASPGA_ASSIMP_MODELS_DIR "/Collada/duck.dae";
+
+const char* const kEstimatedNormals = "estimated (CGAL jet + MST orientation, inward)";
+
+// Text point files are told by their extension: assimp would not read them.
+bool has_text_points_extension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".xyz" || extension == ".txt" || extension == ".pts";
+}
+
+LoadedObject from_mesh(const TriangleMesh& mesh, std::string name, std::string source,
+                       Eigen::Index count, Random& rng, const std::string& what) {
+  SurfaceSample sample = sample_surface(mesh, count, rng, what);
+  LoadedObject object;
+  object.name = std::move(name);
+  object.source = std::move(source);
+  object.points = std::move(sample.points);
+  object.normals_origin = sample.winding_was_inward ? "mesh faces (winding flipped)" : "mesh faces";
+  return object;
+}
+
+LoadedObject from_point_file(const std::string& path, std::string name, std::string source,
+                             const std::string& what) {
+  PointFile file = read_point_file(path);
+  validate_positions(file.positions, what);
+  LoadedObject object;
+  object.name = std::move(name);
+  object.source = std::move(source);
+  object.points.positions = std::move(file.positions);
+  if (file.has_normals) {
+    object.points.normals = normalized_normals(file.normals, what);
+    // Scanners and MeshLab store outward normals, graspga wants inward ones: when most normals
+    // point away from the centroid, the file's convention is outward and all are flipped.
+    const Eigen::Vector3d centroid = object.points.positions.rowwise().mean();
+    const Eigen::ArrayXd outwardness =
+        ((object.points.positions.colwise() - centroid).array() * object.points.normals.array())
+            .colwise()
+            .sum()
+            .transpose();
+    const auto outward = (outwardness > 0.0).count();
+    if (2 * outward > object.points.size()) {
+      object.points.normals = -object.points.normals;
+      object.normals_origin = "file (outward; flipped inward)";
+    } else {
+      object.normals_origin = "file";
+    }
+  } else {
+    object.points.normals = estimate_inward_normals(object.points.positions);
+    object.normals_origin = kEstimatedNormals;
+  }
+  return object;
+}
+
+LoadedObject load_builtin(const std::string& name, Eigen::Index count, Random& rng) {
+  const std::string what = "object '" + name + "'";
+  const std::string source = "builtin:" + name;
+  if (name == "duck") return from_mesh(load_mesh(kDuckPath), name, source, count, rng, what);
+  if (name == "ellipsoid42") return from_mesh(make_ellipsoid42(), name, source, count, rng, what);
+  return from_mesh(make_torus(), name, source, count, rng, what);
+}
+
+std::string builtin_list() {
+  std::string list;
+  for (const std::string& name : builtin_object_names()) {
+    list += (list.empty() ? "" : ", ") + name;
+  }
+  return list;
+}
+
+}  // namespace
+
+std::vector<std::string> builtin_object_names() { return {"duck", "ellipsoid42", "torus"}; }
+
+LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Random& rng) {
+  const auto names = builtin_object_names();
+  if (std::find(names.begin(), names.end(), name_or_path) != names.end()) {
+    LoadedObject object = load_builtin(name_or_path, count, rng);
+    validate_point_set(object.points, "object '" + name_or_path + "'");
+    return object;
+  }
+
+  const std::filesystem::path path(name_or_path);
+  std::error_code error;
+  if (!std::filesystem::exists(path, error)) {
+    throw std::invalid_argument("unknown object '" + name_or_path + "': not a built-in (" +
+                                builtin_list() + ") and no such file");
+  }
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw std::invalid_argument("object file '" + name_or_path + "' is not a regular file");
+  }
+  const std::string absolute = std::filesystem::absolute(path, error).lexically_normal().string();
+  const std::string name = path.stem().string();
+  const std::string what = "object file '" + name_or_path + "'";
+
+  LoadedObject object;
+  if (has_text_points_extension(path)) {
+    object = from_point_file(name_or_path, name, "points:" + absolute, what);
+  } else if (is_ply_file(name_or_path) && !mesh_file_has_faces(name_or_path)) {
+    object = from_point_file(name_or_path, name, "points:" + absolute, what);
+  } else {
+    object = from_mesh(load_mesh(name_or_path), name, "mesh:" + absolute, count, rng, what);
+  }
+  validate_point_set(object.points, what);
+  return object;
+}
+
+}  // namespace graspga

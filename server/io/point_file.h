@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// Point files: PLY vertices (ascii, binary little or big endian) and text `x y z [nx ny nz]`.
+
+#include <Eigen/Core>
+#include <string>
+
+#include "core/point_set.h"
+
+namespace graspga {
+
+/// The points of a point file, as the file has them.
+struct PointFile {
+  Eigen::Matrix3Xd positions;  ///< 3 x N point coordinates.
+  Eigen::Matrix3Xd normals;    ///< 3 x N normals as written (not normalized), 3 x 0 if absent.
+  bool has_normals = false;    ///< Whether the file gives normals.
+};
+
+/// Reads a point file. The format is told by the content, not the name:
+/// - PLY (first line `ply`): `format ascii 1.0`, `binary_little_endian 1.0` or
+///   `binary_big_endian 1.0`; the `vertex` element must have scalar properties `x y z` and may
+///   have `nx ny nz` (all three or none), of any PLY numeric type; other vertex properties are
+///   skipped, as are elements other than `vertex` (a mesh's faces too). In ascii every element
+///   row must be on one line.
+/// - Text otherwise: one point per line, `x y z` or `x y z nx ny nz` separated by spaces or
+///   tabs, the same column count on every line; `#` starts a comment, blank lines are skipped.
+/// Values are parsed, not checked: NaN, infinities and the number of points are left to
+/// validate_positions() / validate_point_set().
+/// @throws std::invalid_argument if the file is missing or unreadable, or for any format error;
+///         the message names the file and the line (text, PLY header and ascii data) or the
+///         element and its index (binary data).
+PointFile read_point_file(const std::string& path);
+
+/// Whether the file starts with the PLY magic line `ply`.
+/// @throws std::invalid_argument if the file does not exist or cannot be opened.
+bool is_ply_file(const std::string& path);
+
+/// Writes `points` as a binary_little_endian PLY with double `x y z nx ny nz` per vertex and
+/// no faces; read_point_file() gives back the same bits, and assimp and MeshLab read it.
+/// The normals written are the inward ones of the PointSet.
+/// @throws std::invalid_argument if validate_point_set() fails (nothing is written then).
+/// @throws std::runtime_error if the file cannot be written.
+void write_ply(const std::string& path, const PointSet& points);
+
+}  // namespace graspga

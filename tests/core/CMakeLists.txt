@@ -1,0 +1,12 @@
+graspga_test_binary(core_tests
+  SOURCES
+    point_set_test.cc
+    triangle_mesh_test.cc
+    shapes_test.cc
+    contact_model_test.cc
+    qhull_quality_test.cc
+    grasp_evaluator_test.cc
+    archive_test.cc
+    genetic_algorithm_test.cc
+    random_search_test.cc
+  LIBS graspga_core)

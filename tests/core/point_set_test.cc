@@ -1,0 +1,79 @@
+#include "core/point_set.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <limits>
+
+namespace graspga {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+PointSet tetrahedron() {
+  PointSet set;
+  set.positions.resize(3, 4);
+  set.positions << 1, -1, -1, 1,  //
+      1, -1, 1, -1,               //
+      1, 1, -1, -1;
+  set.normals = -set.positions.colwise().normalized();
+  return set;
+}
+
+TEST(PointSetTest, AcceptsAValidSet) { EXPECT_NO_THROW(validate_point_set(tetrahedron())); }
+
+TEST(PointSetTest, RejectsFewerThanFourPoints) {
+  PointSet set = tetrahedron();
+  set.positions.conservativeResize(3, 3);
+  set.normals.conservativeResize(3, 3);
+  EXPECT_THAT([&] { validate_point_set(set, "object 'x'"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("object 'x': has 3 points; a 4-finger grasp needs at least 4")));
+}
+
+TEST(PointSetTest, RejectsNonFinitePositions) {
+  PointSet set = tetrahedron();
+  set.positions(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT([&] { validate_point_set(set); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("position of point 2 is not finite")));
+  set.positions(1, 2) = std::numeric_limits<double>::infinity();
+  EXPECT_THAT([&] { validate_positions(set.positions); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("position of point 2 is not finite")));
+}
+
+TEST(PointSetTest, RejectsMismatchedNormalCount) {
+  PointSet set = tetrahedron();
+  set.normals.conservativeResize(3, 3);
+  EXPECT_THAT([&] { validate_point_set(set); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("has 3 normals for 4 points")));
+}
+
+TEST(PointSetTest, RejectsZeroNonFiniteAndNonUnitNormals) {
+  PointSet set = tetrahedron();
+  set.normals.col(1).setZero();
+  EXPECT_THAT([&] { validate_point_set(set); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("normal of point 1 is zero")));
+  set.normals.col(1) = Eigen::Vector3d(0, 0, 2);
+  EXPECT_THAT([&] { validate_point_set(set); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("normal of point 1 is not unit")));
+  set.normals(0, 3) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THAT([&] { normalized_normals(set.normals); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("normal of point 3 is not finite")));
+}
+
+TEST(PointSetTest, NormalizesNormals) {
+  Eigen::Matrix3Xd normals(3, 2);
+  normals << 3, 0, 0, 0, 4, 2;
+  const Eigen::Matrix3Xd unit = normalized_normals(normals);
+  EXPECT_NEAR(unit.col(0).norm(), 1.0, 1e-15);
+  EXPECT_NEAR(unit(0, 0), 0.6, 1e-15);
+  EXPECT_NEAR(unit(2, 1), 1.0, 1e-15);
+  normals.col(1).setZero();
+  EXPECT_THAT(
+      [&] { normalized_normals(normals, "file 'a.xyz'"); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("file 'a.xyz': normal of point 1 is zero")));
+}
+
+}  // namespace
+}  // namespace graspga
