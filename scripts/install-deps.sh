@@ -12,12 +12,12 @@ profile="${1:-dev}"
 build_packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libqhull-dev libcgal-dev libassimp-dev assimp-testmodels
-  nlohmann-json3-dev
+  nlohmann-json3-dev libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   clang-format
 )
 runtime_packages=(
-  libqhull-r8.0 libassimp5 assimp-testmodels
+  libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1
 )
 
 case "$profile" in

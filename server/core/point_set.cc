@@ -63,7 +63,9 @@ Eigen::Matrix3Xd normalized_normals(const Eigen::Matrix3Xd& normals, const std::
     }
     const double norm = n.norm();
     if (norm < 1e-12) fail(what, "normal of point " + std::to_string(i) + " is zero");
-    unit.col(i) = n / norm;
+    // Normals that are unit already are kept bit for bit, so a point set sent over the wire or
+    // through a file evaluates exactly as the one it came from.
+    unit.col(i) = std::abs(norm - 1.0) <= 1e-12 ? Eigen::Vector3d(n) : Eigen::Vector3d(n / norm);
   }
   return unit;
 }

@@ -31,7 +31,8 @@ void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& wh
 /// @throws std::invalid_argument naming the problem and the first offending point.
 void validate_point_set(const PointSet& points, const std::string& what = "point set");
 
-/// Returns `normals` with every column scaled to unit length.
+/// Returns `normals` with every column scaled to unit length; columns already of unit length
+/// (within 1e-12) are returned bit for bit unchanged.
 /// @throws std::invalid_argument if a normal is zero (below 1e-12) or not finite.
 Eigen::Matrix3Xd normalized_normals(const Eigen::Matrix3Xd& normals,
                                     const std::string& what = "point set");

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
@@ -11,29 +10,18 @@
 #include <sstream>
 #include <string>
 
+#include "../common/run_command.h"
+
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
+using Outcome = graspga::testing::CommandOutcome;
 
 /// Runs graspga-offline; its stderr joins the captured stdout unless `stderr_to` names a file.
 Outcome run_offline(const std::string& arguments, const std::string& stderr_to = "&1") {
-  const std::string command =
-      std::string(GRASPGA_OFFLINE_BIN) + " " + arguments + " 2>" + stderr_to;
-  Outcome outcome;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return outcome;
-  std::array<char, 4096> buffer;
-  std::size_t n = 0;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    outcome.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  outcome.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return outcome;
+  return graspga::testing::run_command(std::string(GRASPGA_OFFLINE_BIN) + " " + arguments,
+                                       stderr_to);
 }
 
 std::string temp_path(const std::string& name) { return ::testing::TempDir() + "/" + name; }

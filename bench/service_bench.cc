@@ -1,0 +1,174 @@
+// graspga-service-bench: figures of the DDS service on loopback, against a real graspga-server
+// process: submit-to-accepted time by object size, feedback latency, goals per second for small
+// goals, and the server's peak memory for a 10^6-point goal. Prints a table; asserts nothing.
+//
+//   build/bin/graspga-service-bench [--domain N]
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "graspga_client.h"
+#include "io/object_source.h"
+#include "server_process.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+using graspga::client::Client;
+
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+struct Stats {
+  double median = 0, p95 = 0, max = 0;
+};
+
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  Stats s;
+  s.median = v[v.size() / 2];
+  s.p95 = v[std::min(v.size() - 1, static_cast<std::size_t>(0.95 * static_cast<double>(v.size())))];
+  s.max = v.back();
+  return s;
+}
+
+long peak_rss_kb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string key;
+  long value = 0;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      status >> value;
+      return value;
+    }
+  }
+  return -1;
+}
+
+graspga::client::Goal goal_for(const graspga::LoadedObject& o, int population, int generations) {
+  graspga::SearchParameters search;
+  search.population = population;
+  search.generations = generations;
+  return graspga::dds::make_goal(o.name, o.source, o.points.positions, o.points.normals,
+                                 graspga::ContactModel{}, search, 10, 1, 0.0);
+}
+
+graspga::LoadedObject ellipsoid(Eigen::Index points) {
+  graspga::Random rng(1);
+  return graspga::load_object("ellipsoid42", points, rng);
+}
+
+void submit_to_accepted(int domain, Eigen::Index points, const std::string& profile, int repeats) {
+  std::vector<std::string> args{"--workers", "1"};
+  if (!profile.empty()) args.insert(args.end(), {"--profile", profile});
+  graspga::testing::ServerProcess server(domain, args, GRASPGA_SERVER_BIN);
+  Client client(domain, "graspga/plan_grasps", profile);
+  if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+  const auto object = ellipsoid(points);
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    if (i == 0) {  // warm-up: the first sample of a connection pays for its setup
+      client.submit(goal_for(object, 2, 1))->wait_result(60s);
+    }
+    auto goal = goal_for(object, 2, 1);
+    const auto start = Clock::now();
+    const auto handle = client.submit(std::move(goal));
+    if (handle->wait_accepted(60s) != graspga::client::Acceptance::kAccepted) {
+      throw std::runtime_error("goal not accepted");
+    }
+    times.push_back(ms_since(start));
+    handle->wait_result(60s);
+  }
+  const Stats s = stats(times);
+  const long rss = peak_rss_kb(server.pid());
+  std::printf(
+      "| submit-to-accepted, %8lld points, %-14s | %8.2f ms | %8.2f ms | %8.2f ms | server peak "
+      "RSS %6.0f MB |\n",
+      static_cast<long long>(points),
+      profile.empty() ? "default" : profile.substr(profile.rfind('/') + 1).c_str(), s.median, s.p95,
+      s.max, static_cast<double>(rss) / 1024.0);
+}
+
+void feedback_latency(int domain) {
+  graspga::testing::ServerProcess server(domain, {}, GRASPGA_SERVER_BIN);
+  Client client(domain);
+  if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+  const auto handle = client.submit(goal_for(ellipsoid(200), 4, 400));
+  std::vector<double> latency;
+  while (true) {
+    if (auto f = handle->next_feedback(50ms)) {
+      const auto now = std::chrono::system_clock::now().time_since_epoch();
+      const double sent = f->stamp().sec() * 1e3 + f->stamp().nanosec() * 1e-6;
+      latency.push_back(std::chrono::duration<double, std::milli>(now).count() - sent);
+    } else if (handle->wait_result(0ms)) {
+      break;
+    }
+  }
+  const Stats s = stats(latency);
+  std::printf(
+      "| feedback latency (%zu generations)                    | %8.3f ms | %8.3f ms | %8.3f ms | "
+      "|\n",
+      latency.size(), s.median, s.p95, s.max);
+}
+
+void goals_per_second(int domain) {
+  graspga::testing::ServerProcess server(domain, {"--max-queued", "1000"}, GRASPGA_SERVER_BIN);
+  Client client(domain);
+  if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+  const auto object = ellipsoid(100);
+  const int count = 200;
+  std::vector<std::shared_ptr<graspga::client::GoalHandle>> handles;
+  const auto start = Clock::now();
+  for (int i = 0; i < count; ++i) handles.push_back(client.submit(goal_for(object, 4, 1)));
+  for (auto& h : handles) h->wait_result(60s);
+  const double seconds = ms_since(start) / 1000.0;
+  std::printf("| small goals (100 points, 4 x 1), %d in a burst        | %8.1f goals/s | | | |\n",
+              count, count / seconds);
+}
+
+}  // namespace
+
+/// Runs one measurement in a child process: each gets a fresh DDS factory (profiles loaded into
+/// one process cannot be unloaded), and the parent never starts DDS threads before forking.
+void isolated(const std::function<void()>& measure) {
+  std::fflush(stdout);
+  const pid_t child = fork();
+  if (child == 0) {
+    try {
+      measure();
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "graspga-service-bench: %s\n", error.what());
+      std::_Exit(1);
+    }
+    std::fflush(stdout);
+    std::_Exit(0);
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+}
+
+int main(int argc, char** argv) {
+  int domain = 150;
+  if (argc == 3 && std::string(argv[1]) == "--domain") domain = std::atoi(argv[2]);
+  const std::string large = GRASPGA_PROFILES_DIR "/large_samples.xml";
+  const std::string udp = GRASPGA_PROFILES_DIR "/udp_only.xml";
+  std::printf("| measure | median | p95 | max | |\n|---|---|---|---|---|\n");
+  isolated([&] { submit_to_accepted(domain, 1200, "", 20); });
+  isolated([&] { submit_to_accepted(domain + 1, 100000, "", 10); });
+  isolated([&] { submit_to_accepted(domain + 2, 100000, large, 10); });
+  isolated([&] { submit_to_accepted(domain + 3, 100000, udp, 10); });
+  isolated([&] { submit_to_accepted(domain + 4, 1000000, large, 3); });
+  isolated([&] { feedback_latency(domain + 5); });
+  isolated([&] { goals_per_second(domain + 6); });
+  return 0;
+}

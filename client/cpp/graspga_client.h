@@ -1,0 +1,123 @@
+#pragma once
+/// @file
+/// C++ client of the graspga/plan_grasps DDS action: submit goals, stream their feedback,
+/// cancel them and wait for their results. Every wait is bounded; a server that disappears is
+/// reported as an error within the DDS lease (a few seconds), never a hang.
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "dds/goal_conversion.h"
+
+namespace graspga::client {
+
+using dds::Uuid;
+using Feedback = ::graspga::action::dds_::PlanGrasps_Feedback_;
+using Goal = ::graspga::action::dds_::PlanGrasps_Goal_;
+using ResultMessage = ::graspga::action::dds_::PlanGrasps_ResultMessage_;
+
+/// The server went away while a client waited for it.
+class ServerLost : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Where a goal stands, from the client's point of view.
+enum class Acceptance { kPending, kAccepted, kRejected };
+
+/// Outcome of a cancel request (ROS 2 action_msgs/CancelGoal return codes).
+struct CancelOutcome {
+  std::int8_t return_code = -1;  ///< -1: no reply within the timeout.
+  std::vector<Uuid> goals_canceling;
+};
+
+class Client;
+
+/// One submitted (or attached) goal. Obtained from Client::submit() or Client::attach(); stays
+/// valid while its Client lives.
+class GoalHandle {
+ public:
+  const Uuid& id() const { return id_; }
+
+  /// Waits until the server accepts or rejects the goal (or the timeout passes).
+  /// @throws ServerLost if the server disappears while waiting.
+  Acceptance wait_accepted(std::chrono::milliseconds timeout);
+  /// The server's reason when rejected, else empty.
+  std::string rejection_reason() const;
+
+  /// The next feedback in arrival order, or nothing within the timeout. Feedback that arrived
+  /// before the acceptance event is kept. After the result, returns what is left, then nothing.
+  /// @throws ServerLost if the server disappears while waiting.
+  std::optional<Feedback> next_feedback(std::chrono::milliseconds timeout);
+
+  /// Calls `callback` on a client thread for each feedback from now on (queued feedback first).
+  /// Replaces the pull form for this goal.
+  void on_feedback(std::function<void(const Feedback&)> callback);
+
+  /// Waits for the result (status SUCCEEDED, CANCELED or ABORTED with what was found).
+  /// @throws ServerLost if the server disappears before the result arrives.
+  std::optional<ResultMessage> wait_result(std::chrono::milliseconds timeout);
+
+  /// The last status code seen on the status topic for this goal (ROS 2 codes; 0 unknown).
+  std::int8_t status() const;
+
+  /// Asks the server to cancel this goal and waits for its reply. A cancel asked for before the
+  /// acceptance is known is sent once it is (waiting up to half the timeout for it); a rejected
+  /// goal gives ERROR_REJECTED without asking; an unknown one ERROR_UNKNOWN_GOAL_ID.
+  CancelOutcome cancel(std::chrono::milliseconds timeout);
+
+  struct State;  ///< Shared with the client's listeners.
+
+ private:
+  friend class Client;
+  GoalHandle(Client& client, Uuid id, std::shared_ptr<State> state)
+      : client_(client), id_(id), state_(std::move(state)) {}
+  Client& client_;
+  Uuid id_;
+  std::shared_ptr<State> state_;
+};
+
+/// A DDS participant talking to graspga-server on one domain and action name.
+class Client {
+ public:
+  /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
+  ///         bad action name.
+  Client(int domain, const std::string& action_name = "graspga/plan_grasps",
+         const std::string& profile_file = "");
+  ~Client();
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  /// True once a server's endpoints are matched on every topic, within the timeout.
+  bool wait_for_server(std::chrono::milliseconds timeout);
+
+  /// True while a server is matched.
+  bool server_available() const;
+
+  /// Publishes the goal with a fresh goal id (or `goal_id` if given).
+  std::shared_ptr<GoalHandle> submit(Goal goal, std::optional<Uuid> goal_id = std::nullopt);
+
+  /// A handle on a goal submitted elsewhere (e.g. by an earlier process): its result, status and
+  /// further feedback are tracked from now on.
+  std::shared_ptr<GoalHandle> attach(const Uuid& goal_id);
+
+  /// Cancels every goal this client submitted.
+  CancelOutcome cancel_all(std::chrono::milliseconds timeout);
+
+  /// This client's id, sent with every goal (used to cancel "all of a client").
+  const Uuid& client_id() const { return client_id_; }
+
+  class Impl;
+
+ private:
+  friend class GoalHandle;
+  Uuid client_id_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspga::client

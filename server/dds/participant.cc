@@ -1,0 +1,112 @@
+#include "dds/participant.h"
+
+#include <cmath>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+namespace graspga::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+// The factory is process-wide: load each profile file once.
+std::mutex profile_mutex;
+
+fdds::DomainParticipantQos participant_qos(const std::string& name, const std::string& profile_file,
+                                           double lease_s) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  std::lock_guard<std::mutex> lock(profile_mutex);
+  fdds::DomainParticipantQos qos;
+  factory->get_default_participant_qos(qos);  // FASTRTPS_DEFAULT_PROFILES_FILE, if set
+  if (!profile_file.empty()) {
+    if (!std::filesystem::is_regular_file(profile_file)) {
+      throw std::runtime_error("Fast DDS profile '" + profile_file + "' does not exist");
+    }
+    if (factory->load_XML_profiles_file(profile_file) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS profile '" + profile_file + "' could not be loaded");
+    }
+    // Loading a file does not change Fast DDS's default participant QoS: take the named one.
+    if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS profile '" + profile_file +
+                               "' has no participant profile named '" + kParticipantProfile + "'");
+    }
+  }
+  qos.name(name);
+  const auto seconds = static_cast<std::int32_t>(lease_s);
+  const auto nanos = static_cast<std::uint32_t>((lease_s - seconds) * 1e9);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(seconds, nanos);
+  const double announce = std::max(0.1, lease_s / 3.0);
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(
+      static_cast<std::int32_t>(announce),
+      static_cast<std::uint32_t>((announce - std::floor(announce)) * 1e9));
+  return qos;
+}
+
+}  // namespace
+
+Participant::Participant(int domain, const std::string& name, const std::string& profile_file,
+                         double lease_s) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain),
+                                             participant_qos(name, profile_file, lease_s));
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    factory->delete_participant(participant_);
+    throw std::runtime_error("cannot create a DDS publisher or subscriber");
+  }
+}
+
+Participant::~Participant() {
+  detach_listeners();
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+void Participant::detach_listeners() {
+  for (auto* reader : readers_) reader->set_listener(nullptr);
+  for (auto* writer : writers_) writer->set_listener(nullptr);
+}
+
+fdds::Topic* Participant::make_topic(const std::string& name, fdds::TypeSupport type) {
+  if (auto found = topics_.find(name); found != topics_.end()) return found->second;
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK &&
+      participant_->find_type(type.get_type_name()).empty()) {
+    throw std::runtime_error("cannot register DDS type " + type.get_type_name());
+  }
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw std::runtime_error("cannot create DDS topic " + name);
+  topics_[name] = topic;
+  return topic;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      fdds::DataWriterListener* listener) {
+  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener);
+  if (writer == nullptr) {
+    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
+  }
+  writers_.push_back(writer);
+  return writer;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
+                                      fdds::DataReaderListener* listener) {
+  fdds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener);
+  if (reader == nullptr) {
+    throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
+  }
+  readers_.push_back(reader);
+  return reader;
+}
+
+}  // namespace graspga::dds

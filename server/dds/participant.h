@@ -1,0 +1,72 @@
+#pragma once
+/// @file
+/// A DomainParticipant with one publisher and one subscriber, owning every entity it makes, so
+/// the server and the clients create topics, writers and readers in one line each and tear them
+/// all down deterministically.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace graspga::dds {
+
+/// Name of the participant profile graspga takes from a --profile XML file.
+inline constexpr const char* kParticipantProfile = "graspga";
+
+/// Owns a DomainParticipant and everything created through it.
+class Participant {
+ public:
+  /// Creates the participant on `domain`. Transports come from `profile_file` (a Fast DDS XML
+  /// file whose participant profile named kParticipantProfile is used) or, when empty, from Fast
+  /// DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory + UDPv4). The lease
+  /// duration is set to `lease_s` seconds so that a peer that dies is noticed within that bound.
+  /// @throws std::runtime_error if the profile cannot be loaded or an entity cannot be created.
+  Participant(int domain, const std::string& name, const std::string& profile_file,
+              double lease_s = 3.0);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` of type `PubSubType` (its type registered once).
+  template <typename PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    return make_topic(name, type);
+  }
+
+  /// @throws std::runtime_error if the writer cannot be created.
+  eprosima::fastdds::dds::DataWriter* writer(
+      eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
+  /// @throws std::runtime_error if the reader cannot be created.
+  eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic,
+                                             const eprosima::fastdds::dds::DataReaderQos& qos,
+                                             eprosima::fastdds::dds::DataReaderListener* listener);
+
+  /// Detaches every listener, so no callback runs during teardown.
+  void detach_listeners();
+
+  eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* make_topic(const std::string& name,
+                                            eprosima::fastdds::dds::TypeSupport type);
+
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::vector<eprosima::fastdds::dds::DataReader*> readers_;
+  std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
+};
+
+}  // namespace graspga::dds

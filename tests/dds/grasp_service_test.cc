@@ -1,0 +1,360 @@
+// The DDS service end to end: a real graspga-server process per test, on its own domain id,
+// and real client participants in this process.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "core/grasp_evaluator.h"
+#include "core/search.h"
+#include "graspga_client.h"
+#include "io/object_source.h"
+#include "io/run_json.h"
+#include "server_process.h"
+
+namespace graspga {
+namespace {
+
+using namespace std::chrono_literals;
+using client::Acceptance;
+using client::Client;
+using ::testing::HasSubstr;
+
+const std::string kUdpOnly = std::string(GRASPGA_PROFILES_DIR) + "/udp_only.xml";
+const std::string kLargeSamples = std::string(GRASPGA_PROFILES_DIR) + "/large_samples.xml";
+
+/// A built-in object sampled exactly as graspga-offline and graspga-request sample it.
+LoadedObject object(const std::string& name, Eigen::Index points, std::uint64_t seed) {
+  Random rng(derive_seed(seed, kSamplingStream));
+  return load_object(name, points, rng);
+}
+
+SearchParameters small_search(std::uint64_t seed, int population = 30, int generations = 8) {
+  SearchParameters search;
+  search.seed = seed;
+  search.population = population;
+  search.generations = generations;
+  return search;
+}
+
+client::Goal goal_for(const LoadedObject& o, const SearchParameters& search,
+                      bool send_normals = true, int top_k = 10) {
+  const Eigen::Matrix3Xd none(3, 0);
+  return dds::make_goal(o.name, o.source, o.points.positions,
+                        send_normals ? o.points.normals : none, ContactModel{}, search,
+                        static_cast<std::size_t>(top_k), 1, 0.0);
+}
+
+/// Collects every feedback of a goal until its result.
+struct Finished {
+  std::vector<client::Feedback> feedback;
+  client::ResultMessage result;
+};
+
+Finished finish(client::GoalHandle& handle, std::chrono::milliseconds timeout = 60s) {
+  Finished out;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    while (auto f = handle.next_feedback(0ms)) out.feedback.push_back(*f);
+    if (auto r = handle.wait_result(50ms)) {
+      while (auto f = handle.next_feedback(0ms)) out.feedback.push_back(*f);
+      out.result = *r;
+      return out;
+    }
+  }
+  ADD_FAILURE() << "no result within the timeout";
+  return out;
+}
+
+class GraspServiceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(GraspServiceTest, DuckRunStreamsEveryGenerationAndMatchesOffline) {
+  const int domain = GetParam().empty() ? 101 : 102;
+  std::vector<std::string> args{"--workers", "1"};
+  if (!GetParam().empty()) args.insert(args.end(), {"--profile", GetParam()});
+  testing::ServerProcess server(domain, args);
+  Client client(domain, "graspga/plan_grasps", GetParam());
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+
+  const LoadedObject duck = object("duck", 1200, 7);
+  const SearchParameters search = small_search(7, 40, 12);
+  const auto handle = client.submit(goal_for(duck, search));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
+  const Finished run = finish(*handle);
+  EXPECT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+  EXPECT_EQ(handle->status(), dds::kStatusSucceeded);
+
+  ASSERT_EQ(run.feedback.size(), 13u);  // generations 0..12, every one
+  for (std::size_t g = 0; g < run.feedback.size(); ++g) {
+    EXPECT_EQ(run.feedback[g].generation(), static_cast<int>(g));
+    EXPECT_EQ(run.feedback[g].evaluations(), static_cast<std::int64_t>(40 * (g + 1)));
+  }
+
+  // The same search offline, in this process.
+  const GraspProblem problem(duck.points, ContactModel{});
+  QhullGraspEvaluator evaluator(problem);
+  Random rng(search.seed);
+  const SearchResult offline = run_search(evaluator, problem.size(), search, rng);
+  const auto expected = best_grasp_records(offline.archive, problem.points(), 10);
+  const auto& got = run.result.result();
+  ASSERT_EQ(got.grasps().size(), expected.size());
+  ASSERT_GT(expected.size(), 0u);
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const GraspRecord record = dds::from_wire_grasp(got.grasps()[i]);
+    EXPECT_EQ(record.indices, expected[i].indices);
+    EXPECT_EQ(record.epsilon, expected[i].epsilon);  // bit for bit
+    EXPECT_EQ(record.contacts[2], expected[i].contacts[2]);
+  }
+  EXPECT_EQ(got.unique_force_closure(), offline.archive.size());
+  EXPECT_EQ(got.evaluations(), offline.evaluations);
+  ASSERT_EQ(got.generations().size(), offline.generations.size());
+  EXPECT_EQ(got.generations().back().mean_fitness(), offline.generations.back().mean_fitness);
+  EXPECT_EQ(run.feedback.back().best_epsilon(), expected.front().epsilon);
+  EXPECT_THAT(server.log(), HasSubstr("accepted: duck, 1200 points, ga 40 x 12"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, GraspServiceTest, ::testing::Values("", kUdpOnly),
+                         [](const auto& info) {
+                           return info.param.empty() ? "Default" : "UdpOnly";
+                         });
+
+TEST(GraspServiceTest, FourConcurrentClientsEachSeeOnlyTheirFeedback) {
+  const int domain = 103;
+  testing::ServerProcess server(domain, {"--workers", "2"});
+  std::vector<std::unique_ptr<Client>> clients;
+  for (int i = 0; i < 4; ++i) clients.push_back(std::make_unique<Client>(domain));
+  for (auto& c : clients) ASSERT_TRUE(c->wait_for_server(10s));
+  std::vector<std::shared_ptr<client::GoalHandle>> handles;
+  for (int i = 0; i < 4; ++i) {
+    handles.push_back(clients[static_cast<std::size_t>(i)]->submit(
+        goal_for(object("ellipsoid42", 300, 20 + static_cast<std::uint64_t>(i)),
+                 small_search(20 + static_cast<std::uint64_t>(i), 20, 5 + i))));
+  }
+  for (int i = 0; i < 4; ++i) {
+    const Finished run = finish(*handles[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(run.result.status(), dds::kStatusSucceeded);
+    EXPECT_EQ(run.feedback.size(), static_cast<std::size_t>(6 + i)) << "client " << i;
+    EXPECT_EQ(run.result.result().generations().size(), static_cast<std::size_t>(6 + i));
+  }
+}
+
+TEST(GraspServiceTest, CancelStopsARunningGoalWithinAGeneration) {
+  const int domain = 104;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const auto handle = client.submit(goal_for(object("torus", 600, 3), small_search(3, 30, 100000)));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted);
+  ASSERT_TRUE(handle->next_feedback(20s).has_value());
+  const auto outcome = handle->cancel(10s);
+  EXPECT_EQ(outcome.return_code, dds::kCancelErrorNone);
+  ASSERT_EQ(outcome.goals_canceling.size(), 1u);
+  EXPECT_EQ(outcome.goals_canceling[0], handle->id());
+  const auto result = handle->wait_result(10s);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->status(), dds::kStatusCanceled);
+  EXPECT_THAT(result->result().message(), HasSubstr("canceled after"));
+  EXPECT_LT(result->result().generations().size(), 100000u);
+  EXPECT_EQ(result->result().generations().size(),
+            static_cast<std::size_t>(result->result().evaluations() / 30));
+  // Canceling again: the goal has ended.
+  EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorGoalTerminated);
+}
+
+TEST(GraspServiceTest, CancelOfAQueuedGoalAndBeforeAcceptanceAndOfAnUnknownGoal) {
+  const int domain = 105;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const auto busy = client.submit(goal_for(object("torus", 600, 4), small_search(4, 30, 100000)));
+  ASSERT_EQ(busy->wait_accepted(10s), Acceptance::kAccepted);
+  // Submitted and canceled at once, before its acceptance is known: it is queued behind `busy`.
+  const auto queued = client.submit(goal_for(object("torus", 600, 5), small_search(5)));
+  EXPECT_EQ(queued->cancel(10s).return_code, dds::kCancelErrorNone);
+  const auto result = queued->wait_result(10s);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->status(), dds::kStatusCanceled);
+  EXPECT_THAT(result->result().message(), HasSubstr("before it started"));
+  EXPECT_EQ(result->result().evaluations(), 0);
+
+  const auto stranger = client.attach(dds::make_uuid());
+  EXPECT_EQ(stranger->cancel(4s).return_code, dds::kCancelErrorUnknownGoal);
+  Client other(domain);
+  ASSERT_TRUE(other.wait_for_server(10s));
+  // cancel_all of a client with no goals cancels nothing (rclcpp answers ERROR_REJECTED).
+  EXPECT_EQ(other.cancel_all(5s).return_code, dds::kCancelErrorRejected);
+  EXPECT_EQ(client.cancel_all(5s).goals_canceling.size(), 1u);  // `busy`
+  EXPECT_EQ(busy->wait_result(10s)->status(), dds::kStatusCanceled);
+}
+
+TEST(GraspServiceTest, EveryBadGoalIsRejectedAndTheServerKeepsServing) {
+  const int domain = 106;
+  testing::ServerProcess server(domain, {"--max-points", "500"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const LoadedObject torus = object("torus", 200, 6);
+  auto expect_rejected = [&](client::Goal goal, const std::string& reason) {
+    const auto handle = client.submit(std::move(goal));
+    EXPECT_EQ(handle->wait_accepted(10s), Acceptance::kRejected) << reason;
+    EXPECT_THAT(handle->rejection_reason(), HasSubstr(reason));
+  };
+  auto goal = goal_for(torus, small_search(6));
+  goal.target().positions().resize(9);
+  goal.target().normals().resize(9);
+  expect_rejected(goal, "has 3 points; a 4-finger grasp needs at least 4");
+  goal = goal_for(torus, small_search(6));
+  goal.target().positions()[0] = std::nan("");
+  expect_rejected(goal, "position of point 0 is not finite");
+  goal = goal_for(torus, small_search(6));
+  goal.target().normals().resize(30);
+  expect_rejected(goal, "has 10 normals for 200 points");
+  goal = goal_for(torus, small_search(6));
+  goal.target().normals()[6] = goal.target().normals()[7] = goal.target().normals()[8] = 0.0;
+  expect_rejected(goal, "normal of point 2 is zero");
+  expect_rejected(goal_for(object("torus", 600, 6), small_search(6)),
+                  "has 600 points, more than the server's limit of 500");
+  expect_rejected(goal_for(torus, small_search(6, 1)), "population 1 is below 2");
+  expect_rejected(goal_for(torus, small_search(6, 10, 0)), "generations 0 is below 1");
+  goal = goal_for(torus, small_search(6));
+  goal.search().crossover_probability(2.0);
+  expect_rejected(goal, "crossover probability 2.000000 is outside [0, 1]");
+  goal = goal_for(torus, small_search(6));
+  goal.contact_model().friction_half_angle_deg(95.0);
+  expect_rejected(goal, "half-angle 95.000000 degrees is outside (0, 90)");
+  goal = goal_for(torus, small_search(6));
+  goal.contact_model().cone_edges(2);
+  expect_rejected(goal, "cone edges 2 is outside [3, 64]");
+
+  const auto first = client.submit(goal_for(torus, small_search(6)));
+  EXPECT_EQ(first->wait_accepted(10s), Acceptance::kAccepted);
+  Client again(domain);
+  ASSERT_TRUE(again.wait_for_server(10s));
+  const auto duplicate = again.submit(goal_for(torus, small_search(6)), first->id());
+  EXPECT_EQ(duplicate->wait_accepted(10s), Acceptance::kRejected);
+  EXPECT_THAT(duplicate->rejection_reason(),
+              HasSubstr("duplicate goal id " + dds::to_string(first->id())));
+  // The original goal is unaffected and the server still serves.
+  EXPECT_EQ(finish(*first).result.status(), dds::kStatusSucceeded);
+  EXPECT_THAT(server.log(), HasSubstr("rejected: population 1 is below 2"));
+}
+
+TEST(GraspServiceTest, GoalsBeyondTheQueueAreRejected) {
+  const int domain = 107;
+  testing::ServerProcess server(domain, {"--workers", "1", "--max-queued", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const LoadedObject torus = object("torus", 300, 7);
+  const auto running = client.submit(goal_for(torus, small_search(7, 30, 100000)));
+  ASSERT_EQ(running->wait_accepted(10s), Acceptance::kAccepted);
+  ASSERT_TRUE(running->next_feedback(20s).has_value());  // it left the queue
+  const auto waiting = client.submit(goal_for(torus, small_search(8)));
+  EXPECT_EQ(waiting->wait_accepted(10s), Acceptance::kAccepted);
+  const auto refused = client.submit(goal_for(torus, small_search(9)));
+  EXPECT_EQ(refused->wait_accepted(10s), Acceptance::kRejected);
+  EXPECT_THAT(refused->rejection_reason(), HasSubstr("the queue is full: 1 goals are waiting"));
+  client.cancel_all(5s);
+}
+
+TEST(GraspServiceTest, ALateClientStillGetsTheResult) {
+  const int domain = 108;
+  testing::ServerProcess server(domain);
+  dds::Uuid id;
+  client::ResultMessage first_result;
+  {
+    Client early(domain);
+    ASSERT_TRUE(early.wait_for_server(10s));
+    const auto handle = early.submit(goal_for(object("ellipsoid42", 300, 8), small_search(8)));
+    id = handle->id();
+    first_result = finish(*handle).result;
+  }
+  Client late(domain);
+  ASSERT_TRUE(late.wait_for_server(10s));
+  const auto handle = late.attach(id);
+  const auto result = handle->wait_result(10s);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->status(), dds::kStatusSucceeded);
+  EXPECT_EQ(result->result().grasps(), first_result.result().grasps());
+  EXPECT_EQ(handle->wait_accepted(1s), Acceptance::kAccepted);
+}
+
+TEST(GraspServiceTest, AKilledServerIsReportedWithinTheLease) {
+  const int domain = 109;
+  auto server = std::make_unique<testing::ServerProcess>(domain);
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const auto handle = client.submit(goal_for(object("torus", 300, 9), small_search(9, 30, 100000)));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted);
+  ASSERT_TRUE(handle->next_feedback(20s).has_value());
+  server->signal(SIGKILL);
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_THROW(
+      {
+        try {
+          handle->wait_result(30s);
+        } catch (const client::ServerLost& lost) {
+          EXPECT_THAT(lost.what(), HasSubstr("lost the graspga server"));
+          throw;
+        }
+      },
+      client::ServerLost);
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);  // lease 3 s, plus margin
+}
+
+TEST(GraspServiceTest, SigtermCancelsRunningGoalsPublishesTheirResultsAndExitsZero) {
+  const int domain = 110;
+  testing::ServerProcess server(domain);
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const auto handle =
+      client.submit(goal_for(object("torus", 300, 10), small_search(10, 30, 100000)));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted);
+  ASSERT_TRUE(handle->next_feedback(20s).has_value());
+  server.signal(SIGTERM);
+  const auto result = handle->wait_result(10s);
+  ASSERT_TRUE(result.has_value());
+  EXPECT_EQ(result->status(), dds::kStatusCanceled);
+  EXPECT_GT(result->result().evaluations(), 0);
+  EXPECT_EQ(server.wait(10s), 0) << server.log();
+  EXPECT_THAT(server.log(), HasSubstr("received SIGTERM"));
+}
+
+TEST(GraspServiceTest, GoalsWithoutNormalsGetEstimatedInwardNormals) {
+  const int domain = 111;
+  testing::ServerProcess server(domain);
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const LoadedObject ellipsoid = object("ellipsoid42", 800, 11);
+  const auto handle = client.submit(goal_for(ellipsoid, small_search(11), false));
+  const Finished run = finish(*handle);
+  ASSERT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+  const auto& normals = run.result.result().estimated_normals();
+  ASSERT_EQ(normals.size(), 3u * 800u);
+  const Eigen::Map<const Eigen::Matrix3Xd> estimated(normals.data(), 3, 800);
+  Eigen::Index agree = 0;
+  for (Eigen::Index i = 0; i < 800; ++i)
+    agree += estimated.col(i).dot(ellipsoid.points.normals.col(i)) > 0.9;
+  EXPECT_GT(agree, 700);  // faceted: edges of the 42 faces blur the estimate
+}
+
+TEST(GraspServiceTest, LargeObjectsArriveAndRun) {
+  for (const auto& [points, profile, domain] :
+       {std::tuple<Eigen::Index, std::string, int>{100000, "", 112},
+        std::tuple<Eigen::Index, std::string, int>{1000000, kLargeSamples, 113}}) {
+    testing::ServerProcess server(domain, profile.empty()
+                                              ? std::vector<std::string>{}
+                                              : std::vector<std::string>{"--profile", profile});
+    Client client(domain, "graspga/plan_grasps", profile);
+    ASSERT_TRUE(client.wait_for_server(10s));
+    const LoadedObject ellipsoid = object("ellipsoid42", points, 12);
+    const auto handle = client.submit(goal_for(ellipsoid, small_search(12, 10, 2)));
+    EXPECT_EQ(handle->wait_accepted(30s), Acceptance::kAccepted) << points << " points";
+    const Finished run = finish(*handle, 120s);
+    EXPECT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+    EXPECT_EQ(run.result.result().evaluations(), 30);
+  }
+}
+
+}  // namespace
+}  // namespace graspga
