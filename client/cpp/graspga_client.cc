@@ -80,7 +80,7 @@ class Client::Impl {
       : domain_(domain),
         action_name_(action_name),
         topics_(dds::action_topics(action_name)),
-        participant_(domain, "graspga_client", profile_file),
+        participant_(std::make_unique<dds::Participant>(domain, "graspga_client", profile_file)),
         event_listener_([this](wire::GoalEvent_&& e) { on_event(std::move(e)); }, matched(kEvent)),
         feedback_listener_(
             [this](wire_action::PlanGrasps_FeedbackMessage_&& f) { on_feedback(std::move(f)); },
@@ -96,28 +96,30 @@ class Client::Impl {
         cancel_writer_listener_(matched(kCancelWriter)) {
     using namespace wire_action;
     using namespace wire;
-    goal_writer_ = participant_.writer(
-        participant_.topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
+    goal_writer_ = participant_->writer(
+        participant_->topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
         dds::writer_qos(dds::TopicKind::kRequest), &goal_writer_listener_);
     cancel_writer_ =
-        participant_.writer(participant_.topic<CancelRequest_PubSubType>(topics_.cancel),
+        participant_->writer(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
                             dds::writer_qos(dds::TopicKind::kRequest), &cancel_writer_listener_);
-    participant_.reader(participant_.topic<GoalEvent_PubSubType>(topics_.goal_event),
+    participant_->reader(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
-    participant_.reader(participant_.topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
+    participant_->reader(participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
                         dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
-    participant_.reader(
-        participant_.topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
+    participant_->reader(
+        participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
-    participant_.reader(participant_.topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+    participant_->reader(participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
                         dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
-    participant_.reader(participant_.topic<CancelReply_PubSubType>(topics_.cancel_reply),
+    participant_->reader(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
                         dds::reader_qos(dds::TopicKind::kEvent), &cancel_reply_listener_);
     dispatcher_ = std::thread([this] { dispatch(); });
   }
 
   ~Impl() {
-    participant_.detach_listeners();
+    // Entities first: deleting them waits for callbacks in flight, which use the listeners and
+    // the state below.
+    participant_.reset();
     {
       std::lock_guard<std::mutex> lock(mutex_);
       closing_ = true;
@@ -350,7 +352,7 @@ class Client::Impl {
   int domain_;
   std::string action_name_;
   dds::ActionTopics topics_;
-  dds::Participant participant_;
+  std::unique_ptr<dds::Participant> participant_;
   ClientListener<wire::GoalEvent_> event_listener_;
   ClientListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
   ClientListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;

@@ -72,7 +72,8 @@ class GraspServer::Impl {
   explicit Impl(ServerOptions options)
       : options_(std::move(options)),
         topics_(action_topics(options_.action_name)),
-        participant_(options_.domain, "graspga_server", options_.profile_file, options_.lease_s),
+        participant_(std::make_unique<Participant>(options_.domain, "graspga_server",
+                                                   options_.profile_file, options_.lease_s)),
         goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& goal) {
           enqueue_incoming(Incoming{std::move(goal), {}, true});
         }),
@@ -82,32 +83,33 @@ class GraspServer::Impl {
     using namespace graspga::action::dds_;
     using namespace graspga::msg::dds_;
     goal_event_writer_ =
-        participant_.writer(participant_.topic<GoalEvent_PubSubType>(topics_.goal_event),
+        participant_->writer(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
                             writer_qos(TopicKind::kEvent));
     cancel_reply_writer_ =
-        participant_.writer(participant_.topic<CancelReply_PubSubType>(topics_.cancel_reply),
+        participant_->writer(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
                             writer_qos(TopicKind::kEvent));
-    feedback_writer_ = participant_.writer(
-        participant_.topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
+    feedback_writer_ = participant_->writer(
+        participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
         writer_qos(TopicKind::kFeedback));
-    status_writer_ = participant_.writer(
-        participant_.topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
+    status_writer_ = participant_->writer(
+        participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         writer_qos(TopicKind::kStatus));
     result_writer_ =
-        participant_.writer(participant_.topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+        participant_->writer(participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
                             writer_qos(TopicKind::kResult));
-    participant_.reader(participant_.topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
+    participant_->reader(participant_->topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
                         reader_qos(TopicKind::kRequest), &goal_listener_);
-    participant_.reader(participant_.topic<CancelRequest_PubSubType>(topics_.cancel),
+    participant_->reader(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
                         reader_qos(TopicKind::kRequest), &cancel_listener_);
     publish_status_locked();
   }
 
   ~Impl() {
     stop();
-    participant_.detach_listeners();
     for (auto& worker : workers_)
       if (worker.joinable()) worker.join();
+    // Entities first: deleting them waits for callbacks in flight, which use the listeners.
+    participant_.reset();
   }
 
   void stop() {
@@ -437,7 +439,7 @@ class GraspServer::Impl {
 
   ServerOptions options_;
   ActionTopics topics_;
-  Participant participant_;
+  std::unique_ptr<Participant> participant_;
   TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   TakeListener<wire::CancelRequest_> cancel_listener_;
   fdds::DataWriter* goal_event_writer_ = nullptr;
