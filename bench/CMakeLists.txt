@@ -8,3 +8,17 @@ target_compile_definitions(graspga-service-bench PRIVATE
   GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>"
   GRASPGA_PROFILES_DIR="${CMAKE_BINARY_DIR}/share/graspga/profiles")
 add_dependencies(graspga-service-bench graspga-server)
+
+# graspga-evaluator-bench: cost per grasp of the Qhull reference and the fast evaluator (its
+# force-closure test and epsilon), with the speed-up measured in the same run.
+add_executable(graspga-evaluator-bench evaluator_bench.cc)
+target_link_libraries(graspga-evaluator-bench PRIVATE graspga_io benchmark::benchmark)
+
+# graspga-agreement: fast evaluator against the Qhull reference on the built-in objects.
+add_executable(graspga-agreement agreement.cc)
+target_link_libraries(graspga-agreement PRIVATE graspga_io)
+if(GRASPGA_BUILD_TESTS)
+  add_test(NAME agreement_builtin_objects COMMAND graspga-agreement --grasps 400 --closure 40)
+  set_tests_properties(agreement_builtin_objects PROPERTIES LABELS agreement TIMEOUT 600)
+endif()
+

@@ -190,6 +190,8 @@ class Client::Impl {
     }
   }
 
+  std::array<std::uint8_t, 12> guid_prefix() const { return participant_->guid_prefix(); }
+
   std::mutex& mutex() { return mutex_; }
   std::condition_variable& changed() { return changed_; }
 
@@ -379,8 +381,10 @@ class Client::Impl {
 // --- Client --------------------------------------------------------------------------------
 
 Client::Client(int domain, const std::string& action_name, const std::string& profile_file)
-    : client_id_(dds::make_uuid()),
-      impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {}
+    : impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {
+  const auto prefix = impl_->guid_prefix();
+  std::copy(prefix.begin(), prefix.end(), client_id_.begin());
+}
 
 Client::~Client() = default;
 

@@ -109,15 +109,16 @@ class Client {
   /// Cancels every goal this client submitted.
   CancelOutcome cancel_all(std::chrono::milliseconds timeout);
 
-  /// This client's id, sent with every goal (used to cancel "all of a client").
+  /// This client's id, sent with every goal (used to cancel "all of a client"): its DDS
+  /// participant's GUID prefix, so the server can tell when it hears this client's readers.
   const Uuid& client_id() const { return client_id_; }
 
   class Impl;
 
  private:
   friend class GoalHandle;
-  Uuid client_id_;
   std::unique_ptr<Impl> impl_;
+  Uuid client_id_{};
 };
 
 }  // namespace graspga::client

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/offline_options.h"
+#include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
 #include "core/search.h"
 #include "io/object_source.h"
@@ -45,12 +46,12 @@ int run(const graspga::OfflineOptions& options) {
   }
 
   const graspga::GraspProblem problem(object.points, options.contact_model);
-  graspga::QhullGraspEvaluator evaluator(problem);
+  const auto evaluator = graspga::make_evaluator(problem, options.evaluator);
   graspga::Random search_rng(options.search.seed);
   const int generations = options.search.generations;
   const auto start = Clock::now();
   const graspga::SearchResult result = graspga::run_search(
-      evaluator, problem.size(), options.search, search_rng, [&](const GenerationReport& g) {
+      *evaluator, problem.size(), options.search, search_rng, [&](const GenerationReport& g) {
         if (!options.quiet) print_progress(g, generations);
         return true;
       });

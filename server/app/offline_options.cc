@@ -92,6 +92,11 @@ OfflineOptions parse_offline_options(const std::vector<std::string>& arguments) 
        [&](auto& n, auto& v) {
          o.top_k = static_cast<std::size_t>(parse_int_in(n, v, 0, 1000000));
        }},
+      {"--evaluator",
+       [&](auto& n, auto& v) {
+         o.evaluator = rethrow_as_usage(n, [&] { return parse_evaluator_kind(v); });
+       }},
+      {"--threads", [&](auto& n, auto& v) { o.search.threads = parse_int_in(n, v, 0, 1024); }},
       {"--json", [&](auto&, auto& v) { o.json_path = v; }},
       {"--points-out", [&](auto&, auto& v) { o.points_out_path = v; }},
   };
@@ -162,6 +167,8 @@ Search
   --crossover P        one-point crossover probability (default 0.9)
   --mutation P         flip mutation probability (default 0.48)
   --selection paper|rank|tournament   parent selection (default paper: GAlib's rank selector)
+  --threads N          evaluation threads, 0 = every core (default); results do not change
+  --evaluator fast|qhull  exact fast evaluator (default) or the Qhull reference
 Output
   --top-k K            best distinct force-closure grasps reported (default 20)
   --json FILE          write the graspga.run/1 record ("-": standard output)

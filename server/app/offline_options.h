@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/contact_model.h"
+#include "core/evaluator_factory.h"
 #include "core/search.h"
 
 namespace graspga {
@@ -23,7 +24,12 @@ struct OfflineOptions {
   std::string object = "duck";  ///< Built-in name or a mesh / point file.
   long points = 1200;           ///< Surface samples for meshes and built-ins.
   ContactModel contact_model;
-  SearchParameters search;
+  SearchParameters search = [] {
+    SearchParameters defaults;
+    defaults.threads = 0;  // every core: the offline tool has the machine to itself
+    return defaults;
+  }();
+  EvaluatorKind evaluator = EvaluatorKind::kFast;
   std::size_t top_k = 20;
   std::string json_path;        ///< Empty: no JSON; "-": standard output.
   std::string points_out_path;  ///< Empty: no PLY export.

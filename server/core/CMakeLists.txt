@@ -7,12 +7,18 @@ add_library(graspga_core
   contact_model.cc
   qhull_quality.cc
   grasp_evaluator.cc
+  origin_containment.cc
+  expanding_polytope.cc
+  minkowski_support.cc
+  fast_grasp_evaluator.cc
+  evaluator_factory.cc
   archive.cc
   genetic_algorithm.cc
   random_search.cc
   search.cc
   search_progress.cc
+  batch_evaluator.cc
 )
 target_include_directories(graspga_core PUBLIC ${PROJECT_SOURCE_DIR}/server)
-target_link_libraries(graspga_core PUBLIC Eigen3::Eigen PRIVATE Qhull::qhull_r)
+target_link_libraries(graspga_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Qhull::qhull_r)
 set_target_properties(graspga_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -112,14 +112,12 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
                                    const GenerationCallback& on_generation) {
   validate_search_inputs(num_points, parameters);
   const auto size = static_cast<std::size_t>(parameters.population);
-  SearchProgress progress(evaluator, on_generation);
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
 
   std::vector<Grasp> population(size);
   std::vector<double> score(size);
-  for (std::size_t i = 0; i < size; ++i) {
-    population[i] = random_chromosome(num_points, rng);
-    score[i] = progress.evaluate(population[i]);
-  }
+  for (std::size_t i = 0; i < size; ++i) population[i] = random_chromosome(num_points, rng);
+  progress.evaluate(population, score);
   bool go_on = progress.finish_generation(0, population, score);
 
   std::vector<Grasp> offspring(size);
@@ -153,7 +151,7 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
       }
       flip_mutation(offspring[i], parameters.mutation_probability, num_points, rng);
     }
-    for (std::size_t k = 0; k < size; ++k) offspring_score[k] = progress.evaluate(offspring[k]);
+    progress.evaluate(offspring, offspring_score);
 
     if (parameters.elitism) {
       const auto old_best = std::max_element(score.begin(), score.end()) - score.begin();

@@ -25,16 +25,14 @@ SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_point
                                const GenerationCallback& on_generation) {
   validate_search_inputs(num_points, parameters);
   const auto size = static_cast<std::size_t>(parameters.population);
-  SearchProgress progress(evaluator, on_generation);
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
   std::vector<Grasp> block(size);
   std::vector<double> fitness(size);
   bool go_on = true;
   int generation = 0;
   for (; go_on && generation <= parameters.generations; ++generation) {
-    for (std::size_t i = 0; i < size; ++i) {
-      block[i] = random_distinct_grasp(num_points, rng);
-      fitness[i] = progress.evaluate(block[i]);
-    }
+    for (std::size_t i = 0; i < size; ++i) block[i] = random_distinct_grasp(num_points, rng);
+    progress.evaluate(block, fitness);
     go_on = progress.finish_generation(generation, block, fitness);
   }
   return progress.finish(block, fitness, generation <= parameters.generations);

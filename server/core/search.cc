@@ -59,6 +59,10 @@ void validate_search_parameters(const SearchParameters& parameters) {
   }
   require_probability(parameters.crossover_probability, "crossover");
   require_probability(parameters.mutation_probability, "mutation");
+  if (parameters.threads < 0 || parameters.threads > 1024) {
+    throw std::invalid_argument("threads " + std::to_string(parameters.threads) +
+                                " is outside [0, 1024]");
+  }
   if (!(parameters.linear_scaling_multiplier > 1.0) ||
       !std::isfinite(parameters.linear_scaling_multiplier)) {
     throw std::invalid_argument("linear scaling multiplier " +

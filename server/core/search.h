@@ -45,6 +45,8 @@ struct SearchParameters {
   SelectionScheme selection = SelectionScheme::kPaper;
   double linear_scaling_multiplier = 1.2;  ///< GAlib's GALinearScaling default.
   bool elitism = true;
+  /// Threads evaluating each generation (0: every core). Does not change the results.
+  int threads = 1;
 
   /// Evaluation budget: population x (generations + 1), initial population included.
   std::int64_t evaluation_budget() const {
@@ -75,7 +77,9 @@ using GenerationCallback = std::function<bool(const GenerationReport&)>;
 struct SearchResult {
   std::vector<GenerationReport> generations;  ///< One per generation run, in order.
   ForceClosureArchive archive;                ///< Every distinct force-closure grasp.
-  std::int64_t evaluations = 0;
+  std::int64_t evaluations = 0;           ///< Fitness evaluations as the paper counts them.
+  std::int64_t distinct_evaluations = 0;  ///< Of those, grasps actually computed (the rest were
+                                          ///< repeated indices or grasps seen before).
   std::size_t final_population_force_closure = 0;  ///< Distinct force-closure grasps in the last
                                                    ///< population (GA) or last block (random).
   bool stopped = false;  ///< The callback asked to stop before the last generation.

@@ -1,21 +1,45 @@
 #include "core/search_progress.h"
 
+#include <algorithm>
 #include <numeric>
+#include <thread>
 #include <stdexcept>
 #include <string>
 
 namespace graspga {
 
-double SearchProgress::evaluate(const Grasp& grasp) {
-  ++result_.evaluations;
-  if (has_repeated_index(grasp)) return 0.0;
-  const double epsilon = evaluator_.epsilon(grasp);
-  result_.archive.add(grasp, epsilon);
-  if (epsilon > best_epsilon_) {
-    best_epsilon_ = epsilon;
-    best_grasp_ = grasp;
+SearchProgress::SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation,
+                               int threads)
+    : batch_(evaluator, threads), on_generation_(on_generation) {}
+
+std::size_t SearchProgress::GraspHash::operator()(const Grasp& grasp) const {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::size_t>(h ^ (h >> 31));
+}
+
+void SearchProgress::evaluate(const std::vector<Grasp>& members, std::vector<double>& fitness) {
+  result_.evaluations += static_cast<std::int64_t>(members.size());
+  fitness.assign(members.size(), 0.0);
+  misses_.clear();
+  for (const Grasp& member : members) {
+    if (has_repeated_index(member)) continue;
+    const Grasp key = ForceClosureArchive::canonical(member);
+    if (cache_.emplace(key, -1.0).second) misses_.push_back(key);  // -1: computed below
   }
-  return epsilon;
+  batch_.evaluate(misses_, miss_epsilon_);
+  for (std::size_t i = 0; i < misses_.size(); ++i) cache_[misses_[i]] = miss_epsilon_[i];
+  result_.distinct_evaluations += static_cast<std::int64_t>(misses_.size());
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    if (has_repeated_index(members[i])) continue;
+    const double epsilon = cache_.at(ForceClosureArchive::canonical(members[i]));
+    fitness[i] = epsilon;
+    result_.archive.add(members[i], epsilon);
+    if (epsilon > best_epsilon_) {
+      best_epsilon_ = epsilon;
+      best_grasp_ = members[i];
+    }
+  }
 }
 
 bool SearchProgress::finish_generation(int generation, const std::vector<Grasp>& members,
@@ -39,6 +63,11 @@ SearchResult SearchProgress::finish(const std::vector<Grasp>& last_members,
   result_.final_population_force_closure = last.size();
   result_.stopped = stopped;
   return std::move(result_);
+}
+
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 void validate_search_inputs(Eigen::Index num_points, const SearchParameters& parameters) {

@@ -4,20 +4,24 @@
 /// grasp, writes one GenerationReport per generation and asks the callback whether to go on.
 /// Internal to graspga_core.
 
+#include <unordered_map>
 #include <vector>
 
+#include "core/batch_evaluator.h"
 #include "core/search.h"
 
 namespace graspga {
 
 class SearchProgress {
  public:
-  SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation)
-      : evaluator_(evaluator), on_generation_(on_generation) {}
+  SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation, int threads);
 
-  /// Fitness of one chromosome: epsilon, or 0 for a repeated index (not evaluated by the hull
-  /// but counted, as the paper counts population x generations).
-  double evaluate(const Grasp& grasp);
+  /// Fitness of each chromosome: epsilon, or 0 for a repeated index. Every member counts as an
+  /// evaluation (the paper counts population x generations), but each distinct grasp (as an
+  /// unordered index set) is computed once per search, on `threads` threads, always in the
+  /// canonical (ascending) order, so results do not depend on the thread count or on the order
+  /// in which a chromosome lists its contacts.
+  void evaluate(const std::vector<Grasp>& members, std::vector<double>& fitness);
 
   /// Closes a generation of `members` with their `fitness`; returns false if the callback asked
   /// to stop.
@@ -29,12 +33,22 @@ class SearchProgress {
                       bool stopped);
 
  private:
-  GraspEvaluator& evaluator_;
+  struct GraspHash {
+    std::size_t operator()(const Grasp& grasp) const;
+  };
+
+  BatchEvaluator batch_;
   const GenerationCallback& on_generation_;
+  std::unordered_map<Grasp, double, GraspHash> cache_;
+  std::vector<Grasp> misses_;          // scratch, reused every generation
+  std::vector<double> miss_epsilon_;   // scratch
   SearchResult result_;
   double best_epsilon_ = 0.0;
   Grasp best_grasp_{};
 };
+
+/// `threads`, or every core for 0.
+int resolve_threads(int threads);
 
 /// @throws std::invalid_argument for invalid parameters or too few points.
 void validate_search_inputs(Eigen::Index num_points, const SearchParameters& parameters);

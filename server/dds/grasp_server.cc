@@ -4,8 +4,10 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
+#include <fstream>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
+#include <set>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -65,6 +67,37 @@ const char* status_name(std::int8_t status) {
   return "unknown";
 }
 
+/// Remembers the participants whose feedback readers the feedback writer has matched, so a goal
+/// starts only once its client will hear its feedback (discovery is not symmetric in time: the
+/// client may see the server's writer before the server sees the client's reader).
+class FeedbackReaders final : public eprosima::fastdds::dds::DataWriterListener {
+ public:
+  using Prefix = std::array<std::uint8_t, 12>;
+
+  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
+                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+    if (status.current_count_change <= 0) return;
+    Prefix prefix{};
+    for (std::size_t i = 0; i < prefix.size(); ++i) prefix[i] = status.last_subscription_handle.value[i];
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      seen_.insert(prefix);
+    }
+    changed_.notify_all();
+  }
+
+  /// Waits until a reader of the participant `prefix` has matched, or the timeout passes.
+  bool wait_for(const Prefix& prefix, std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return seen_.count(prefix) != 0; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::set<Prefix> seen_;
+};
+
 }  // namespace
 
 class GraspServer::Impl {
@@ -90,7 +123,7 @@ class GraspServer::Impl {
                             writer_qos(TopicKind::kEvent));
     feedback_writer_ = participant_->writer(
         participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
-        writer_qos(TopicKind::kFeedback));
+        writer_qos(TopicKind::kFeedback), &feedback_readers_);
     status_writer_ = participant_->writer(
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         writer_qos(TopicKind::kStatus));
@@ -139,6 +172,7 @@ class GraspServer::Impl {
         }
       }
       expire_results_locked();
+      touch_health_file();
     }
     shutdown_locked(lock);
   }
@@ -156,6 +190,12 @@ class GraspServer::Impl {
       inbox_.push_back(std::move(incoming));
     }
     inbox_changed_.notify_all();
+  }
+
+  /// Rewrites the health file: its modification time says the control loop is alive.
+  void touch_health_file() const {
+    if (options_.health_file.empty()) return;
+    std::ofstream(options_.health_file, std::ios::trunc) << "serving\n";
   }
 
   void log(const std::string& line) const {
@@ -348,6 +388,14 @@ class GraspServer::Impl {
         if (queued_.empty()) return;
         goal = queued_.front();
         queued_.pop_front();
+      }
+      // graspga clients send their participant's GUID prefix as client id; others get no wait.
+      FeedbackReaders::Prefix prefix{};
+      std::copy_n(goal->client_id.begin(), prefix.size(), prefix.begin());
+      if (!is_zero(goal->client_id)) feedback_readers_.wait_for(prefix, std::chrono::seconds(2));
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (goal->terminal) continue;  // canceled while waiting
         goal->status = kStatusExecuting;
         publish_status_locked();
         log("goal " + to_string(goal->id) + " executing");
@@ -368,7 +416,7 @@ class GraspServer::Impl {
       PointSet points = request.points;
       if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
       const GraspProblem problem(std::move(points), request.contact_model);
-      QhullGraspEvaluator evaluator(problem);
+      const auto evaluator = make_evaluator(problem, options_.evaluator);
       Random rng(request.search.seed);
       bool timed_out = false;
       wire_action::PlanGrasps_FeedbackMessage_ feedback;
@@ -381,7 +429,7 @@ class GraspServer::Impl {
       const SearchResult result =
           goal.cancel_requested
               ? SearchResult{}
-              : run_search(evaluator, problem.size(), request.search, rng,
+              : run_search(*evaluator, problem.size(), request.search, rng,
                            [&](const GenerationReport& report) {
                              bool go_on = true;
                              if (goal.cancel_requested) go_on = false;
@@ -442,6 +490,7 @@ class GraspServer::Impl {
   std::unique_ptr<Participant> participant_;
   TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   TakeListener<wire::CancelRequest_> cancel_listener_;
+  FeedbackReaders feedback_readers_;
   fdds::DataWriter* goal_event_writer_ = nullptr;
   fdds::DataWriter* cancel_reply_writer_ = nullptr;
   fdds::DataWriter* feedback_writer_ = nullptr;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "core/evaluator_factory.h"
 #include "dds/goal_conversion.h"
 
 namespace graspga::dds {
@@ -24,6 +25,8 @@ struct ServerOptions {
   double result_expiry_s = 600.0;  ///< Results stay readable this long after completion.
   double lease_s = 3.0;            ///< DDS lease: clients notice a dead server within this.
   std::function<void(const std::string&)> log;  ///< One line per goal event; empty: silent.
+  EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< qhull: the reference, for checks.
+  std::string health_file;  ///< If set, touched every 200 ms while serving (container health).
 };
 
 /// The running service. Create, then run() on one thread and stop() from another.

@@ -1,5 +1,6 @@
 #include "dds/participant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
@@ -69,6 +70,13 @@ Participant::~Participant() {
   detach_listeners();
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::array<std::uint8_t, 12> Participant::guid_prefix() const {
+  std::array<std::uint8_t, 12> prefix{};
+  const auto& value = participant_->guid().guidPrefix.value;
+  std::copy(std::begin(value), std::end(value), prefix.begin());
+  return prefix;
 }
 
 void Participant::detach_listeners() {

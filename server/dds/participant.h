@@ -13,6 +13,8 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <array>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -56,6 +58,9 @@ class Participant {
   void detach_listeners();
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
+
+  /// The participant's GUID prefix: the first 12 bytes of every one of its endpoints' GUIDs.
+  std::array<std::uint8_t, 12> guid_prefix() const;
 
  private:
   eprosima::fastdds::dds::Topic* make_topic(const std::string& name,

@@ -29,6 +29,8 @@ which stop accepting goals, cancel the running ones, publish their results and e
   --max-queued N      accepted goals that may wait for a worker (default 16)
   --max-points N      largest object accepted (default 2000000)
   --result-expiry S   seconds a result stays readable after completion (default 600)
+  --evaluator KIND    fast (default) or qhull (the reference evaluator, for checks)
+  --health-file FILE  rewritten every 200 ms while serving (for container health checks)
   --help              this text
 )";
 
@@ -79,6 +81,14 @@ graspga::dds::ServerOptions parse(const std::vector<std::string>& args, bool& he
       o.max_queued = static_cast<std::size_t>(parse_long(name, value, 0, 1000000));
     } else if (name == "--max-points") {
       o.limits.max_points = static_cast<std::size_t>(parse_long(name, value, 4, 100000000));
+    } else if (name == "--evaluator") {
+      try {
+        o.evaluator = graspga::parse_evaluator_kind(value);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError("--evaluator: " + std::string(e.what()));
+      }
+    } else if (name == "--health-file") {
+      o.health_file = value;
     } else if (name == "--result-expiry") {
       o.result_expiry_s = static_cast<double>(parse_long(name, value, 0, 86400 * 365));
     } else {

@@ -6,7 +6,13 @@ graspga_test_binary(core_tests
     contact_model_test.cc
     qhull_quality_test.cc
     grasp_evaluator_test.cc
+    origin_containment_test.cc
+    expanding_polytope_test.cc
+    minkowski_support_test.cc
+    fast_grasp_evaluator_test.cc
+    evaluator_factory_test.cc
     archive_test.cc
     genetic_algorithm_test.cc
     random_search_test.cc
+    batch_evaluator_test.cc
   LIBS graspga_core)

@@ -262,3 +262,56 @@ TEST(GeneticAlgorithmTest, ArchiveOnARealObjectHoldsDistinctForceClosureGraspsWi
 
 }  // namespace
 }  // namespace graspga
+
+namespace graspga {
+namespace {
+
+TEST(GeneticAlgorithmTest, ResultsDoNotDependOnTheThreadCount) {
+  const GraspProblem problem(testing::ellipsoid_points(300, 1.5, 1.0, 0.7, 21), ContactModel{});
+  auto run = [&](int threads) {
+    QhullGraspEvaluator evaluator(problem);
+    Random rng(21);
+    SearchParameters parameters;
+    parameters.population = 24;
+    parameters.generations = 6;
+    parameters.threads = threads;
+    return run_search(evaluator, problem.size(), parameters, rng);
+  };
+  const SearchResult one = run(1), four = run(4);
+  ASSERT_EQ(one.generations.size(), four.generations.size());
+  for (std::size_t g = 0; g < one.generations.size(); ++g) {
+    EXPECT_EQ(one.generations[g].mean_fitness, four.generations[g].mean_fitness);
+    EXPECT_EQ(one.generations[g].best_grasp, four.generations[g].best_grasp);
+  }
+  const auto a = one.archive.best(1000), b = four.archive.best(1000);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].indices, b[i].indices);
+    EXPECT_EQ(a[i].epsilon, b[i].epsilon);
+  }
+}
+
+TEST(GeneticAlgorithmTest, EachDistinctGraspIsComputedOnce) {
+  testing::FakeEvaluator evaluator;
+  Random rng(22);
+  SearchParameters parameters;
+  parameters.population = 50;
+  parameters.generations = 30;
+  const SearchResult result = run_genetic_algorithm(evaluator, 40, parameters, rng);
+  EXPECT_EQ(result.evaluations, 50 * 31);
+  EXPECT_EQ(evaluator.calls, result.distinct_evaluations);
+  // Elites, copies and re-found grasps are not computed again.
+  EXPECT_LT(result.distinct_evaluations, result.evaluations);
+}
+
+TEST(GeneticAlgorithmTest, RejectsABadThreadCount) {
+  testing::FakeEvaluator evaluator;
+  Random rng(1);
+  SearchParameters parameters;
+  parameters.threads = -1;
+  EXPECT_THAT([&] { run_genetic_algorithm(evaluator, 10, parameters, rng); },
+              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("threads -1 is outside [0, 1024]")));
+}
+
+}  // namespace
+}  // namespace graspga

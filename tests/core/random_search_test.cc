@@ -31,7 +31,8 @@ TEST(RandomSearchTest, SpendsTheGaBudgetInBlocksOfThePopulation) {
   parameters.generations = 7;
   const SearchResult result = run_random_search(evaluator, 200, parameters, rng);
   EXPECT_EQ(result.evaluations, 30 * 8);
-  EXPECT_EQ(evaluator.calls, 30 * 8);
+  EXPECT_EQ(evaluator.calls, result.distinct_evaluations);  // each distinct grasp once
+  EXPECT_LE(result.distinct_evaluations, 30 * 8);
   ASSERT_EQ(result.generations.size(), 8u);
   for (std::size_t g = 0; g < 8; ++g) {
     EXPECT_EQ(result.generations[g].generation, static_cast<int>(g));

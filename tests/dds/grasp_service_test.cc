@@ -7,6 +7,7 @@
 #include <atomic>
 #include <thread>
 
+#include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
 #include "core/search.h"
 #include "graspga_client.h"
@@ -94,9 +95,9 @@ TEST_P(GraspServiceTest, DuckRunStreamsEveryGenerationAndMatchesOffline) {
 
   // The same search offline, in this process.
   const GraspProblem problem(duck.points, ContactModel{});
-  QhullGraspEvaluator evaluator(problem);
+  const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);  // the server's default
   Random rng(search.seed);
-  const SearchResult offline = run_search(evaluator, problem.size(), search, rng);
+  const SearchResult offline = run_search(*evaluator, problem.size(), search, rng);
   const auto expected = best_grasp_records(offline.archive, problem.points(), 10);
   const auto& got = run.result.result();
   ASSERT_EQ(got.grasps().size(), expected.size());

@@ -1,0 +1,191 @@
+// graspga-evaluator-bench: cost of one grasp evaluation by the Qhull reference and by the fast
+// evaluator (its force-closure test alone, and epsilon), on random grasps of the built-in objects
+// (1200 points) with 4 and 8 cone edges, and on force-closure grasps (where epsilon costs most).
+// Every fast benchmark reports its speed-up over the reference measured in the same run, in
+// thread CPU time ("speedup"), and the grasps it sent to the reference ("fallbacks").
+
+#include <benchmark/benchmark.h>
+#include <time.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "core/fast_grasp_evaluator.h"
+#include "core/random_search.h"
+#include "io/object_source.h"
+
+namespace graspga {
+namespace {
+
+constexpr Eigen::Index kPoints = 1200;
+constexpr int kRandomGrasps = 4096;
+constexpr int kClosureGrasps = 512;
+
+enum class GraspSet { kRandom, kForceClosure };
+
+/// One object and contact model with its grasps, built once per process.
+struct Workload {
+  std::unique_ptr<GraspProblem> problem;
+  std::vector<Grasp> random;
+  std::vector<Grasp> closure;  // force-closure grasps (by the fast test, checked by Qhull)
+
+  const std::vector<Grasp>& grasps(GraspSet set) const {
+    return set == GraspSet::kRandom ? random : closure;
+  }
+};
+
+const Workload& workload(const std::string& object, int edges, QualityMetric metric) {
+  static std::map<std::tuple<std::string, int, QualityMetric>, Workload> cache;
+  const auto key = std::make_tuple(object, edges, metric);
+  auto found = cache.find(key);
+  if (found != cache.end()) return found->second;
+  Workload& w = cache[key];
+  Random sampling(derive_seed(1, kSamplingStream));
+  ContactModel model;
+  model.cone_edges = edges;
+  model.metric = metric;
+  w.problem = std::make_unique<GraspProblem>(load_object(object, kPoints, sampling).points, model);
+  Random rng(2);
+  for (int i = 0; i < kRandomGrasps; ++i) w.random.push_back(random_distinct_grasp(kPoints, rng));
+  FastGraspEvaluator fast(*w.problem);
+  while (static_cast<int>(w.closure.size()) < kClosureGrasps) {
+    const Grasp g = random_distinct_grasp(kPoints, rng);
+    if (fast.force_closure(g)) w.closure.push_back(g);
+  }
+  return w;
+}
+
+/// Reference cost per grasp (ns) of each workload and grasp set, as last measured in this run.
+std::map<std::tuple<std::string, int, QualityMetric, GraspSet>, double>& reference_ns() {
+  static std::map<std::tuple<std::string, int, QualityMetric, GraspSet>, double> times;
+  return times;
+}
+
+/// This thread's CPU time (ns): the machine may be shared, and wall time would charge the
+/// reference and the fast evaluator for other processes unequally.
+double cpu_ns() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e9 * static_cast<double>(now.tv_sec) + static_cast<double>(now.tv_nsec);
+}
+
+/// The reference's cost on this set, measured now (outside any timed loop) if no Qhull
+/// benchmark of it has run yet; 0 where the reference is out of reach (L-infinity beyond m = 4:
+/// a hull of 6561 points).
+double reference_cost(const std::string& object, int edges, QualityMetric metric, GraspSet set) {
+  if (metric == QualityMetric::kLinf && edges > 4) return 0.0;
+  auto& times = reference_ns();
+  const auto key = std::make_tuple(object, edges, metric, set);
+  if (times.count(key) == 0) {
+    const Workload& w = workload(object, edges, metric);
+    QhullGraspEvaluator reference(*w.problem);
+    const int count = metric == QualityMetric::kL1 ? 200 : 3;
+    const double start = cpu_ns();
+    for (int i = 0; i < count; ++i) {
+      benchmark::DoNotOptimize(reference.epsilon(w.grasps(set)[static_cast<std::size_t>(i)]));
+    }
+    times[key] = (cpu_ns() - start) / count;
+  }
+  return times[key];
+}
+
+void qhull_epsilon(benchmark::State& state, const std::string& object, int edges,
+                   QualityMetric metric, GraspSet set) {
+  const Workload& w = workload(object, edges, metric);
+  const auto& grasps = w.grasps(set);
+  QhullGraspEvaluator reference(*w.problem);
+  std::size_t next = 0;
+  const double start = cpu_ns();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(reference.epsilon(grasps[next]));
+    next = (next + 1) % grasps.size();
+  }
+  reference_ns()[std::make_tuple(object, edges, metric, set)] =
+      (cpu_ns() - start) / static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations());
+}
+
+void fast_evaluation(benchmark::State& state, const std::string& object, int edges,
+                     QualityMetric metric, GraspSet set, bool test_only) {
+  const Workload& w = workload(object, edges, metric);
+  const auto& grasps = w.grasps(set);
+  const double reference = reference_cost(object, edges, metric, set);
+  FastGraspEvaluator fast(*w.problem);
+  std::size_t next = 0;
+  const double start = cpu_ns();
+  if (test_only) {
+    for (auto _ : state) {
+      benchmark::DoNotOptimize(fast.force_closure(grasps[next]));
+      next = (next + 1) % grasps.size();
+    }
+  } else {
+    for (auto _ : state) {
+      benchmark::DoNotOptimize(fast.epsilon(grasps[next]));
+      next = (next + 1) % grasps.size();
+    }
+  }
+  const double ns = (cpu_ns() - start) / static_cast<double>(state.iterations());
+  const FastEvaluatorCounters& c = fast.counters();
+  state.SetItemsProcessed(state.iterations());
+  if (reference > 0.0) state.counters["speedup"] = reference / ns;
+  state.counters["fallbacks"] = static_cast<double>(c.fallbacks);
+  state.counters["closure_pct"] =
+      100.0 * static_cast<double>(c.force_closure) / static_cast<double>(c.evaluations);
+  if (!test_only && c.polytope_runs > 0) {
+    state.counters["expansions"] =
+        static_cast<double>(c.polytope_expansions) / static_cast<double>(c.polytope_runs);
+  }
+}
+
+void register_all() {
+  for (const std::string object : {"duck", "torus", "ellipsoid42"}) {
+    for (const int edges : {4, 8}) {
+      const std::string tag = object + "/m" + std::to_string(edges);
+      const auto l1 = QualityMetric::kL1;
+      // Qhull first, so the fast benchmarks after it compare with this run's reference.
+      benchmark::RegisterBenchmark(("qhull_epsilon/random/" + tag).c_str(), qhull_epsilon, object,
+                                   edges, l1, GraspSet::kRandom)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("qhull_epsilon/closure/" + tag).c_str(), qhull_epsilon, object,
+                                   edges, l1, GraspSet::kForceClosure)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("fast_force_closure/random/" + tag).c_str(), fast_evaluation,
+                                   object, edges, l1, GraspSet::kRandom, true)
+          ->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark(("fast_epsilon/random/" + tag).c_str(), fast_evaluation, object,
+                                   edges, l1, GraspSet::kRandom, false)
+          ->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark(("fast_epsilon/closure/" + tag).c_str(), fast_evaluation, object,
+                                   edges, l1, GraspSet::kForceClosure, false)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  // L-infinity: the reference hull has (m+1)^4 points (625 for m = 4, 137 ms a grasp), the fast
+  // evaluator never forms them (Minkowski support function).
+  const auto linf = QualityMetric::kLinf;
+  benchmark::RegisterBenchmark("qhull_epsilon/closure/duck/m4/linf", qhull_epsilon, "duck", 4, linf,
+                               GraspSet::kForceClosure)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(8);
+  benchmark::RegisterBenchmark("fast_epsilon/closure/duck/m4/linf", fast_evaluation, "duck", 4,
+                               linf, GraspSet::kForceClosure, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("fast_epsilon/closure/duck/m8/linf", fast_evaluation, "duck", 8,
+                               linf, GraspSet::kForceClosure, false)
+      ->Unit(benchmark::kMicrosecond);
+}
+
+}  // namespace
+}  // namespace graspga
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  graspga::register_all();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

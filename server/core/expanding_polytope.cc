@@ -1,0 +1,383 @@
+#include "core/expanding_polytope.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace graspga {
+
+namespace {
+
+// A new facet's plane is the member of the pencil of its two parents' planes (the visible facet
+// and the hidden one across the horizon ridge) that passes through the new point. When the two
+// parent normals nearly cancel in that combination, the plane is recomputed from the vertices.
+constexpr double kPencilCancellation = 0.05;
+
+// Up to this many facets the nearest is found by a scan, which beats a heap on small polytopes.
+constexpr int kHeapThreshold = 384;
+
+}  // namespace
+
+double PointSetSupport::support(const Wrench& direction, Wrench& point, std::int64_t& id) const {
+  Eigen::Index best = 0;
+  double value = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index i = 0; i < points_.cols(); ++i) {
+    const double dot = direction.dot(points_.col(i));
+    if (dot > value) {
+      value = dot;
+      best = i;
+    }
+  }
+  point = points_.col(best);
+  id = best;
+  return value;
+}
+
+ExpandingPolytope::ExpandingPolytope(int max_expansions, int max_facets)
+    : max_expansions_(max_expansions), max_facets_(max_facets) {
+  facets_.resize(1024);
+  vertices_.reserve(64);
+  ids_.reserve(64);
+  heap_.reserve(4096);
+  visible_.reserve(1024);
+  horizon_.reserve(1024);
+  queue_.reserve(1024);
+}
+
+void ExpandingPolytope::push(int facet) {
+  heap_.emplace_back(facets_[static_cast<std::size_t>(facet)].offset, facet);
+  std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+}
+
+bool ExpandingPolytope::set_plane_from_vertices(Facet& facet) const {
+  double scale = 0.0;
+  for (int v : facet.vertex) scale = std::max(scale, vertices_[static_cast<std::size_t>(v)].norm());
+  const Wrench& base = vertices_[static_cast<std::size_t>(facet.vertex[0])];
+  Eigen::Matrix<double, 6, 5> basis;
+  for (int i = 0; i < 5; ++i) {
+    Wrench d =
+        vertices_[static_cast<std::size_t>(facet.vertex[static_cast<std::size_t>(i) + 1])] - base;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int j = 0; j < i; ++j) d -= basis.col(j).dot(d) * basis.col(j);
+    }
+    const double length = d.norm();
+    if (!(length > 1e-13 * (scale + 1.0))) return false;
+    basis.col(i) = d / length;
+  }
+  // The coordinate axis farthest from the facet's directions, with those projected out.
+  Eigen::Index axis = 0;
+  basis.rowwise().squaredNorm().minCoeff(&axis);
+  Wrench normal = Wrench::Unit(axis);
+  for (int pass = 0; pass < 2; ++pass) normal -= basis * (basis.transpose() * normal);
+  normal.normalize();
+  double offset = 0.0;
+  for (int v : facet.vertex) offset += normal.dot(vertices_[static_cast<std::size_t>(v)]);
+  offset /= 6.0;
+  if (normal.dot(interior_) > offset) {  // the inner polytope's interior point is beneath
+    normal = -normal;
+    offset = -offset;
+  }
+  facet.normal = normal;
+  facet.offset = offset;
+  return true;
+}
+
+int ExpandingPolytope::nearest_facet() {
+  if (!use_heap_ && facet_count_ > kHeapThreshold) {
+    use_heap_ = true;
+    heap_.clear();
+    for (int f = 0; f < facet_count_; ++f) {
+      if (facets_[static_cast<std::size_t>(f)].alive) push(f);
+    }
+  }
+  if (!use_heap_) {
+    int nearest = -1;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < facet_count_; ++f) {
+      const Facet& facet = facets_[static_cast<std::size_t>(f)];
+      if (facet.alive && facet.offset < lowest) {
+        lowest = facet.offset;
+        nearest = f;
+      }
+    }
+    return nearest;
+  }
+  // Dead facets stay in the heap until they surface.
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const int candidate = heap_.back().second;
+    heap_.pop_back();
+    if (facets_[static_cast<std::size_t>(candidate)].alive) {
+      // Still the nearest until the next point is added; keep it queued in case it survives.
+      push(candidate);
+      return candidate;
+    }
+  }
+  return -1;
+}
+
+PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
+                                             const Simplex6& simplex,
+                                             const std::array<std::int64_t, 7>& ids) {
+  PolytopeDistance result;
+  facet_count_ = 0;
+  vertices_.clear();
+  ids_.clear();
+  heap_.clear();
+  use_heap_ = false;
+  stamp_ = 0;
+
+  const SimplexFacets start = simplex_facets(simplex);
+  if (!start.valid) {
+    result.failure = "flat starting simplex";
+    return result;
+  }
+  double scale = 0.0;
+  for (int j = 0; j < 7; ++j) {
+    vertices_.push_back(simplex.col(j));
+    ids_.push_back(ids[static_cast<std::size_t>(j)]);
+    scale = std::max(scale, simplex.col(j).norm());
+  }
+  slack_ = kNearSimplexGap * scale;
+  if (!(start.offsets.minCoeff() >= -slack_)) {
+    result.failure = "origin not in the starting simplex";
+    return result;
+  }
+  interior_ = simplex.rowwise().mean();
+  reserve_facets(7);
+  for (int k = 0; k < 7; ++k) {
+    Facet& facet = facets_[static_cast<std::size_t>(facet_count_++)];
+    int slot = 0;
+    for (int j = 0; j < 7; ++j) {
+      if (j == k) continue;
+      facet.vertex[static_cast<std::size_t>(slot)] = j;    // ascending, as every facet's
+      facet.neighbor[static_cast<std::size_t>(slot)] = j;  // facet j shares all but j and k
+      facet.twin[static_cast<std::size_t>(slot)] = static_cast<std::int8_t>(k - (k > j));
+      ++slot;
+    }
+    facet.normal = start.normals.col(k);
+    facet.offset = start.offsets(k);
+    facet.height = 0.0;
+    facet.mark = 0;
+    facet.alive = true;
+  }
+
+  Wrench point;
+  for (;;) {
+    const int nearest = nearest_facet();
+    if (nearest < 0) {
+      result.failure = "no facet left";
+      break;
+    }
+    const Facet& facet = facets_[static_cast<std::size_t>(nearest)];
+    std::int64_t id = 0;
+    const double value = support.support(facet.normal, point, id);
+    if (!std::isfinite(value)) {
+      result.failure = "support value not finite";
+      break;
+    }
+    scale = std::max(scale, point.norm());
+    const double tolerance = kTolerance * scale;
+    if (value - facet.offset <= tolerance) {
+      result.certified = true;
+      result.distance = facet.offset;
+      result.normal = facet.normal;
+      break;
+    }
+    if (result.expansions >= max_expansions_) {
+      result.failure = "expansion limit";
+      break;
+    }
+    if (std::find(ids_.begin(), ids_.end(), id) != ids_.end()) {
+      result.failure = "support point already a vertex";  // lies beyond its own facet: rounding
+      break;
+    }
+    ++result.expansions;
+    const char* failure = add_point(nearest, point, id, tolerance);
+    if (*failure != '\0') {
+      result.failure = failure;
+      break;
+    }
+  }
+  result.facets_created = facet_count_;
+  return result;
+}
+
+void ExpandingPolytope::reserve_facets(int more) {
+  const auto needed = static_cast<std::size_t>(facet_count_ + more);
+  if (facets_.size() < needed) facets_.resize(std::max(needed, 2 * facets_.size()));
+}
+
+const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::int64_t id,
+                                         double tolerance) {
+  const int slot = static_cast<int>(vertices_.size());  // the largest slot so far
+  vertices_.push_back(point);
+  ids_.push_back(id);
+  ++stamp_;
+  const int visible_mark = 2 * stamp_;
+  const int hidden_mark = 2 * stamp_ + 1;
+
+  // The visible facets form a ball around the nearest one (which the point is beyond); the
+  // ridges from it to hidden facets are the horizon.
+  visible_.clear();
+  horizon_.clear();
+  {
+    Facet& seed = facets_[static_cast<std::size_t>(nearest)];
+    seed.height = seed.normal.dot(point) - seed.offset;
+    seed.mark = visible_mark;
+    visible_.push_back(nearest);
+  }
+  for (std::size_t i = 0; i < visible_.size(); ++i) {
+    const int current = visible_[i];
+    for (int k = 0; k < 6; ++k) {
+      const int other =
+          facets_[static_cast<std::size_t>(current)].neighbor[static_cast<std::size_t>(k)];
+      Facet& g = facets_[static_cast<std::size_t>(other)];
+      if (g.mark == visible_mark) continue;
+      if (g.mark != hidden_mark) {
+        g.height = g.normal.dot(point) - g.offset;
+        if (g.height > tolerance) {
+          g.mark = visible_mark;
+          visible_.push_back(other);
+          continue;
+        }
+        g.mark = hidden_mark;
+      }
+      horizon_.emplace_back(current, k);
+    }
+  }
+
+  const int first = facet_count_;
+  const auto count = static_cast<int>(horizon_.size());
+  if (first + count > max_facets_) return "facet limit";
+  reserve_facets(count);
+  facet_count_ += count;
+  for (int n = 0; n < count; ++n) {
+    const auto [current, k] = horizon_[static_cast<std::size_t>(n)];
+    const int made = first + n;
+    Facet& f = facets_[static_cast<std::size_t>(made)];
+    Facet& v = facets_[static_cast<std::size_t>(current)];
+    const int hidden = v.neighbor[static_cast<std::size_t>(k)];
+    Facet& h = facets_[static_cast<std::size_t>(hidden)];
+    // The horizon ridge keeps its ascending order and the new point, the largest slot, ends it.
+    for (int j = 0; j < 5; ++j) {
+      f.vertex[static_cast<std::size_t>(j)] = v.vertex[static_cast<std::size_t>(j + (j >= k))];
+    }
+    f.vertex[5] = slot;
+    const int back = v.twin[static_cast<std::size_t>(k)];
+    f.neighbor = {-1, -1, -1, -1, -1, hidden};
+    f.twin[5] = static_cast<std::int8_t>(back);
+    h.neighbor[static_cast<std::size_t>(back)] = made;
+    h.twin[static_cast<std::size_t>(back)] = 5;
+    v.neighbor[static_cast<std::size_t>(k)] = ~made;  // v dies; link_new_facets walks it
+    // Pencil through the horizon ridge: -a_h (plane of v) + a_v (plane of h) vanishes on the
+    // ridge (both planes do) and at the point; a_v > 0 >= a_h (up to the tolerance) keeps the
+    // normal outward.
+    const double av = v.height;
+    const double ah = h.height;
+    const Wrench combined = -ah * v.normal + av * h.normal;
+    const double length = combined.norm();
+    if (length >= kPencilCancellation * (std::abs(ah) + av)) {
+      f.normal = combined / length;
+      f.offset = (-ah * v.offset + av * h.offset) / length;
+    } else if (!set_plane_from_vertices(f)) {
+      return "flat new facet";
+    }
+    if (!(f.offset >= -slack_)) return "origin outside a new facet";
+    f.height = 0.0;
+    f.mark = 0;
+    f.alive = true;
+  }
+  for (int dead : visible_) facets_[static_cast<std::size_t>(dead)].alive = false;
+  const char* failure = link_new_facets(first);
+  if (*failure != '\0') return failure;
+  if (use_heap_) {
+    for (int n = first; n < first + count; ++n) push(n);
+  }
+  return "";
+}
+
+const char* ExpandingPolytope::link_new_facets(int first) {
+  // New facets meet across ridges made of the new point and a 3-face T of the horizon. Around T
+  // the facets form a cycle; from the visible facet a new facet came from, walk that cycle
+  // through visible facets (leaving each by the ridge that keeps T) until a horizon ridge: the
+  // new facet on it is the neighbour. Visible facets hold ~new_facet on their horizon slots.
+  // Vertex lists are ascending, so a vertex's slot follows from slots alone: dropping slot a
+  // from a list moves slot b to b - (b > a); inserting at slot t moves r to r + (r >= t).
+  const int count = facet_count_ - first;
+  Facet* const facets = facets_.data();
+  for (int n = first; n < first + count; ++n) {
+    Facet& f = facets[n];
+    const auto [source, k] = horizon_[static_cast<std::size_t>(n - first)];
+    for (int i = 0; i < 5; ++i) {
+      if (f.neighbor[static_cast<std::size_t>(i)] >= 0) continue;  // linked from the other side
+      // In the source x: leave (f's vertex i) at slot out, other (x's vertex not in f) at k.
+      const Facet* x = &facets[source];
+      int out = i + (i >= k);
+      int other = k;
+      int next = 0;
+      for (int guard = count + 7;; --guard) {
+        next = x->neighbor[static_cast<std::size_t>(out)];
+        if (next < 0) break;  // a horizon ridge: ~next is the new facet on it
+        if (guard < 0) return "broken facet cycle";
+        // next = T + {other, y}, y at slot `in`; leave next across the ridge without other.
+        const int in = x->twin[static_cast<std::size_t>(out)];
+        const int r = other - (other > out);
+        out = r + (r >= in);
+        other = in;
+        x = &facets[next];
+      }
+      // The partner is T + {other} + new point: other sits at its ridge position.
+      const int partner = ~next;
+      const int back = other - (other > out);
+      if (partner == n) return "broken facet cycle";
+      Facet& p = facets[partner];
+      f.neighbor[static_cast<std::size_t>(i)] = partner;
+      f.twin[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(back);
+      p.neighbor[static_cast<std::size_t>(back)] = n;
+      p.twin[static_cast<std::size_t>(back)] = static_cast<std::int8_t>(i);
+    }
+  }
+
+  // One horizon, not several: the new facets must be connected through their shared ridges.
+  queue_.clear();
+  const int mark = 2 * stamp_;  // the visible mark, never carried by a new facet
+  facets_[static_cast<std::size_t>(first)].mark = mark;
+  queue_.push_back(first);
+  for (std::size_t i = 0; i < queue_.size(); ++i) {
+    const Facet& f = facets_[static_cast<std::size_t>(queue_[i])];
+    for (int j = 0; j < 5; ++j) {
+      const int other = f.neighbor[static_cast<std::size_t>(j)];
+      Facet& g = facets_[static_cast<std::size_t>(other)];
+      if (g.mark != mark) {
+        g.mark = mark;
+        queue_.push_back(other);
+      }
+    }
+  }
+  if (static_cast<int>(queue_.size()) != count) return "horizon in several pieces";
+  return "";
+}
+
+void ExpandingPolytope::inner_polytope(Wrenches& normals, Eigen::VectorXd& offsets,
+                                       Wrenches& vertices) const {
+  int alive = 0;
+  for (int f = 0; f < facet_count_; ++f) alive += facets_[static_cast<std::size_t>(f)].alive;
+  normals.resize(6, alive);
+  offsets.resize(alive);
+  int c = 0;
+  for (int i = 0; i < facet_count_; ++i) {
+    const Facet& f = facets_[static_cast<std::size_t>(i)];
+    if (!f.alive) continue;
+    normals.col(c) = f.normal;
+    offsets(c) = f.offset;
+    ++c;
+  }
+  vertices.resize(6, static_cast<Eigen::Index>(vertices_.size()));
+  for (std::size_t j = 0; j < vertices_.size(); ++j) {
+    vertices.col(static_cast<Eigen::Index>(j)) = vertices_[j];
+  }
+}
+
+}  // namespace graspga
