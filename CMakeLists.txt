@@ -18,6 +18,11 @@ option(GRASPGA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Debian's interpreter (with numpy, pytest, pybind11), not whatever python3 comes first on PATH.
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the graspga module and tests")
+set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Qhull REQUIRED)
 find_package(assimp REQUIRED)
@@ -33,6 +38,7 @@ add_subdirectory(server/app)
 add_subdirectory(idl)
 add_subdirectory(server/dds)
 add_subdirectory(client/cpp)
+add_subdirectory(client/python)
 
 if(GRASPGA_BUILD_TESTS)
   enable_testing()

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# The README's main job: installs the dependencies, builds, and plans grasps on the bundled
-# duck with the paper's genetic algorithm, printing each generation and the best grasps.
-# The run is recorded as graspga.run/1 JSON in runs/ (and the sampled points as PLY).
+# The README's main job: installs the dependencies, builds, then `graspga demo`: starts a local
+# graspga-server, runs the paper's GA and random search on the bundled duck (both recorded in
+# the run database), and serves the viewer on http://127.0.0.1:8000 until Ctrl-C.
+# Arguments go to `graspga demo` (e.g. --port 8080 --db runs.sqlite --no-serve).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
-cmake --build build --parallel "$(nproc)" --target graspga-offline
-mkdir -p runs
-build/bin/graspga-offline --object duck --points 1200 --seed 1 \
-  --json runs/duck-ga.json --points-out runs/duck-points.ply "$@"
-echo "recorded runs/duck-ga.json and runs/duck-points.ply"
+cmake --build build --parallel "$(nproc)"
+scripts/install-python.sh build
+if [[ -f web/package.json ]]; then scripts/build-web.sh; fi
+exec .venv/bin/graspga demo "$@"

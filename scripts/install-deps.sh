@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Installs every Debian package graspga needs to build, test and run.
-# Idempotent: used by the README commands, .ci/run and docker/Dockerfile alike,
-# so the three never drift apart.
+# Installs every Debian package graspga needs. Idempotent: used by the README commands,
+# .ci/run and docker/Dockerfile alike, so the three never drift apart.
 #
-#   scripts/install-deps.sh            build + test dependencies (default)
-#   scripts/install-deps.sh runtime    only what the built programs need at run time
+#   scripts/install-deps.sh            dev: build + tests (browser, containers) + formatting
+#   scripts/install-deps.sh build      what compiling everything needs (the Dockerfile's build stage)
+#   scripts/install-deps.sh runtime    what the built programs need at run time (the images)
 set -euo pipefail
 
 profile="${1:-dev}"
@@ -14,16 +14,27 @@ build_packages=(
   libeigen3-dev libqhull-dev libcgal-dev libassimp-dev assimp-testmodels
   nlohmann-json3-dev libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
+  python3-dev python3-venv python3-pip python3-setuptools python3-wheel
+  python3-pybind11 pybind11-dev python3-numpy python3-tqdm
+  nodejs
+)
+dev_packages=(
+  "${build_packages[@]}"
+  python3-pytest python3-matplotlib python3-scipy
   clang-format
+  chromium
+  podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl
 )
 runtime_packages=(
-  libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1
+  libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1 libgmp10 libmpfr6
+  python3 python3-venv python3-numpy python3-tqdm ca-certificates
 )
 
 case "$profile" in
-  dev) packages=("${build_packages[@]}") ;;
+  dev) packages=("${dev_packages[@]}") ;;
+  build) packages=("${build_packages[@]}") ;;
   runtime) packages=("${runtime_packages[@]}") ;;
-  *) echo "install-deps.sh: unknown profile '$profile' (expected dev or runtime)" >&2; exit 2 ;;
+  *) echo "install-deps.sh: unknown profile '$profile' (expected dev, build or runtime)" >&2; exit 2 ;;
 esac
 
 missing=()
@@ -33,14 +44,19 @@ for p in "${packages[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
-  echo "install-deps.sh: all ${#packages[@]} packages present"
-  exit 0
-fi
-
 SUDO=""
 if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
-echo "install-deps.sh: installing ${missing[*]}"
-$SUDO apt-get update
-$SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+updated=0
+if ((${#missing[@]} > 0)); then
+  echo "install-deps.sh: installing ${missing[*]}"
+  $SUDO apt-get update
+  updated=1
+  $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+# Debian's nodejs comes without npm (a nodejs from elsewhere may bundle it).
+if [[ "$profile" != runtime ]] && ! command -v npm > /dev/null; then
+  ((updated)) || $SUDO apt-get update
+  $SUDO apt-get install -y --no-install-recommends npm
+fi
+echo "install-deps.sh: the $profile packages are present"

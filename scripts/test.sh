@@ -7,4 +7,6 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build --parallel "$(nproc)"
+scripts/install-python.sh build
+scripts/build-web.sh
 ctest --test-dir build --output-on-failure --parallel "$(nproc)" "$@"

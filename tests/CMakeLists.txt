@@ -11,3 +11,30 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(dds)
+
+# The Python front: pytest against real graspga-server processes and SQLite files. Uses the
+# installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
+add_test(NAME python_tests
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/client/python/tests)
+set_tests_properties(python_tests PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  TIMEOUT 900)
+
+# The viewer: data transforms (node's test runner) and the page end to end in Debian's chromium
+# against a real `graspga serve` (web/test/e2e.test.mjs). scripts/build-web.sh builds web/dist.
+find_program(NODE node)
+if(NODE)
+  add_test(NAME web_unit_tests COMMAND ${NODE} --test test/transforms.test.js
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+  add_test(NAME web_e2e_tests COMMAND ${NODE} --test test/e2e.test.mjs
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+  set_tests_properties(web_e2e_tests PROPERTIES TIMEOUT 600
+    ENVIRONMENT "GRASPGA_PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web;GRASPGA_OFFLINE=$<TARGET_FILE:graspga-offline>")
+endif()
+
+# Server and clients in separate containers (podman), built from docker/Dockerfile.
+option(GRASPGA_CONTAINER_TESTS "Run the containerized end-to-end test (needs podman, root)" ON)
+if(GRASPGA_CONTAINER_TESTS)
+  add_test(NAME containers_e2e COMMAND ${PROJECT_SOURCE_DIR}/tests/containers/e2e.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(containers_e2e PROPERTIES TIMEOUT 2400 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,107 @@
+#include "observer.h"
+
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+
+#include "dds/action_topics.h"
+#include "dds/participant.h"
+#include "dds/take_listener.h"
+#include "graspgaPubSubTypes.h"
+
+namespace graspga::client {
+
+namespace wire = ::graspga::msg::dds_;
+namespace wire_action = ::graspga::action::dds_;
+
+class Observer::Impl {
+ public:
+  Impl(int domain, const std::string& action_name, const std::string& profile_file)
+      : topics_(dds::action_topics(action_name)),
+        participant_(std::make_unique<dds::Participant>(domain, "graspga_observer", profile_file)),
+        goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& m) { push(std::move(m)); }),
+        event_listener_([this](wire::GoalEvent_&& m) { push(std::move(m)); }),
+        status_listener_(*this),
+        feedback_listener_([this](wire_action::PlanGrasps_FeedbackMessage_&& m) { push(std::move(m)); }),
+        result_listener_([this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }) {
+    participant_->reader(participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
+                        dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
+    participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
+                        dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
+    participant_->reader(
+        participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
+        dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
+    participant_->reader(
+        participant_->topic<wire_action::PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
+        dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
+    participant_->reader(
+        participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+        dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
+  }
+
+  ~Impl() { participant_.reset(); }  // waits for callbacks in flight, before the listeners go
+
+  template <typename Message>
+  void push(Message&& message) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      events_.push_back(ObservedEvent{std::forward<Message>(message)});
+    }
+    changed_.notify_all();
+  }
+
+  std::optional<ObservedEvent> next(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (!changed_.wait_for(lock, timeout, [this] { return !events_.empty(); })) return std::nullopt;
+    ObservedEvent event = std::move(events_.front());
+    events_.pop_front();
+    return event;
+  }
+
+  bool server_available() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return status_writers_ > 0;
+  }
+
+ private:
+  /// Status samples plus the count of matched status writers (one per server).
+  class StatusListener final : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    explicit StatusListener(Impl& owner) : owner_(owner) {}
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      action_msgs::msg::dds_::GoalStatusArray_ sample;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) owner_.push(std::move(sample));
+      }
+    }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+      std::lock_guard<std::mutex> lock(owner_.mutex_);
+      owner_.status_writers_ = status.current_count;
+    }
+
+   private:
+    Impl& owner_;
+  };
+
+  dds::ActionTopics topics_;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
+  dds::TakeListener<wire::GoalEvent_> event_listener_;
+  StatusListener status_listener_;
+  dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
+  dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> result_listener_;
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<ObservedEvent> events_;
+  int status_writers_ = 0;
+};
+
+Observer::Observer(int domain, const std::string& action_name, const std::string& profile_file)
+    : impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {}
+Observer::~Observer() = default;
+std::optional<ObservedEvent> Observer::next(std::chrono::milliseconds timeout) { return impl_->next(timeout); }
+bool Observer::server_available() const { return impl_->server_available(); }
+
+}  // namespace graspga::client

@@ -1,0 +1,49 @@
+#pragma once
+/// @file
+/// Watches every goal of an action on a domain, whoever submitted it, as `ros2 topic echo` would:
+/// goal events, status arrays, feedback and results, in arrival order. For monitors and recorders.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "action_msgsPubSubTypes.h"
+#include "graspga_client.h"
+
+namespace graspga::client {
+
+/// One thing seen on the action's topics.
+struct ObservedEvent {
+  using Status = ::action_msgs::msg::dds_::GoalStatusArray_;
+  using Event = ::graspga::msg::dds_::GoalEvent_;
+  using FeedbackMessage = ::graspga::action::dds_::PlanGrasps_FeedbackMessage_;
+  using GoalRequest = ::graspga::action::dds_::PlanGrasps_SendGoal_Request_;
+  std::variant<GoalRequest, Event, Status, FeedbackMessage, ResultMessage> message;
+};
+
+/// A participant that only reads: goals submitted from now on (the goal topic is volatile), and
+/// results and events already published (transient local) first, then everything live.
+class Observer {
+ public:
+  /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
+  ///         bad action name.
+  Observer(int domain, const std::string& action_name = "graspga/plan_grasps",
+           const std::string& profile_file = "");
+  ~Observer();
+  Observer(const Observer&) = delete;
+  Observer& operator=(const Observer&) = delete;
+
+  /// The next event, or nothing within the timeout.
+  std::optional<ObservedEvent> next(std::chrono::milliseconds timeout);
+
+  /// True while a server's status writer is matched.
+  bool server_available() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace graspga::client

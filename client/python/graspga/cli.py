@@ -1,0 +1,398 @@
+"""The ``graspga`` command line: plan on a server with live progress, record every run in
+SQLite, list / show / export / delete runs, monitor a domain, serve the viewer, run the demo.
+
+Exit codes: 0 success, 1 bad input or failure, 2 bad command line, 3 no server (or lost),
+4 goal rejected, 5 canceled, 6 aborted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import sys
+import time
+import uuid
+from pathlib import Path
+from typing import Any, Sequence
+
+EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_SERVER, EXIT_REJECTED, EXIT_CANCELED, EXIT_ABORTED = range(7)
+STATUS_EXIT = {"succeeded": EXIT_OK, "canceled": EXIT_CANCELED, "aborted": EXIT_ABORTED}
+
+
+def _fail(message: str, code: int = EXIT_FAILURE) -> int:
+    print(f"graspga: {message}", file=sys.stderr)
+    return code
+
+
+# -- argument types -----------------------------------------------------------------------------
+def _int_in(lo: int, hi: int):
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got '{text}'") from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{value} is outside [{lo}, {hi}]")
+        return value
+    return parse
+
+
+def _real_in(lo: float, hi: float, open_low: bool = False, open_high: bool = False):
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got '{text}'") from None
+        low_ok = value > lo if open_low else value >= lo
+        high_ok = value < hi if open_high else value <= hi
+        if not (low_ok and high_ok) or value != value:
+            brackets = ("(" if open_low else "[") + f"{lo:g}, {hi:g}" + (")" if open_high else "]")
+            raise argparse.ArgumentTypeError(f"{text} is outside {brackets}")
+        return value
+    return parse
+
+
+def _domain(text: str) -> int:
+    return _int_in(0, 232)(text)
+
+
+def _default_domain() -> int:
+    value = os.environ.get("ROS_DOMAIN_ID", "")
+    return int(value) if value.isdigit() and int(value) <= 232 else 0
+
+
+def _add_dds(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--domain", type=_domain, default=_default_domain(),
+                        help="DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+    parser.add_argument("--action-name", default="graspga/plan_grasps", help="action name")
+    parser.add_argument("--profile", default=os.environ.get("GRASPGA_PROFILE", ""),
+                        help="Fast DDS XML transport profile (default: $GRASPGA_PROFILE)")
+
+
+def _add_db(parser: argparse.ArgumentParser) -> None:
+    from .recorder import DEFAULT_DB
+    parser.add_argument("--db", default=os.environ.get("GRASPGA_DB", str(DEFAULT_DB)),
+                        help=f"run database (default: $GRASPGA_DB or {DEFAULT_DB})")
+
+
+def _add_planning(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("object")
+    group.add_argument("object", help="duck, ellipsoid42, torus, or a mesh / point file")
+    group.add_argument("--points", type=_int_in(4, 10_000_000), default=1200, help="surface samples (default 1200)")
+    group.add_argument("--no-normals", action="store_true", help="send positions only: the server estimates normals")
+    group = parser.add_argument_group("contact model")
+    group.add_argument("--half-angle", type=_real_in(0, 90, True, True), default=10.0, help="friction cone half-angle, degrees")
+    group.add_argument("--cone-edges", type=_int_in(3, 64), default=8, help="pyramid edges per contact")
+    group.add_argument("--metric", choices=["l1", "linf"], default="l1")
+    group = parser.add_argument_group("search")
+    group.add_argument("--method", choices=["ga", "random"], default="ga")
+    group.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=1)
+    group.add_argument("--population", type=_int_in(2, 1_000_000), default=100)
+    group.add_argument("--generations", type=_int_in(1, 1_000_000), default=100)
+    group.add_argument("--crossover", type=_real_in(0, 1), default=0.9)
+    group.add_argument("--mutation", type=_real_in(0, 1), default=0.48)
+    group.add_argument("--selection", choices=["paper", "rank", "tournament"], default="paper")
+    group.add_argument("--top-k", type=_int_in(0, 100_000), default=20)
+    group.add_argument("--feedback-every", type=_int_in(1, 1_000_000), default=1)
+    group.add_argument("--time-limit", type=_real_in(0, 1e9), default=0.0, help="seconds; 0: none")
+
+
+# -- plan ---------------------------------------------------------------------------------------
+def _goal_options(args: argparse.Namespace) -> dict[str, Any]:
+    return {"method": args.method, "seed": args.seed, "population": args.population,
+            "generations": args.generations, "crossover": args.crossover, "mutation": args.mutation,
+            "selection": args.selection, "half_angle": args.half_angle, "cone_edges": args.cone_edges,
+            "metric": "L1" if args.metric == "l1" else "Linf", "top_k": args.top_k,
+            "feedback_every": args.feedback_every, "time_limit": args.time_limit}
+
+
+def _search_row(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
+    search = {"method": args.method, "seed": args.seed, "population": args.population,
+              "generations": args.generations, "crossover_probability": args.crossover,
+              "mutation_probability": args.mutation, "selection": args.selection}
+    contact = {"friction_half_angle_deg": args.half_angle, "cone_edges": args.cone_edges,
+               "metric": "L1" if args.metric == "l1" else "Linf"}
+    return search, contact
+
+
+def _print_grasps(grasps: list[dict[str, Any]], out=sys.stdout) -> None:
+    if not grasps:
+        print("no force-closure grasp found", file=out)
+        return
+    print(f"{'rank':>4}  {'epsilon':>13}  contacts", file=out)
+    for rank, grasp in enumerate(grasps, 1):
+        print(f"{rank:>4}  {grasp['epsilon']:13.6e}  {list(grasp['indices'])}", file=out)
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    import graspga
+    from tqdm import tqdm
+
+    from .recorder import Recorder
+
+    try:
+        loaded = graspga.load_object(args.object, args.points, args.seed)
+    except (ValueError, RuntimeError) as error:
+        return _fail(str(error))
+    goal_id = args.goal_id or str(uuid.uuid4())
+    search, contact = _search_row(args)
+    normals = None if args.no_normals else loaded.normals
+    with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
+        if not client.wait_for_server(args.server_timeout):
+            return _fail(f"no graspga server for action '{args.action_name}' on domain {args.domain} "
+                         f"within {args.server_timeout:g} s (start one with graspga-server, or check "
+                         f"--domain and --action-name)", EXIT_NO_SERVER)
+        try:
+            goal = client.submit(loaded.positions, normals, name=loaded.name, source=loaded.source,
+                                 goal_id=goal_id, **_goal_options(args))
+        except ValueError as error:
+            return _fail(str(error))
+        run_id = recorder.start_run(goal_id=goal.id, origin="plan", object_name=loaded.name,
+                                    object_source=loaded.source, positions=loaded.positions,
+                                    normals=normals, search=search, contact_model=contact, top_k=args.top_k)
+        try:
+            goal.wait_accepted(args.server_timeout)
+        except graspga.GoalRejected as error:
+            recorder.finish_run(run_id, "rejected", str(error), None)
+            return _fail(f"goal rejected: {error}", EXIT_REJECTED)
+        except graspga.ServerNotFound as error:
+            recorder.finish_run(run_id, "aborted", str(error), None)
+            return _fail(str(error), EXIT_NO_SERVER)
+        print(f"run {run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
+              f"{args.method} {args.population} x {args.generations})", file=sys.stderr)
+        bar = tqdm(total=args.generations + 1, unit="gen", file=sys.stderr, disable=args.quiet,
+                   dynamic_ncols=True, leave=True)
+        start = time.monotonic()
+        canceled = False
+        run = None
+        try:
+            while run is None:
+                try:
+                    item = goal.next_feedback(0.1)
+                    while item is not None:
+                        recorder.add_generation(run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
+                        rate = item["evaluations"] / max(time.monotonic() - start, 1e-9)
+                        bar.n = item["generation"] + 1
+                        bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e}  unique "
+                                            f"{item['unique_force_closure']}  {rate:,.0f} evals/s", refresh=False)
+                        bar.refresh()
+                        item = goal.next_feedback(0.0)
+                    run = goal.result(0.0)
+                except KeyboardInterrupt:
+                    if canceled:
+                        raise
+                    canceled = True
+                    bar.write("interrupted: canceling the goal (Ctrl-C again to stop waiting)", file=sys.stderr)
+                    goal.cancel(5.0)
+        except graspga.ServerLost as error:
+            bar.close()
+            recorder.finish_run(run_id, "interrupted", str(error), None)
+            return _fail(str(error), EXIT_NO_SERVER)
+        except KeyboardInterrupt:
+            bar.close()
+            recorder.finish_run(run_id, "interrupted", "stopped waiting for the canceled goal", None)
+            return _fail("stopped waiting; the run is recorded as interrupted", EXIT_CANCELED)
+        bar.close()
+        recorder.finish_run(run_id, run.status, run.message, run.record,
+                            run.estimated_normals if args.no_normals else None)
+    print(f"run {run_id} {run.status}: {run.message}")
+    _print_grasps(run.grasps[: min(10, len(run.grasps))])
+    if args.json:
+        text = run.to_json() + "\n"
+        if args.json == "-":
+            sys.stdout.write(text)
+        else:
+            try:
+                Path(args.json).write_text(text)
+            except OSError as error:
+                return _fail(f"cannot write '{args.json}': {error.strerror}")
+    return STATUS_EXIT.get(run.status, EXIT_ABORTED)
+
+
+def cmd_ping(args: argparse.Namespace) -> int:
+    import graspga
+
+    with graspga.Client(args.domain, args.action_name, args.profile) as client:
+        if client.wait_for_server(args.server_timeout):
+            print(f"graspga server on domain {args.domain} ({args.action_name}): available")
+            return EXIT_OK
+    print(f"graspga server on domain {args.domain} ({args.action_name}): not found", file=sys.stderr)
+    return EXIT_NO_SERVER
+
+
+# -- recorded runs ------------------------------------------------------------------------------
+def _open_recorder(args: argparse.Namespace):
+    from .recorder import Recorder
+
+    return Recorder(args.db)
+
+
+def cmd_runs(args: argparse.Namespace) -> int:
+    with _open_recorder(args) as recorder:
+        runs = recorder.list_runs(args.limit)
+    if not runs:
+        print(f"no runs in {args.db} (make one with: graspga plan duck, or graspga demo)")
+        return EXIT_OK
+    header = f"{'id':>4}  {'date':19}  {'object':12}  {'method':6}  {'status':11}  {'best eps':>10}  {'unique':>6}  {'time':>8}"
+    print(header)
+    for run in runs:
+        date = (run["created_at"] or "")[:19].replace("T", " ")
+        best = f"{run['best_epsilon']:.4e}" if run["best_epsilon"] is not None else "-"
+        elapsed = f"{run['elapsed_s']:.2f}s" if run["elapsed_s"] is not None else "-"
+        print(f"{run['id']:>4}  {date:19}  {run['object_name'][:12]:12}  {run['method']:6}  "
+              f"{run['status']:11}  {best:>10}  {run['unique_force_closure'] or 0:>6}  {elapsed:>8}")
+    return EXIT_OK
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    with _open_recorder(args) as recorder:
+        record = recorder.run_record(recorder.find_run(args.run))
+    print(f"run {record['id']} ({record['goal_id']}): {record['status']}  {record['message'] or ''}")
+    print(f"object {record['object']['name']} ({record['object']['source']}), {record['object']['num_points']} points")
+    s, c = record["search"], record["contact_model"]
+    print(f"search {s['method']} seed {s['seed']}, population {s['population']} x {s['generations']} "
+          f"generations, crossover {s['crossover_probability']}, mutation {s['mutation_probability']}, "
+          f"selection {s['selection']}")
+    print(f"contact model: half-angle {c['friction_half_angle_deg']} deg, {c['cone_edges']} edges, {c['metric']}")
+    print(f"{record['evaluations']} evaluations, {record['unique_force_closure']} unique force-closure grasps, "
+          f"{len(record['generations'])} generations recorded")
+    _print_grasps(record["grasps"])
+    return EXIT_OK
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    with _open_recorder(args) as recorder:
+        record = recorder.run_record(recorder.find_run(args.run))
+    out = sys.stdout if args.output in (None, "-") else open(args.output, "w", newline="")
+    try:
+        if args.format == "json":
+            out.write(json.dumps(record, indent=2) + "\n")
+        else:
+            writer = csv.writer(out)
+            writer.writerow(["rank", "i", "j", "k", "l", "epsilon"] +
+                            [f"{axis}{n}" for n in range(4) for axis in ("x", "y", "z")])
+            for rank, grasp in enumerate(record["grasps"], 1):
+                writer.writerow([rank, *grasp["indices"], repr(grasp["epsilon"])] +
+                                [repr(v) for contact in grasp["contacts"] for v in contact])
+    finally:
+        if out is not sys.stdout:
+            out.close()
+    return EXIT_OK
+
+
+def cmd_delete(args: argparse.Namespace) -> int:
+    with _open_recorder(args) as recorder:
+        run_id = recorder.find_run(args.run)
+        recorder.delete_run(run_id)
+    print(f"deleted run {run_id}")
+    return EXIT_OK
+
+
+# -- monitor, serve, demo -----------------------------------------------------------------------
+def cmd_monitor(args: argparse.Namespace) -> int:
+    from .monitor import monitor
+
+    return monitor(args)
+
+
+def _web_root(explicit: str | None) -> Path:
+    from . import _paths
+
+    return Path(explicit or os.environ.get("GRASPGA_WEB_ROOT") or _paths.WEB_ROOT)
+
+
+def cmd_serve(args: argparse.Namespace) -> int:
+    from .server.http import serve
+
+    serve(args.db, host=args.host, port=args.port, web_root=_web_root(args.web_root), domain=args.domain,
+          action_name=args.action_name)
+    return EXIT_OK
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from .demo import demo
+
+    return demo(args, _web_root(args.web_root))
+
+
+# -- entry point --------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="graspga", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    plan = sub.add_parser("plan", help="plan grasps on a running graspga-server, live, and record the run")
+    _add_planning(plan)
+    _add_dds(plan)
+    _add_db(plan)
+    plan.add_argument("--server-timeout", type=_real_in(0, 3600), default=10.0, help="seconds to wait for a server")
+    plan.add_argument("--json", help="write the graspga.run/1 record ('-': standard output)")
+    plan.add_argument("--goal-id", type=lambda t: str(uuid.UUID(t)), help="goal UUID (default: a new one)")
+    plan.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
+    plan.set_defaults(func=cmd_plan)
+
+    ping = sub.add_parser("ping", help="exit 0 if a graspga server answers, 3 if not")
+    _add_dds(ping)
+    ping.add_argument("--server-timeout", type=_real_in(0, 3600), default=2.0)
+    ping.set_defaults(func=cmd_ping)
+
+    runs = sub.add_parser("runs", help="list recorded runs, newest first")
+    _add_db(runs)
+    runs.add_argument("--limit", type=_int_in(1, 10**9))
+    runs.set_defaults(func=cmd_runs)
+
+    for name, func, help_text in (("show", cmd_show, "show one recorded run"),
+                                  ("delete", cmd_delete, "delete a recorded run")):
+        p = sub.add_parser(name, help=help_text)
+        p.add_argument("run", help="run id or goal id (prefix)")
+        _add_db(p)
+        p.set_defaults(func=func)
+
+    export = sub.add_parser("export", help="export a recorded run as JSON (graspga.run/1) or CSV")
+    export.add_argument("run", help="run id or goal id (prefix)")
+    export.add_argument("--format", choices=["json", "csv"], default="json")
+    export.add_argument("--output", "-o", help="file (default: standard output)")
+    _add_db(export)
+    export.set_defaults(func=cmd_export)
+
+    monitor = sub.add_parser("monitor", help="live table of every goal on the domain; --db records them all")
+    _add_dds(monitor)
+    monitor.add_argument("--db", help="record every goal into this database")
+    monitor.add_argument("--duration", type=_real_in(0, 1e9), default=0.0, help="stop after this many seconds (0: Ctrl-C)")
+    monitor.set_defaults(func=cmd_monitor)
+
+    serve = sub.add_parser("serve", help="serve the viewer and the read-only JSON API of a run database")
+    _add_db(serve)
+    _add_dds(serve)
+    serve.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
+    serve.add_argument("--port", type=_int_in(0, 65535), default=8000)
+    serve.add_argument("--web-root", help="built viewer directory (default: this build's web/dist)")
+    serve.set_defaults(func=cmd_serve)
+
+    demo = sub.add_parser("demo", help="start a server, run GA and random search on the duck, record both, serve the viewer")
+    _add_db(demo)
+    _add_dds(demo)
+    demo.add_argument("--host", default="127.0.0.1")
+    demo.add_argument("--port", type=_int_in(0, 65535), default=8000)
+    demo.add_argument("--web-root")
+    demo.add_argument("--server-bin", help="graspga-server executable (default: this build's)")
+    demo.add_argument("--generations", type=_int_in(1, 1_000_000), default=100)
+    demo.add_argument("--population", type=_int_in(2, 1_000_000), default=100)
+    demo.add_argument("--no-serve", action="store_true", help="record the runs, then exit")
+    demo.set_defaults(func=cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from .recorder import RecorderError
+
+    try:
+        return args.func(args)
+    except RecorderError as error:
+        return _fail(str(error))
+    except BrokenPipeError:
+        return EXIT_OK

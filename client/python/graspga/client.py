@@ -1,0 +1,215 @@
+"""The Python API over graspga._native: objects, offline planning, and the DDS client."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from . import _native
+
+FeedbackCallback = Callable[[Mapping[str, Any]], Any]
+
+
+class GraspgaError(Exception):
+    """Base of the errors graspga raises on purpose."""
+
+
+class ServerNotFound(GraspgaError):
+    """No graspga server answered on the domain and action name."""
+
+
+class GoalRejected(GraspgaError):
+    """The server rejected the goal; the message is its reason."""
+
+
+@dataclass
+class LoadedObject:
+    """Surface points with unit inward normals."""
+
+    name: str
+    source: str
+    positions: np.ndarray  #: (N, 3)
+    normals: np.ndarray  #: (N, 3), unit, inward
+    normals_origin: str
+
+
+def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedObject:
+    """A built-in object (duck, ellipsoid42, torus), a mesh file sampled with ``points`` points,
+    or a point file; sampled exactly as ``graspga-offline --seed`` samples it."""
+    loaded = _native.load_object(str(name_or_path), points, seed)
+    return LoadedObject(loaded["name"], loaded["source"], loaded["positions"], loaded["normals"],
+                        loaded["normals_origin"])
+
+
+def epsilon(positions: np.ndarray, normals: np.ndarray, grasps: np.ndarray, *, half_angle: float = 10.0,
+            cone_edges: int = 8, metric: str = "L1", evaluator: str = "fast") -> np.ndarray:
+    """Ferrari-Canny epsilon of each grasp (K, 4); 0 where not force closure. ``evaluator``:
+    "fast" (exact) or "qhull" (the reference)."""
+    return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), half_angle, cone_edges, metric,
+                           evaluator)
+
+
+@dataclass
+class Run:
+    """One planning run: the ``graspga.run/1`` record with numpy arrays where they help."""
+
+    record: dict[str, Any]
+    status: str = "succeeded"
+    message: str = ""
+    goal_id: str | None = None
+    positions: np.ndarray | None = None
+    normals: np.ndarray | None = None
+    estimated_normals: np.ndarray | None = None
+    feedback: list[dict[str, Any]] = field(default_factory=list)
+
+    @property
+    def grasps(self) -> list[dict[str, Any]]:
+        """Distinct force-closure grasps, best first (indices, contacts, normals, epsilon)."""
+        return self.record.get("grasps", [])
+
+    @property
+    def generations(self) -> list[dict[str, Any]]:
+        return self.record.get("generations", [])
+
+    @property
+    def best_epsilon(self) -> float:
+        return self.grasps[0]["epsilon"] if self.grasps else 0.0
+
+    @property
+    def unique_force_closure(self) -> int:
+        return int(self.record.get("unique_force_closure", 0))
+
+    def contacts(self, rank: int = 0) -> np.ndarray:
+        """The (4, 3) contact positions of the grasp of that rank."""
+        return np.asarray(self.grasps[rank]["contacts"])
+
+    def to_json(self) -> str:
+        return json.dumps(self.record, indent=2)
+
+
+_SEARCH_KEYS = {"method": "method", "seed": "seed", "population": "population", "generations": "generations",
+                "crossover": "crossover_probability", "mutation": "mutation_probability", "selection": "selection",
+                "threads": "threads"}
+
+
+def plan_offline(positions: np.ndarray, normals: np.ndarray, *, name: str = "object", source: str = "python",
+                 half_angle: float = 10.0, cone_edges: int = 8, metric: str = "L1", top_k: int = 20,
+                 on_generation: FeedbackCallback | None = None, evaluator: str = "fast", **search: Any) -> Run:
+    """Plans in this process (no server). ``search``: method, seed, population, generations,
+    crossover, mutation, selection, threads. ``on_generation`` may return False to stop."""
+    unknown = set(search) - set(_SEARCH_KEYS)
+    if unknown:
+        raise TypeError(f"unknown search option(s): {', '.join(sorted(unknown))}")
+    options = {_SEARCH_KEYS[k]: v for k, v in search.items()}
+    text = _native.plan_offline(positions, normals, name, source, options, half_angle, cone_edges, metric,
+                                top_k, on_generation, evaluator)
+    record = json.loads(text)
+    return Run(record, "canceled" if record.get("stopped") else "succeeded", "", None,
+               np.asarray(positions, dtype=float), np.asarray(normals, dtype=float))
+
+
+class Goal:
+    """A goal on a server: its acceptance, feedback, result and cancel."""
+
+    def __init__(self, handle: Any, positions: np.ndarray | None, normals: np.ndarray | None):
+        self._handle = handle
+        self._positions = positions
+        self._normals = normals
+
+    @property
+    def id(self) -> str:
+        return self._handle.id
+
+    def wait_accepted(self, timeout: float = 10.0) -> None:
+        """:raises GoalRejected: with the server's reason. :raises ServerNotFound: no answer."""
+        answer = self._handle.wait_accepted(timeout)
+        if answer == "rejected":
+            raise GoalRejected(self._handle.rejection_reason)
+        if answer == "pending":
+            raise ServerNotFound(f"the server did not answer goal {self.id} within {timeout:g} s")
+
+    def next_feedback(self, timeout: float) -> dict[str, Any] | None:
+        return self._handle.next_feedback(timeout)
+
+    def result(self, timeout: float) -> Run | None:
+        """The finished run, or None if it is not done within the timeout."""
+        answer = self._handle.wait_result(timeout)
+        if answer is None:
+            return None
+        record = json.loads(answer["record"]) if answer["record"] else {}
+        return Run(record, answer["status_name"], answer["message"], self.id, self._positions,
+                   self._normals if self._normals is not None else answer["estimated_normals"],
+                   answer["estimated_normals"])
+
+    def cancel(self, timeout: float = 5.0) -> dict[str, Any]:
+        return self._handle.cancel(timeout)
+
+
+class Client:
+    """A DDS client of graspga-server. ``with Client() as c:`` closes its DDS entities on exit."""
+
+    def __init__(self, domain: int | None = None, action_name: str = "graspga/plan_grasps", profile: str = ""):
+        self.domain = _native.default_domain_id() if domain is None else int(domain)
+        self.action_name = action_name
+        self._native = _native.Client(self.domain, action_name, profile)
+
+    def __enter__(self) -> "Client":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self._native.close()
+
+    def wait_for_server(self, timeout: float = 10.0) -> bool:
+        return self._native.wait_for_server(timeout)
+
+    def require_server(self, timeout: float = 10.0) -> None:
+        if not self.wait_for_server(timeout):
+            raise ServerNotFound(
+                f"no graspga server for action '{self.action_name}' on domain {self.domain} within "
+                f"{timeout:g} s (is graspga-server running with the same --domain and --action-name?)")
+
+    def submit(self, positions: np.ndarray, normals: np.ndarray | None = None, *, name: str = "object",
+               source: str = "python", goal_id: str | None = None, **options: Any) -> Goal:
+        """Publishes a goal (options as :meth:`plan`) and returns it without waiting."""
+        positions = np.ascontiguousarray(positions, dtype=float)
+        normals = None if normals is None else np.ascontiguousarray(normals, dtype=float)
+        handle = self._native.submit(positions, normals, name, source, goal_id, **options)
+        return Goal(handle, positions, normals)
+
+    def attach(self, goal_id: str) -> Goal:
+        """A goal submitted elsewhere, e.g. by another process: its result and feedback from now."""
+        return Goal(self._native.attach(goal_id), None, None)
+
+    def plan(self, positions: np.ndarray, normals: np.ndarray | None = None, *, name: str = "object",
+             source: str = "python", on_feedback: FeedbackCallback | None = None, server_timeout: float = 10.0,
+             goal_id: str | None = None, **options: Any) -> Run:
+        """Plans on a server and waits for the result, calling ``on_feedback(dict)`` per
+        generation. Options: method, seed, population, generations, crossover, mutation,
+        selection, half_angle, cone_edges, metric, top_k, feedback_every, time_limit.
+        :raises ServerNotFound, GoalRejected, ServerLost:"""
+        self.require_server(server_timeout)
+        goal = self.submit(positions, normals, name=name, source=source, goal_id=goal_id, **options)
+        goal.wait_accepted(server_timeout)
+        feedback: list[dict[str, Any]] = []
+
+        def drain(first_timeout: float) -> None:
+            item = goal.next_feedback(first_timeout)
+            while item is not None:
+                feedback.append(item)
+                if on_feedback is not None:
+                    on_feedback(item)
+                item = goal.next_feedback(0.0)
+
+        while True:
+            drain(0.1)
+            run = goal.result(0.0)
+            if run is not None:
+                drain(0.0)  # feedback that arrived with the result
+                run.feedback = feedback
+                return run

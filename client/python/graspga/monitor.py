@@ -1,0 +1,114 @@
+"""``graspga monitor``: a live table of every goal on a domain, whoever submitted it (like
+``ros2 topic echo`` on the action's topics), optionally recording all of them (like ``rosbag``)."""
+
+from __future__ import annotations
+
+import argparse
+import sqlite3
+import sys
+import time
+from typing import Any
+
+from . import _native
+
+
+class _Tracked:
+    def __init__(self, goal_id: str):
+        self.goal_id = goal_id
+        self.name = "?"
+        self.method = "?"
+        self.generations = 0
+        self.generation = -1
+        self.best_epsilon = 0.0
+        self.unique = 0
+        self.status = "unknown"
+        self.run_id: int | None = None
+        self.goal: dict[str, Any] | None = None
+
+
+def _table(goals: dict[str, _Tracked]) -> str:
+    lines = [f"{'goal':36}  {'object':12}  {'method':6}  {'status':10}  {'generation':>11}  {'best eps':>10}  {'unique':>6}"]
+    for t in goals.values():
+        gen = f"{max(t.generation, 0)}/{t.generations}" if t.generations else "-"
+        lines.append(f"{t.goal_id:36}  {t.name[:12]:12}  {t.method:6}  {t.status:10}  {gen:>11}  "
+                     f"{t.best_epsilon:10.4e}  {t.unique:>6}")
+    return "\n".join(lines)
+
+
+def monitor(args: argparse.Namespace) -> int:
+    recorder = None
+    if args.db:
+        from .recorder import Recorder
+
+        recorder = Recorder(args.db)
+    observer = _native.Observer(args.domain, args.action_name, args.profile)
+    goals: dict[str, _Tracked] = {}
+    deadline = time.monotonic() + args.duration if args.duration else None
+    interactive = sys.stdout.isatty()
+    last_draw = 0.0
+    print(f"monitoring {args.action_name} on domain {args.domain}" + (f", recording into {args.db}" if recorder else ""),
+          file=sys.stderr)
+    try:
+        while deadline is None or time.monotonic() < deadline:
+            event = observer.next(0.2)
+            if event is not None:
+                _apply(event, goals, recorder)
+            now = time.monotonic()
+            if goals and (event is None or now - last_draw > 0.5):
+                if interactive:
+                    sys.stdout.write("\x1b[H\x1b[J" + _table(goals) + "\n")
+                elif event is not None and event["kind"] in ("result", "goal"):
+                    print(_table(goals))
+                sys.stdout.flush()
+                last_draw = now
+    except KeyboardInterrupt:
+        pass
+    finally:
+        if recorder is not None:
+            recorder.close()
+    print(_table(goals))
+    return 0
+
+
+def _apply(event: dict[str, Any], goals: dict[str, _Tracked], recorder) -> None:
+    kind = event["kind"]
+    if kind == "status":
+        for goal_id, status in event["statuses"]:
+            goals.setdefault(goal_id, _Tracked(goal_id)).status = status
+        return
+    goal_id = event.get("goal_id") or event["result"]["goal_id"]
+    tracked = goals.setdefault(goal_id, _Tracked(goal_id))
+    if kind == "goal":
+        tracked.name = event["name"]
+        tracked.method = event["search"]["method"]
+        tracked.generations = event["search"]["generations"]
+        tracked.goal = event
+        if recorder is not None:
+            try:
+                tracked.run_id = recorder.start_run(
+                    goal_id=goal_id, origin="monitor", object_name=event["name"], object_source=event["source"],
+                    positions=event["positions"], normals=event["normals"], search=event["search"],
+                    contact_model=event["contact_model"], top_k=event["top_k"])
+            except sqlite3.IntegrityError:
+                tracked.run_id = None  # another graspga process records this goal already
+    elif kind == "feedback":
+        f = event["feedback"]
+        tracked.generation = f["generation"]
+        tracked.best_epsilon = f["best_epsilon"]
+        tracked.unique = f["unique_force_closure"]
+        if recorder is not None and tracked.run_id is not None:
+            recorder.add_generation(tracked.run_id, {**f, "best_grasp": f["best_grasp"]["indices"]})
+    elif kind == "result":
+        result = event["result"]
+        tracked.status = result["status_name"]
+        tracked.unique = event["unique_force_closure"]
+        if event["grasps"]:
+            tracked.best_epsilon = event["grasps"][0]["epsilon"]
+        if recorder is not None and tracked.run_id is not None:
+            record = {"generations": [dict(g, best_grasp=list(g["best_grasp"])) for g in event["generations"]],
+                      "grasps": [{"indices": list(g["indices"]), "contacts": g["contacts"].tolist(),
+                                  "normals": g["normals"].tolist(), "epsilon": g["epsilon"]} for g in event["grasps"]],
+                      "evaluations": event["evaluations"], "unique_force_closure": event["unique_force_closure"],
+                      "elapsed_s": event["elapsed_s"], "object": {}}
+            recorder.finish_run(tracked.run_id, result["status_name"], result["message"], record,
+                                result["estimated_normals"])

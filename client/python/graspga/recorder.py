@@ -1,0 +1,383 @@
+"""SQLite run recorder: every run, its object's points, its generations and its grasps.
+
+Rows are written as feedback streams in, so a run interrupted by a crash keeps everything
+received so far (it is marked ``interrupted`` when the recording process is found dead); the final
+result then fills in any generation that feedback missed. WAL mode and short transactions let
+several processes record into one file at once. The schema is versioned; ``MIGRATIONS`` upgrades
+older files in place.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+import sqlite3
+from pathlib import Path
+from typing import Any, Iterable, Mapping
+
+import numpy as np
+
+#: Where runs are recorded unless ``--db`` says otherwise.
+DEFAULT_DB = Path(os.environ.get("XDG_DATA_HOME", Path.home() / ".local" / "share")) / "graspga" / "runs.sqlite"
+
+#: Statuses a run can have. ``running`` until the result arrives.
+STATUSES = ("running", "succeeded", "canceled", "aborted", "rejected", "interrupted")
+
+MIGRATIONS: list[str] = [
+    # 1: the first schema.
+    """
+    CREATE TABLE runs (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        goal_id TEXT UNIQUE,
+        created_at TEXT NOT NULL,
+        finished_at TEXT,
+        origin TEXT NOT NULL,             -- plan | monitor | serve | offline | import
+        recorder_pid INTEGER,
+        recorder_host TEXT,
+        object_name TEXT NOT NULL,
+        object_source TEXT,
+        num_points INTEGER NOT NULL,
+        method TEXT NOT NULL,
+        seed INTEGER,
+        population INTEGER,
+        generations INTEGER,
+        crossover_probability REAL,
+        mutation_probability REAL,
+        selection TEXT,
+        friction_half_angle_deg REAL,
+        cone_edges INTEGER,
+        metric TEXT,
+        top_k INTEGER,
+        status TEXT NOT NULL,
+        message TEXT,
+        evaluations INTEGER,
+        unique_force_closure INTEGER,
+        final_population_force_closure INTEGER,
+        best_epsilon REAL,
+        elapsed_s REAL,
+        centroid TEXT,                    -- JSON [x, y, z]
+        torque_scale REAL
+    );
+    CREATE TABLE points (
+        run_id INTEGER PRIMARY KEY REFERENCES runs(id) ON DELETE CASCADE,
+        count INTEGER NOT NULL,
+        positions BLOB NOT NULL,          -- float64 little-endian, x y z per point
+        normals BLOB                      -- same layout; NULL until known
+    );
+    CREATE TABLE generations (
+        run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+        generation INTEGER NOT NULL,
+        evaluations INTEGER NOT NULL,
+        best_epsilon REAL NOT NULL,
+        mean_fitness REAL NOT NULL,
+        unique_force_closure INTEGER NOT NULL,
+        best_grasp TEXT NOT NULL,         -- JSON [i, j, k, l]
+        PRIMARY KEY (run_id, generation)
+    );
+    CREATE TABLE grasps (
+        run_id INTEGER NOT NULL REFERENCES runs(id) ON DELETE CASCADE,
+        rank INTEGER NOT NULL,
+        indices TEXT NOT NULL,            -- JSON [i, j, k, l]
+        contacts TEXT NOT NULL,           -- JSON 4 x [x, y, z]
+        normals TEXT NOT NULL,            -- JSON 4 x [x, y, z]
+        epsilon REAL NOT NULL,
+        PRIMARY KEY (run_id, rank)
+    );
+    CREATE INDEX runs_created ON runs(created_at);
+    """,
+]
+
+
+def _statements(script: str) -> list[str]:
+    """The SQL statements of a script (executescript would commit the open transaction)."""
+    statements, pending = [], ""
+    for line in script.splitlines(keepends=True):
+        pending += line
+        if sqlite3.complete_statement(pending):
+            statements.append(pending.strip())
+            pending = ""
+    if pending.strip():
+        raise ValueError(f"incomplete SQL statement in a migration: {pending.strip()[:60]}")
+    return statements
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="milliseconds")
+
+
+def _pid_alive(pid: int | None) -> bool:
+    if not pid:
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+class RecorderError(Exception):
+    """A database that cannot be opened or a run that does not exist."""
+
+
+class Recorder:
+    """One connection to a run database. Use as a context manager or call :meth:`close`."""
+
+    def __init__(self, path: str | os.PathLike[str] = DEFAULT_DB):
+        self.path = Path(path)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None,
+                                       check_same_thread=False)
+        except (OSError, sqlite3.Error) as error:
+            raise RecorderError(f"cannot open run database '{self.path}': {error}") from error
+        self._db.row_factory = sqlite3.Row
+        try:
+            self._db.execute("PRAGMA journal_mode=WAL")
+            self._db.execute("PRAGMA foreign_keys=ON")
+            self._db.execute("PRAGMA busy_timeout=30000")
+            self._migrate()
+        except sqlite3.DatabaseError as error:
+            self._db.close()
+            raise RecorderError(f"'{self.path}' is not a graspga run database: {error}") from error
+
+    # -- schema --------------------------------------------------------------------------
+    def _migrate(self) -> None:
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            self._db.execute("CREATE TABLE IF NOT EXISTS schema_version (version INTEGER NOT NULL)")
+            row = self._db.execute("SELECT version FROM schema_version").fetchone()
+            version = row[0] if row else 0
+            if version > len(MIGRATIONS):
+                raise RecorderError(f"'{self.path}' has schema version {version}, newer than this "
+                                    f"graspga ({len(MIGRATIONS)}); upgrade graspga")
+            for script in MIGRATIONS[version:]:
+                for statement in _statements(script):
+                    self._db.execute(statement)
+            if row is None:
+                self._db.execute("INSERT INTO schema_version VALUES (?)", (len(MIGRATIONS),))
+            else:
+                self._db.execute("UPDATE schema_version SET version = ?", (len(MIGRATIONS),))
+            self._db.execute("COMMIT")
+        except BaseException:
+            self._db.execute("ROLLBACK")
+            raise
+
+    @property
+    def schema_version(self) -> int:
+        return self._db.execute("SELECT version FROM schema_version").fetchone()[0]
+
+    def close(self) -> None:
+        self._db.close()
+
+    def __enter__(self) -> "Recorder":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- writing -------------------------------------------------------------------------
+    def start_run(self, *, goal_id: str | None, origin: str, object_name: str, object_source: str,
+                  positions: np.ndarray, normals: np.ndarray | None, search: Mapping[str, Any],
+                  contact_model: Mapping[str, Any], top_k: int) -> int:
+        """Records a run that is starting; returns its id. Points are stored right away."""
+        positions = np.ascontiguousarray(positions, dtype="<f8").reshape(-1, 3)
+        with self._transaction():
+            cursor = self._db.execute(
+                """INSERT INTO runs (goal_id, created_at, origin, recorder_pid, recorder_host,
+                       object_name, object_source, num_points, method, seed, population,
+                       generations, crossover_probability, mutation_probability, selection,
+                       friction_half_angle_deg, cone_edges, metric, top_k, status)
+                   VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')""",
+                (goal_id, _now(), origin, os.getpid(), os.uname().nodename, object_name,
+                 object_source, len(positions), search.get("method", "ga"), search.get("seed"),
+                 search.get("population"), search.get("generations"),
+                 search.get("crossover_probability"), search.get("mutation_probability"),
+                 search.get("selection", "paper"), contact_model.get("friction_half_angle_deg"),
+                 contact_model.get("cone_edges"), contact_model.get("metric"), top_k))
+            run_id = int(cursor.lastrowid)
+            self._db.execute(
+                "INSERT INTO points (run_id, count, positions, normals) VALUES (?, ?, ?, ?)",
+                (run_id, len(positions), positions.tobytes(),
+                 None if normals is None or len(normals) == 0
+                 else np.ascontiguousarray(normals, dtype="<f8").reshape(-1, 3).tobytes()))
+        return run_id
+
+    def add_generation(self, run_id: int, generation: Mapping[str, Any]) -> None:
+        """Records one generation's progress (idempotent: a generation is stored once)."""
+        with self._transaction():
+            self._db.execute(
+                """INSERT OR REPLACE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)""",
+                (run_id, int(generation["generation"]), int(generation["evaluations"]),
+                 float(generation["best_epsilon"]), float(generation["mean_fitness"]),
+                 int(generation["unique_force_closure"]), json.dumps(list(map(int, generation["best_grasp"])))))
+            self._db.execute(
+                """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
+                       best_epsilon = MAX(COALESCE(best_epsilon, 0), ?) WHERE id = ?""",
+                (int(generation["evaluations"]), int(generation["unique_force_closure"]),
+                 float(generation["best_epsilon"]), run_id))
+
+    def finish_run(self, run_id: int, status: str, message: str, record: Mapping[str, Any] | None,
+                   estimated_normals: np.ndarray | None = None) -> None:
+        """Records the end of a run: its status and, with the graspga.run/1 ``record``, every
+        generation feedback missed and the result grasps."""
+        if status not in STATUSES:
+            raise ValueError(f"unknown run status '{status}'")
+        with self._transaction():
+            if record is not None:
+                for generation in record.get("generations", []):
+                    self._db.execute("INSERT OR IGNORE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)",
+                                     (run_id, generation["generation"], generation["evaluations"],
+                                      generation["best_epsilon"], generation["mean_fitness"],
+                                      generation["unique_force_closure"],
+                                      json.dumps(generation["best_grasp"])))
+                self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
+                for rank, grasp in enumerate(record.get("grasps", [])):
+                    self._db.execute("INSERT INTO grasps VALUES (?, ?, ?, ?, ?, ?)",
+                                     (run_id, rank, json.dumps(grasp["indices"]),
+                                      json.dumps(grasp["contacts"]), json.dumps(grasp["normals"]),
+                                      grasp["epsilon"]))
+                grasps = record.get("grasps", [])
+                generations = record.get("generations", [])
+                best = grasps[0]["epsilon"] if grasps else (generations[-1]["best_epsilon"] if generations else 0.0)
+                obj = record.get("object", {})
+                self._db.execute(
+                    """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
+                           final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
+                           centroid = ?, torque_scale = ? WHERE id = ?""",
+                    (record.get("evaluations"), record.get("unique_force_closure"),
+                     record.get("final_population_force_closure"), best, record.get("elapsed_s"),
+                     json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
+                     obj.get("torque_scale"), run_id))
+            if estimated_normals is not None and len(estimated_normals):
+                self._db.execute("UPDATE points SET normals = ? WHERE run_id = ? AND normals IS NULL",
+                                 (np.ascontiguousarray(estimated_normals, dtype="<f8").tobytes(), run_id))
+            self._db.execute("UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
+                             (status, message, _now(), run_id))
+
+    def delete_run(self, run_id: int) -> None:
+        with self._transaction():
+            if self._db.execute("DELETE FROM runs WHERE id = ?", (run_id,)).rowcount == 0:
+                raise RecorderError(f"no run {run_id} in '{self.path}'")
+
+    # -- reading -------------------------------------------------------------------------
+    def _mark_interrupted(self) -> None:
+        """Runs still 'running' whose recording process on this host is gone were interrupted."""
+        host = os.uname().nodename
+        stale = [row["id"] for row in self._db.execute(
+            "SELECT id, recorder_pid FROM runs WHERE status = 'running' AND recorder_host = ?", (host,))
+            if not _pid_alive(row["recorder_pid"])]
+        for run_id in stale:
+            self._db.execute(
+                "UPDATE runs SET status = 'interrupted', message = COALESCE(message, "
+                "'the recording process ended before the result arrived') WHERE id = ? AND status = 'running'",
+                (run_id,))
+
+    def list_runs(self, limit: int | None = None) -> list[dict[str, Any]]:
+        """Every run, newest first, as plain dicts (the columns of ``runs``)."""
+        self._mark_interrupted()
+        query = "SELECT * FROM runs ORDER BY id DESC" + (" LIMIT ?" if limit else "")
+        rows = self._db.execute(query, (limit,) if limit else ()).fetchall()
+        return [self._run_row(row) for row in rows]
+
+    def get_run(self, run_id: int) -> dict[str, Any]:
+        """One run's row. :raises RecorderError: if there is none."""
+        self._mark_interrupted()
+        row = self._db.execute("SELECT * FROM runs WHERE id = ?", (run_id,)).fetchone()
+        if row is None:
+            raise RecorderError(f"no run {run_id} in '{self.path}'")
+        return self._run_row(row)
+
+    def find_run(self, reference: str) -> int:
+        """A run id from its number or (a prefix of) its goal id."""
+        if reference.isdigit():
+            self.get_run(int(reference))
+            return int(reference)
+        rows = self._db.execute("SELECT id FROM runs WHERE goal_id LIKE ?", (reference + "%",)).fetchall()
+        if len(rows) == 1:
+            return int(rows[0][0])
+        if not rows:
+            raise RecorderError(f"no run '{reference}' in '{self.path}'")
+        raise RecorderError(f"'{reference}' matches {len(rows)} runs; give more of the goal id")
+
+    def generations(self, run_id: int) -> list[dict[str, Any]]:
+        rows = self._db.execute("SELECT * FROM generations WHERE run_id = ? ORDER BY generation", (run_id,))
+        return [{"generation": r["generation"], "evaluations": r["evaluations"],
+                 "best_epsilon": r["best_epsilon"], "mean_fitness": r["mean_fitness"],
+                 "unique_force_closure": r["unique_force_closure"],
+                 "best_grasp": json.loads(r["best_grasp"])} for r in rows]
+
+    def grasps(self, run_id: int) -> list[dict[str, Any]]:
+        rows = self._db.execute("SELECT * FROM grasps WHERE run_id = ? ORDER BY rank", (run_id,))
+        return [{"indices": json.loads(r["indices"]), "contacts": json.loads(r["contacts"]),
+                 "normals": json.loads(r["normals"]), "epsilon": r["epsilon"]} for r in rows]
+
+    def points(self, run_id: int) -> tuple[np.ndarray, np.ndarray | None]:
+        """The run's positions and normals as N x 3 float64 arrays (normals None if unknown)."""
+        row = self._db.execute("SELECT * FROM points WHERE run_id = ?", (run_id,)).fetchone()
+        if row is None:
+            raise RecorderError(f"no run {run_id} in '{self.path}'")
+        positions = np.frombuffer(row["positions"], dtype="<f8").reshape(-1, 3)
+        normals = None if row["normals"] is None else np.frombuffer(row["normals"], dtype="<f8").reshape(-1, 3)
+        return positions, normals
+
+    def run_record(self, run_id: int) -> dict[str, Any]:
+        """The run as a ``graspga.run/1`` record (plus id, status and message)."""
+        run = self.get_run(run_id)
+        return {
+            "schema": "graspga.run/1",
+            "id": run["id"], "goal_id": run["goal_id"], "status": run["status"],
+            "message": run["message"], "created_at": run["created_at"], "finished_at": run["finished_at"],
+            "object": {"name": run["object_name"], "source": run["object_source"],
+                       "num_points": run["num_points"], "centroid": run["centroid"],
+                       "torque_scale": run["torque_scale"]},
+            "contact_model": {"friction_half_angle_deg": run["friction_half_angle_deg"],
+                              "cone_edges": run["cone_edges"], "metric": run["metric"]},
+            "search": {"method": run["method"], "seed": run["seed"], "population": run["population"],
+                       "generations": run["generations"],
+                       "crossover_probability": run["crossover_probability"],
+                       "mutation_probability": run["mutation_probability"], "selection": run["selection"]},
+            "evaluations": run["evaluations"] or 0,
+            "unique_force_closure": run["unique_force_closure"] or 0,
+            "final_population_force_closure": run["final_population_force_closure"],
+            "stopped": run["status"] in ("canceled", "interrupted", "aborted"),
+            "elapsed_s": run["elapsed_s"],
+            "generations": self.generations(run_id),
+            "grasps": self.grasps(run_id),
+        }
+
+    @staticmethod
+    def _run_row(row: sqlite3.Row) -> dict[str, Any]:
+        run = dict(row)
+        run["centroid"] = json.loads(run["centroid"]) if run["centroid"] else None
+        return run
+
+    # -- plumbing ------------------------------------------------------------------------
+    class _Transaction:
+        def __init__(self, db: sqlite3.Connection):
+            self._db = db
+
+        def __enter__(self) -> None:
+            self._db.execute("BEGIN IMMEDIATE")
+
+        def __exit__(self, exc_type: object, *rest: object) -> None:
+            self._db.execute("COMMIT" if exc_type is None else "ROLLBACK")
+
+    def _transaction(self) -> "Recorder._Transaction":
+        return Recorder._Transaction(self._db)
+
+
+def import_record(recorder: Recorder, record: Mapping[str, Any], positions: Iterable[Iterable[float]],
+                  normals: Iterable[Iterable[float]] | None, origin: str = "import",
+                  goal_id: str | None = None, status: str = "succeeded", message: str = "") -> int:
+    """Records a finished run from its graspga.run/1 record and points in one go."""
+    run_id = recorder.start_run(goal_id=goal_id, origin=origin, object_name=record["object"]["name"],
+                                object_source=record["object"].get("source", ""),
+                                positions=np.asarray(positions, dtype=float),
+                                normals=None if normals is None else np.asarray(normals, dtype=float),
+                                search=record["search"], contact_model=record["contact_model"],
+                                top_k=len(record.get("grasps", [])))
+    recorder.finish_run(run_id, status, message, record)
+    return run_id

@@ -1,0 +1,641 @@
+"""`graspga serve`: the web viewer's static files and a JSON API over the run database.
+
+Standard library only (ThreadingHTTPServer), one thread per request. Reads go through one shared
+Recorder connection behind a lock (SQLite in WAL mode: writers in other processes never wait for
+it). Runs are started by spawning the `graspga plan` command line, so the server holds no DDS
+entities itself; availability of a planning service is asked of `graspga ping`.
+
+API (JSON; errors are {"error": message} with a 4xx status)::
+
+    GET  /api/runs                    Recorder.list_runs() rows, newest first
+    GET  /api/runs/<id>               Recorder.run_record(id): graspga.run/1 plus id, status, message
+    GET  /api/runs/<id>/points        {"count", "positions": [x, y, z, ...], "normals": [...] | null}
+    GET  /api/runs/<id>/events        text/event-stream: `generation` and `status` events, ends
+                                      once the run is no longer running
+    GET  /api/server                  {"available", "domain", "action_name", "message"}
+    GET  /api/goals/<goal_id>         a run started here: {"goal_id", "running", "returncode",
+                                      "stderr", "run_id"} (run_id null until it is recorded)
+    POST /api/runs                    {object, method, points, ...} -> 202 {"goal_id"}
+    POST /api/runs/<id>/cancel        SIGINT to the run's `graspga plan` -> 202, or 409
+"""
+
+from __future__ import annotations
+
+import collections
+import ipaddress
+import json
+import math
+import mimetypes
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+import uuid
+from http import HTTPStatus
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+from typing import Any, Callable, Mapping
+from urllib.parse import unquote, urlsplit
+
+from ..recorder import Recorder, RecorderError
+
+
+
+def _package_parent() -> Path:
+    """Where `graspga` was imported from (the staged build/python, an install, ...): the
+    `graspga plan` processes this server spawns import it from there too."""
+    package = sys.modules.get(__name__.split(".")[0])
+    file = getattr(package, "__file__", None)
+    return Path(file).parent.parent if file else Path(__file__).parents[2]
+
+
+def _source_web_root() -> Path:
+    """web/dist of the source tree this file is in or was staged from (`npm run build` in web/)."""
+    for parent in Path(__file__).resolve().parents:
+        if (parent / "web" / "package.json").is_file():
+            return parent / "web" / "dist"
+    return Path("web") / "dist"
+
+
+PACKAGE_PARENT = _package_parent()
+
+#: The viewer served unless make_server is told otherwise; GRASPGA_WEB_ROOT overrides it.
+DEFAULT_WEB_ROOT = Path(os.environ.get("GRASPGA_WEB_ROOT") or _source_web_root())
+
+DEFAULT_ACTION_NAME = "graspga/plan_grasps"
+OBJECTS = ("duck", "ellipsoid42", "torus")
+POLL_INTERVAL_S = 0.2        # how often an event stream looks at the database
+KEEPALIVE_S = 15.0           # comment lines on a quiet event stream, to notice gone clients
+PING_CACHE_S = 2.0           # /api/server runs `graspga ping` at most this often
+PING_TIMEOUT_S = 15.0
+MAX_RUNNING_LAUNCHES = 4     # concurrent `graspga plan` children (the machine has few cores)
+MAX_BODY_BYTES = 64 * 1024
+CANCEL_GRACE_S = 5.0         # on shutdown: SIGINT to children, then SIGKILL after this
+
+mimetypes.add_type("text/javascript", ".js")
+mimetypes.add_type("text/javascript", ".mjs")
+mimetypes.add_type("application/json", ".map")
+
+
+class RequestError(Exception):
+    """A request the API refuses; becomes {"error": message} with ``status``."""
+
+    def __init__(self, status: HTTPStatus, message: str, **extra: Any):
+        super().__init__(message)
+        self.status, self.message, self.extra = status, message, extra
+
+
+# -- POST /api/runs validation --------------------------------------------------------------
+def _choice(*allowed: str) -> Callable[[Any], str]:
+    def parse(value: Any) -> str:
+        if not isinstance(value, str) or value.lower() not in allowed:
+            raise ValueError(f"expected one of {', '.join(allowed)}, got {json.dumps(value)}")
+        return value.lower()
+    return parse
+
+
+def _integer(low: int, high: int) -> Callable[[Any], int]:
+    def parse(value: Any) -> int:
+        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
+            raise ValueError(f"expected an integer in [{low}, {high}], got {json.dumps(value)}")
+        return value
+    return parse
+
+
+def _real_open(low: float, high: float) -> Callable[[Any], float]:
+    def parse(value: Any) -> float:
+        if (isinstance(value, bool) or not isinstance(value, (int, float))
+                or not math.isfinite(value) or not low < value < high):
+            raise ValueError(f"expected a number in ({low:g}, {high:g}), got {json.dumps(value)}")
+        return float(value)
+    return parse
+
+
+#: Fields of POST /api/runs: (command-line flag, default, parser). `object` is positional.
+PLAN_FIELDS: dict[str, tuple[str | None, Any, Callable[[Any], Any]]] = {
+    "object": (None, None, _choice(*OBJECTS)),
+    "method": ("--method", "ga", _choice("ga", "random")),
+    "points": ("--points", 1200, _integer(4, 1_000_000)),
+    "population": ("--population", 100, _integer(2, 100_000)),
+    "generations": ("--generations", 100, _integer(1, 100_000)),
+    "seed": ("--seed", 1, _integer(0, 2**63 - 1)),
+    "half_angle": ("--half-angle", 10.0, _real_open(0.0, 90.0)),
+    "cone_edges": ("--cone-edges", 8, _integer(3, 64)),
+    "metric": ("--metric", "l1", _choice("l1", "linf")),
+}
+
+
+def validate_plan_request(body: Any) -> dict[str, Any]:
+    """The parameters of a run to start, defaults filled in. :raises RequestError: (400) naming
+    the first bad field."""
+    if not isinstance(body, dict):
+        raise RequestError(HTTPStatus.BAD_REQUEST, "the request body must be a JSON object")
+    unknown = sorted(set(body) - set(PLAN_FIELDS))
+    if unknown:
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"{unknown[0]}: unknown field (expected "
+                           f"{', '.join(PLAN_FIELDS)})", field=unknown[0])
+    params = {}
+    for name, (_, default, parse) in PLAN_FIELDS.items():
+        if name not in body:
+            if default is None:
+                raise RequestError(HTTPStatus.BAD_REQUEST, f"{name}: required", field=name)
+            params[name] = default
+            continue
+        try:
+            params[name] = parse(body[name])
+        except ValueError as error:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"{name}: {error}", field=name) from None
+    return params
+
+
+# -- the pieces the handler uses --------------------------------------------------------------
+class _Store:
+    """The run database, shared by every request thread."""
+
+    def __init__(self, db_path: str | os.PathLike[str]):
+        self._recorder = Recorder(db_path)
+        self._lock = threading.Lock()
+        self._closed = False
+
+    def read(self, query: Callable[[Recorder], Any]) -> Any:
+        with self._lock:
+            if self._closed:
+                raise RecorderError("the server is shutting down")
+            return query(self._recorder)
+
+    def run(self, run_id: int) -> dict[str, Any]:
+        """The run's row. :raises RequestError: 404 if there is none."""
+        try:
+            return self.read(lambda r: r.get_run(run_id))
+        except RecorderError:
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no run {run_id}") from None
+
+    def close(self) -> None:
+        with self._lock:
+            self._closed = True
+            self._recorder.close()
+
+
+class _Launch:
+    """One `graspga plan` child process; keeps the tail of its standard error."""
+
+    def __init__(self, goal_id: str, command: list[str], process: subprocess.Popen):
+        self.goal_id, self.command, self.process = goal_id, command, process
+        self.stderr: collections.deque[str] = collections.deque(maxlen=20)
+        self._reader = threading.Thread(target=self._drain, name=f"plan {goal_id[:8]}", daemon=True)
+        self._reader.start()
+
+    def _drain(self) -> None:
+        assert self.process.stderr is not None
+        for line in self.process.stderr:
+            self.stderr.append(line.rstrip("\n"))
+        self.process.wait()  # reaps the child as soon as it ends
+
+    @property
+    def running(self) -> bool:
+        return self.process.poll() is None
+
+
+class _Launcher:
+    """Starts and cancels runs as `plan_command plan ...` children."""
+
+    def __init__(self, plan_command: list[str], db_path: Path, domain: int, action_name: str):
+        self.plan_command, self.db_path = plan_command, db_path
+        self.domain, self.action_name = domain, action_name
+        self._launches: dict[str, _Launch] = {}
+        self._lock = threading.Lock()
+
+    def command(self, goal_id: str, params: Mapping[str, Any]) -> list[str]:
+        command = [*self.plan_command, "plan", params["object"], "--db", str(self.db_path),
+                   "--goal-id", goal_id]
+        for name, (flag, _, _) in PLAN_FIELDS.items():
+            if flag is not None:
+                value = params[name]
+                command += [flag, repr(value) if isinstance(value, float) else str(value)]
+        return command + ["--domain", str(self.domain), "--action-name", self.action_name, "--quiet"]
+
+    def start(self, params: Mapping[str, Any]) -> str:
+        goal_id = str(uuid.uuid4())
+        command = self.command(goal_id, params)
+        with self._lock:
+            running = sum(launch.running for launch in self._launches.values())
+            if running >= MAX_RUNNING_LAUNCHES:
+                raise RequestError(HTTPStatus.TOO_MANY_REQUESTS,
+                                   f"{running} runs started here are still running; wait for one "
+                                   "to finish or cancel it")
+            try:
+                process = subprocess.Popen(
+                    command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                    stderr=subprocess.PIPE, text=True, errors="replace", env=_child_env(),
+                    start_new_session=True)  # a Ctrl-C meant for the server is not theirs
+            except OSError as error:
+                raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR,
+                                   f"cannot start '{command[0]}': {error}") from None
+            self._launches[goal_id] = _Launch(goal_id, command, process)
+        return goal_id
+
+    def get(self, goal_id: str | None) -> _Launch | None:
+        with self._lock:
+            return self._launches.get(goal_id) if goal_id else None
+
+    def close(self) -> None:
+        """Cancels every run still going (SIGINT, as Ctrl-C would) and waits for them."""
+        with self._lock:
+            launches = [launch for launch in self._launches.values() if launch.running]
+        for launch in launches:
+            _interrupt(launch.process)
+        deadline = time.monotonic() + CANCEL_GRACE_S
+        for launch in launches:
+            try:
+                launch.process.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                launch.process.kill()
+                launch.process.wait()
+
+
+def _interrupt(process: subprocess.Popen) -> None:
+    try:
+        process.send_signal(signal.SIGINT)
+    except ProcessLookupError:
+        pass
+
+
+def _child_env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join(filter(None, [str(PACKAGE_PARENT), env.get("PYTHONPATH")]))
+    return env
+
+
+class _Availability:
+    """Whether a planning service answers, from `graspga ping`, cached for PING_CACHE_S."""
+
+    def __init__(self, command: list[str], domain: int, action_name: str):
+        self.command, self.domain, self.action_name = command, domain, action_name
+        self._lock = threading.Lock()
+        self._answer: dict[str, Any] | None = None
+        self._at = 0.0
+
+    def get(self) -> dict[str, Any]:
+        with self._lock:  # concurrent requests share one ping
+            if self._answer is None or time.monotonic() - self._at >= PING_CACHE_S:
+                self._answer = self._ping()
+                self._at = time.monotonic()
+            return self._answer
+
+    def _ping(self) -> dict[str, Any]:
+        answer = {"available": False, "domain": self.domain, "action_name": self.action_name}
+        try:
+            done = subprocess.run(self.command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.PIPE, text=True, errors="replace",
+                                  env=_child_env(), timeout=PING_TIMEOUT_S)
+        except (OSError, subprocess.TimeoutExpired) as error:
+            return dict(answer, message=f"cannot ask for a planning service: {error}")
+        if done.returncode == 0:
+            return dict(answer, available=True, message="")
+        if done.returncode == 3:
+            return dict(answer, message=f"no grasp-planning server answers on DDS domain "
+                        f"{self.domain} ({self.action_name}); start one with "
+                        f"`graspga-server --domain {self.domain}`")
+        last = (done.stderr.strip().splitlines() or [""])[-1]
+        return dict(answer, message=f"`{' '.join(self.command)}` failed with status "
+                    f"{done.returncode}: {last}".rstrip(": "))
+
+
+# -- HTTP -------------------------------------------------------------------------------------
+class GraspgaHTTPServer(ThreadingHTTPServer):
+    """The HTTP server with its database, viewer root, launcher and availability cache."""
+
+    daemon_threads = True
+
+    def __init__(self, address: tuple[str, int], db_path: Path, web_root: Path, domain: int,
+                 action_name: str, plan_command: list[str]):
+        self.store = _Store(db_path)
+        try:
+            super().__init__(address, _Handler)
+        except BaseException:
+            self.store.close()
+            raise
+        self.web_root = web_root.resolve()
+        self.launcher = _Launcher(plan_command, db_path, domain, action_name)
+        self.availability = _Availability(
+            [*plan_command, "ping", "--domain", str(domain), "--action-name", action_name,
+             "--server-timeout", "1"], domain, action_name)
+        self.closing = threading.Event()
+        self.loopback = _is_loopback(address[0])
+
+    def server_close(self) -> None:
+        self.closing.set()
+        super().server_close()
+        self.launcher.close()
+        self.store.close()
+
+
+def _is_loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+_RUN = r"/api/runs/([^/]+)"
+_ROUTES: list[tuple[str, re.Pattern[str], str]] = [
+    ("GET", re.compile(r"/api/runs"), "_list_runs"),
+    ("POST", re.compile(r"/api/runs"), "_start_run"),
+    ("GET", re.compile(_RUN), "_run_record"),
+    ("GET", re.compile(_RUN + "/points"), "_run_points"),
+    ("GET", re.compile(_RUN + "/events"), "_run_events"),
+    ("POST", re.compile(_RUN + "/cancel"), "_cancel_run"),
+    ("GET", re.compile(r"/api/server"), "_server_status"),
+    ("GET", re.compile(r"/api/goals/([^/]+)"), "_goal_status"),
+]
+
+
+class _Handler(BaseHTTPRequestHandler):
+    server: GraspgaHTTPServer
+    server_version = "graspga-serve"
+
+    def do_GET(self) -> None:
+        self._handle("GET")
+
+    def do_POST(self) -> None:
+        self._handle("POST")
+
+    def _handle(self, method: str) -> None:
+        try:
+            self._check_host()
+            target = urlsplit(self.path)
+            if not target.path.startswith("/"):
+                raise RequestError(HTTPStatus.BAD_REQUEST, "the request path must start with '/'")
+            if target.path == "/api" or target.path.startswith("/api/"):
+                self._api(method, target.path)
+            elif method == "GET":
+                self._static(target.path)
+            else:
+                raise RequestError(HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {target.path}: only "
+                                   "GET is allowed outside /api")
+        except RequestError as error:
+            self._send_json({"error": error.message, **error.extra}, error.status)
+        except (BrokenPipeError, ConnectionResetError):
+            self.close_connection = True
+
+    def _check_host(self) -> None:
+        """On loopback, refuse other host names: a page from elsewhere that rebinds its DNS name to
+        127.0.0.1 must not read runs or start them."""
+        if not self.server.loopback:
+            return
+        host = (self.headers.get("Host") or "").strip()
+        name = urlsplit("//" + host).hostname or ""
+        if name != "localhost" and not _is_loopback(name):
+            raise RequestError(HTTPStatus.FORBIDDEN, f"unexpected Host '{host}': this server "
+                               "answers on loopback names only")
+
+    def _api(self, method: str, path: str) -> None:
+        allowed = []
+        for route_method, pattern, handler in _ROUTES:
+            match = pattern.fullmatch(path)
+            if match:
+                if route_method == method:
+                    getattr(self, handler)(*match.groups())
+                    return
+                allowed.append(route_method)
+        if allowed:
+            raise RequestError(HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {path}: use "
+                               f"{' or '.join(allowed)}")
+        raise RequestError(HTTPStatus.NOT_FOUND, f"no API endpoint {method} {path}")
+
+    # -- reading runs -------------------------------------------------------------------
+    @staticmethod
+    def _run_id(text: str) -> int:
+        if not text.isascii() or not text.isdigit():
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no run {unquote(text)}")
+        return int(text)
+
+    def _list_runs(self) -> None:
+        self._send_json(self.server.store.read(lambda r: r.list_runs()))
+
+    def _run_record(self, run: str) -> None:
+        run_id = self._run_id(run)
+        self.server.store.run(run_id)
+        self._send_json(self.server.store.read(lambda r: r.run_record(run_id)))
+
+    def _run_points(self, run: str) -> None:
+        run_id = self._run_id(run)
+        self.server.store.run(run_id)
+        positions, normals = self.server.store.read(lambda r: r.points(run_id))
+        self._send_json({"count": len(positions), "positions": positions.ravel().tolist(),
+                         "normals": None if normals is None else normals.ravel().tolist()})
+
+    def _run_events(self, run: str) -> None:
+        """Server-sent events: every generation (id = its number, so a reconnecting EventSource
+        resumes after Last-Event-ID) and a `status` event with the run row whenever it changes.
+        The stream ends with the status that is no longer `running`, after every generation."""
+        store = self.server.store
+        run_id = self._run_id(run)
+        row = store.run(run_id)
+        last_id = self.headers.get("Last-Event-ID", "")
+        sent = int(last_id) if last_id.isascii() and last_id.isdigit() else -1
+        self.send_response(HTTPStatus.OK)
+        self.send_header("Content-Type", "text/event-stream; charset=utf-8")
+        self.send_header("Cache-Control", "no-store")
+        self.end_headers()
+        self.close_connection = True
+        self.wfile.write(b"retry: 2000\n\n")
+        last_row: dict[str, Any] | None = None
+        quiet_since = time.monotonic()
+        while True:
+            try:
+                # The row first: once it says finished, the generations read after it are all.
+                row = store.read(lambda r: r.get_run(run_id))
+                generations = store.read(lambda r: r.generations(run_id))
+            except RecorderError:
+                return  # the run was deleted, or the server is closing
+            finished = row["status"] != "running"
+            if row != last_row and not finished:
+                self._send_event("status", row)
+                last_row = row
+                quiet_since = time.monotonic()
+            for generation in generations:
+                if generation["generation"] > sent:
+                    self._send_event("generation", generation, event_id=generation["generation"])
+                    sent = generation["generation"]
+                    quiet_since = time.monotonic()
+            if finished:  # the final status comes after every generation
+                self._send_event("status", row)
+                return
+            if time.monotonic() - quiet_since > KEEPALIVE_S:
+                self.wfile.write(b": keepalive\n\n")
+                quiet_since = time.monotonic()
+            if self.server.closing.wait(POLL_INTERVAL_S):
+                return
+
+    def _send_event(self, name: str, data: Any, event_id: int | None = None) -> None:
+        text = f"event: {name}\n" + (f"id: {event_id}\n" if event_id is not None else "")
+        self.wfile.write((text + f"data: {_dumps(data)}\n\n").encode())
+
+    # -- starting and canceling runs ----------------------------------------------------------
+    def _server_status(self) -> None:
+        self._send_json(self.server.availability.get())
+
+    def _start_run(self) -> None:
+        self._check_origin()
+        content_type = self.headers.get("Content-Type", "").split(";")[0].strip().lower()
+        if content_type != "application/json":
+            raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE,
+                               "POST /api/runs takes Content-Type: application/json")
+        length = self.headers.get("Content-Length", "")
+        if not length.isdigit():
+            raise RequestError(HTTPStatus.LENGTH_REQUIRED, "Content-Length is required")
+        if int(length) > MAX_BODY_BYTES:
+            raise RequestError(HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
+                               f"the request body is over {MAX_BODY_BYTES} bytes")
+        try:
+            body = json.loads(self.rfile.read(int(length)) or b"null")
+        except (ValueError, UnicodeDecodeError) as error:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"the request body is not JSON: {error}") from None
+        goal_id = self.server.launcher.start(validate_plan_request(body))
+        self._send_json({"goal_id": goal_id}, HTTPStatus.ACCEPTED)
+
+    def _cancel_run(self, run: str) -> None:
+        self._check_origin()
+        run_id = self._run_id(run)
+        row = self.server.store.run(run_id)
+        if row["status"] != "running":
+            raise RequestError(HTTPStatus.CONFLICT, f"run {run_id} is not running ({row['status']})")
+        launch = self.server.launcher.get(row["goal_id"])
+        if launch is None:
+            raise RequestError(HTTPStatus.CONFLICT, f"run {run_id} was not started by this server; "
+                               "cancel it where it was started")
+        if not launch.running:
+            raise RequestError(HTTPStatus.CONFLICT, f"run {run_id}'s planner has already exited")
+        _interrupt(launch.process)
+        self._send_json({"run_id": run_id, "goal_id": row["goal_id"]}, HTTPStatus.ACCEPTED)
+
+    def _goal_status(self, goal_id: str) -> None:
+        launch = self.server.launcher.get(goal_id)
+        if launch is None:
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no goal {unquote(goal_id)} started by this server")
+        try:
+            run_id = self.server.store.read(lambda r: r.find_run(goal_id))
+        except RecorderError:
+            run_id = None
+        self._send_json({"goal_id": goal_id, "running": launch.running,
+                         "returncode": launch.process.returncode, "stderr": "\n".join(launch.stderr),
+                         "run_id": run_id})
+
+    def _check_origin(self) -> None:
+        """Browsers send Origin on cross-site POSTs: only this server's own page may start runs."""
+        origin = self.headers.get("Origin")
+        if origin is not None and urlsplit(origin).netloc != self.headers.get("Host", ""):
+            raise RequestError(HTTPStatus.FORBIDDEN, f"POST from origin '{origin}' refused")
+
+    # -- static files -------------------------------------------------------------------
+    def _static(self, raw_path: str) -> None:
+        """A file of the built viewer. Paths are decoded once; `..`, backslashes, NUL and a leading
+        `//` are refused outright, and what is left must resolve (symlinks followed) inside the
+        web root."""
+        root = self.server.web_root
+        try:
+            path = unquote(raw_path, errors="strict")
+        except UnicodeDecodeError:
+            raise RequestError(HTTPStatus.BAD_REQUEST, "the path is not UTF-8") from None
+        segments = path.split("/")
+        if ("\x00" in path or "\\" in path or ".." in segments or path.startswith("//")):
+            raise RequestError(HTTPStatus.FORBIDDEN, "path outside the viewer refused")
+        candidate = root.joinpath(*[s for s in segments if s])
+        try:
+            resolved = candidate.resolve()
+        except (OSError, RuntimeError):
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no file {path}") from None
+        if resolved != root and root not in resolved.parents:
+            raise RequestError(HTTPStatus.FORBIDDEN, "path outside the viewer refused")
+        if resolved == root or resolved.is_dir():
+            resolved = resolved / "index.html"
+        if not resolved.is_file():
+            if resolved == root / "index.html":
+                raise RequestError(HTTPStatus.NOT_FOUND, f"the viewer is not built in '{root}': "
+                                   "cd web && npm ci && npm run build")
+            raise RequestError(HTTPStatus.NOT_FOUND, f"no file {path}")
+        try:
+            body = resolved.read_bytes()
+        except OSError:
+            raise RequestError(HTTPStatus.FORBIDDEN, f"cannot read {path}") from None
+        content_type = mimetypes.guess_type(resolved.name)[0] or "application/octet-stream"
+        if content_type.startswith("text/") or content_type == "application/json":
+            content_type += "; charset=utf-8"
+        self.send_response(HTTPStatus.OK)
+        self.send_header("Content-Type", content_type)
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Cache-Control", "no-cache")
+        self.send_header("X-Content-Type-Options", "nosniff")
+        self.end_headers()
+        self.wfile.write(body)
+
+    # -- plumbing ----------------------------------------------------------------------
+    def _send_json(self, data: Any, status: HTTPStatus = HTTPStatus.OK) -> None:
+        body = _dumps(data).encode()
+        self.send_response(status)
+        self.send_header("Content-Type", "application/json; charset=utf-8")
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Cache-Control", "no-store")
+        self.send_header("X-Content-Type-Options", "nosniff")
+        self.end_headers()
+        self.wfile.write(body)
+
+    def log_request(self, code: int | str = "-", size: int | str = "-") -> None:
+        if isinstance(code, int) and code >= 400:  # the page polls: log only what went wrong
+            super().log_request(code, size)
+
+
+def _dumps(data: Any) -> str:
+    return json.dumps(data, separators=(",", ":"), allow_nan=False)
+
+
+def make_server(db_path: str | os.PathLike[str], host: str = "127.0.0.1", port: int = 8000,
+                web_root: str | os.PathLike[str] | None = None, domain: int = 0,
+                action_name: str = DEFAULT_ACTION_NAME,
+                plan_command: list[str] | None = None) -> tuple[GraspgaHTTPServer, str]:
+    """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
+
+    ``plan_command`` is the `graspga` command line the server runs as ``plan_command + ["plan",
+    ...]`` and ``+ ["ping", ...]`` (default: this interpreter's ``-m graspga``).
+
+    :raises RecorderError: if the database cannot be opened.
+    :raises OSError: if the address cannot be bound.
+    """
+    db = Path(db_path).resolve()
+    root = Path(web_root if web_root is not None else DEFAULT_WEB_ROOT)
+    command = list(plan_command) if plan_command is not None else [sys.executable, "-m", "graspga"]
+    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command)
+    bound_host, bound_port = httpd.server_address[:2]
+    shown = f"[{bound_host}]" if ":" in str(bound_host) else bound_host
+    return httpd, f"http://{shown}:{bound_port}/"
+
+
+def serve(db_path: str | os.PathLike[str], host: str = "127.0.0.1", port: int = 8000,
+          web_root: str | os.PathLike[str] | None = None, domain: int = 0,
+          action_name: str = DEFAULT_ACTION_NAME, plan_command: list[str] | None = None) -> None:
+    """Serves until Ctrl-C (or SIGTERM); then cancels the runs it started and returns."""
+    httpd, url = make_server(db_path, host, port, web_root, domain, action_name, plan_command)
+    if not (httpd.web_root / "index.html").is_file():
+        print(f"graspga serve: the viewer is not built in '{httpd.web_root}' (cd web && npm ci && "
+              "npm run build); serving the API only", file=sys.stderr)
+    print(f"graspga serve: {url} (database {Path(db_path).resolve()}); Ctrl-C stops", flush=True)
+
+    def on_sigterm(*_: object) -> None:
+        raise KeyboardInterrupt
+
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, on_sigterm) if main_thread else None
+    try:
+        httpd.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+        httpd.server_close()

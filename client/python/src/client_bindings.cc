@@ -1,0 +1,352 @@
+// The DDS client: submit goals to graspga-server, stream feedback, cancel, get results; and the
+// observer behind `graspga monitor`. Every wait releases the GIL.
+
+#include <pybind11/stl.h>
+
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "bindings.h"
+#include "dds/action_topics.h"
+#include "graspga_client.h"
+#include "numpy_eigen.h"
+#include "observer.h"
+
+namespace graspga::python {
+
+namespace {
+
+using namespace std::chrono_literals;
+using client::Client;
+using client::GoalHandle;
+
+std::chrono::milliseconds millis(double seconds) {
+  if (!(seconds >= 0.0)) throw std::invalid_argument("timeout must be >= 0 seconds");
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
+}
+
+const char* status_name(std::int8_t status) {
+  switch (status) {
+    case dds::kStatusAccepted: return "accepted";
+    case dds::kStatusExecuting: return "executing";
+    case dds::kStatusCanceling: return "canceling";
+    case dds::kStatusSucceeded: return "succeeded";
+    case dds::kStatusCanceled: return "canceled";
+    case dds::kStatusAborted: return "aborted";
+  }
+  return "unknown";
+}
+
+py::dict grasp_dict(const ::graspga::msg::dds_::Grasp_& grasp) {
+  const GraspRecord record = dds::from_wire_grasp(grasp);
+  py::dict out;
+  out["indices"] = py::make_tuple(record.indices[0], record.indices[1], record.indices[2], record.indices[3]);
+  out["contacts"] = to_array(std::vector<double>(grasp.contacts().begin(), grasp.contacts().end()));
+  out["normals"] = to_array(std::vector<double>(grasp.normals().begin(), grasp.normals().end()));
+  out["epsilon"] = record.epsilon;
+  return out;
+}
+
+py::dict feedback_dict(const client::Feedback& f) {
+  py::dict out;
+  out["generation"] = f.generation();
+  out["evaluations"] = f.evaluations();
+  out["best_epsilon"] = f.best_epsilon();
+  out["mean_fitness"] = f.mean_fitness();
+  out["unique_force_closure"] = f.unique_force_closure();
+  out["elapsed_s"] = f.elapsed_s();
+  out["best_grasp"] = grasp_dict(f.best_grasp());
+  return out;
+}
+
+py::dict cancel_dict(const client::CancelOutcome& outcome) {
+  py::dict out;
+  out["return_code"] = outcome.return_code;
+  py::list ids;
+  for (const auto& id : outcome.goals_canceling) ids.append(dds::to_string(id));
+  out["goals_canceling"] = ids;
+  return out;
+}
+
+/// The result as a dict; `record` is the graspga.run/1 JSON text when the goal is known.
+py::dict result_dict(const client::ResultMessage& result, const client::Goal* goal) {
+  py::dict out;
+  out["goal_id"] = dds::to_string(result.goal_id().uuid());
+  out["status"] = static_cast<int>(result.status());
+  out["status_name"] = status_name(result.status());
+  out["message"] = result.result().message();
+  out["record"] = goal == nullptr ? py::none()
+                                  : py::object(py::str(run_to_json(dds::run_record_from_result(
+                                                           *goal, result.result(),
+                                                           result.status() == dds::kStatusCanceled))
+                                                           .dump()));
+  const auto& normals = result.result().estimated_normals();
+  out["estimated_normals"] = normals.empty() ? py::none() : py::object(to_array(normals));
+  return out;
+}
+
+/// A goal handle that stays safe after its client is closed (then every call raises).
+struct PyGoal {
+  std::weak_ptr<Client> client;
+  std::shared_ptr<GoalHandle> handle;
+  std::optional<client::Goal> goal;  ///< What was sent (absent for attached goals).
+
+  std::shared_ptr<Client> lock() const {
+    auto alive = client.lock();
+    if (!alive) throw std::runtime_error("the graspga client of this goal is closed");
+    return alive;
+  }
+};
+
+struct PyClient {
+  std::shared_ptr<Client> client;
+  Client& get() const {
+    if (!client) throw std::runtime_error("the graspga client is closed");
+    return *client;
+  }
+};
+
+client::Goal make_wire_goal(const py::object& positions, const py::object& normals,
+                            const std::string& name, const std::string& source, const py::dict& o) {
+  auto get = [&](const char* key, auto fallback) {
+    return o.contains(key) ? o[key].cast<decltype(fallback)>() : fallback;
+  };
+  ContactModel model;
+  model.friction_half_angle_deg = get("half_angle", 10.0);
+  model.cone_edges = get("cone_edges", 8);
+  model.metric = parse_quality_metric(get("metric", std::string("L1")));
+  SearchParameters search;
+  search.method = parse_search_method(get("method", std::string("ga")));
+  search.seed = get("seed", std::uint64_t{1});
+  search.population = get("population", 100);
+  search.generations = get("generations", 100);
+  search.crossover_probability = get("crossover", 0.9);
+  search.mutation_probability = get("mutation", 0.48);
+  search.selection = parse_selection_scheme(get("selection", std::string("paper")));
+  for (auto item : o) {
+    static const std::set<std::string> known{"half_angle", "cone_edges", "metric", "method", "seed",
+                                             "population", "generations", "crossover", "mutation",
+                                             "selection", "top_k", "feedback_every", "time_limit"};
+    const std::string key = py::str(item.first);
+    if (known.count(key) == 0) throw std::invalid_argument("unknown goal option '" + key + "'");
+  }
+  return dds::make_goal(name, source, to_matrix(positions, "positions"), to_matrix(normals, "normals"),
+                        model, search, static_cast<std::size_t>(get("top_k", 20)), get("feedback_every", 1),
+                        get("time_limit", 0.0));
+}
+
+}  // namespace
+
+void bind_client(py::module_& m) {
+  m.def("default_domain_id", &dds::default_domain_id, "ROS_DOMAIN_ID if set, else 0.");
+
+  py::class_<PyGoal>(m, "GoalHandle", "A goal submitted to (or attached on) a graspga server.")
+      .def_property_readonly("id", [](const PyGoal& g) { return dds::to_string(g.handle->id()); })
+      .def(
+          "wait_accepted",
+          [](const PyGoal& g, double timeout) {
+            auto keep = g.lock();
+            client::Acceptance a;
+            {
+              py::gil_scoped_release release;
+              a = g.handle->wait_accepted(millis(timeout));
+            }
+            return a == client::Acceptance::kAccepted ? "accepted"
+                   : a == client::Acceptance::kRejected ? "rejected" : "pending";
+          },
+          py::arg("timeout"), "'accepted', 'rejected' or 'pending' (no answer within the timeout).")
+      .def_property_readonly("rejection_reason", [](const PyGoal& g) { return g.handle->rejection_reason(); })
+      .def_property_readonly("status", [](const PyGoal& g) { return static_cast<int>(g.handle->status()); })
+      .def(
+          "next_feedback",
+          [](const PyGoal& g, double timeout) -> py::object {
+            auto keep = g.lock();
+            std::optional<client::Feedback> f;
+            {
+              py::gil_scoped_release release;
+              f = g.handle->next_feedback(millis(timeout));
+            }
+            return f ? py::object(feedback_dict(*f)) : py::none();
+          },
+          py::arg("timeout"), "The next feedback dict, or None within the timeout.")
+      .def(
+          "wait_result",
+          [](const PyGoal& g, double timeout) -> py::object {
+            auto keep = g.lock();
+            std::optional<client::ResultMessage> r;
+            {
+              py::gil_scoped_release release;
+              r = g.handle->wait_result(millis(timeout));
+            }
+            return r ? py::object(result_dict(*r, g.goal ? &*g.goal : nullptr)) : py::none();
+          },
+          py::arg("timeout"), "The result dict (status, status_name, message, record, estimated_normals) or None.")
+      .def(
+          "cancel",
+          [](const PyGoal& g, double timeout) {
+            auto keep = g.lock();
+            client::CancelOutcome outcome;
+            {
+              py::gil_scoped_release release;
+              outcome = g.handle->cancel(millis(timeout));
+            }
+            return cancel_dict(outcome);
+          },
+          py::arg("timeout") = 5.0, "Asks the server to cancel; returns its reply (return_code -1: none).");
+
+  py::class_<PyClient>(m, "Client", "A DDS participant talking to graspga-server.")
+      .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
+             py::gil_scoped_release release;
+             return PyClient{std::make_shared<Client>(domain, action_name, profile)};
+           }),
+           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName, py::arg("profile") = "")
+      .def(
+          "wait_for_server",
+          [](const PyClient& c, double timeout) {
+            Client& client = c.get();
+            py::gil_scoped_release release;
+            return client.wait_for_server(millis(timeout));
+          },
+          py::arg("timeout"))
+      .def(
+          "submit",
+          [](const PyClient& c, const py::object& positions, const py::object& normals,
+             const std::string& name, const std::string& source, const py::object& goal_id,
+             const py::kwargs& options) {
+            Client& client = c.get();
+            PyGoal goal{c.client, nullptr, make_wire_goal(positions, normals, name, source, options)};
+            std::optional<dds::Uuid> id;
+            if (!goal_id.is_none()) id = dds::parse_uuid(py::str(goal_id));
+            client::Goal wire = *goal.goal;
+            {
+              py::gil_scoped_release release;
+              goal.handle = client.submit(std::move(wire), id);
+            }
+            return goal;
+          },
+          py::arg("positions"), py::arg("normals") = py::none(), py::arg("name") = "object",
+          py::arg("source") = "python", py::arg("goal_id") = py::none(),
+          R"(Publishes a goal. Options: method, seed, population, generations, crossover, mutation,
+selection, half_angle, cone_edges, metric, top_k, feedback_every, time_limit. normals=None asks
+the server to estimate them.)")
+      .def(
+          "attach",
+          [](const PyClient& c, const std::string& goal_id) {
+            return PyGoal{c.client, c.get().attach(dds::parse_uuid(goal_id)), std::nullopt};
+          },
+          py::arg("goal_id"))
+      .def(
+          "cancel_all",
+          [](const PyClient& c, double timeout) {
+            Client& client = c.get();
+            client::CancelOutcome outcome;
+            {
+              py::gil_scoped_release release;
+              outcome = client.cancel_all(millis(timeout));
+            }
+            return cancel_dict(outcome);
+          },
+          py::arg("timeout") = 5.0)
+      .def(
+          "close",
+          [](PyClient& c) {
+            std::shared_ptr<Client> last = std::move(c.client);
+            py::gil_scoped_release release;  // DDS threads may wait for the GIL in callbacks
+            last.reset();
+          },
+          "Deletes the DDS entities now (goal handles of this client then raise).");
+
+  py::class_<client::Observer>(m, "Observer", "Reads every goal event, status, feedback and result.")
+      .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
+             py::gil_scoped_release release;
+             return std::make_unique<client::Observer>(domain, action_name, profile);
+           }),
+           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName, py::arg("profile") = "")
+      .def_property_readonly("server_available", &client::Observer::server_available)
+      .def(
+          "next",
+          [](client::Observer& observer, double timeout) -> py::object {
+            std::optional<client::ObservedEvent> event;
+            {
+              py::gil_scoped_release release;
+              event = observer.next(millis(timeout));
+            }
+            if (!event) return py::none();
+            py::dict out;
+            std::visit(
+                [&](const auto& message) {
+                  using T = std::decay_t<decltype(message)>;
+                  if constexpr (std::is_same_v<T, client::ObservedEvent::GoalRequest>) {
+                    const auto& goal = message.goal();
+                    out["kind"] = "goal";
+                    out["goal_id"] = dds::to_string(message.goal_id().uuid());
+                    out["name"] = goal.target().name();
+                    out["source"] = goal.target().source();
+                    out["positions"] = to_array(goal.target().positions());
+                    out["normals"] = goal.target().normals().empty()
+                                         ? py::object(py::none())
+                                         : py::object(to_array(goal.target().normals()));
+                    py::dict search;
+                    search["method"] = goal.search().method();
+                    search["seed"] = goal.search().seed();
+                    search["population"] = goal.search().population();
+                    search["generations"] = goal.search().generations();
+                    search["crossover_probability"] = goal.search().crossover_probability();
+                    search["mutation_probability"] = goal.search().mutation_probability();
+                    search["selection"] = goal.search().selection();
+                    out["search"] = search;
+                    py::dict contact;
+                    contact["friction_half_angle_deg"] = goal.contact_model().friction_half_angle_deg();
+                    contact["cone_edges"] = goal.contact_model().cone_edges();
+                    contact["metric"] = goal.contact_model().metric();
+                    out["contact_model"] = contact;
+                    out["top_k"] = goal.search().top_k();
+                  } else if constexpr (std::is_same_v<T, client::ObservedEvent::Event>) {
+                    out["kind"] = "goal_event";
+                    out["goal_id"] = dds::to_string(message.goal_id().uuid());
+                    out["accepted"] = message.accepted();
+                    out["reason"] = message.reason();
+                  } else if constexpr (std::is_same_v<T, client::ObservedEvent::Status>) {
+                    out["kind"] = "status";
+                    py::list statuses;
+                    for (const auto& s : message.status_list()) {
+                      statuses.append(py::make_tuple(dds::to_string(s.goal_info().goal_id().uuid()),
+                                                     status_name(s.status())));
+                    }
+                    out["statuses"] = statuses;
+                  } else if constexpr (std::is_same_v<T, client::ObservedEvent::FeedbackMessage>) {
+                    out["kind"] = "feedback";
+                    out["goal_id"] = dds::to_string(message.goal_id().uuid());
+                    out["feedback"] = feedback_dict(message.feedback());
+                  } else {
+                    out["kind"] = "result";
+                    out["result"] = result_dict(message, nullptr);
+                    const auto& r = message.result();
+                    py::list generations;
+                    for (const auto& s : r.generations()) {
+                      py::dict g;
+                      g["generation"] = s.generation();
+                      g["evaluations"] = s.evaluations();
+                      g["best_epsilon"] = s.best_epsilon();
+                      g["mean_fitness"] = s.mean_fitness();
+                      g["unique_force_closure"] = s.unique_force_closure();
+                      g["best_grasp"] = py::make_tuple(s.best_grasp()[0], s.best_grasp()[1], s.best_grasp()[2], s.best_grasp()[3]);
+                      generations.append(g);
+                    }
+                    py::list grasps;
+                    for (const auto& g : r.grasps()) grasps.append(grasp_dict(g));
+                    out["generations"] = generations;
+                    out["grasps"] = grasps;
+                    out["evaluations"] = r.evaluations();
+                    out["unique_force_closure"] = r.unique_force_closure();
+                    out["elapsed_s"] = r.elapsed_s();
+                  }
+                },
+                event->message);
+            return out;
+          },
+          py::arg("timeout"), "The next event dict (kind: goal_event, status, feedback, result) or None.");
+}
+
+}  // namespace graspga::python

@@ -1,0 +1,15 @@
+// graspga._native: the C++ core, point-set sources and DDS client for Python.
+
+#include <pybind11/stl.h>
+
+#include "bindings.h"
+#include "graspga_client.h"
+
+PYBIND11_MODULE(_native, m) {
+  m.doc() = "graspga's C++ core, point-set sources and DDS client (use the graspga package).";
+  namespace py = pybind11;
+  py::register_exception<graspga::client::ServerLost>(m, "ServerLost", PyExc_ConnectionError);
+  graspga::python::bind_objects(m);
+  graspga::python::bind_core(m);
+  graspga::python::bind_client(m);
+}

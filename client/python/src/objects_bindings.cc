@@ -1,0 +1,63 @@
+// Point-set sources: built-in objects, mesh and point files, normal estimation, PLY export.
+
+#include "bindings.h"
+#include "io/normal_estimation.h"
+#include "io/object_source.h"
+#include "io/point_file.h"
+#include "numpy_eigen.h"
+
+namespace graspga::python {
+
+void bind_objects(py::module_& m) {
+  m.def("builtin_objects", &builtin_object_names, "Names of the built-in objects.");
+
+  m.def(
+      "load_object",
+      [](const std::string& name_or_path, long points, std::uint64_t seed) {
+        Random rng(derive_seed(seed, kSamplingStream));
+        LoadedObject object;
+        {
+          py::gil_scoped_release release;
+          object = load_object(name_or_path, points, rng);
+        }
+        py::dict out;
+        out["name"] = object.name;
+        out["source"] = object.source;
+        out["normals_origin"] = object.normals_origin;
+        out["positions"] = to_array(object.points.positions);
+        out["normals"] = to_array(object.points.normals);
+        return out;
+      },
+      py::arg("name_or_path"), py::arg("points") = 1200, py::arg("seed") = 1,
+      R"(Loads a built-in object (duck, ellipsoid42, torus), a mesh file (sampled with `points`
+points, area-weighted, inward normals) or a point file (PLY or text x y z [nx ny nz]; missing
+normals are estimated). The sampling is seeded exactly as graspga-offline's --seed.
+Returns a dict: name, source, normals_origin, positions (N, 3), normals (N, 3).
+Raises ValueError naming the problem.)");
+
+  m.def(
+      "estimate_normals",
+      [](const py::object& positions, int neighbors) {
+        const Eigen::Matrix3Xd p = to_matrix(positions, "positions");
+        Eigen::Matrix3Xd normals;
+        {
+          py::gil_scoped_release release;
+          normals = estimate_inward_normals(p, neighbors);
+        }
+        return to_array(normals);
+      },
+      py::arg("positions"), py::arg("neighbors") = 18,
+      "Unit inward normals (N, 3) of a bare point cloud (CGAL jet estimation + MST orientation).");
+
+  m.def(
+      "write_ply",
+      [](const std::string& path, const py::object& positions, const py::object& normals) {
+        PointSet set{to_matrix(positions, "positions"), to_matrix(normals, "normals")};
+        validate_point_set(set);
+        write_ply(path, set);
+      },
+      py::arg("path"), py::arg("positions"), py::arg("normals"),
+      "Writes points and inward normals as binary PLY (x y z nx ny nz, float64).");
+}
+
+}  // namespace graspga::python

@@ -1,0 +1,102 @@
+"""A stand-in for `graspga plan` / `graspga ping` that needs no DDS server, for tests of
+`graspga serve`'s POST /api/runs and cancel.
+
+`plan` takes the real command line, runs graspga-offline for a real record, then records it with
+Recorder as the real CLI would: the run row and points first, one generation every
+FAKE_PLAN_DELAY seconds (default 0.05), then the result. SIGINT cancels: the run is recorded as
+canceled with the generations so far, exit status 5.
+
+Environment knobs: FAKE_PLAN_DELAY; FAKE_PLAN_EXIT=N makes `plan` fail at once with status N;
+FAKE_PING_EXIT=N is `ping`'s exit status (default 0, available); FAKE_PLAN_ARGV_LOG=FILE appends
+each command line as a JSON line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+
+from graspga.recorder import Recorder  # graspga from PYTHONPATH, as the server passes it
+from offline_runs import offline_run  # beside this script
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog="fake_plan")
+    commands = parser.add_subparsers(dest="command", required=True)
+    plan = commands.add_parser("plan")
+    plan.add_argument("object")
+    plan.add_argument("--db", required=True)
+    plan.add_argument("--goal-id", required=True)
+    plan.add_argument("--points", type=int, default=1200)
+    plan.add_argument("--method", default="ga")
+    plan.add_argument("--population", type=int, default=100)
+    plan.add_argument("--generations", type=int, default=100)
+    plan.add_argument("--seed", type=int, default=1)
+    plan.add_argument("--half-angle", type=float, default=10.0)
+    plan.add_argument("--cone-edges", type=int, default=8)
+    plan.add_argument("--metric", default="l1")
+    plan.add_argument("--domain", type=int, default=0)
+    plan.add_argument("--action-name", default="graspga/plan_grasps")
+    plan.add_argument("--quiet", action="store_true")
+    ping = commands.add_parser("ping")
+    ping.add_argument("--domain", type=int, default=0)
+    ping.add_argument("--action-name", default="graspga/plan_grasps")
+    ping.add_argument("--server-timeout", type=float, default=1.0)
+    return parser.parse_args(argv)
+
+
+def plan(args: argparse.Namespace) -> int:
+    canceled = False
+
+    def on_sigint(*_: object) -> None:
+        nonlocal canceled
+        canceled = True
+
+    signal.signal(signal.SIGINT, on_sigint)
+    if "FAKE_PLAN_EXIT" in os.environ:
+        print("fake_plan: no grasp-planning server answered", file=sys.stderr)
+        return int(os.environ["FAKE_PLAN_EXIT"])
+    delay = float(os.environ.get("FAKE_PLAN_DELAY", "0.05"))
+    record, positions, normals = offline_run(
+        args.object, points=args.points, method=args.method, population=args.population,
+        generations=args.generations, seed=args.seed, half_angle=args.half_angle,
+        cone_edges=args.cone_edges, metric=args.metric)
+    with Recorder(args.db) as recorder:
+        run_id = recorder.start_run(goal_id=args.goal_id, origin="plan",
+                                    object_name=record["object"]["name"],
+                                    object_source=record["object"]["source"], positions=positions,
+                                    normals=normals, search=record["search"],
+                                    contact_model=record["contact_model"],
+                                    top_k=len(record["grasps"]))
+        done = []
+        for generation in record["generations"]:
+            if canceled:
+                break
+            recorder.add_generation(run_id, generation)
+            done.append(generation)
+            time.sleep(delay)
+        if canceled:
+            partial = dict(record, generations=done, grasps=[], stopped=True)
+            recorder.finish_run(run_id, "canceled", "canceled by SIGINT", partial)
+            return 5
+        recorder.finish_run(run_id, "succeeded", "", record)
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    args = parse(argv)
+    log = os.environ.get("FAKE_PLAN_ARGV_LOG")
+    if log:
+        with open(log, "a") as out:
+            out.write(json.dumps(argv) + "\n")
+    if args.command == "ping":
+        return int(os.environ.get("FAKE_PING_EXIT", "0"))
+    return plan(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,202 @@
+"""The graspga CLI against a real graspga-server process and a real SQLite file."""
+
+from __future__ import annotations
+
+import json
+import signal
+import sqlite3
+import subprocess
+import threading
+
+import pytest
+
+import graspga
+from conftest import cli_command, run_cli, wait_until
+
+SMALL = ["--points", "300", "--population", "20", "--generations", "6", "--seed", "3"]
+
+
+def generations_recorded(db, run_id=1) -> int:
+    if not db.exists():
+        return 0
+    with sqlite3.connect(db) as connection:
+        try:
+            return connection.execute("SELECT COUNT(*) FROM generations WHERE run_id = ?", (run_id,)).fetchone()[0]
+        except sqlite3.OperationalError:
+            return 0
+
+
+def test_plan_records_the_run_and_export_matches_the_json(server, db, tmp_path):
+    out = tmp_path / "run.json"
+    result = run_cli("plan", "torus", *SMALL, "--domain", str(server.domain), "--db", str(db), "--json", str(out))
+    assert result.returncode == 0, result.stderr
+    assert "run 1 succeeded" in result.stdout
+    record = json.loads(out.read_text())
+    assert record["schema"] == "graspga.run/1"
+    assert len(record["generations"]) == 7
+    exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
+    assert exported["grasps"] == record["grasps"]
+    assert [g["best_epsilon"] for g in exported["generations"]] == [g["best_epsilon"] for g in record["generations"]]
+    listing = run_cli("runs", "--db", str(db)).stdout
+    assert "torus" in listing and "succeeded" in listing
+    csv = run_cli("export", "1", "--format", "csv", "--db", str(db)).stdout.splitlines()
+    assert csv[0].startswith("rank,i,j,k,l,epsilon")
+    assert len(csv) == 1 + len(record["grasps"])
+    assert "unique force-closure grasps" in run_cli("show", "1", "--db", str(db)).stdout
+    assert run_cli("delete", "1", "--db", str(db)).returncode == 0
+    missing = run_cli("show", "1", "--db", str(db))
+    assert missing.returncode == 1 and "no run '1'" in missing.stderr or "no run 1" in missing.stderr
+
+
+def test_plan_matches_an_offline_run_with_the_same_seed(server, db):
+    run = run_cli("plan", "ellipsoid42", *SMALL, "--domain", str(server.domain), "--db", str(db), "--json", "-", "-q")
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout[run.stdout.index("{"):])
+    duck = graspga.load_object("ellipsoid42", 300, seed=3)
+    offline = graspga.plan_offline(duck.positions, duck.normals, name="ellipsoid42", seed=3, population=20,
+                                   generations=6)
+    assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
+    assert [g["epsilon"] for g in record["grasps"]] == [g["epsilon"] for g in offline.grasps]
+
+
+def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
+    process = subprocess.Popen([*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000",
+                                "--population", "20", "--domain", str(server.domain), "--db", str(db)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert wait_until(lambda: generations_recorded(db) >= 2)
+    process.send_signal(signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=30)
+    assert process.returncode == 5, stderr
+    assert "canceling the goal" in stderr
+    with graspga.Recorder(db) as recorder:
+        run = recorder.get_run(1)
+        assert run["status"] == "canceled"
+        assert "canceled after" in run["message"]
+        assert len(recorder.generations(1)) >= 2
+
+
+def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, db):
+    process = subprocess.Popen([*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000",
+                                "--population", "20", "--domain", str(server.domain), "--db", str(db)],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    assert wait_until(lambda: generations_recorded(db) >= 3)
+    process.kill()
+    process.wait()
+    listing = run_cli("runs", "--db", str(db)).stdout
+    assert "interrupted" in listing
+    with graspga.Recorder(db) as recorder:
+        assert recorder.get_run(1)["status"] == "interrupted"
+        assert len(recorder.generations(1)) >= 3
+
+
+def test_two_concurrent_plans_record_into_one_database(server, db):
+    processes = [subprocess.Popen([*cli_command(), "plan", name, *SMALL, "--domain", str(server.domain),
+                                   "--db", str(db), "-q"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                 for name in ("torus", "ellipsoid42")]
+    for process in processes:
+        process.communicate(timeout=120)
+        assert process.returncode == 0
+    with graspga.Recorder(db) as recorder:
+        runs = recorder.list_runs()
+        assert sorted(r["object_name"] for r in runs) == ["ellipsoid42", "torus"]
+        assert all(r["status"] == "succeeded" and len(recorder.generations(r["id"])) == 7 for r in runs)
+
+
+@pytest.mark.parametrize("args, code, message", [
+    (["plan", "teapot"], 1, "unknown object 'teapot'"),
+    (["plan", "/nonexistent/part.stl"], 1, "/nonexistent/part.stl"),
+    (["plan", "duck", "--population", "1"], 2, "--population: 1 is outside [2, 1000000]"),
+    (["plan", "duck", "--half-angle", "90"], 2, "--half-angle: 90 is outside (0, 90)"),
+    (["plan", "duck", "--metric", "l2"], 2, "invalid choice: 'l2'"),
+    (["plan", "duck", "--domain", "999"], 2, "--domain: 999 is outside [0, 232]"),
+    (["show", "42"], 1, "no run 42"),
+])
+def test_bad_inputs_give_their_message_and_exit_code(db, args, code, message):
+    result = run_cli(*args, "--db", str(db)) if args[0] != "plan" else run_cli(*args, "--db", str(db), "--server-timeout", "1")
+    assert result.returncode == code, result.stderr
+    assert message in result.stderr
+
+
+def test_bad_point_file_names_the_problem(db, tmp_path):
+    bad = tmp_path / "scan.xyz"
+    bad.write_text("0 0 0\n1 0\n")
+    result = run_cli("plan", str(bad), "--db", str(db), "--server-timeout", "1")
+    assert result.returncode == 1
+    assert "line 2" in result.stderr
+
+
+def test_no_server_is_a_clear_message_and_exit_code(domain, db):
+    result = run_cli("plan", "torus", "--points", "100", "--domain", str(domain), "--db", str(db),
+                     "--server-timeout", "1")
+    assert result.returncode == 3
+    assert f"no graspga server for action 'graspga/plan_grasps' on domain {domain} within 1 s" in result.stderr
+    assert run_cli("ping", "--domain", str(domain), "--server-timeout", "0.5").returncode == 3
+
+
+def test_rejected_goal_is_recorded_and_exits_four(domain, db):
+    from conftest import Server
+
+    server = Server(domain, "--max-points", "100")
+    try:
+        result = run_cli("plan", "torus", "--points", "300", "--domain", str(domain), "--db", str(db))
+        assert result.returncode == 4
+        assert "goal rejected: object 'torus': has 300 points, more than the server's limit of 100" in result.stderr
+        with graspga.Recorder(db) as recorder:
+            assert recorder.get_run(1)["status"] == "rejected"
+    finally:
+        server.stop()
+
+
+def test_monitor_records_goals_submitted_by_others(server, tmp_path):
+    monitor_db = tmp_path / "monitor.sqlite"
+    monitor = subprocess.Popen([*cli_command(), "monitor", "--domain", str(server.domain), "--db", str(monitor_db),
+                                "--duration", "20"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        # The goal topic is volatile: let the monitor match before submitting.
+        with graspga.Client(server.domain) as client:
+            client.require_server(10)
+            wait_until(lambda: False, timeout=1.5)
+            duck = graspga.load_object("torus", 300, seed=4)
+            run = client.plan(duck.positions, duck.normals, name="torus", seed=4, population=20, generations=5)
+        assert run.status == "succeeded"
+
+        def recorded():
+            try:
+                with graspga.Recorder(monitor_db) as r:
+                    return any(x["status"] == "succeeded" for x in r.list_runs())
+            except graspga.RecorderError:
+                return False
+        assert wait_until(recorded, timeout=15)
+        with graspga.Recorder(monitor_db) as recorder:
+            row = recorder.list_runs()[0]
+            assert row["origin"] == "monitor" and row["object_name"] == "torus"
+            assert [g["indices"] for g in recorder.grasps(row["id"])] == [list(g["indices"]) for g in run.grasps]
+            assert len(recorder.generations(row["id"])) == 6
+    finally:
+        monitor.send_signal(signal.SIGINT)
+        monitor.communicate(timeout=15)
+
+
+def test_a_planned_run_is_served_with_the_grasps_export_gives(server, db, tmp_path):
+    from graspga.server.http import make_server
+    import urllib.request
+
+    assert run_cli("plan", "torus", *SMALL, "--domain", str(server.domain), "--db", str(db), "-q").returncode == 0
+    exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
+    web = tmp_path / "web"
+    web.mkdir()
+    (web / "index.html").write_text("<html></html>")
+    httpd, url = make_server(db, port=0, web_root=web, domain=server.domain)
+    thread = threading.Thread(target=httpd.serve_forever, daemon=True)
+    thread.start()
+    try:
+        with urllib.request.urlopen(f"{url.rstrip('/')}/api/runs/1", timeout=10) as response:
+            served = json.load(response)
+        with urllib.request.urlopen(f"{url.rstrip('/')}/api/runs/1/points", timeout=10) as response:
+            points = json.load(response)
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+    assert served["grasps"] == exported["grasps"]
+    assert served["generations"] == exported["generations"]
+    assert points["count"] == 300 and len(points["positions"]) == 900

@@ -1,0 +1,456 @@
+"""`graspga serve`: the JSON API over real recorded runs, static files, server-sent events, and
+starting / canceling runs through a fake `graspga plan` (tests/fake_plan.py)."""
+
+from __future__ import annotations
+
+import http.client
+import json
+import os
+import sys
+import threading
+import time
+from pathlib import Path
+from urllib.parse import urlsplit
+
+import pytest
+
+from graspga.recorder import Recorder, import_record
+from graspga.server.http import make_server
+from offline_runs import offline_run
+
+HERE = Path(__file__).resolve().parent
+FAKE_PLAN = [sys.executable, str(HERE / "fake_plan.py")]
+SECRET = "graspga-test-secret"
+TIMEOUT_S = 20.0
+
+
+# -- fixtures -------------------------------------------------------------------------------
+@pytest.fixture(scope="session")
+def offline():
+    """Two real runs on the same duck: GA and random search."""
+    return {method: offline_run("duck", method=method) for method in ("ga", "random")}
+
+
+@pytest.fixture()
+def db(tmp_path, offline):
+    path = tmp_path / "runs.sqlite"
+    with Recorder(path) as recorder:
+        ids = {method: import_record(recorder, record, positions, normals)
+               for method, (record, positions, normals) in offline.items()}
+    return path, ids
+
+
+@pytest.fixture()
+def web_root(tmp_path):
+    """A viewer root with a sibling secret, and symlinks that lead out of it."""
+    top = tmp_path / "site"
+    root = top / "dist"
+    (root / "assets").mkdir(parents=True)
+    (root / "index.html").write_text("<!doctype html><title>graspga</title>")
+    (root / "main.js").write_text("export const x = 1;\n")
+    (root / "assets" / "style.css").write_text("body {}\n")
+    (top / "secret.txt").write_text(SECRET)
+    (root / "leak.txt").symlink_to(top / "secret.txt")
+    (root / "up").symlink_to(top)
+    (root / "same.js").symlink_to(root / "main.js")
+    return root
+
+
+@pytest.fixture()
+def serve(db, web_root, monkeypatch, tmp_path):
+    """Starts servers on free ports; stops them and every run they started at the end."""
+    monkeypatch.setenv("FAKE_PLAN_ARGV_LOG", str(tmp_path / "argv.jsonl"))
+    started = []
+
+    def start(**options):
+        options.setdefault("plan_command", FAKE_PLAN)
+        httpd, url = make_server(db[0], port=0, web_root=web_root, **options)
+        thread = threading.Thread(target=httpd.serve_forever, args=(0.05,), daemon=True)
+        thread.start()
+        started.append((httpd, thread))
+        return Api(url)
+
+    yield start
+    for httpd, thread in started:
+        httpd.shutdown()
+        httpd.server_close()
+        thread.join(5)
+
+
+class Api:
+    """Raw HTTP: http.client sends the path exactly as given (no normalisation of `..`)."""
+
+    def __init__(self, url: str):
+        self.url = url
+        self.host, self.port = urlsplit(url).hostname, urlsplit(url).port
+
+    def request(self, method, path, body=None, headers=None):
+        connection = http.client.HTTPConnection(self.host, self.port, timeout=TIMEOUT_S)
+        try:
+            if isinstance(body, (dict, list)):
+                body = json.dumps(body)
+                headers = {"Content-Type": "application/json", **(headers or {})}
+            connection.request(method, path, body=body, headers=headers or {})
+            response = connection.getresponse()
+            return response.status, response.getheader("Content-Type", ""), response.read()
+        finally:
+            connection.close()
+
+    def json(self, method, path, body=None, headers=None):
+        status, content_type, data = self.request(method, path, body, headers)
+        assert content_type.startswith("application/json"), (status, content_type, data)
+        return status, json.loads(data)
+
+    def get(self, path):
+        status, data = self.json("GET", path)
+        assert status == 200, (path, status, data)
+        return data
+
+    def events(self, path):
+        """(name, data, arrival time) of every server-sent event until the server ends the
+        stream."""
+        connection = http.client.HTTPConnection(self.host, self.port, timeout=TIMEOUT_S)
+        try:
+            connection.request("GET", path)
+            response = connection.getresponse()
+            assert response.status == 200
+            assert response.getheader("Content-Type").startswith("text/event-stream")
+            events, fields = [], {}
+            for raw in response:
+                line = raw.decode().rstrip("\n")
+                if not line:
+                    if "event" in fields:
+                        events.append((fields["event"], json.loads(fields["data"]), time.monotonic()))
+                    fields = {}
+                elif not line.startswith(":"):
+                    key, _, value = line.partition(": ")
+                    fields[key] = value
+            return events
+        finally:
+            connection.close()
+
+
+def wait_for(predicate, what, timeout=TIMEOUT_S):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.05)
+    raise AssertionError(f"timed out waiting for {what}")
+
+
+def run_with_goal(api, goal_id):
+    return next((row for row in api.get("/api/runs") if row["goal_id"] == goal_id), None)
+
+
+def argv_log(tmp_path):
+    log = tmp_path / "argv.jsonl"
+    return [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
+
+
+# -- reading runs ------------------------------------------------------------------------------
+def test_list_runs_is_the_recorders(serve, db):
+    api = serve()
+    with Recorder(db[0]) as recorder:
+        assert api.get("/api/runs") == json.loads(json.dumps(recorder.list_runs()))
+    assert [row["id"] for row in api.get("/api/runs")] == sorted(db[1].values(), reverse=True)
+
+
+def test_run_record_has_the_recorded_grasps(serve, db, offline):
+    api = serve()
+    for method, run_id in db[1].items():
+        record = api.get(f"/api/runs/{run_id}")
+        with Recorder(db[0]) as recorder:
+            assert record == json.loads(json.dumps(recorder.run_record(run_id)))
+        original = offline[method][0]
+        assert record["schema"] == "graspga.run/1"
+        assert (record["id"], record["status"]) == (run_id, "succeeded")
+        assert record["search"]["method"] == method
+        assert record["grasps"] == original["grasps"] and record["grasps"]
+        assert record["generations"] == original["generations"]
+        assert record["contact_model"]["friction_half_angle_deg"] == 10.0
+
+
+def test_points_are_the_sampled_points(serve, db, offline):
+    api = serve()
+    _, positions, normals = offline["ga"]
+    points = api.get(f"/api/runs/{db[1]['ga']}/points")
+    assert points["count"] == len(positions) == 300
+    assert points["positions"] == [c for p in positions for c in p]
+    assert points["normals"] == [c for n in normals for c in n]
+
+
+def test_points_without_normals_are_null(serve, db, offline):
+    record, positions, _ = offline["ga"]
+    with Recorder(db[0]) as recorder:
+        run_id = import_record(recorder, record, positions, None)
+    assert serve().get(f"/api/runs/{run_id}/points")["normals"] is None
+
+
+@pytest.mark.parametrize("path", ["/api/runs/7", "/api/runs/7/points", "/api/runs/7/events",
+                                  "/api/runs/7/cancel"])
+def test_unknown_run_is_404(serve, path):
+    method = "POST" if path.endswith("cancel") else "GET"
+    assert serve().json(method, path) == (404, {"error": "no run 7"})
+
+
+@pytest.mark.parametrize("method, path, status", [
+    ("GET", "/api/runs/abc", 404), ("GET", "/api/nothing", 404), ("GET", "/api", 404),
+    ("DELETE", "/api/runs", 501), ("POST", "/api/server", 405), ("GET", "/api/runs/1/cancel", 405),
+    ("POST", "/index.html", 405), ("GET", "/api/goals/00000000-0000-0000-0000-000000000000", 404)])
+def test_other_routes_are_refused(serve, method, path, status):
+    code, _, body = serve().request(method, path)
+    assert code == status
+    if status != 501:  # http.server answers unknown methods itself, in HTML
+        assert "error" in json.loads(body)
+
+
+def test_foreign_host_names_are_refused(serve):
+    """DNS rebinding: a page at evil.example resolving to 127.0.0.1 must not read the runs."""
+    api = serve()
+    assert api.json("GET", "/api/runs", headers={"Host": "evil.example:8000"})[0] == 403
+    assert api.json("GET", "/api/runs", headers={"Host": f"localhost:{api.port}"})[0] == 200
+
+
+# -- static files ------------------------------------------------------------------------------
+@pytest.mark.parametrize("path, content_type, text", [
+    ("/", "text/html", "<!doctype html>"), ("/index.html", "text/html", "<title>"),
+    ("/main.js", "text/javascript", "export"), ("/assets/style.css", "text/css", "body"),
+    ("/same.js?v=1", "text/javascript", "export"), ("/assets/", "application/json", "no file")])
+def test_static_files_come_from_the_web_root(serve, path, content_type, text):
+    _, got_type, body = serve().request("GET", path)
+    assert got_type.startswith(content_type)
+    assert text in body.decode()
+
+
+@pytest.mark.parametrize("path, status", [
+    ("/../secret.txt", 403), ("/%2e%2e/secret.txt", 403), ("/%2E%2E%2Fsecret.txt", 403),
+    ("/..%2fsecret.txt", 403), ("/assets/../../secret.txt", 403), ("/assets/%2e%2e/%2e%2e/secret.txt", 403),
+    ("/%2e%2e%5csecret.txt", 403), ("/..\\secret.txt", 403), ("//etc/passwd", 404),
+    ("/%2f%2e%2e/secret.txt", 403), ("/%2fetc%2fpasswd", 403), ("/%00", 403),
+    ("/leak.txt", 403), ("/up/secret.txt", 403),
+    ("/%252e%252e/secret.txt", 404), ("/etc/passwd", 404), ("/%ff", 400),
+    ("http://127.0.0.1/../secret.txt", 403), ("secret.txt", 400)])
+def test_paths_outside_the_web_root_are_refused(serve, path, status):
+    code, content_type, body = serve().request("GET", path)
+    assert code == status, body
+    assert content_type.startswith("application/json")
+    assert SECRET not in body.decode(errors="replace") and "root:" not in body.decode(errors="replace")
+
+
+def test_unbuilt_viewer_says_how_to_build_it(db, tmp_path):
+    httpd, url = make_server(db[0], port=0, web_root=tmp_path / "missing")
+    thread = threading.Thread(target=httpd.serve_forever, args=(0.05,), daemon=True)
+    thread.start()
+    try:
+        status, body = Api(url).json("GET", "/")
+        assert status == 404 and "npm run build" in body["error"]
+    finally:
+        httpd.shutdown()
+        httpd.server_close()
+
+
+# -- server-sent events ------------------------------------------------------------------------
+def test_events_stream_a_run_being_written_and_end_with_it(serve, db, offline):
+    record, positions, normals = offline["ga"]
+    with Recorder(db[0]) as recorder:
+        run_id = recorder.start_run(goal_id="live", origin="plan", object_name="duck",
+                                    object_source="builtin:duck", positions=positions,
+                                    normals=normals, search=record["search"],
+                                    contact_model=record["contact_model"], top_k=20)
+    writing = threading.Event()
+
+    def write():
+        with Recorder(db[0]) as recorder:
+            writing.set()
+            for generation in record["generations"][:4]:
+                time.sleep(0.15)
+                recorder.add_generation(run_id, generation)
+            time.sleep(0.15)
+            recorder.finish_run(run_id, "succeeded", "", record)  # adds generations 4 and 5
+
+    writer = threading.Thread(target=write)
+    writer.start()
+    writing.wait()
+    start = time.monotonic()
+    events = serve().events(f"/api/runs/{run_id}/events")
+    writer.join()
+    end = time.monotonic()
+    assert end - start < 5
+    generations = [data for name, data, _ in events if name == "generation"]
+    statuses = [data["status"] for name, data, _ in events if name == "status"]
+    assert generations == record["generations"]
+    assert statuses[0] == "running" and statuses[-1] == "succeeded"
+    assert events[-1][0] == "status"
+    # Live: generation 0 arrived as it was written, not at the end of the run.
+    first = next(t for name, _, t in events if name == "generation")
+    assert end - first > 0.3
+
+
+def test_events_of_a_finished_run_replay_it_and_end(serve, db, offline):
+    events = serve().events(f"/api/runs/{db[1]['random']}/events")
+    assert [d for name, d, _ in events if name == "generation"] == offline["random"][0]["generations"]
+    assert [(name, d["status"]) for name, d, _ in events if name == "status"] == [("status", "succeeded")]
+    assert events[-1][0] == "status"
+
+
+def test_events_resume_after_last_event_id(serve, db):
+    api = serve()
+    connection = http.client.HTTPConnection(api.host, api.port, timeout=TIMEOUT_S)
+    connection.request("GET", f"/api/runs/{db[1]['ga']}/events", headers={"Last-Event-ID": "3"})
+    text = connection.getresponse().read().decode()
+    connection.close()
+    assert "id: 3\n" not in text and "id: 4\n" in text and "id: 5\n" in text
+
+
+# -- starting and canceling runs -----------------------------------------------------------------
+GOOD = {"object": "duck", "method": "ga", "points": 300, "population": 20, "generations": 5,
+        "seed": 1, "half_angle": 10.0, "cone_edges": 8, "metric": "l1"}
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"object": "cube"}, "object"), ({"object": None}, "object"), ({"method": "annealing"}, "method"),
+    ({"points": "many"}, "points"), ({"points": 3}, "points"), ({"points": True}, "points"),
+    ({"population": 1}, "population"), ({"generations": 0}, "generations"),
+    ({"generations": 2.5}, "generations"), ({"seed": -1}, "seed"), ({"half_angle": 90}, "half_angle"),
+    ({"half_angle": 0}, "half_angle"), ({"half_angle": "10"}, "half_angle"),
+    ({"cone_edges": 2}, "cone_edges"), ({"cone_edges": 65}, "cone_edges"),
+    ({"metric": "l2"}, "metric"), ({"colour": "red"}, "colour")])
+def test_start_validates_every_field(serve, change, field, tmp_path):
+    body = {**GOOD, **change}
+    if change.get("object", "") is None:
+        del body["object"]
+    status, answer = serve().json("POST", "/api/runs", body)
+    assert status == 400
+    assert answer["field"] == field and answer["error"].startswith(field + ":")
+    assert argv_log(tmp_path) == []  # nothing was started
+
+
+@pytest.mark.parametrize("body, headers, status", [
+    ("[1, 2]", {"Content-Type": "application/json"}, 400),
+    ("{not json", {"Content-Type": "application/json"}, 400),
+    (json.dumps(GOOD), {"Content-Type": "text/plain"}, 415),
+    (json.dumps(GOOD), {"Content-Type": "application/json", "Origin": "http://evil.example"}, 403)])
+def test_start_refuses_bad_requests(serve, body, headers, status, tmp_path):
+    assert serve().json("POST", "/api/runs", body, headers)[0] == status
+    assert argv_log(tmp_path) == []
+
+
+def test_start_runs_the_plan_command_and_the_run_completes(serve, db, offline, tmp_path):
+    api = serve(domain=7, action_name="test/plan")
+    status, answer = api.json("POST", "/api/runs", {"object": "duck", "method": "random",
+                                                    "points": 300, "population": 20,
+                                                    "generations": 5})
+    assert status == 202
+    goal_id = answer["goal_id"]
+    row = wait_for(lambda: (r := run_with_goal(api, goal_id)) and r["status"] != "running" and r,
+                   "the started run to finish")
+    assert row["status"] == "succeeded" and row["origin"] == "plan"
+    record = api.get(f"/api/runs/{row['id']}")
+    assert record["grasps"] == offline["random"][0]["grasps"]  # same parameters, same seed
+    assert argv_log(tmp_path) == [[
+        "plan", "duck", "--db", str(db[0].resolve()), "--goal-id", goal_id, "--method", "random",
+        "--points", "300", "--population", "20", "--generations", "5", "--seed", "1",
+        "--half-angle", "10.0", "--cone-edges", "8", "--metric", "l1", "--domain", "7",
+        "--action-name", "test/plan", "--quiet"]]
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
+                    "the planner to exit")
+    assert (goal["returncode"], goal["run_id"]) == (0, row["id"])
+
+
+def test_cancel_interrupts_the_run_started_here(serve, monkeypatch):
+    monkeypatch.setenv("FAKE_PLAN_DELAY", "0.3")
+    api = serve()
+    goal_id = api.json("POST", "/api/runs", {**GOOD, "generations": 30})[1]["goal_id"]
+    row = wait_for(lambda: run_with_goal(api, goal_id), "the run row")
+    wait_for(lambda: api.get(f"/api/runs/{row['id']}")["generations"], "a generation")
+    assert api.json("POST", f"/api/runs/{row['id']}/cancel") == (
+        202, {"run_id": row["id"], "goal_id": goal_id})
+    final = wait_for(lambda: (r := api.get(f"/api/runs/{row['id']}"))["status"] != "running" and r,
+                     "the cancel to be recorded", timeout=5)
+    assert final["status"] == "canceled" and final["stopped"]
+    assert 0 < len(final["generations"]) < 31
+    status, answer = api.json("POST", f"/api/runs/{row['id']}/cancel")
+    assert status == 409 and "not running" in answer["error"]
+
+
+def test_cancel_of_a_run_not_started_here_is_409(serve, db, offline):
+    record, positions, normals = offline["ga"]
+    with Recorder(db[0]) as recorder:  # running, recorded by this (live) process
+        run_id = recorder.start_run(goal_id="elsewhere", origin="plan", object_name="duck",
+                                    object_source="", positions=positions, normals=normals,
+                                    search=record["search"], contact_model=record["contact_model"],
+                                    top_k=20)
+    api = serve()
+    status, answer = api.json("POST", f"/api/runs/{run_id}/cancel")
+    assert status == 409 and "not started by this server" in answer["error"]
+    status, answer = api.json("POST", f"/api/runs/{db[1]['ga']}/cancel")
+    assert status == 409 and "not running (succeeded)" in answer["error"]
+
+
+def test_shutdown_cancels_the_runs_it_started(db, web_root, monkeypatch):
+    monkeypatch.setenv("FAKE_PLAN_DELAY", "0.3")
+    httpd, url = make_server(db[0], port=0, web_root=web_root, plan_command=FAKE_PLAN)
+    thread = threading.Thread(target=httpd.serve_forever, args=(0.05,), daemon=True)
+    thread.start()
+    api = Api(url)
+    goal_id = api.json("POST", "/api/runs", {**GOOD, "generations": 30})[1]["goal_id"]
+    wait_for(lambda: run_with_goal(api, goal_id), "the run row")
+    httpd.shutdown()
+    httpd.server_close()
+    with Recorder(db[0]) as recorder:
+        row = next(r for r in recorder.list_runs() if r["goal_id"] == goal_id)
+    assert row["status"] == "canceled"
+
+
+def test_a_planner_that_fails_reports_it(serve, monkeypatch):
+    monkeypatch.setenv("FAKE_PLAN_EXIT", "3")
+    api = serve()
+    goal_id = api.json("POST", "/api/runs", GOOD)[1]["goal_id"]
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
+                    "the planner to exit")
+    assert goal["returncode"] == 3 and goal["run_id"] is None
+    assert "no grasp-planning server" in goal["stderr"]
+
+
+# -- /api/server ------------------------------------------------------------------------------
+@pytest.mark.parametrize("exit_code, available", [("0", True), ("3", False), ("1", False)])
+def test_server_availability_comes_from_ping(serve, monkeypatch, tmp_path, exit_code, available):
+    monkeypatch.setenv("FAKE_PING_EXIT", exit_code)
+    api = serve(domain=12, action_name="test/plan")
+    answer = api.get("/api/server")
+    assert answer["available"] is available
+    assert (answer["domain"], answer["action_name"]) == (12, "test/plan")
+    assert bool(answer["message"]) is not available
+    api.get("/api/server")  # cached: no second ping
+    assert argv_log(tmp_path) == [["ping", "--domain", "12", "--action-name", "test/plan",
+                                   "--server-timeout", "1"]]
+
+
+def test_real_cli_ping_without_a_service_says_unavailable(serve, domain):
+    """The real `graspga ping` (this interpreter's -m graspga) on a domain nobody serves
+    (`domain` and `server` are conftest.py's: a domain of its own, a real graspga-server)."""
+    api = serve(plan_command=None, domain=domain)
+    start = time.monotonic()
+    answer = api.get("/api/server")
+    assert answer["available"] is False and answer["message"], answer
+    assert time.monotonic() - start < 15, answer
+
+
+GRASPGA_SERVER = Path(os.environ.get("GRASPGA_BUILD_DIR", HERE.parents[2] / "build")) / "bin" / "graspga-server"
+
+
+@pytest.mark.skipif(not GRASPGA_SERVER.is_file(), reason="graspga-server is not built")
+def test_real_cli_plans_on_a_real_service(serve, server, offline):
+    """POST /api/runs through the real `graspga plan` against a real graspga-server."""
+    api = serve(plan_command=None, domain=server.domain)
+    assert wait_for(lambda: api.get("/api/server")["available"], "graspga ping to find it")
+    goal_id = api.json("POST", "/api/runs", {**GOOD, "method": "random"})[1]["goal_id"]
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
+                    "graspga plan to finish")
+    assert goal["returncode"] == 0, goal["stderr"]
+    record = api.get(f"/api/runs/{goal['run_id']}")
+    assert record["status"] == "succeeded"
+    assert [g["indices"] for g in record["grasps"]] == [
+        g["indices"] for g in offline["random"][0]["grasps"]]

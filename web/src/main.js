@@ -1,0 +1,629 @@
+// Wiring: page state, the URL (#run=3&compare=5), polling, the live stream and the controls.
+// Data shapes come from transforms.js, drawing from scene.js and chart.js.
+
+import { api, ApiError, followRun } from './api.js';
+import { drawChart } from './chart.js';
+import { GraspScene, webglAvailable } from './scene.js';
+import * as T from './transforms.js';
+
+const RUNS_POLL_MS = 2000;
+const SERVER_POLL_MS = 5000;
+const GOAL_POLL_MS = 500;
+const PLAY_STEP_MS = 350;
+const COLORS = { run: '#5aa9ff', compare: '#ff9f43' };
+const CHARTS = [
+  { id: 'chart-best', key: 'best' },
+  { id: 'chart-mean', key: 'mean' },
+  { id: 'chart-unique', key: 'unique', integer: true },
+];
+
+const $ = (selector) => document.querySelector(selector);
+const el = (tag, props = {}, ...children) => {
+  const node = Object.assign(document.createElement(tag), props);
+  node.append(...children);
+  return node;
+};
+
+const state = {
+  rows: [],
+  rowsLoaded: false,
+  runId: null,
+  record: null,
+  points: null,
+  compareId: null,
+  compareRecord: null,
+  view: null, // {kind: 'grasp', rank} | {kind: 'generation', generation}
+  follow: true, // the slider follows the newest generation
+  stopFollowing: null,
+  selection: 0, // bumps on every selection so late answers for an old one are dropped
+  server: null,
+  pendingGoal: null,
+  playTimer: null,
+};
+
+/** Scene state for tests and the curious (see web/README.md). */
+const debug = {
+  webgl: false, rendered: false, frames: 0, runId: null, status: null, live: false,
+  pointCount: 0, contactCount: 0, generation: null, view: null, grasp: null,
+  chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null,
+};
+window.__graspga = debug;
+
+const viewElement = $('#view');
+let scene = null;
+let sceneRunId = null;
+
+// -- 3D view ----------------------------------------------------------------------------------
+function setupScene() {
+  if (!webglAvailable()) {
+    showViewMessage('WebGL 2 is not available in this browser, so the 3D view is off.\n' +
+      'Runs, grasps and charts still work; enable hardware acceleration or use another browser ' +
+      'to see the point cloud.', 'error', true);
+    return;
+  }
+  try {
+    scene = new GraspScene(viewElement, ({ frame }) => {
+      debug.frames = frame;
+      if (state.record && sceneRunId === state.runId) {
+        debug.rendered = true;
+        viewElement.dataset.rendered = String(state.runId);
+      }
+    });
+    debug.webgl = true;
+  } catch (error) {
+    scene = null;
+    showViewMessage(`The 3D view could not start: ${error.message}`, 'error', true);
+  }
+}
+
+let stickyMessage = false;
+function showViewMessage(text, kind = '', sticky = false) {
+  if (stickyMessage && !sticky) return;
+  stickyMessage ||= sticky;
+  const box = $('#view-message');
+  box.textContent = text;
+  box.className = `view-message ${kind}`;
+  box.hidden = false;
+}
+function hideViewMessage() {
+  if (!stickyMessage) $('#view-message').hidden = true;
+}
+
+// -- run list ---------------------------------------------------------------------------------
+async function refreshRuns() {
+  let rows;
+  try {
+    rows = await api.runs();
+  } catch (error) {
+    $('#run-count').textContent = `(${error.message})`;
+    return;
+  }
+  const changed = !state.rowsLoaded || JSON.stringify(rows) !== JSON.stringify(state.rows);
+  state.rows = rows;
+  state.rowsLoaded = true;
+  if (changed) {
+    renderRunList();
+    renderCompareOptions();
+    refreshCompareIfChanged();
+  }
+  checkPendingGoal();
+  if (state.runId === null && !parseHash().run && rows.length) {
+    navigate({ run: rows[0].id, compare: state.compareId }, true);
+  } else if (state.runId === null) {
+    showViewMessage(rows.length ? 'Select a run from the list.'
+      : 'No runs yet: see the hint on the left to make some.');
+  }
+}
+
+function renderRunList() {
+  const filter = $('#run-filter').value;
+  const rows = T.filterRuns(state.rows, filter);
+  const body = $('#run-list tbody');
+  body.replaceChildren(...rows.map((row) => {
+    const run = T.runSummary(row);
+    const tr = el('tr', { className: [run.id === state.runId ? 'selected' : '',
+      run.id === state.compareId ? 'compared' : ''].join(' ').trim() },
+    el('td', { className: 'num', textContent: run.id }),
+    el('td', { textContent: run.object }),
+    el('td', { textContent: run.method }),
+    el('td', {}, el('span', { className: `status ${run.status}`, textContent: run.status })),
+    el('td', { className: 'num', textContent: T.formatEpsilon(run.bestEpsilon) }),
+    el('td', { className: 'num', textContent: run.uniqueForceClosure ?? '—' }),
+    el('td', { textContent: T.formatDate(run.created, { short: true }), title: T.formatDate(run.created) }));
+    tr.dataset.runId = String(run.id);
+    tr.addEventListener('click', () => navigate({ run: run.id, compare: state.compareId === run.id
+      ? null : state.compareId }));
+    return tr;
+  }));
+  $('#run-count').textContent = state.rows.length === rows.length ? `(${rows.length})`
+    : `(${rows.length} of ${state.rows.length})`;
+  $('#empty-hint').hidden = state.rows.length > 0;
+  $('#run-list').hidden = state.rows.length === 0;
+  debug.runCount = rows.length;
+}
+
+// -- URL -> selection ----------------------------------------------------------------------------
+const parseHash = () => T.parseHash(window.location.hash);
+
+function navigate(selection, replace = false) {
+  const hash = T.formatHash(selection);
+  if (hash === window.location.hash) return;
+  if (replace) {
+    window.history.replaceState(null, '', hash || window.location.pathname);
+    applyHash();
+  } else {
+    window.location.hash = hash; // -> hashchange -> applyHash
+  }
+}
+
+function applyHash() {
+  const { run, compare } = parseHash();
+  if (run !== state.runId) selectRun(run);
+  if (compare !== state.compareId) selectCompare(compare);
+}
+
+async function selectRun(id) {
+  const token = ++state.selection;
+  state.stopFollowing?.();
+  state.stopFollowing = null;
+  stopPlaying();
+  Object.assign(state, { runId: id, record: null, points: null, view: null, follow: true });
+  Object.assign(debug, { runId: id, rendered: false, live: false, status: null, pointCount: 0,
+    contactCount: 0, grasp: null, generation: null, view: null });
+  delete viewElement.dataset.rendered;
+  renderRunList();
+  if (id === null) {
+    renderRun();
+    return;
+  }
+  let record;
+  let points;
+  try {
+    [record, points] = await Promise.all([api.run(id), api.points(id)]);
+  } catch (error) {
+    if (token !== state.selection) return;
+    renderRun();
+    showViewMessage(error.message, 'error');
+    return;
+  }
+  if (token !== state.selection) return;
+  state.record = record;
+  state.points = T.pointArrays(points);
+  state.view = defaultView(record);
+  debug.pointCount = state.points.count;
+  hideViewMessage();
+  if (scene) {
+    scene.setCloud(state.points.positions, state.points.normals);
+    sceneRunId = id;
+  }
+  renderRun();
+  if (record.status === 'running') follow(id, token);
+}
+
+function defaultView(record) {
+  const last = record.generations.at(-1);
+  if (record.status !== 'running' && record.grasps.length) return { kind: 'grasp', rank: 0 };
+  return last ? { kind: 'generation', generation: last.generation } : null;
+}
+
+async function selectCompare(id) {
+  state.compareId = id;
+  state.compareRecord = null;
+  debug.compareRunId = id;
+  renderRunList();
+  renderCompareOptions();
+  if (id !== null) {
+    try {
+      const record = await api.run(id);
+      if (state.compareId === id) state.compareRecord = record;
+    } catch (error) {
+      setMessage(`compare: ${error.message}`, true);
+    }
+  }
+  renderCharts();
+}
+
+let compareRowText = '';
+function refreshCompareIfChanged() {
+  const row = state.rows.find((r) => r.id === state.compareId);
+  const text = JSON.stringify(row ?? null);
+  if (row && compareRowText && text !== compareRowText) selectCompare(state.compareId);
+  compareRowText = text;
+}
+
+// -- live ------------------------------------------------------------------------------------
+function follow(id, token) {
+  debug.live = true;
+  state.stopFollowing = followRun(id, {
+    onGeneration(generation) {
+      if (token !== state.selection) return;
+      state.record = T.withGeneration(state.record, generation);
+      if (state.follow) state.view = { kind: 'generation', generation: generation.generation };
+      renderProgress();
+    },
+    onStatus(row) {
+      if (token !== state.selection) return;
+      state.record = T.withRunRow(state.record, row);
+      state.rows = state.rows.map((r) => (r.id === row.id ? row : r));
+      renderRunList();
+      if (row.status === 'running') {
+        renderInfo();
+        return;
+      }
+      state.stopFollowing = null;
+      finishLive(id, token);
+    },
+  });
+}
+
+async function finishLive(id, token) {
+  let record;
+  try {
+    record = await api.run(id); // the result: grasps and any generation feedback missed
+  } catch (error) {
+    setMessage(error.message, true);
+    return;
+  }
+  if (token !== state.selection) return;
+  state.record = record;
+  if (state.follow) state.view = defaultView(record);
+  debug.live = false;
+  renderRun();
+  refreshRuns();
+}
+
+// -- rendering one run ----------------------------------------------------------------------------
+function renderRun() {
+  renderInfo();
+  renderGraspList();
+  renderProgress();
+  renderCompareOptions();
+}
+
+/** What changes with every generation: slider, charts, the shown grasp. */
+function renderProgress() {
+  renderSlider();
+  renderCharts();
+  renderGrasp();
+  renderInfo();
+  updateControls();
+}
+
+function currentGrasp() {
+  const { record, points, view } = state;
+  if (!record || !view) return null;
+  return view.kind === 'grasp' ? T.graspOfRank(record, view.rank)
+    : T.graspOfGeneration(record, points, view.generation);
+}
+
+function sliderGeneration() {
+  const generations = state.record?.generations ?? [];
+  if (state.view?.kind === 'generation') return state.view.generation;
+  return generations.at(-1)?.generation ?? null;
+}
+
+function renderGrasp() {
+  const grasp = currentGrasp();
+  const model = state.record?.contact_model ?? {};
+  if (scene && state.record) {
+    scene.setGrasp(grasp, { halfAngleDeg: model.friction_half_angle_deg, coneEdges: model.cone_edges });
+    debug.contactCount = scene.contactCount;
+  }
+  debug.grasp = grasp && { indices: grasp.indices, epsilon: grasp.epsilon, rank: grasp.rank,
+    generation: grasp.generation };
+  debug.view = state.view?.kind ?? null;
+  debug.generation = sliderGeneration();
+  renderCaption(grasp);
+  for (const item of document.querySelectorAll('#grasp-list li')) {
+    item.classList.toggle('selected', state.view?.kind === 'grasp' &&
+      Number(item.dataset.rank) === state.view.rank);
+  }
+}
+
+function renderCaption(grasp) {
+  const { record } = state;
+  const caption = $('#view-caption');
+  const legend = $('#view-legend');
+  $('#view-tools').hidden = !record || !scene;
+  if (!record) {
+    caption.replaceChildren();
+    legend.replaceChildren();
+    return;
+  }
+  const model = record.contact_model;
+  const halfAngle = model.friction_half_angle_deg;
+  const cones = Number.isInteger(model.cone_edges) ? `${model.cone_edges}-edge pyramids` : 'cones';
+  const what = !grasp ? 'no grasp yet'
+    : grasp.rank !== null ? `top grasp #${grasp.rank + 1}`
+      : `best of generation ${grasp.generation}`;
+  caption.replaceChildren(
+    el('div', { textContent: `#${record.id} ${record.object.name} · ${record.search.method} · ${record.status}` }),
+    el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
+    el('div', { className: 'sub', textContent: `μ = tan ${halfAngle}° = ` +
+      `${T.frictionCoefficient(halfAngle).toFixed(3)} · ${cones} · ${model.metric}` }));
+  legend.replaceChildren(...(grasp?.indices ?? []).map((index, i) => el('span', {},
+    el('span', { className: 'swatch', style: `background:${T.CONTACT_COLORS[i]}` }),
+    `point ${index}`)));
+}
+
+function renderInfo() {
+  const { record } = state;
+  const info = $('#run-info');
+  if (!record) {
+    info.replaceChildren(el('dt', { textContent: '—' }), el('dd', { textContent: 'select a run' }));
+    debug.status = null;
+    return;
+  }
+  const model = record.contact_model;
+  const search = record.search;
+  const entries = [
+    ['Object', `${record.object.name}${record.object.source ? ` (${record.object.source})` : ''}`],
+    ['Points', record.object.num_points],
+    ['Method', `${search.method} · seed ${search.seed ?? '—'}`],
+    ['Search', `${search.population ?? '—'} × ${search.generations ?? '—'} generations`],
+    ['Friction', `${model.friction_half_angle_deg}° (μ ${T.frictionCoefficient(model.friction_half_angle_deg).toFixed(3)}), ${model.cone_edges ?? '—'} edges`],
+    ['Metric', model.metric ?? '—'],
+    ['Status', record.message ? `${record.status}: ${record.message}` : record.status],
+    ['Evaluations', record.evaluations],
+    ['Unique FC', record.unique_force_closure],
+    ['Best ε', T.formatEpsilon(record.grasps[0]?.epsilon ?? record.generations.at(-1)?.best_epsilon)],
+    ['Elapsed', record.elapsed_s === null || record.elapsed_s === undefined ? '—' : `${record.elapsed_s.toFixed(2)} s`],
+    ['Created', T.formatDate(record.created_at)],
+  ];
+  if (record.goal_id) entries.push(['Goal', record.goal_id]);
+  info.replaceChildren(...entries.flatMap(([term, value]) => [
+    el('dt', { textContent: term }), el('dd', { textContent: String(value ?? '—') })]));
+  debug.status = record.status;
+}
+
+function renderGraspList() {
+  const grasps = state.record?.grasps ?? [];
+  const list = $('#grasp-list');
+  if (!state.record) {
+    list.replaceChildren();
+    return;
+  }
+  if (!grasps.length) {
+    const { status } = state.record;
+    list.replaceChildren(el('li', { className: 'muted', textContent: status === 'running'
+      ? 'grasps arrive with the result'
+      : status === 'succeeded' ? 'no force-closure grasp found' : `no grasps recorded (${status})` }));
+    return;
+  }
+  list.replaceChildren(...grasps.map((grasp, rank) => {
+    const item = el('li', {},
+      el('span', { textContent: `${rank + 1}. ε ${T.formatEpsilon(grasp.epsilon)}` }),
+      el('span', { className: 'indices', textContent: grasp.indices.join(' ') }));
+    item.dataset.rank = String(rank);
+    item.addEventListener('click', () => {
+      stopPlaying();
+      state.view = { kind: 'grasp', rank };
+      state.follow = false;
+      renderSlider();
+      renderCharts();
+      renderGrasp();
+    });
+    return item;
+  }));
+}
+
+function renderSlider() {
+  const slider = $('#generation-slider');
+  const generations = state.record?.generations ?? [];
+  const g = sliderGeneration();
+  slider.disabled = generations.length < 2;
+  $('#play').disabled = generations.length < 2;
+  slider.max = String(generations.at(-1)?.generation ?? 0);
+  slider.value = String(g ?? 0);
+  const entry = generations.find((x) => x.generation === g);
+  $('#generation-label').textContent = entry
+    ? `generation ${g} / ${state.record.search.generations ?? generations.at(-1).generation} · ` +
+      `best ε ${T.formatEpsilon(entry.best_epsilon)}`
+    : '—';
+}
+
+function renderCharts() {
+  const primary = T.chartSeries(state.record);
+  const other = state.compareRecord && state.compareId !== state.runId
+    ? T.chartSeries(state.compareRecord) : null;
+  const marker = sliderGeneration();
+  let drawn = 0;
+  for (const chart of CHARTS) {
+    const canvas = document.getElementById(chart.id);
+    const series = [{ color: COLORS.run, points: primary[chart.key] }];
+    if (other) series.push({ color: COLORS.compare, dashed: true, points: other[chart.key] });
+    const count = drawChart(canvas, { title: canvas.dataset.title, series, marker,
+      integer: chart.integer });
+    if (chart.key === 'best') drawn = count;
+  }
+  debug.chartPoints = state.record ? drawn : 0;
+  debug.compareChartPoints = other ? other.best.length : 0;
+  const label = (record) => `#${record.id} ${record.object.name} · ${record.search.method}`;
+  const entries = [];
+  if (state.record) entries.push([COLORS.run, false, label(state.record)]);
+  if (other) entries.push([COLORS.compare, true, label(state.compareRecord)]);
+  $('#chart-legend').replaceChildren(...entries.map(([color, dashed, text]) => el('span', {},
+    el('span', { className: `legend-line${dashed ? ' dashed' : ''}`, style: `border-color:${color}` }),
+    text)));
+}
+
+function renderCompareOptions() {
+  const select = $('#compare-select');
+  const candidates = state.record ? T.compareCandidates(state.rows, state.record) : [];
+  select.replaceChildren(el('option', { value: '', textContent: 'none' }),
+    ...candidates.map((row) => el('option', { value: String(row.id),
+      textContent: `#${row.id} ${row.object_name} · ${row.method} · ${row.status}` })));
+  select.value = state.compareId === null ? '' : String(state.compareId);
+  select.disabled = !state.record;
+}
+
+// -- generation replay ---------------------------------------------------------------------------
+function showGeneration(generation) {
+  const last = state.record?.generations.at(-1)?.generation;
+  state.view = { kind: 'generation', generation };
+  state.follow = generation === last;
+  renderSlider();
+  renderCharts();
+  renderGrasp();
+}
+
+function stopPlaying() {
+  clearInterval(state.playTimer);
+  state.playTimer = null;
+  $('#play').textContent = '▶';
+}
+
+function togglePlay() {
+  if (state.playTimer) {
+    stopPlaying();
+    return;
+  }
+  const generations = state.record?.generations ?? [];
+  if (generations.length < 2) return;
+  let g = sliderGeneration();
+  if (g >= generations.at(-1).generation) g = generations[0].generation - 1;
+  $('#play').textContent = '❚❚';
+  state.playTimer = setInterval(() => {
+    const next = state.record.generations.find((entry) => entry.generation > g);
+    if (!next) {
+      stopPlaying();
+      return;
+    }
+    g = next.generation;
+    showGeneration(g);
+  }, PLAY_STEP_MS);
+}
+
+// -- starting and canceling runs ----------------------------------------------------------------
+function setMessage(text, error = false) {
+  const message = $('#start-message');
+  message.textContent = text;
+  message.classList.toggle('error', error);
+}
+
+function setupStartForm() {
+  const form = $('#start-form');
+  form.elements.object.replaceChildren(...T.OBJECTS.map((name) => el('option', { value: name,
+    textContent: name })));
+  for (const [name, field] of Object.entries(T.START_FIELDS)) form.elements[name].value = String(field.default);
+  form.addEventListener('submit', async (event) => {
+    event.preventDefault();
+    const values = Object.fromEntries(Object.keys(T.START_FIELDS).map((name) => [name,
+      form.elements[name].value]));
+    const { body, error, field } = T.startParameters(values);
+    if (error) {
+      setMessage(error, true);
+      form.elements[field].focus();
+      return;
+    }
+    $('#start-button').disabled = true;
+    try {
+      const { goal_id: goalId } = await api.startRun(body);
+      state.pendingGoal = goalId;
+      setMessage(`Starting ${body.method} on ${body.object} (goal ${goalId.slice(0, 8)})…`);
+      pollGoal(goalId);
+    } catch (failure) {
+      setMessage(failure.message, true);
+      if (failure instanceof ApiError && failure.field) form.elements[failure.field]?.focus();
+    }
+    updateControls();
+  });
+  $('#cancel-button').addEventListener('click', async () => {
+    const id = state.runId;
+    $('#cancel-button').disabled = true;
+    try {
+      await api.cancelRun(id);
+      setMessage(`Cancel sent to run #${id}.`);
+    } catch (failure) {
+      setMessage(failure.message, true);
+      updateControls();
+    }
+  });
+}
+
+/** A run started here shows up in /api/runs once its planner records it; if the planner exits
+ * first, say why. */
+async function pollGoal(goalId) {
+  while (state.pendingGoal === goalId) {
+    await new Promise((resolve) => setTimeout(resolve, GOAL_POLL_MS));
+    let goal;
+    try {
+      goal = await api.goal(goalId);
+    } catch (error) {
+      setMessage(error.message, true);
+      break;
+    }
+    if (goal.run_id !== null) {
+      await refreshRuns();
+    } else if (!goal.running) {
+      setMessage(`The planner exited with status ${goal.returncode} before recording the run.` +
+        `${goal.stderr ? `\n${goal.stderr}` : ''}`, true);
+      break;
+    }
+  }
+  if (state.pendingGoal === goalId) state.pendingGoal = null;
+  updateControls();
+}
+
+function checkPendingGoal() {
+  if (!state.pendingGoal) return;
+  const row = state.rows.find((r) => r.goal_id === state.pendingGoal);
+  if (!row) return;
+  state.pendingGoal = null;
+  setMessage(`Started run #${row.id}.`);
+  navigate({ run: row.id, compare: state.compareId });
+  updateControls();
+}
+
+async function refreshServer() {
+  try {
+    state.server = await api.server();
+  } catch (error) {
+    state.server = { available: false, message: error.message };
+  }
+  const { available, domain, action_name: action, message } = state.server;
+  const badge = $('#server-status');
+  badge.textContent = available ? `planning service: domain ${domain}` : 'no planning service';
+  badge.className = `badge ${available ? 'ok' : 'off'}`;
+  badge.title = available ? `${action} on DDS domain ${domain}` : message;
+  $('#service-message').textContent = available ? ''
+    : `Starting runs needs a grasp-planning service: ${message}`;
+  debug.serverAvailable = available;
+  updateControls();
+}
+
+function updateControls() {
+  const available = state.server?.available === true;
+  $('#start-button').disabled = !available || state.pendingGoal !== null;
+  for (const control of $('#start-form').elements) {
+    if (control.id !== 'cancel-button' && control.id !== 'start-button') control.disabled = !available;
+  }
+  $('#cancel-button').disabled = state.record?.status !== 'running';
+}
+
+// -- start ------------------------------------------------------------------------------------
+function main() {
+  setupScene();
+  setupStartForm();
+  $('#run-filter').addEventListener('input', renderRunList);
+  $('#show-normals').addEventListener('change', (e) => scene?.setNormalsVisible(e.target.checked));
+  $('#show-cones').addEventListener('change', (e) => scene?.setConesVisible(e.target.checked));
+  $('#fit-view').addEventListener('click', () => scene?.fit());
+  $('#generation-slider').addEventListener('input', (e) => {
+    stopPlaying();
+    showGeneration(Number(e.target.value));
+  });
+  $('#play').addEventListener('click', togglePlay);
+  $('#compare-select').addEventListener('change', (e) => navigate({ run: state.runId,
+    compare: e.target.value === '' ? null : Number(e.target.value) }));
+  window.addEventListener('hashchange', applyHash);
+  new ResizeObserver(() => renderCharts()).observe($('#charts'));
+  renderRun();
+  applyHash();
+  refreshRuns();
+  refreshServer();
+  setInterval(refreshRuns, RUNS_POLL_MS);
+  setInterval(refreshServer, SERVER_POLL_MS);
+}
+
+main();

@@ -1,0 +1,296 @@
+// The 3D view: the run's point cloud (BufferGeometry + PointsMaterial, as three.js's
+// webgl_buffergeometry_points), optional normals, and one grasp: four contacts with their inward
+// normals and friction cones. Frames are drawn on demand (orbit, resize, data), not in a loop.
+
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { boundingSphere, CONTACT_COLORS, frictionCone } from './transforms.js';
+
+export const BACKGROUND = 0x1b1d21;
+
+/** Whether this browser can give three.js the WebGL 2 context it needs. */
+export function webglAvailable() {
+  try {
+    const canvas = document.createElement('canvas');
+    const gl = window.WebGL2RenderingContext ? canvas.getContext('webgl2') : null;
+    gl?.getExtension('WEBGL_lose_context')?.loseContext();
+    return Boolean(gl);
+  } catch {
+    return false;
+  }
+}
+
+function disposeGeometries(object) {
+  object.traverse((child) => {
+    if (child.geometry && !child.geometry.userData.shared) child.geometry.dispose();
+  });
+}
+
+/** Per-point colors: a fixed light on the outward normal (-n), so the shape reads without
+ * lighting points; a height ramp when the run has no normals. */
+function shadedColors(positions, normals, sphere) {
+  const colors = new Float32Array(positions.length);
+  const light = new THREE.Vector3(0.45, 0.8, 0.4).normalize();
+  const base = new THREE.Color(0xcfd8e3);
+  const low = new THREE.Color(0x3a4352);
+  const color = new THREE.Color();
+  for (let i = 0; i < positions.length; i += 3) {
+    let t;
+    if (normals) {
+      t = 0.5 - 0.5 * (normals[i] * light.x + normals[i + 1] * light.y + normals[i + 2] * light.z);
+    } else {
+      t = 0.5 + (positions[i + 1] - sphere.center[1]) / (2 * sphere.radius);
+    }
+    color.copy(low).lerp(base, 0.15 + 0.85 * Math.min(1, Math.max(0, t)));
+    colors.set([color.r, color.g, color.b], i);
+  }
+  return colors;
+}
+
+let dot = null;
+/** A round point sprite drawn on a canvas (nothing is fetched). */
+function dotTexture() {
+  if (!dot) {
+    const canvas = document.createElement('canvas');
+    canvas.width = canvas.height = 64;
+    const g = canvas.getContext('2d');
+    g.fillStyle = '#ffffff';
+    g.beginPath();
+    g.arc(32, 32, 30, 0, 2 * Math.PI);
+    g.fill();
+    dot = new THREE.CanvasTexture(canvas);
+    dot.colorSpace = THREE.SRGBColorSpace;
+  }
+  return dot;
+}
+
+export class GraspScene {
+  /** @param {HTMLElement} container  the element the canvas fills
+   *  @param {(info: {frame: number}) => void} onFrame  called after each drawn frame */
+  constructor(container, onFrame) {
+    this.container = container;
+    this.onFrame = onFrame;
+    this.frames = 0;
+    this.renderer = new THREE.WebGLRenderer({ antialias: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    this.renderer.setClearColor(BACKGROUND, 1);
+    container.appendChild(this.renderer.domElement);
+
+    this.scene = new THREE.Scene();
+    this.scene.add(new THREE.HemisphereLight(0xffffff, 0x2a2d33, 2.2));
+    const sun = new THREE.DirectionalLight(0xffffff, 1.5);
+    sun.position.set(2, 3, 2);
+    this.scene.add(sun);
+    this.camera = new THREE.PerspectiveCamera(40, 1, 0.01, 100);
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.addEventListener('change', () => this.requestRender());
+
+    this.cloud = new THREE.Group();
+    this.normals = new THREE.Group();
+    this.grasp = new THREE.Group();
+    this.scene.add(this.cloud, this.normals, this.grasp);
+    this.normals.visible = false;
+    // Materials live as long as the view: disposing them would recompile shaders, which
+    // software WebGL takes ~100 ms for.
+    this.pointsMaterial = new THREE.PointsMaterial({ vertexColors: true, sizeAttenuation: true,
+      map: dotTexture(), alphaTest: 0.5 });
+    this.normalsMaterial = new THREE.LineBasicMaterial({ color: 0x6f8fbf, transparent: true,
+      opacity: 0.55 });
+    this.sphere = { center: [0, 0, 0], radius: 1 };
+    this.contactCount = 0;
+    this.showCones = true;
+
+    this.pending = false;
+    new ResizeObserver(() => this.resize()).observe(container);
+    this.resize();
+  }
+
+  resize() {
+    const { clientWidth: width, clientHeight: height } = this.container;
+    if (width === 0 || height === 0) return;
+    this.renderer.setSize(width, height, false);
+    this.renderer.domElement.style.width = '100%';
+    this.renderer.domElement.style.height = '100%';
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+    this.requestRender();
+  }
+
+  requestRender() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => {
+      this.pending = false;
+      this.renderer.render(this.scene, this.camera);
+      this.frames += 1;
+      this.onFrame?.({ frame: this.frames });
+    });
+  }
+
+  /** Replaces the point cloud; `positions`/`normals` are flat Float32Arrays (normals may be
+   * null). Refits the camera. */
+  setCloud(positions, normals) {
+    for (const group of [this.cloud, this.normals]) {
+      disposeGeometries(group);
+      group.clear();
+    }
+    this.clearGrasp();
+    this.graspKey = null;
+    this.sphere = boundingSphere(positions);
+    const r = this.sphere.radius;
+
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+    geometry.setAttribute('color',
+      new THREE.Float32BufferAttribute(shadedColors(positions, normals, this.sphere), 3));
+    // Sparse clouds get bigger dots, so 300 points still read as a surface.
+    const count = positions.length / 3;
+    const size = r * Math.min(0.1, Math.max(0.012, 1.4 / Math.sqrt(Math.max(count, 1))));
+    this.pointsMaterial.size = size;
+    this.cloud.add(new THREE.Points(geometry, this.pointsMaterial));
+
+    if (normals) {
+      const length = r * 0.07;
+      const segments = new Float32Array(positions.length * 2);
+      for (let i = 0; i < positions.length; i += 3) {
+        for (let k = 0; k < 3; ++k) {
+          segments[2 * i + k] = positions[i + k];
+          segments[2 * i + 3 + k] = positions[i + k] + length * normals[i + k];
+        }
+      }
+      const lines = new THREE.BufferGeometry();
+      lines.setAttribute('position', new THREE.Float32BufferAttribute(segments, 3));
+      this.normals.add(new THREE.LineSegments(lines, this.normalsMaterial));
+    }
+    this.fit();
+  }
+
+  /** Frames the cloud's bounding sphere from a three-quarter view. */
+  fit() {
+    const center = new THREE.Vector3(...this.sphere.center);
+    const r = this.sphere.radius;
+    const vertical = THREE.MathUtils.degToRad(this.camera.fov) / 2;
+    const horizontal = Math.atan(Math.tan(vertical) * this.camera.aspect);
+    const distance = (1.08 * r) / Math.sin(Math.min(vertical, horizontal));
+    const direction = new THREE.Vector3(0.55, 0.45, 1).normalize();
+    this.camera.position.copy(center).addScaledVector(direction, distance);
+    this.camera.near = Math.max(distance - 3 * r, r * 0.01);
+    this.camera.far = distance + 3 * r;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(center);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  setNormalsVisible(visible) {
+    this.normals.visible = visible;
+    this.requestRender();
+  }
+
+  setConesVisible(visible) {
+    this.showCones = visible;
+    for (const child of this.grasp.children) {
+      if (child.userData.cone) child.visible = visible;
+    }
+    this.requestRender();
+  }
+
+  /** Shows one grasp: `contacts` and inward unit `normals` (4 x [x, y, z]; normals may be null),
+   * with friction cones of the run's half-angle as pyramids of `coneEdges` edges (smooth cones
+   * when coneEdges is null). Redraws only when something changed. */
+  setGrasp(grasp, { halfAngleDeg, coneEdges }) {
+    const key = JSON.stringify([grasp?.contacts, grasp?.normals, halfAngleDeg, coneEdges,
+      this.sphere]);
+    if (key === this.graspKey) return;
+    this.graspKey = key;
+    this.clearGrasp();
+    if (grasp) {
+      const r = this.sphere.radius;
+      const length = r * 0.28;
+      grasp.contacts.forEach((contact, i) => {
+        const look = this.look(i);
+        const ball = new THREE.Mesh(shared.ball, look.solid);
+        ball.scale.setScalar(r * 0.03);
+        ball.position.set(...contact);
+        this.grasp.add(ball);
+        this.contactCount += 1;
+        const normal = grasp.normals?.[i];
+        if (!normal) return;
+        this.grasp.add(this.arrow(contact, normal, look, length * 1.35));
+        if (halfAngleDeg > 0 && halfAngleDeg < 90) {
+          this.grasp.add(this.cone(contact, normal, look, halfAngleDeg, coneEdges, length));
+        }
+      });
+    }
+    this.requestRender();
+  }
+
+  clearGrasp() {
+    disposeGeometries(this.grasp);
+    this.grasp.clear();
+    this.contactCount = 0;
+  }
+
+  /** The materials of contact i, made once. */
+  look(i) {
+    this.looks ??= [];
+    if (!this.looks[i]) {
+      const color = new THREE.Color(CONTACT_COLORS[i % CONTACT_COLORS.length]);
+      this.looks[i] = {
+        solid: new THREE.MeshStandardMaterial({ color, roughness: 0.45, emissive: color,
+          emissiveIntensity: 0.25 }),
+        face: new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.2,
+          side: THREE.DoubleSide, depthWrite: false }),
+        line: new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.85 }),
+      };
+    }
+    return this.looks[i];
+  }
+
+  /** The inward normal: a shaft from the contact and a cone head at its end. */
+  arrow(contact, normal, look, length) {
+    const n = new THREE.Vector3(...normal).normalize();
+    const start = new THREE.Vector3(...contact);
+    const headLength = length * 0.16;
+    const tip = start.clone().addScaledVector(n, length);
+    const shaft = new THREE.BufferGeometry().setFromPoints([start,
+      start.clone().addScaledVector(n, length - headLength)]);
+    const group = new THREE.Group();
+    group.add(new THREE.Line(shaft, look.line));
+    const head = new THREE.Mesh(shared.head, look.solid);
+    head.scale.set(headLength * 0.4, headLength, headLength * 0.4);
+    head.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), n);
+    head.position.copy(tip).addScaledVector(n, -headLength / 2);
+    group.add(head);
+    return group;
+  }
+
+  cone(contact, normal, look, halfAngleDeg, coneEdges, length) {
+    const { apex, rim, pyramid } = frictionCone(contact, normal, halfAngleDeg, coneEdges, length);
+    const group = new THREE.Group();
+    group.userData.cone = true;
+    group.visible = this.showCones;
+    const faces = [];
+    const edges = [];
+    rim.forEach((point, j) => {
+      const next = rim[(j + 1) % rim.length];
+      faces.push(...apex, ...point, ...next);
+      edges.push(...point, ...next);
+      if (pyramid || j % 12 === 0) edges.push(...apex, ...point); // smooth: a few generators
+    });
+    const surface = new THREE.BufferGeometry();
+    surface.setAttribute('position', new THREE.Float32BufferAttribute(faces, 3));
+    group.add(new THREE.Mesh(surface, look.face));
+    const outline = new THREE.BufferGeometry();
+    outline.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
+    group.add(new THREE.LineSegments(outline, look.line));
+    return group;
+  }
+}
+
+/** Unit geometries every grasp reuses (scaled per use). */
+const shared = {
+  ball: new THREE.SphereGeometry(1, 24, 16),
+  head: new THREE.ConeGeometry(1, 1, 16),
+};
+for (const geometry of Object.values(shared)) geometry.userData.shared = true;
