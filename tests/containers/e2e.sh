@@ -77,7 +77,9 @@ done
 podman network create "$net" > /dev/null
 podman volume create "$volume" > /dev/null
 step "starting the server container (domain $domain)"
-podman run -d --name "graspga-server-$tag" --network "$net" -e ROS_DOMAIN_ID=$domain "graspga-server:$tag" > /dev/null
+# (Without systemd podman cannot schedule health checks itself; they are run below by hand.)
+podman run -d --name "graspga-server-$tag" --network "$net" -e ROS_DOMAIN_ID=$domain "graspga-server:$tag" \
+  > /dev/null 2> "$work/run-server.err" || { cat "$work/run-server.err"; exit 1; }
 containers+=("graspga-server-$tag")
 healthy=0
 for _ in $(seq 1 40); do
@@ -134,7 +136,8 @@ for _ in $(seq 1 40); do
 done
 ((ok)) || { podman logs "graspga-viewer-$tag"; echo "e2e: no answer from the viewer API"; exit 1; }
 /usr/bin/python3 -c "import json,sys; runs=json.load(open(sys.argv[1])); assert len(runs)==2, runs; print('e2e: API lists', len(runs), 'runs')" "$work/api.json"
-curl -sf "http://127.0.0.1:$port/" | grep -qi "<html" || { echo "e2e: the viewer page is not served"; exit 1; }
+curl -sf "http://127.0.0.1:$port/" -o "$work/index.html" && grep -qi "<html" "$work/index.html" \
+  || { echo "e2e: the viewer page is not served"; exit 1; }
 
 step "SIGTERM to the server mid-goal: the client reports it clearly"
 client "graspga-long-$tag" plan torus --points 300 --population 20 --generations 1000000 --server-timeout 30 \
