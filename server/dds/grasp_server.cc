@@ -37,6 +37,7 @@ struct Goal {
   builtin_interfaces::msg::dds_::Time_ stamp;
   PlanRequest request;
   std::atomic<bool> cancel_requested{false};
+  std::string cancel_reason;  ///< Why it was canceled (set under the server mutex before the flag).
   std::int8_t status = kStatusAccepted;
   bool terminal = false;
   Clock::time_point finished;
@@ -298,6 +299,7 @@ class GraspServer::Impl {
       finish_locked(goal, result);
       return;
     }
+    goal->cancel_reason = why;
     goal->cancel_requested = true;
     goal->status = kStatusCanceling;
     publish_status_locked();
@@ -466,8 +468,13 @@ class GraspServer::Impl {
                                   " unique force-closure grasps in " +
                                   std::to_string(record.evaluations) + " evaluations";
       if (goal.cancel_requested) {
+        std::string reason;
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          reason = goal.cancel_reason;
+        }
         message.status(kStatusCanceled);
-        out.message("canceled after " + std::to_string(record.generations.size()) +
+        out.message(reason + " after " + std::to_string(record.generations.size()) +
                     " generations: " + summary);
       } else if (timed_out) {
         message.status(kStatusAborted);

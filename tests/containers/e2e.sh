@@ -151,9 +151,9 @@ code=$?
 set -e
 cat "$work/long.out"
 [[ $code -eq 5 ]] || { cat "$work/long.err"; echo "e2e: expected exit 5 (canceled), got $code"; exit 1; }
-grep -q "canceled" "$work/long.out" || { echo "e2e: the client did not say the goal was canceled"; exit 1; }
+grep -q "canceled: server shut down after" "$work/long.out" \
+  || { echo "e2e: the client did not say the server shut down and canceled the goal"; exit 1; }
 server_exit=$(podman wait "graspga-server-$tag")
 [[ $server_exit -eq 0 ]] || { podman logs "graspga-server-$tag"; echo "e2e: the server exited $server_exit"; exit 1; }
-podman logs "graspga-server-$tag" 2>&1 | grep -q "server shut down" || true
 step "passed"
 echo "e2e: 1 passed, 0 failed"

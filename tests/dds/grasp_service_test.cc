@@ -156,7 +156,7 @@ TEST(GraspServiceTest, CancelStopsARunningGoalWithinAGeneration) {
   const auto result = handle->wait_result(10s);
   ASSERT_TRUE(result.has_value());
   EXPECT_EQ(result->status(), dds::kStatusCanceled);
-  EXPECT_THAT(result->result().message(), HasSubstr("canceled after"));
+  EXPECT_THAT(result->result().message(), HasSubstr("canceled on request after"));
   EXPECT_LT(result->result().generations().size(), 100000u);
   EXPECT_EQ(result->result().generations().size(),
             static_cast<std::size_t>(result->result().evaluations() / 30));
@@ -316,6 +316,7 @@ TEST(GraspServiceTest, SigtermCancelsRunningGoalsPublishesTheirResultsAndExitsZe
   const auto result = handle->wait_result(10s);
   ASSERT_TRUE(result.has_value());
   EXPECT_EQ(result->status(), dds::kStatusCanceled);
+  EXPECT_THAT(result->result().message(), HasSubstr("server shut down after"));
   EXPECT_GT(result->result().evaluations(), 0);
   EXPECT_EQ(server.wait(10s), 0) << server.log();
   EXPECT_THAT(server.log(), HasSubstr("received SIGTERM"));

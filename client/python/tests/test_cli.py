@@ -71,7 +71,7 @@ def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
     with graspga.Recorder(db) as recorder:
         run = recorder.get_run(1)
         assert run["status"] == "canceled"
-        assert "canceled after" in run["message"]
+        assert "canceled on request after" in run["message"]
         assert len(recorder.generations(1)) >= 2
 
 
