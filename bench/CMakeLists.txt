@@ -22,3 +22,7 @@ if(GRASPGA_BUILD_TESTS)
   set_tests_properties(agreement_builtin_objects PROPERTIES LABELS agreement TIMEOUT 600)
 endif()
 
+# graspga-search-bench: wall time of whole GA and random searches (the paper's Table I workload
+# and its full GA run), threads 1 and all (docs/performance.md).
+add_executable(graspga-search-bench search_bench.cc)
+target_link_libraries(graspga-search-bench PRIVATE graspga_io)

@@ -273,8 +273,8 @@ Row compare(const GraspProblem& problem, const std::vector<Grasp>& grasps) {
 }
 
 int run(const Options& options) {
-  std::printf("%-12s %2s %-4s %7s %6s %6s %6s %9s %8s %9s %10s %10s %9s %10s %10s\n", "object",
-              "m", "eps", "grasps", "ga", "ref_fc", "fast_fc", "band_mis", "verd_mis", "eps_mis",
+  std::printf("%-12s %2s %-4s %7s %6s %6s %6s %9s %8s %9s %10s %10s %9s %10s %10s\n", "object", "m",
+              "eps", "grasps", "ga", "ref_fc", "fast_fc", "band_mis", "verd_mis", "eps_mis",
               "max_rel", "max_abs", "fallback", "fast_us", "qhull_us");
   bool agree = true;
   Row total;
@@ -317,18 +317,18 @@ int run(const Options& options) {
         std::printf(
             "%-12s %2d %-4s %7d %6zu %6d %6d %9d %8d %9d %10.2e %10.2e %9lld %10.2f %10.1f\n",
             name.c_str(), edges, graspga::to_string(metric).c_str(), row.grasps, from_ga.size(),
-            row.reference_closure, row.fast_closure, row.band_mismatches,
-                    row.verdict_mismatches, row.epsilon_mismatches, row.max_relative,
-                    row.max_absolute, row.fallbacks, row.fast_us, row.reference_us);
+            row.reference_closure, row.fast_closure, row.band_mismatches, row.verdict_mismatches,
+            row.epsilon_mismatches, row.max_relative, row.max_absolute, row.fallbacks, row.fast_us,
+            row.reference_us);
         std::fflush(stdout);
       }
     }
   }
-  std::printf("total: %d grasps, %d force closure (reference), %d band / %d verdict / %d epsilon "
-              "mismatches, max relative error %.2e, max absolute %.2e, %lld fallbacks\n",
-              total.grasps, total.reference_closure, total.band_mismatches,
-              total.verdict_mismatches, total.epsilon_mismatches, total.max_relative,
-              total.max_absolute, total.fallbacks);
+  std::printf(
+      "total: %d grasps, %d force closure (reference), %d band / %d verdict / %d epsilon "
+      "mismatches, max relative error %.2e, max absolute %.2e, %lld fallbacks\n",
+      total.grasps, total.reference_closure, total.band_mismatches, total.verdict_mismatches,
+      total.epsilon_mismatches, total.max_relative, total.max_absolute, total.fallbacks);
   std::printf("%s\n", agree ? "agreement: all verdicts and epsilons match"
                             : "agreement: MISMATCHES (see stderr)");
   return agree ? 0 : 1;
