@@ -220,14 +220,7 @@ wire_action::PlanGrasps_Feedback_ make_feedback(const GenerationReport& report,
   wire_action::PlanGrasps_Feedback_ feedback;
   feedback.generation(report.generation);
   feedback.evaluations(report.evaluations);
-  GraspRecord best;
-  best.indices = report.best_grasp;
-  best.epsilon = report.best_epsilon;
-  for (std::size_t i = 0; i < 4; ++i) {
-    best.contacts[i] = points.positions.col(report.best_grasp[i]);
-    best.normals[i] = points.normals.col(report.best_grasp[i]);
-  }
-  feedback.best_grasp(to_wire_grasp(best));
+  feedback.best_grasp(to_wire_grasp(grasp_record(points, report.best_grasp, report.best_epsilon)));
   feedback.best_epsilon(report.best_epsilon);
   feedback.mean_fitness(report.mean_fitness);
   feedback.unique_force_closure(static_cast<std::uint32_t>(report.unique_force_closure));

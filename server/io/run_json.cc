@@ -14,18 +14,22 @@ nlohmann::json indices(const Grasp& grasp) { return {grasp[0], grasp[1], grasp[2
 
 }  // namespace
 
+GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon) {
+  GraspRecord record;
+  record.indices = grasp;
+  record.epsilon = epsilon;
+  for (std::size_t i = 0; i < 4; ++i) {
+    record.contacts[i] = points.positions.col(grasp[i]);
+    record.normals[i] = points.normals.col(grasp[i]);
+  }
+  return record;
+}
+
 std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
                                             const PointSet& points, std::size_t top_k) {
   std::vector<GraspRecord> records;
   for (const ArchivedGrasp& grasp : archive.best(top_k)) {
-    GraspRecord record;
-    record.indices = grasp.indices;
-    record.epsilon = grasp.epsilon;
-    for (std::size_t i = 0; i < 4; ++i) {
-      record.contacts[i] = points.positions.col(grasp.indices[i]);
-      record.normals[i] = points.normals.col(grasp.indices[i]);
-    }
-    records.push_back(record);
+    records.push_back(grasp_record(points, grasp.indices, grasp.epsilon));
   }
   return records;
 }

@@ -42,6 +42,9 @@ struct RunRecord {
   std::vector<GraspRecord> grasps;  ///< Best first.
 };
 
+/// A grasp with its contacts and normals looked up in `points`.
+GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon);
+
 /// The best `top_k` grasps of an archive with their contacts looked up in `points`.
 std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
                                             const PointSet& points, std::size_t top_k);

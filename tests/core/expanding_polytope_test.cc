@@ -7,16 +7,12 @@
 
 #include "core/qhull_quality.h"
 #include "core/random.h"
+#include "known_hulls.h"
 
 namespace graspga {
 namespace {
 
-Wrenches cross_polytope() {
-  Wrenches w(6, 12);
-  w.leftCols(6) = Eigen::Matrix<double, 6, 6>::Identity();
-  w.rightCols(6) = -Eigen::Matrix<double, 6, 6>::Identity();
-  return w;
-}
+using testing::cross_polytope;
 
 /// Distance by EPA from the simplex OriginContainment finds; -1 if it finds none.
 PolytopeDistance epa_distance(const Wrenches& points) {

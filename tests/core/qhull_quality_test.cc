@@ -5,18 +5,14 @@
 #include <cmath>
 
 #include "core/random.h"
+#include "known_hulls.h"
 
 namespace graspga {
 namespace {
 
 using Wrenches = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
-Wrenches cross_polytope() {
-  Wrenches w(6, 12);
-  w.leftCols(6) = Eigen::Matrix<double, 6, 6>::Identity();
-  w.rightCols(6) = -Eigen::Matrix<double, 6, 6>::Identity();
-  return w;
-}
+using testing::cross_polytope;
 
 TEST(QhullQualityTest, CrossPolytopeDistanceIsOneOverSqrtSix) {
   QhullQuality hull;
