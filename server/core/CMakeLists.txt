@@ -15,6 +15,8 @@ add_library(graspga_core
   archive.cc
   genetic_algorithm.cc
   random_search.cc
+  point_neighbours.cc
+  explore_search.cc
   search.cc
   search_progress.cc
   batch_evaluator.cc

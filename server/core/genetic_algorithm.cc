@@ -78,11 +78,12 @@ void one_point_crossover(const Grasp& mom, const Grasp& dad, Grasp& sis, Grasp& 
   }
 }
 
-int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& rng) {
+int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& rng,
+                  MutationScheme scheme) {
   if (pmut <= 0.0) return 0;
   const auto n = static_cast<std::size_t>(num_points);
   const double expected = pmut * kFingers;
-  if (expected < 1.0) {
+  if (expected < 1.0 || scheme == MutationScheme::kPerGene) {
     int flips = 0;
     for (int i = kFingers - 1; i >= 0; --i) {  // GAlib walks the genes from the last
       if (rng.flip(pmut)) {
@@ -137,8 +138,10 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
         offspring[i] = mom;
         offspring[i + 1] = dad;
       }
-      flip_mutation(offspring[i], parameters.mutation_probability, num_points, rng);
-      flip_mutation(offspring[i + 1], parameters.mutation_probability, num_points, rng);
+      flip_mutation(offspring[i], parameters.mutation_probability, num_points, rng,
+                    parameters.mutation);
+      flip_mutation(offspring[i + 1], parameters.mutation_probability, num_points, rng,
+                    parameters.mutation);
     }
     if (i < size) {  // odd population: one child from the last pair
       const Grasp& mom = population[selector.select(rng)];
@@ -149,7 +152,8 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
       } else {
         offspring[i] = rng.flip(0.5) ? mom : dad;
       }
-      flip_mutation(offspring[i], parameters.mutation_probability, num_points, rng);
+      flip_mutation(offspring[i], parameters.mutation_probability, num_points, rng,
+                    parameters.mutation);
     }
     progress.evaluate(offspring, offspring_score);
 

@@ -37,10 +37,12 @@ class ParentSelector {
 /// genes before the cut and dad's from it, bro the reverse.
 void one_point_crossover(const Grasp& mom, const Grasp& dad, Grasp& sis, Grasp& bro, Random& rng);
 
-/// GAlib's FlipMutator for an allele array: when pmut * 4 >= 1, ceil(pmut * 4) times a uniform
-/// position (with replacement) gets a uniform index in [0, num_points); otherwise each gene is
-/// replaced with probability pmut. Returns the number of replacements made.
-int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& rng);
+/// GAlib's FlipMutator for an allele array (MutationScheme::kGAlib): when pmut * 4 >= 1,
+/// ceil(pmut * 4) times a uniform position (with replacement) gets a uniform index in
+/// [0, num_points); otherwise each gene is replaced with probability pmut, as always with
+/// MutationScheme::kPerGene. Returns the number of replacements made.
+int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& rng,
+                  MutationScheme scheme = MutationScheme::kGAlib);
 
 /// A uniformly random chromosome (indices may repeat, as in GAlib's initializer).
 Grasp random_chromosome(Eigen::Index num_points, Random& rng);

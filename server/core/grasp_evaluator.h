@@ -17,6 +17,12 @@ class GraspProblem {
   /// @throws std::invalid_argument if the point set or the contact model is invalid.
   GraspProblem(PointSet points, ContactModel model);
 
+  /// A problem with a given torque frame instead of make_wrench_frame()'s (for studies of the
+  /// torque scale, e.g. torque_scale = 1: torques in the points' own units).
+  /// @throws std::invalid_argument as above, or if the frame's centroid is not finite or its
+  ///         torque scale not finite and > 0.
+  GraspProblem(PointSet points, ContactModel model, const WrenchFrame& frame);
+
   const PointSet& points() const { return points_; }
   const ContactModel& model() const { return model_; }
   const WrenchFrame& frame() const { return frame_; }

@@ -3,13 +3,26 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/explore_search.h"
 #include "core/genetic_algorithm.h"
 #include "core/random_search.h"
 
 namespace graspga {
 
 std::string to_string(SearchMethod method) {
-  return method == SearchMethod::kGeneticAlgorithm ? "ga" : "random";
+  switch (method) {
+    case SearchMethod::kGeneticAlgorithm:
+      return "ga";
+    case SearchMethod::kRandomSearch:
+      return "random";
+    case SearchMethod::kExplore:
+      return "explore";
+  }
+  return "ga";
+}
+
+std::string to_string(MutationScheme scheme) {
+  return scheme == MutationScheme::kGAlib ? "galib" : "gene";
 }
 
 std::string to_string(SelectionScheme scheme) {
@@ -27,7 +40,15 @@ std::string to_string(SelectionScheme scheme) {
 SearchMethod parse_search_method(const std::string& text) {
   if (text == "ga") return SearchMethod::kGeneticAlgorithm;
   if (text == "random") return SearchMethod::kRandomSearch;
-  throw std::invalid_argument("unknown search method '" + text + "' (expected ga or random)");
+  if (text == "explore") return SearchMethod::kExplore;
+  throw std::invalid_argument("unknown search method '" + text +
+                              "' (expected ga, random or explore)");
+}
+
+MutationScheme parse_mutation_scheme(const std::string& text) {
+  if (text == "galib") return MutationScheme::kGAlib;
+  if (text == "gene") return MutationScheme::kPerGene;
+  throw std::invalid_argument("unknown mutation scheme '" + text + "' (expected galib or gene)");
 }
 
 SelectionScheme parse_selection_scheme(const std::string& text) {
@@ -71,13 +92,27 @@ void validate_search_parameters(const SearchParameters& parameters) {
   }
 }
 
+SearchResult run_search(GraspEvaluator& evaluator, const PointSet& points,
+                        const SearchParameters& parameters, Random& rng,
+                        const GenerationCallback& on_generation) {
+  if (parameters.method == SearchMethod::kExplore) {
+    return run_explore_search(evaluator, points.positions, parameters, rng, on_generation);
+  }
+  return run_search(evaluator, points.size(), parameters, rng, on_generation);
+}
+
 SearchResult run_search(GraspEvaluator& evaluator, Eigen::Index num_points,
                         const SearchParameters& parameters, Random& rng,
                         const GenerationCallback& on_generation) {
-  if (parameters.method == SearchMethod::kGeneticAlgorithm) {
-    return run_genetic_algorithm(evaluator, num_points, parameters, rng, on_generation);
+  switch (parameters.method) {
+    case SearchMethod::kGeneticAlgorithm:
+      return run_genetic_algorithm(evaluator, num_points, parameters, rng, on_generation);
+    case SearchMethod::kRandomSearch:
+      return run_random_search(evaluator, num_points, parameters, rng, on_generation);
+    case SearchMethod::kExplore:
+      break;
   }
-  return run_random_search(evaluator, num_points, parameters, rng, on_generation);
+  throw std::invalid_argument("search method 'explore' needs the point positions");
 }
 
 }  // namespace graspga

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Parameters, progress reports and results shared by the grasp searches (genetic algorithm
-/// and random search), and run_search(), which dispatches on the method.
+/// random search and the "explore" neighbourhood search), and run_search(), which dispatches on
+/// the method.
 
 #include <cstdint>
 #include <functional>
@@ -17,6 +18,8 @@ namespace graspga {
 enum class SearchMethod {
   kGeneticAlgorithm,  ///< The paper's simple GA ("ga").
   kRandomSearch,      ///< Random grasps with the same evaluation budget ("random").
+  kExplore,           ///< Archive-driven neighbourhood search for many distinct force-closure
+                      ///< grasps at the same budget ("explore", explore_search.h).
 };
 
 /// How the GA picks parents.
@@ -27,12 +30,22 @@ enum class SelectionScheme {
   kTournament,        ///< Binary tournament: the better of two uniform picks ("tournament").
 };
 
+/// How the GA mutates a child.
+enum class MutationScheme {
+  kGAlib,    ///< GAlib's allele flip mutator: ceil(pmut * 4) uniform positions (with replacement)
+             ///< get new indices when pmut * 4 >= 1, else per gene ("galib").
+  kPerGene,  ///< The textbook reading: each gene independently with probability pmut ("gene").
+};
+
 std::string to_string(SearchMethod method);
 std::string to_string(SelectionScheme scheme);
+std::string to_string(MutationScheme scheme);
 /// @throws std::invalid_argument naming the value and the accepted ones.
 SearchMethod parse_search_method(const std::string& text);
 /// @throws std::invalid_argument naming the value and the accepted ones.
 SelectionScheme parse_selection_scheme(const std::string& text);
+/// @throws std::invalid_argument naming the value and the accepted ones.
+MutationScheme parse_mutation_scheme(const std::string& text);
 
 /// Everything a search is asked to do. Defaults are the paper's.
 struct SearchParameters {
@@ -43,6 +56,7 @@ struct SearchParameters {
   double crossover_probability = 0.9;
   double mutation_probability = 0.48;
   SelectionScheme selection = SelectionScheme::kPaper;
+  MutationScheme mutation = MutationScheme::kGAlib;
   double linear_scaling_multiplier = 1.2;  ///< GAlib's GALinearScaling default.
   bool elitism = true;
   /// Threads evaluating each generation (0: every core). Does not change the results.
@@ -77,16 +91,23 @@ using GenerationCallback = std::function<bool(const GenerationReport&)>;
 struct SearchResult {
   std::vector<GenerationReport> generations;  ///< One per generation run, in order.
   ForceClosureArchive archive;                ///< Every distinct force-closure grasp.
-  std::int64_t evaluations = 0;           ///< Fitness evaluations as the paper counts them.
-  std::int64_t distinct_evaluations = 0;  ///< Of those, grasps actually computed (the rest were
-                                          ///< repeated indices or grasps seen before).
+  std::int64_t evaluations = 0;               ///< Fitness evaluations as the paper counts them.
+  std::int64_t distinct_evaluations = 0;      ///< Of those, grasps actually computed (the rest were
+                                              ///< repeated indices or grasps seen before).
   std::size_t final_population_force_closure = 0;  ///< Distinct force-closure grasps in the last
                                                    ///< population (GA) or last block (random).
   bool stopped = false;  ///< The callback asked to stop before the last generation.
 };
 
-/// Runs parameters.method. @param num_points  size of the evaluator's point set.
-/// @throws std::invalid_argument for invalid parameters or num_points < 4.
+/// Runs parameters.method on the evaluator's point set `points` (the explore search moves
+/// contacts to nearby points, so it needs the positions).
+/// @throws std::invalid_argument for invalid parameters or fewer than 4 points.
+SearchResult run_search(GraspEvaluator& evaluator, const PointSet& points,
+                        const SearchParameters& parameters, Random& rng,
+                        const GenerationCallback& on_generation = {});
+
+/// Runs parameters.method knowing only the size of the evaluator's point set.
+/// @throws std::invalid_argument as above, and for the explore method, which needs positions.
 SearchResult run_search(GraspEvaluator& evaluator, Eigen::Index num_points,
                         const SearchParameters& parameters, Random& rng,
                         const GenerationCallback& on_generation = {});

@@ -23,6 +23,9 @@ class SearchProgress {
   /// in which a chromosome lists its contacts.
   void evaluate(const std::vector<Grasp>& members, std::vector<double>& fitness);
 
+  /// True if this grasp (in canonical order) was evaluated before in this search.
+  bool seen(const Grasp& canonical) const { return cache_.count(canonical) != 0; }
+
   /// Closes a generation of `members` with their `fitness`; returns false if the callback asked
   /// to stop.
   bool finish_generation(int generation, const std::vector<Grasp>& members,
@@ -40,8 +43,8 @@ class SearchProgress {
   BatchEvaluator batch_;
   const GenerationCallback& on_generation_;
   std::unordered_map<Grasp, double, GraspHash> cache_;
-  std::vector<Grasp> misses_;          // scratch, reused every generation
-  std::vector<double> miss_epsilon_;   // scratch
+  std::vector<Grasp> misses_;         // scratch, reused every generation
+  std::vector<double> miss_epsilon_;  // scratch
   SearchResult result_;
   double best_epsilon_ = 0.0;
   Grasp best_grasp_{};

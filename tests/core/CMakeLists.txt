@@ -14,5 +14,7 @@ graspga_test_binary(core_tests
     archive_test.cc
     genetic_algorithm_test.cc
     random_search_test.cc
+    point_neighbours_test.cc
+    explore_search_test.cc
     batch_evaluator_test.cc
   LIBS graspga_core)

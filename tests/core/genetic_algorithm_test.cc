@@ -199,6 +199,33 @@ TEST(GeneticAlgorithmTest, EveryOptionalSchemeRunsAndOddPopulationsWork) {
   }
 }
 
+TEST(GeneticAlgorithmTest, PerGeneMutationFlipsEachGeneIndependently) {
+  // The textbook reading of "mutation 0.48": a Binomial(4, 0.48) number of genes, unlike
+  // GAlib's fixed ceil(0.48 * 4) = 2 positions.
+  Random rng(21);
+  std::array<int, 5> histogram{};
+  const int trials = 40000;
+  for (int t = 0; t < trials; ++t) {
+    Grasp g{0, 0, 0, 0};
+    ++histogram[static_cast<std::size_t>(
+        flip_mutation(g, 0.48, 1000, rng, MutationScheme::kPerGene))];
+  }
+  const double p = 0.48;
+  const std::array<double, 5> binomial = {std::pow(1 - p, 4), 4 * p * std::pow(1 - p, 3),
+                                          6 * p * p * std::pow(1 - p, 2), 4 * p * p * p * (1 - p),
+                                          std::pow(p, 4)};
+  for (std::size_t k = 0; k < 5; ++k) {
+    EXPECT_NEAR(histogram[k] / static_cast<double>(trials), binomial[k], 0.01) << k << " flips";
+  }
+  Grasp g{0, 0, 0, 0};
+  EXPECT_EQ(flip_mutation(g, 0.48, 1000, rng, MutationScheme::kGAlib), 2);
+  EXPECT_EQ(parse_mutation_scheme("gene"), MutationScheme::kPerGene);
+  EXPECT_EQ(to_string(MutationScheme::kGAlib), "galib");
+  EXPECT_THAT([] { parse_mutation_scheme("swap"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("unknown mutation scheme 'swap' (expected galib or gene)")));
+}
+
 TEST(GeneticAlgorithmTest, StopsWhenTheCallbackSaysSo) {
   testing::FakeEvaluator evaluator;
   Random rng(12);
@@ -310,7 +337,8 @@ TEST(GeneticAlgorithmTest, RejectsABadThreadCount) {
   SearchParameters parameters;
   parameters.threads = -1;
   EXPECT_THAT([&] { run_genetic_algorithm(evaluator, 10, parameters, rng); },
-              ::testing::ThrowsMessage<std::invalid_argument>(::testing::HasSubstr("threads -1 is outside [0, 1024]")));
+              ::testing::ThrowsMessage<std::invalid_argument>(
+                  ::testing::HasSubstr("threads -1 is outside [0, 1024]")));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/random_search.h"
@@ -42,6 +43,28 @@ TEST_F(GraspEvaluatorTest, ProblemValidatesItsInputs) {
   model.cone_edges = 1;
   EXPECT_THAT([&] { GraspProblem(points_, model); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("cone edges 1")));
+}
+
+TEST_F(GraspEvaluatorTest, ProblemTakesAGivenTorqueFrame) {
+  WrenchFrame frame = make_wrench_frame(points_.positions);
+  frame.torque_scale = 1.0;
+  const GraspProblem problem(points_, ContactModel{}, frame);
+  EXPECT_EQ(problem.frame().torque_scale, 1.0);
+  const GraspProblem normalized(points_, ContactModel{});
+  const Grasp grasp{0, 50, 100, 150};
+  // Forces agree; torques differ by the torque scale the default frame divides by.
+  const auto a = problem.wrenches(grasp), b = normalized.wrenches(grasp);
+  EXPECT_TRUE(a.topRows<3>().isApprox(b.topRows<3>()));
+  EXPECT_TRUE(a.bottomRows<3>().isApprox(b.bottomRows<3>() * normalized.frame().torque_scale));
+  frame.torque_scale = 0.0;
+  EXPECT_THAT([&] { GraspProblem(points_, ContactModel{}, frame); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("wrench frame torque scale 0.000000 is not a positive number")));
+  frame.torque_scale = 1.0;
+  frame.centroid.x() = std::nan("");
+  EXPECT_THAT(
+      [&] { GraspProblem(points_, ContactModel{}, frame); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("wrench frame centroid is not finite")));
 }
 
 TEST_F(GraspEvaluatorTest, FindsForceClosureGraspsOnAnEllipsoid) {

@@ -1,0 +1,96 @@
+#include "core/explore_search.h"
+
+#include <algorithm>
+#include <unordered_set>
+#include <vector>
+
+#include "core/archive.h"
+#include "core/point_neighbours.h"
+#include "core/random_search.h"
+#include "core/search_progress.h"
+
+namespace graspga {
+
+namespace {
+
+struct GraspHash {
+  std::size_t operator()(const Grasp& grasp) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull;
+    for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+};
+
+/// The parent with one or two contacts moved to nearby points (all 4 stay distinct), or the
+/// parent itself when no move keeps them distinct.
+Grasp neighbour_of(const Grasp& parent, const NeighbourTable& neighbours, Random& rng) {
+  Grasp child = parent;
+  const int moves = rng.flip(kExploreSecondMove) ? 2 : 1;
+  for (int m = 0; m < moves; ++m) {
+    const std::size_t finger = rng.uniform_index(kFingers);
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const std::int32_t to = neighbours.neighbour(
+          child[finger],
+          static_cast<int>(rng.uniform_index(static_cast<std::size_t>(neighbours.k()))));
+      if (std::find(child.begin(), child.end(), to) == child.end()) {
+        child[finger] = to;
+        break;
+      }
+    }
+  }
+  return child;
+}
+
+}  // namespace
+
+SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3Xd& positions,
+                                const SearchParameters& parameters, Random& rng,
+                                const GenerationCallback& on_generation) {
+  const Eigen::Index num_points = positions.cols();
+  validate_search_inputs(num_points, parameters);
+  const NeighbourTable neighbours(positions, kExploreNeighbours);
+  const auto size = static_cast<std::size_t>(parameters.population);
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
+
+  std::vector<ArchivedGrasp> found;  // force-closure grasps so far, in the order found
+  std::vector<Grasp> block(size);
+  std::vector<bool> fresh(size);
+  std::vector<double> fitness(size);
+  std::unordered_set<Grasp, GraspHash> this_generation;
+  bool go_on = true;
+  int generation = 0;
+  for (; go_on && generation <= parameters.generations; ++generation) {
+    this_generation.clear();
+    for (std::size_t i = 0; i < size; ++i) {
+      Grasp candidate{};
+      bool is_fresh = false;
+      for (int attempt = 0; attempt < kExploreAttempts && !is_fresh; ++attempt) {
+        if (found.empty() || rng.flip(kExploreRandomShare)) {
+          candidate = random_distinct_grasp(num_points, rng);
+        } else {
+          const ArchivedGrasp* parent = &found[rng.uniform_index(found.size())];
+          for (int pick = 1; pick < kExploreTournament; ++pick) {
+            const ArchivedGrasp& other = found[rng.uniform_index(found.size())];
+            if (other.epsilon > parent->epsilon) parent = &other;
+          }
+          candidate = neighbour_of(parent->indices, neighbours, rng);
+        }
+        const Grasp key = ForceClosureArchive::canonical(candidate);
+        is_fresh = !progress.seen(key) && this_generation.insert(key).second;
+      }
+      if (!is_fresh) candidate = random_distinct_grasp(num_points, rng);  // tiny point sets
+      block[i] = candidate;
+      fresh[i] = is_fresh;
+    }
+    progress.evaluate(block, fitness);
+    for (std::size_t i = 0; i < size; ++i) {
+      if (fresh[i] && fitness[i] > 0.0) {
+        found.push_back({ForceClosureArchive::canonical(block[i]), fitness[i]});
+      }
+    }
+    go_on = progress.finish_generation(generation, block, fitness);
+  }
+  return progress.finish(block, fitness, generation <= parameters.generations);
+}
+
+}  // namespace graspga

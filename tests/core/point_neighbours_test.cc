@@ -1,0 +1,94 @@
+#include "core/point_neighbours.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "core/random.h"
+#include "test_objects.h"
+
+namespace graspga {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+/// The k nearest by brute force, nearest first, ties by the lower index.
+std::vector<std::int32_t> brute_force(const Eigen::Matrix3Xd& p, Eigen::Index i, int k) {
+  std::vector<std::pair<double, std::int32_t>> all;
+  for (Eigen::Index j = 0; j < p.cols(); ++j) {
+    if (j != i) all.emplace_back((p.col(j) - p.col(i)).squaredNorm(), static_cast<std::int32_t>(j));
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<std::int32_t> out;
+  for (int j = 0; j < k; ++j) out.push_back(all[static_cast<std::size_t>(j)].second);
+  return out;
+}
+
+void expect_matches_brute_force(const Eigen::Matrix3Xd& positions, int k) {
+  const NeighbourTable table(positions, k);
+  ASSERT_EQ(table.size(), positions.cols());
+  for (Eigen::Index i = 0; i < positions.cols(); ++i) {
+    const auto expected = brute_force(positions, i, table.k());
+    for (int j = 0; j < table.k(); ++j) {
+      ASSERT_EQ(table.neighbour(i, j), expected[static_cast<std::size_t>(j)])
+          << "point " << i << " neighbour " << j;
+    }
+  }
+}
+
+TEST(NeighbourTableTest, MatchesBruteForceOnSurfaceSamples) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    expect_matches_brute_force(testing::ellipsoid_points(700, 0.06, 0.04, 0.03, seed).positions,
+                               12);
+  }
+}
+
+TEST(NeighbourTableTest, MatchesBruteForceOnUniformCubeAndLine) {
+  Random rng(9);
+  Eigen::Matrix3Xd cube(3, 500), line = Eigen::Matrix3Xd::Zero(3, 300);
+  for (Eigen::Index i = 0; i < cube.cols(); ++i) {
+    cube.col(i) << rng.uniform01(), rng.uniform01(), rng.uniform01();
+  }
+  for (Eigen::Index i = 0; i < line.cols(); ++i) line(0, i) = rng.uniform01();  // flat box
+  expect_matches_brute_force(cube, 7);
+  expect_matches_brute_force(line, 5);
+}
+
+TEST(NeighbourTableTest, BreaksTiesByIndexOnAGrid) {
+  Eigen::Matrix3Xd grid(3, 64);
+  for (int i = 0; i < 64; ++i) grid.col(i) << i % 4, (i / 4) % 4, i / 16;
+  expect_matches_brute_force(grid, 6);
+}
+
+TEST(NeighbourTableTest, ClampsKAndHandlesCoincidentPoints) {
+  const Eigen::Matrix3Xd same = Eigen::Matrix3Xd::Ones(3, 5);
+  const NeighbourTable table(same, 12);
+  EXPECT_EQ(table.k(), 4);
+  for (Eigen::Index i = 0; i < 5; ++i) {
+    std::set<std::int32_t> seen;
+    for (int j = 0; j < 4; ++j) seen.insert(table.neighbour(i, j));
+    EXPECT_EQ(seen.size(), 4u);
+    EXPECT_EQ(seen.count(static_cast<std::int32_t>(i)), 0u);
+  }
+}
+
+TEST(NeighbourTableTest, RejectsBadInputsByName) {
+  EXPECT_THAT([] { NeighbourTable(Eigen::Matrix3Xd::Zero(3, 1), 3); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("neighbour table needs at least 2 points, got 1")));
+  EXPECT_THAT([] { NeighbourTable(Eigen::Matrix3Xd::Zero(3, 4), 0); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("neighbour count 0 is below 1")));
+  Eigen::Matrix3Xd bad = Eigen::Matrix3Xd::Zero(3, 4);
+  bad(1, 2) = std::nan("");
+  EXPECT_THAT([&] { NeighbourTable(bad, 2); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("neighbour table: a point has a non-finite coordinate")));
+}
+
+}  // namespace
+}  // namespace graspga
