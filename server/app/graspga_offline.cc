@@ -51,7 +51,7 @@ int run(const graspga::OfflineOptions& options) {
   const int generations = options.search.generations;
   const auto start = Clock::now();
   const graspga::SearchResult result = graspga::run_search(
-      *evaluator, problem.size(), options.search, search_rng, [&](const GenerationReport& g) {
+      *evaluator, problem.points(), options.search, search_rng, [&](const GenerationReport& g) {
         if (!options.quiet) print_progress(g, generations);
         return true;
       });

@@ -80,6 +80,10 @@ OfflineOptions parse_offline_options(const std::vector<std::string>& arguments) 
        [&](auto& n, auto& v) {
          o.search.selection = rethrow_as_usage(n, [&] { return parse_selection_scheme(v); });
        }},
+      {"--mutation-scheme",
+       [&](auto& n, auto& v) {
+         o.search.mutation = rethrow_as_usage(n, [&] { return parse_mutation_scheme(v); });
+       }},
       {"--half-angle",
        [&](auto& n, auto& v) { o.contact_model.friction_half_angle_deg = parse_real(n, v); }},
       {"--cone-edges",
@@ -160,13 +164,17 @@ Contact model
   --cone-edges M       pyramid edges per contact, 3..64 (default 8; the paper's pyramid is 4)
   --metric l1|linf     Ferrari-Canny metric (default l1)
 Search
-  --method ga|random   genetic algorithm or random search (default ga)
+  --method ga|random|explore   the paper's genetic algorithm (default), random search, or the
+                       archive-driven neighbourhood search for many distinct grasps
+                       (docs/search.md)
   --seed S             seed of sampling and search (default 1)
   --population N       population size, >= 2 (default 100)
   --generations N      generations, >= 1 (default 100)
   --crossover P        one-point crossover probability (default 0.9)
   --mutation P         flip mutation probability (default 0.48)
   --selection paper|rank|tournament   parent selection (default paper: GAlib's rank selector)
+  --mutation-scheme galib|gene   GAlib's flip mutator (default: ceil(4 P) genes) or each gene
+                       with probability P
   --threads N          evaluation threads, 0 = every core (default); results do not change
   --evaluator fast|qhull  exact fast evaluator (default) or the Qhull reference
 Output

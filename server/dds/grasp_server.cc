@@ -4,11 +4,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <deque>
-#include <fstream>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fstream>
 #include <map>
-#include <set>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -75,11 +75,13 @@ class FeedbackReaders final : public eprosima::fastdds::dds::DataWriterListener 
  public:
   using Prefix = std::array<std::uint8_t, 12>;
 
-  void on_publication_matched(eprosima::fastdds::dds::DataWriter*,
-                              const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
+  void on_publication_matched(
+      eprosima::fastdds::dds::DataWriter*,
+      const eprosima::fastdds::dds::PublicationMatchedStatus& status) override {
     if (status.current_count_change <= 0) return;
     Prefix prefix{};
-    for (std::size_t i = 0; i < prefix.size(); ++i) prefix[i] = status.last_subscription_handle.value[i];
+    for (std::size_t i = 0; i < prefix.size(); ++i)
+      prefix[i] = status.last_subscription_handle.value[i];
     {
       std::lock_guard<std::mutex> lock(mutex_);
       seen_.insert(prefix);
@@ -118,23 +120,23 @@ class GraspServer::Impl {
     using namespace graspga::msg::dds_;
     goal_event_writer_ =
         participant_->writer(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
-                            writer_qos(TopicKind::kEvent));
+                             writer_qos(TopicKind::kEvent));
     cancel_reply_writer_ =
         participant_->writer(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
-                            writer_qos(TopicKind::kEvent));
+                             writer_qos(TopicKind::kEvent));
     feedback_writer_ = participant_->writer(
         participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
         writer_qos(TopicKind::kFeedback), &feedback_readers_);
     status_writer_ = participant_->writer(
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         writer_qos(TopicKind::kStatus));
-    result_writer_ =
-        participant_->writer(participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
-                            writer_qos(TopicKind::kResult));
+    result_writer_ = participant_->writer(
+        participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+        writer_qos(TopicKind::kResult));
     participant_->reader(participant_->topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
-                        reader_qos(TopicKind::kRequest), &goal_listener_);
+                         reader_qos(TopicKind::kRequest), &goal_listener_);
     participant_->reader(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
-                        reader_qos(TopicKind::kRequest), &cancel_listener_);
+                         reader_qos(TopicKind::kRequest), &cancel_listener_);
     publish_status_locked();
   }
 
@@ -431,7 +433,7 @@ class GraspServer::Impl {
       const SearchResult result =
           goal.cancel_requested
               ? SearchResult{}
-              : run_search(*evaluator, problem.size(), request.search, rng,
+              : run_search(*evaluator, problem.points(), request.search, rng,
                            [&](const GenerationReport& report) {
                              bool go_on = true;
                              if (goal.cancel_requested) go_on = false;

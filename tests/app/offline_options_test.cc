@@ -93,12 +93,24 @@ TEST(OfflineOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--metric", "l2"}, "--metric: unknown quality metric 'l2'");
   expect_usage_error({"--method", "anneal"}, "--method: unknown search method 'anneal'");
   expect_usage_error({"--selection", "roulette"}, "--selection: unknown selection scheme");
+  expect_usage_error({"--mutation-scheme", "swap"},
+                     "--mutation-scheme: unknown mutation scheme 'swap' (expected galib or gene)");
   expect_usage_error({"--top-k", "-2"}, "--top-k: -2 is outside [0, 1000000]");
+}
+
+TEST(OfflineOptionsTest, ParsesTheExploreMethodAndTheMutationScheme) {
+  const OfflineOptions o =
+      parse_offline_options({"--method", "explore", "--mutation-scheme", "gene"});
+  EXPECT_EQ(o.search.method, SearchMethod::kExplore);
+  EXPECT_EQ(o.search.mutation, MutationScheme::kPerGene);
+  EXPECT_EQ(parse_offline_options({}).search.mutation, MutationScheme::kGAlib);
 }
 
 TEST(OfflineOptionsTest, HelpIsRecognized) {
   EXPECT_TRUE(parse_offline_options({"--help"}).help);
   EXPECT_THAT(offline_usage(), HasSubstr("--selection paper|rank|tournament"));
+  EXPECT_THAT(offline_usage(), HasSubstr("--method ga|random|explore"));
+  EXPECT_THAT(offline_usage(), HasSubstr("--mutation-scheme galib|gene"));
 }
 
 }  // namespace

@@ -121,6 +121,34 @@ INSTANTIATE_TEST_SUITE_P(Transports, GraspServiceTest, ::testing::Values("", kUd
                            return info.param.empty() ? "Default" : "UdpOnly";
                          });
 
+TEST(GraspServiceTest, ExploreMethodRunsOverDdsAsOffline) {
+  const int domain = 112;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+  const LoadedObject torus = object("torus", 600, 9);
+  SearchParameters search = small_search(9, 50, 10);
+  search.method = SearchMethod::kExplore;
+  const auto handle = client.submit(goal_for(torus, search));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
+  const Finished run = finish(*handle);
+  ASSERT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+
+  const GraspProblem problem(torus.points, ContactModel{});
+  const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);
+  Random rng(search.seed);
+  const SearchResult offline = run_search(*evaluator, problem.points(), search, rng);
+  const auto& got = run.result.result();
+  EXPECT_EQ(got.unique_force_closure(), offline.archive.size());
+  EXPECT_EQ(got.evaluations(), offline.evaluations);
+  const auto expected = best_grasp_records(offline.archive, problem.points(), 10);
+  ASSERT_EQ(got.grasps().size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    EXPECT_EQ(dds::from_wire_grasp(got.grasps()[i]).indices, expected[i].indices);
+  }
+  EXPECT_THAT(server.log(), HasSubstr("explore 50 x 10"));
+}
+
 TEST(GraspServiceTest, FourConcurrentClientsEachSeeOnlyTheirFeedback) {
   const int domain = 103;
   testing::ServerProcess server(domain, {"--workers", "2"});

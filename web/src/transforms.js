@@ -9,7 +9,7 @@ export const OBJECTS = ['duck', 'ellipsoid42', 'torus'];
 
 export const START_FIELDS = {
   object: { kind: 'choice', options: OBJECTS, default: 'duck' },
-  method: { kind: 'choice', options: ['ga', 'random'], default: 'ga' },
+  method: { kind: 'choice', options: ['ga', 'random', 'explore'], default: 'ga' },
   points: { kind: 'int', min: 4, max: 1000000, default: 1200 },
   population: { kind: 'int', min: 2, max: 100000, default: 100 },
   generations: { kind: 'int', min: 1, max: 100000, default: 100 },

@@ -87,7 +87,7 @@ def _add_planning(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--cone-edges", type=_int_in(3, 64), default=8, help="pyramid edges per contact")
     group.add_argument("--metric", choices=["l1", "linf"], default="l1")
     group = parser.add_argument_group("search")
-    group.add_argument("--method", choices=["ga", "random"], default="ga")
+    group.add_argument("--method", choices=["ga", "random", "explore"], default="ga")
     group.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=1)
     group.add_argument("--population", type=_int_in(2, 1_000_000), default=100)
     group.add_argument("--generations", type=_int_in(1, 1_000_000), default=100)

@@ -1,5 +1,5 @@
-"""``graspga demo``: the README's main job. Starts a local graspga-server, runs the paper's GA and
-random search on the bundled duck, records both, and serves the viewer."""
+"""``graspga demo``: the README's main job. Starts a local graspga-server, runs the paper's GA,
+random search and the explore search on the bundled duck, records each, and serves the viewer."""
 
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         duck = graspga.load_object("duck", 1200, seed=1)
         with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
             client.require_server(15.0)
-            for method in ("ga", "random"):
+            for method in ("ga", "random", "explore"):
                 search = {"method": method, "seed": 1, "population": args.population, "generations": args.generations,
                           "crossover_probability": 0.9, "mutation_probability": 0.48, "selection": "paper"}
                 contact = {"friction_half_angle_deg": 10.0, "cone_edges": 8, "metric": "L1"}

@@ -46,8 +46,9 @@ void bind_core(py::module_& m) {
           py::gil_scoped_release release;
           const auto evaluator = make_evaluator(problem, parse_evaluator_kind(kind));
           for (py::ssize_t k = 0; k < grasps.shape(0); ++k) {
-            result(k) = evaluator->epsilon({static_cast<std::int32_t>(g(k, 0)), static_cast<std::int32_t>(g(k, 1)),
-                                           static_cast<std::int32_t>(g(k, 2)), static_cast<std::int32_t>(g(k, 3))});
+            result(k) = evaluator->epsilon(
+                {static_cast<std::int32_t>(g(k, 0)), static_cast<std::int32_t>(g(k, 1)),
+                 static_cast<std::int32_t>(g(k, 2)), static_cast<std::int32_t>(g(k, 3))});
           }
         }
         return out;
@@ -70,15 +71,24 @@ index outside the points.)");
         for (auto item : search_options) {
           const std::string key = py::str(item.first);
           const py::handle value = item.second;
-          if (key == "method") search.method = parse_search_method(py::str(value));
-          else if (key == "seed") search.seed = value.cast<std::uint64_t>();
-          else if (key == "population") search.population = value.cast<int>();
-          else if (key == "generations") search.generations = value.cast<int>();
-          else if (key == "crossover_probability") search.crossover_probability = value.cast<double>();
-          else if (key == "mutation_probability") search.mutation_probability = value.cast<double>();
-          else if (key == "selection") search.selection = parse_selection_scheme(py::str(value));
-          else if (key == "threads") search.threads = value.cast<int>();
-          else throw std::invalid_argument("unknown search option '" + key + "'");
+          if (key == "method")
+            search.method = parse_search_method(py::str(value));
+          else if (key == "seed")
+            search.seed = value.cast<std::uint64_t>();
+          else if (key == "population")
+            search.population = value.cast<int>();
+          else if (key == "generations")
+            search.generations = value.cast<int>();
+          else if (key == "crossover_probability")
+            search.crossover_probability = value.cast<double>();
+          else if (key == "mutation_probability")
+            search.mutation_probability = value.cast<double>();
+          else if (key == "selection")
+            search.selection = parse_selection_scheme(py::str(value));
+          else if (key == "threads")
+            search.threads = value.cast<int>();
+          else
+            throw std::invalid_argument("unknown search option '" + key + "'");
         }
         validate_search_parameters(search);
         const ContactModel model = contact_model(half_angle, cone_edges, metric);
@@ -89,29 +99,33 @@ index outside the points.)");
         SearchResult result;
         {
           py::gil_scoped_release release;
-          result = run_search(*evaluator, problem.size(), search, rng, [&](const GenerationReport& g) {
-            if (on_generation.is_none()) return true;
-            py::gil_scoped_acquire acquire;
-            py::dict report;
-            report["generation"] = g.generation;
-            report["evaluations"] = g.evaluations;
-            report["best_epsilon"] = g.best_epsilon;
-            report["mean_fitness"] = g.mean_fitness;
-            report["unique_force_closure"] = g.unique_force_closure;
-            report["best_grasp"] = py::make_tuple(g.best_grasp[0], g.best_grasp[1], g.best_grasp[2], g.best_grasp[3]);
-            const py::object go_on = on_generation(report);
-            return go_on.is_none() || go_on.cast<bool>();
-          });
+          result =
+              run_search(*evaluator, problem.points(), search, rng, [&](const GenerationReport& g) {
+                if (on_generation.is_none()) return true;
+                py::gil_scoped_acquire acquire;
+                py::dict report;
+                report["generation"] = g.generation;
+                report["evaluations"] = g.evaluations;
+                report["best_epsilon"] = g.best_epsilon;
+                report["mean_fitness"] = g.mean_fitness;
+                report["unique_force_closure"] = g.unique_force_closure;
+                report["best_grasp"] = py::make_tuple(g.best_grasp[0], g.best_grasp[1],
+                                                      g.best_grasp[2], g.best_grasp[3]);
+                const py::object go_on = on_generation(report);
+                return go_on.is_none() || go_on.cast<bool>();
+              });
         }
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return run_to_json(make_run_record(name, source, problem.points(), problem.frame(), model, search,
-                                           result, elapsed, static_cast<std::size_t>(top_k)))
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return run_to_json(make_run_record(name, source, problem.points(), problem.frame(), model,
+                                           search, result, elapsed,
+                                           static_cast<std::size_t>(top_k)))
             .dump();
       },
-      py::arg("positions"), py::arg("normals"), py::arg("name") = "object", py::arg("source") = "python",
-      py::arg("search") = py::dict(), py::arg("half_angle") = 10.0, py::arg("cone_edges") = 8,
-      py::arg("metric") = "L1", py::arg("top_k") = 20, py::arg("on_generation") = py::none(),
-      py::arg("evaluator") = "fast",
+      py::arg("positions"), py::arg("normals"), py::arg("name") = "object",
+      py::arg("source") = "python", py::arg("search") = py::dict(), py::arg("half_angle") = 10.0,
+      py::arg("cone_edges") = 8, py::arg("metric") = "L1", py::arg("top_k") = 20,
+      py::arg("on_generation") = py::none(), py::arg("evaluator") = "fast",
       R"(Runs the search in this process (no server) and returns the graspga.run/1 record as JSON
 text. `search` holds method, seed, population, generations, crossover_probability,
 mutation_probability, selection. `on_generation(report)` is called after every generation;

@@ -59,6 +59,22 @@ def test_plan_matches_an_offline_run_with_the_same_seed(server, db):
     assert [g["epsilon"] for g in record["grasps"]] == [g["epsilon"] for g in offline.grasps]
 
 
+def test_plan_runs_the_explore_method_as_offline(server, db):
+    run = run_cli("plan", "torus", *SMALL, "--method", "explore", "--domain", str(server.domain), "--db", str(db),
+                  "--json", "-", "-q")
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout[run.stdout.index("{"):])
+    assert record["search"]["method"] == "explore"
+    torus = graspga.load_object("torus", 300, seed=3)
+    offline = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20,
+                                   generations=6, method="explore")
+    assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
+    ga = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
+    assert offline.unique_force_closure > ga.unique_force_closure
+    bad = run_cli("plan", "torus", "--method", "anneal", "--domain", str(server.domain), "--db", str(db))
+    assert bad.returncode == 2 and "invalid choice: 'anneal'" in bad.stderr
+
+
 def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
     process = subprocess.Popen([*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000",
                                 "--population", "20", "--domain", str(server.domain), "--db", str(db)],

@@ -117,7 +117,7 @@ def _real_open(low: float, high: float) -> Callable[[Any], float]:
 #: Fields of POST /api/runs: (command-line flag, default, parser). `object` is positional.
 PLAN_FIELDS: dict[str, tuple[str | None, Any, Callable[[Any], Any]]] = {
     "object": (None, None, _choice(*OBJECTS)),
-    "method": ("--method", "ga", _choice("ga", "random")),
+    "method": ("--method", "ga", _choice("ga", "random", "explore")),
     "points": ("--points", 1200, _integer(4, 1_000_000)),
     "population": ("--population", 100, _integer(2, 100_000)),
     "generations": ("--generations", 100, _integer(1, 100_000)),
