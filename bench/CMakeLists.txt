@@ -26,3 +26,17 @@ endif()
 # and its full GA run), threads 1 and all (docs/performance.md).
 add_executable(graspga-search-bench search_bench.cc)
 target_link_libraries(graspga-search-bench PRIVATE graspga_io)
+
+# graspga-reproduce: the paper's experiment and its sensitivity variants (docs/reproduction.md);
+# bench/reproduce_report.py makes the tables and figures. CI runs the quick mode.
+add_executable(graspga-reproduce reproduce.cc)
+target_link_libraries(graspga-reproduce PRIVATE graspga_io)
+if(GRASPGA_BUILD_TESTS)
+  # The reproduction's quick mode as a smoke test: every variant runs, the report and its
+  # figures are made from what it wrote.
+  add_test(NAME reproduce_quick
+    COMMAND sh -c "\"$1\" --quick --out \"$2\" && ${Python3_EXECUTABLE} \"$3\" \"$2\""
+            reproduce_quick $<TARGET_FILE:graspga-reproduce> ${CMAKE_BINARY_DIR}/reproduce-quick
+            ${PROJECT_SOURCE_DIR}/bench/reproduce_report.py)
+  set_tests_properties(reproduce_quick PROPERTIES LABELS reproduce TIMEOUT 900)
+endif()

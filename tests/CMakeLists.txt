@@ -12,6 +12,11 @@ add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(dds)
 
+# The reproduction report (bench/reproduce_report.py) on synthetic data.
+add_test(NAME bench_report_tests
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/bench)
+set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
+
 # The Python front: pytest against real graspga-server processes and SQLite files. Uses the
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
 add_test(NAME python_tests
