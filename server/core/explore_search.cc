@@ -23,7 +23,7 @@ struct GraspHash {
 
 /// The parent with one or two contacts moved to nearby points (all 4 stay distinct), or the
 /// parent itself when no move keeps them distinct.
-Grasp neighbour_of(const Grasp& parent, const NeighbourTable& neighbours, Random& rng) {
+Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, Random& rng) {
   Grasp child = parent;
   const int moves = rng.flip(kExploreSecondMove) ? 2 : 1;
   for (int m = 0; m < moves; ++m) {
@@ -48,7 +48,7 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
                                 const GenerationCallback& on_generation) {
   const Eigen::Index num_points = positions.cols();
   validate_search_inputs(num_points, parameters);
-  const NeighbourTable neighbours(positions, kExploreNeighbours);
+  NeighbourTable neighbours(positions, kExploreNeighbours);
   const auto size = static_cast<std::size_t>(parameters.population);
   SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
 

@@ -30,7 +30,7 @@ std::vector<std::int32_t> brute_force(const Eigen::Matrix3Xd& p, Eigen::Index i,
 }
 
 void expect_matches_brute_force(const Eigen::Matrix3Xd& positions, int k) {
-  const NeighbourTable table(positions, k);
+  NeighbourTable table(positions, k);
   ASSERT_EQ(table.size(), positions.cols());
   for (Eigen::Index i = 0; i < positions.cols(); ++i) {
     const auto expected = brute_force(positions, i, table.k());
@@ -59,6 +59,36 @@ TEST(NeighbourTableTest, MatchesBruteForceOnUniformCubeAndLine) {
   expect_matches_brute_force(line, 5);
 }
 
+TEST(NeighbourTableTest, MatchesBruteForceOnADenseSurfaceQueriedInAnyOrder) {
+  // 20,000 surface points: the grid shrinks to the surface's density; query a seeded subset,
+  // each list computed on first use, and ask again for the same answer.
+  const Eigen::Matrix3Xd p = testing::ellipsoid_points(20000, 0.06, 0.04, 0.03, 17).positions;
+  NeighbourTable table(p, 12);
+  Random rng(18);
+  for (int q = 0; q < 200; ++q) {
+    const auto i = static_cast<Eigen::Index>(rng.uniform_index(20000));
+    const auto expected = brute_force(p, i, 12);
+    for (int j = 0; j < 12; ++j) ASSERT_EQ(table.neighbour(i, j), expected[j]) << i;
+    EXPECT_EQ(table.neighbour(i, 0), expected[0]);
+  }
+}
+
+TEST(NeighbourTableTest, FindsNeighboursInAFarClusterAndForIsolatedPoints) {
+  // Two tight clusters a million cell widths apart: k = 5 needs the other cluster.
+  Eigen::Matrix3Xd p(3, 6);
+  p << 0, 1e-9, 2e-9, 1, 1 + 1e-9, 1 + 2e-9,  //
+      0, 0, 0, 0, 0, 0,                       //
+      0, 0, 0, 0, 0, 0;
+  expect_matches_brute_force(p, 5);
+  Random rng(19);
+  Eigen::Matrix3Xd sparse(3, 300);  // a dense blob plus a few far outliers
+  for (Eigen::Index i = 0; i < sparse.cols(); ++i) {
+    const double spread = i % 50 == 0 ? 100.0 : 0.01;
+    sparse.col(i) << spread * rng.uniform01(), spread * rng.uniform01(), spread * rng.uniform01();
+  }
+  expect_matches_brute_force(sparse, 8);
+}
+
 TEST(NeighbourTableTest, BreaksTiesByIndexOnAGrid) {
   Eigen::Matrix3Xd grid(3, 64);
   for (int i = 0; i < 64; ++i) grid.col(i) << i % 4, (i / 4) % 4, i / 16;
@@ -67,7 +97,7 @@ TEST(NeighbourTableTest, BreaksTiesByIndexOnAGrid) {
 
 TEST(NeighbourTableTest, ClampsKAndHandlesCoincidentPoints) {
   const Eigen::Matrix3Xd same = Eigen::Matrix3Xd::Ones(3, 5);
-  const NeighbourTable table(same, 12);
+  NeighbourTable table(same, 12);
   EXPECT_EQ(table.k(), 4);
   for (Eigen::Index i = 0; i < 5; ++i) {
     std::set<std::int32_t> seen;
