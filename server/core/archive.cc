@@ -9,13 +9,10 @@ Grasp ForceClosureArchive::canonical(Grasp grasp) {
   return grasp;
 }
 
-std::size_t ForceClosureArchive::GraspHash::operator()(const Grasp& grasp) const {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  for (auto index : grasp) {
-    h ^= static_cast<std::uint32_t>(index);
-    h *= 0x100000001b3ull;
-  }
-  return static_cast<std::size_t>(h);
+std::size_t GraspHash::operator()(const Grasp& grasp) const {
+  std::uint64_t h = 0x9E3779B97F4A7C15ull;
+  for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
+  return static_cast<std::size_t>(h ^ (h >> 31));
 }
 
 bool ForceClosureArchive::add(const Grasp& grasp, double epsilon) {

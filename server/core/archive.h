@@ -16,6 +16,12 @@ struct ArchivedGrasp {
   double epsilon;  ///< > 0.
 };
 
+/// Hash of a grasp's 4 indices in their given order (callers canonicalize first when the order
+/// must not matter).
+struct GraspHash {
+  std::size_t operator()(const Grasp& grasp) const;
+};
+
 /// Distinct force-closure grasps keyed by their unordered index set: {3, 1, 2, 0} and
 /// {0, 1, 2, 3} are one grasp. Grasps that are not force closure (epsilon 0) are never stored.
 class ForceClosureArchive {
@@ -35,9 +41,6 @@ class ForceClosureArchive {
   static Grasp canonical(Grasp grasp);
 
  private:
-  struct GraspHash {
-    std::size_t operator()(const Grasp& grasp) const;
-  };
   std::unordered_map<Grasp, double, GraspHash> epsilon_by_grasp_;
 };
 

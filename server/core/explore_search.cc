@@ -13,14 +13,6 @@ namespace graspga {
 
 namespace {
 
-struct GraspHash {
-  std::size_t operator()(const Grasp& grasp) const {
-    std::uint64_t h = 0x9E3779B97F4A7C15ull;
-    for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
-    return static_cast<std::size_t>(h ^ (h >> 31));
-  }
-};
-
 /// The parent with one or two contacts moved to nearby points (all 4 stay distinct), or the
 /// parent itself when no move keeps them distinct.
 Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, Random& rng) {

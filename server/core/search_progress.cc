@@ -12,12 +12,6 @@ SearchProgress::SearchProgress(GraspEvaluator& evaluator, const GenerationCallba
                                int threads)
     : batch_(evaluator, threads), on_generation_(on_generation) {}
 
-std::size_t SearchProgress::GraspHash::operator()(const Grasp& grasp) const {
-  std::uint64_t h = 0x9E3779B97F4A7C15ull;
-  for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
-  return static_cast<std::size_t>(h ^ (h >> 31));
-}
-
 void SearchProgress::evaluate(const std::vector<Grasp>& members, std::vector<double>& fitness) {
   result_.evaluations += static_cast<std::int64_t>(members.size());
   fitness.assign(members.size(), 0.0);

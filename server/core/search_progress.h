@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/archive.h"
 #include "core/batch_evaluator.h"
 #include "core/search.h"
 
@@ -36,10 +37,6 @@ class SearchProgress {
                       bool stopped);
 
  private:
-  struct GraspHash {
-    std::size_t operator()(const Grasp& grasp) const;
-  };
-
   BatchEvaluator batch_;
   const GenerationCallback& on_generation_;
   std::unordered_map<Grasp, double, GraspHash> cache_;
