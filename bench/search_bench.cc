@@ -87,7 +87,7 @@ Timed run_once(const std::string& object, int edges, EvaluatorKind kind,
   const GraspProblem problem(points, model);
   const auto evaluator = graspga::make_evaluator(problem, kind);
   Timed timed;
-  timed.result = graspga::run_search(*evaluator, problem.size(), parameters, rng);
+  timed.result = graspga::run_search(*evaluator, problem.points(), parameters, rng);
   timed.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   timed.cpu_seconds = process_cpu_seconds() - cpu_start;
   return timed;
@@ -122,11 +122,13 @@ const char* threads_label(int threads) { return threads == 0 ? "all" : "1"; }
 int all_cores() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 // The paper's Table I (seconds), for reference: its own hardware, Qhull-era software.
-double paper_seconds(const std::string& object, SearchMethod method) {
+// "-" for explore, which the paper does not have.
+std::string paper_seconds(const std::string& object, SearchMethod method) {
+  if (method == SearchMethod::kExplore) return "-";
   const bool ga = method == SearchMethod::kGeneticAlgorithm;
-  if (object == "ellipsoid42") return ga ? 52 : 58;
-  if (object == "torus") return ga ? 112 : 73;
-  return ga ? 78 : 47;  // duck
+  if (object == "ellipsoid42") return ga ? "52" : "58";
+  if (object == "torus") return ga ? "112" : "73";
+  return ga ? "78" : "47";  // duck
 }
 
 void table_one(int repeats, bool fast, bool qhull) {
@@ -143,8 +145,8 @@ void table_one(int repeats, bool fast, bool qhull) {
         "archive (median) | median s | worst s | median CPU s | paper s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string object : {"ellipsoid42", "torus", "duck"}) {
-      for (const SearchMethod method :
-           {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch}) {
+      for (const SearchMethod method : {SearchMethod::kGeneticAlgorithm,
+                                        SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
         for (const int edges : {4, 8}) {
           for (const int threads : {1, 0}) {
             std::vector<double> seconds, cpu, distinct, archive;
@@ -160,11 +162,11 @@ void table_one(int repeats, bool fast, bool qhull) {
               evaluations = t.result.evaluations;
             }
             std::printf(
-                "| %s | %s | %d | fast | %s | %lld | %.0f | %.0f | %.3f | %.3f | %.3f | %.0f |\n",
+                "| %s | %s | %d | fast | %s | %lld | %.0f | %.0f | %.3f | %.3f | %.3f | %s |\n",
                 object.c_str(), graspga::to_string(method).c_str(), edges, threads_label(threads),
                 static_cast<long long>(evaluations), median(distinct), median(archive),
                 median(seconds), *std::max_element(seconds.begin(), seconds.end()), median(cpu),
-                paper_seconds(object, method));
+                paper_seconds(object, method).c_str());
             std::fflush(stdout);
           }
         }
