@@ -246,6 +246,14 @@ std::vector<std::string> run_task(const Task& task) {
     for (const auto& grasp : all) sum += grasp.epsilon;
     const double average = all.empty() ? 0.0 : sum / static_cast<double>(all.size());
     const double best = all.empty() ? 0.0 : all.front().epsilon;
+    std::vector<bool> used(static_cast<std::size_t>(problem.size()), false);
+    std::size_t contact_points = 0;
+    for (const auto& grasp : all) {
+      for (const auto index : grasp.indices) {
+        contact_points += !used[static_cast<std::size_t>(index)];
+        used[static_cast<std::size_t>(index)] = true;
+      }
+    }
 
     std::ostringstream line;
     line << "{\"variant\": " << json_string(variant.name)
@@ -259,6 +267,7 @@ std::vector<std::string> run_task(const Task& task) {
          << ", \"average_epsilon\": " << json_number(average)
          << ", \"best_epsilon\": " << json_number(best)
          << ", \"final_population_force_closure\": " << result.final_population_force_closure
+         << ", \"contact_points\": " << contact_points
          << ", \"seconds\": " << json_number(seconds) << ", \"unique_by_generation\": [";
     for (std::size_t g = 0; g < result.generations.size(); ++g) {
       line << (g ? ", " : "") << result.generations[g].unique_force_closure;

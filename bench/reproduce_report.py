@@ -43,7 +43,7 @@ PAPER_TABLE1_SECONDS = {
     "duck": {"ga": 78.0, "random": 47.0},
 }
 METRICS = ("unique_force_closure", "average_epsilon", "best_epsilon", "seconds", "evaluations",
-           "distinct_evaluations", "final_population_force_closure")
+           "distinct_evaluations", "final_population_force_closure", "contact_points")
 COMPARED_METRICS = ("unique_force_closure", "average_epsilon")
 
 
@@ -81,7 +81,8 @@ RUN_FIELDS = {
     "variant": STRING, "object": STRING, "points": INTEGER, "method": STRING, "repetition": INTEGER,
     "seed": INTEGER, "evaluations": INTEGER, "distinct_evaluations": INTEGER,
     "unique_force_closure": INTEGER, "average_epsilon": NUMBER, "best_epsilon": NUMBER,
-    "final_population_force_closure": INTEGER, "seconds": NUMBER, "unique_by_generation": INTEGERS,
+    "final_population_force_closure": INTEGER, "contact_points": INTEGER, "seconds": NUMBER,
+    "unique_by_generation": INTEGERS,
     "best_by_generation": NUMBERS,
 }
 META_FIELDS = {
@@ -445,10 +446,13 @@ def variant_tables(summary: dict[str, Any], variant: str) -> str:
         for method, s in cell["methods"].items():
             rows.append([obj, points, method, str(s["n"]), format_number(s["evaluations"]["mean"]),
                          format_mean_sd(s["unique_force_closure"]), format_mean_sd(s["average_epsilon"]),
-                         format_mean_sd(s["best_epsilon"]), format_number(s["seconds"]["mean"]),
+                         format_mean_sd(s["best_epsilon"]),
+                         format_number(s["final_population_force_closure"]["mean"]),
+                         format_number(s["contact_points"]["mean"]), format_number(s["seconds"]["mean"]),
                          format_number(s["seconds"]["max"])])
     methods = markdown_table(["object", "points", "method", "n", "evaluations", "unique FC (mean ± sd)",
-                              "average ε (mean ± sd)", "best ε (mean ± sd)", "mean s", "worst s"], rows)
+                              "average ε (mean ± sd)", "best ε (mean ± sd)", "final population FC",
+                              "contact points", "mean s", "worst s"], rows)
     rows = []
     for obj, points, cell in _cells(summary, variant):
         comparison = cell["comparisons"].get("ga_vs_random")
@@ -462,7 +466,11 @@ def variant_tables(summary: dict[str, Any], variant: str) -> str:
     tests = markdown_table(["object", "points", "unique GA/random", "Welch p", "Mann-Whitney p",
                             "average ε GA/random", "Welch p", "Mann-Whitney p", "GA beats random on both"],
                            rows)
-    return f"{methods}\n\nGA against random search (ratios of means; two-sided p-values):\n\n{tests}\n"
+    legend = ("*final population FC*: distinct force-closure grasps in the last generation (GA) or the last "
+              "block of one population (random), another reading of \"number of solutions\"; *contact points*: "
+              "distinct surface points used by the grasps found, how much of the surface they cover.")
+    return (f"{methods}\n\n{legend}\n\nGA against random search (ratios of means; two-sided p-values):\n\n"
+            f"{tests}\n")
 
 
 def explore_table(summary: dict[str, Any]) -> str | None:

@@ -56,7 +56,8 @@ def make_run(variant: str, obj: str, points: int, method: str, repetition: int, 
             "seed": 1000 * repetition + len(method), "evaluations": evaluations,
             "distinct_evaluations": evaluations - 7 * repetition % 50, "unique_force_closure": unique,
             "average_epsilon": average_epsilon if unique else 0.0, "best_epsilon": best,
-            "final_population_force_closure": unique // 3, "seconds": seconds,
+            "final_population_force_closure": unique // 3, "contact_points": min(points, unique),
+            "seconds": seconds,
             "unique_by_generation": unique_by_generation,
             "best_by_generation": [best * share for share in growth]}
 

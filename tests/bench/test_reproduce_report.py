@@ -50,6 +50,8 @@ def test_report_has_the_expected_rows(full_report):
             for method in ("ga", "random"):
                 assert re.search(rf"^\| {obj} \| {points} \| {method} \| 30 \| 10100 \| ", report, re.M)
     assert "\n| torus | 800 | 1 | 1 | 1 | 1 | 1 | 1 | no |\n" in report  # the equal cell
+    assert "| final population FC | contact points | mean s | worst s |" in report
+    assert "*contact points*: distinct surface points used by the grasps found" in report
     # Table I: GA took 50, 51, 52 s, random 40, 42, 44 s; the paper's worst case beside them.
     assert "\n| torus | ga | 1200 | 3 | 101000 | 52 | 51 | 112 |\n" in report
     assert "\n| duck | random | 1200 | 3 | 101000 | 44 | 42 | 47 |\n" in report
