@@ -1,6 +1,7 @@
 #include "core/explore_search.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_set>
 #include <vector>
 
@@ -13,17 +14,21 @@ namespace graspga {
 
 namespace {
 
-/// The parent with one or two contacts moved to nearby points (all 4 stay distinct), or the
-/// parent itself when no move keeps them distinct.
-Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, Random& rng) {
+/// The parent with one or two contacts moved to nearby points, each the less used of two
+/// uniform neighbours (all 4 stay distinct), or the parent itself when no move keeps them
+/// distinct.
+Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, const std::vector<int>& usage,
+                   Random& rng) {
   Grasp child = parent;
   const int moves = rng.flip(kExploreSecondMove) ? 2 : 1;
   for (int m = 0; m < moves; ++m) {
     const std::size_t finger = rng.uniform_index(kFingers);
     for (int attempt = 0; attempt < 8; ++attempt) {
-      const std::int32_t to = neighbours.neighbour(
-          child[finger],
-          static_cast<int>(rng.uniform_index(static_cast<std::size_t>(neighbours.k()))));
+      const auto k = static_cast<std::size_t>(neighbours.k());
+      std::int32_t to = neighbours.neighbour(child[finger], static_cast<int>(rng.uniform_index(k)));
+      const std::int32_t other =
+          neighbours.neighbour(child[finger], static_cast<int>(rng.uniform_index(k)));
+      if (usage[static_cast<std::size_t>(other)] < usage[static_cast<std::size_t>(to)]) to = other;
       if (std::find(child.begin(), child.end(), to) == child.end()) {
         child[finger] = to;
         break;
@@ -45,6 +50,7 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
   SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
 
   std::vector<ArchivedGrasp> found;  // force-closure grasps so far, in the order found
+  std::vector<int> usage(static_cast<std::size_t>(num_points), 0);  // found grasps per point
   std::vector<Grasp> block(size);
   std::vector<bool> fresh(size);
   std::vector<double> fitness(size);
@@ -60,12 +66,22 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
         if (found.empty() || rng.flip(kExploreRandomShare)) {
           candidate = random_distinct_grasp(num_points, rng);
         } else {
+          const auto score = [&](const ArchivedGrasp& g) {
+            int used = 0;
+            for (const auto index : g.indices) used += usage[static_cast<std::size_t>(index)];
+            return g.epsilon / std::sqrt(1.0 + used);
+          };
           const ArchivedGrasp* parent = &found[rng.uniform_index(found.size())];
+          double best = score(*parent);
           for (int pick = 1; pick < kExploreTournament; ++pick) {
             const ArchivedGrasp& other = found[rng.uniform_index(found.size())];
-            if (other.epsilon > parent->epsilon) parent = &other;
+            const double s = score(other);
+            if (s > best) {
+              parent = &other;
+              best = s;
+            }
           }
-          candidate = neighbour_of(parent->indices, neighbours, rng);
+          candidate = neighbour_of(parent->indices, neighbours, usage, rng);
         }
         const Grasp key = ForceClosureArchive::canonical(candidate);
         is_fresh = !progress.seen(key) && this_generation.insert(key).second;
@@ -78,6 +94,7 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
     for (std::size_t i = 0; i < size; ++i) {
       if (fresh[i] && fitness[i] > 0.0) {
         found.push_back({ForceClosureArchive::canonical(block[i]), fitness[i]});
+        for (const auto index : block[i]) ++usage[static_cast<std::size_t>(index)];
       }
     }
     go_on = progress.finish_generation(generation, block, fitness);

@@ -95,7 +95,8 @@ TEST(ExploreSearchTest, IsReproducibleBySeedAndIndependentOfThreads) {
 
 TEST(ExploreSearchTest, FindsFarMoreDistinctForceClosureGraspsThanThePaperGa) {
   // The property the method exists for, on a seeded analytic ellipsoid: at the paper's budget
-  // it finds at least twice the GA's unique force-closure grasps, of no worse average epsilon.
+  // it finds at least twice the GA's unique force-closure grasps, of no worse average epsilon,
+  // spread over at least as many surface points.
   const PointSet points = testing::ellipsoid_points(800, 0.06, 0.04, 0.03, 7);
   ContactModel model;
   model.cone_edges = 4;
@@ -114,9 +115,16 @@ TEST(ExploreSearchTest, FindsFarMoreDistinctForceClosureGraspsThanThePaperGa) {
     for (const auto& g : r.archive.best(r.archive.size())) sum += g.epsilon;
     return sum / static_cast<double>(r.archive.size());
   };
+  auto contact_points = [](const SearchResult& r) {  // how much of the surface the grasps use
+    std::set<std::int32_t> used;
+    for (const auto& g : r.archive.best(r.archive.size()))
+      used.insert(g.indices.begin(), g.indices.end());
+    return used.size();
+  };
   ASSERT_GT(ga.archive.size(), 0u);
   EXPECT_GE(explore.archive.size(), 2 * ga.archive.size());
   EXPECT_GE(average(explore), average(ga));
+  EXPECT_GE(contact_points(explore), contact_points(ga));
   EXPECT_EQ(explore.evaluations, ga.evaluations);
 }
 
