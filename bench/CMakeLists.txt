@@ -39,4 +39,20 @@ if(GRASPGA_BUILD_TESTS)
             reproduce_quick $<TARGET_FILE:graspga-reproduce> ${CMAKE_BINARY_DIR}/reproduce-quick
             ${PROJECT_SOURCE_DIR}/bench/reproduce_report.py)
   set_tests_properties(reproduce_quick PROPERTIES LABELS reproduce TIMEOUT 900)
+  # Bad command lines exit with status 2 and a message naming the problem (pinned here).
+  foreach(case
+      "unknown_variant|--out x --variants paper,nope|graspga-reproduce: unknown variant 'nope' (expected one of paper, fixed_set,"
+      "missing_out|--quick|graspga-reproduce: --out DIR is required"
+      "bad_repetitions|--out x --repetitions 0|graspga-reproduce: --repetitions '0' is not an integer in [1, 100000]")
+    string(REPLACE "|" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 arguments)
+    list(GET parts 2 message)
+    separate_arguments(arguments)
+    add_test(NAME reproduce_rejects_${name}
+      COMMAND sh -c "out=$(\"$0\" \"$@\" 2>&1); rc=$?; echo \"$out\"; [ $rc -eq 2 ] && printf '%s' \"$out\" | grep -qF -- \"$GRASPGA_EXPECTED\""
+              $<TARGET_FILE:graspga-reproduce> ${arguments})
+    set_tests_properties(reproduce_rejects_${name} PROPERTIES LABELS reproduce
+      ENVIRONMENT "GRASPGA_EXPECTED=${message}")
+  endforeach()
 endif()

@@ -16,7 +16,6 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -123,11 +122,6 @@ struct Options {
   std::vector<std::string> variants;  // empty: all
   std::vector<std::string> objects{"ellipsoid42", "torus", "duck"};
   std::vector<int> resolutions{400, 800, 1200};
-};
-
-/// One search run's line of runs.jsonl.
-struct RunLine {
-  std::string text;
 };
 
 /// One repetition of one cell: a point set and every method of the variant on it.
