@@ -235,13 +235,13 @@ def cmd_runs(args: argparse.Namespace) -> int:
     if not runs:
         print(f"no runs in {args.db} (make one with: graspga plan duck, or graspga demo)")
         return EXIT_OK
-    header = f"{'id':>4}  {'date':19}  {'object':12}  {'method':6}  {'status':11}  {'best eps':>10}  {'unique':>6}  {'time':>8}"
+    header = f"{'id':>4}  {'date':19}  {'object':12}  {'method':7}  {'status':11}  {'best eps':>10}  {'unique':>6}  {'time':>8}"
     print(header)
     for run in runs:
         date = (run["created_at"] or "")[:19].replace("T", " ")
         best = f"{run['best_epsilon']:.4e}" if run["best_epsilon"] is not None else "-"
         elapsed = f"{run['elapsed_s']:.2f}s" if run["elapsed_s"] is not None else "-"
-        print(f"{run['id']:>4}  {date:19}  {run['object_name'][:12]:12}  {run['method']:6}  "
+        print(f"{run['id']:>4}  {date:19}  {run['object_name'][:12]:12}  {run['method']:7}  "
               f"{run['status']:11}  {best:>10}  {run['unique_force_closure'] or 0:>6}  {elapsed:>8}")
     return EXIT_OK
 
