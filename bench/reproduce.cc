@@ -261,8 +261,8 @@ std::vector<std::string> run_task(const Task& task) {
          << ", \"average_epsilon\": " << json_number(average)
          << ", \"best_epsilon\": " << json_number(best)
          << ", \"final_population_force_closure\": " << result.final_population_force_closure
-         << ", \"contact_points\": " << contact_points
-         << ", \"seconds\": " << json_number(seconds) << ", \"unique_by_generation\": [";
+         << ", \"contact_points\": " << contact_points << ", \"seconds\": " << json_number(seconds)
+         << ", \"unique_by_generation\": [";
     for (std::size_t g = 0; g < result.generations.size(); ++g) {
       line << (g ? ", " : "") << result.generations[g].unique_force_closure;
     }

@@ -145,8 +145,8 @@ void table_one(int repeats, bool fast, bool qhull) {
         "archive (median) | median s | worst s | median CPU s | paper s |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const std::string object : {"ellipsoid42", "torus", "duck"}) {
-      for (const SearchMethod method : {SearchMethod::kGeneticAlgorithm,
-                                        SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
+      for (const SearchMethod method :
+           {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
         for (const int edges : {4, 8}) {
           for (const int threads : {1, 0}) {
             std::vector<double> seconds, cpu, distinct, archive;

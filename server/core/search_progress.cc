@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <numeric>
-#include <thread>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace graspga {
 
