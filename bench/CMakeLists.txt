@@ -30,7 +30,7 @@ target_link_libraries(graspga-search-bench PRIVATE graspga_io)
 # graspga-reproduce: the paper's experiment and its sensitivity variants (docs/reproduction.md);
 # bench/reproduce_report.py makes the tables and figures. CI runs the quick mode.
 add_executable(graspga-reproduce reproduce.cc)
-target_link_libraries(graspga-reproduce PRIVATE graspga_io)
+target_link_libraries(graspga-reproduce PRIVATE graspga_io graspga_app_options)
 if(GRASPGA_BUILD_TESTS)
   # The reproduction's quick mode as a smoke test: every variant runs, the report and its
   # figures are made from what it wrote.
@@ -43,7 +43,8 @@ if(GRASPGA_BUILD_TESTS)
   foreach(case
       "unknown_variant|--out x --variants paper,nope|graspga-reproduce: unknown variant 'nope' (expected one of paper, fixed_set,"
       "missing_out|--quick|graspga-reproduce: --out DIR is required"
-      "bad_repetitions|--out x --repetitions 0|graspga-reproduce: --repetitions '0' is not an integer in [1, 100000]")
+      "bad_repetitions|--out x --repetitions 0|graspga-reproduce: --repetitions: 0 is outside [1, 100000]"
+      "not_an_integer|--out x --threads two|graspga-reproduce: --threads: expected an integer, got 'two'")
     string(REPLACE "|" ";" parts "${case}")
     list(GET parts 0 name)
     list(GET parts 1 arguments)

@@ -23,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/offline_options.h"
 #include "core/evaluator_factory.h"
 #include "core/search.h"
 #include "io/object_source.h"
@@ -46,7 +47,19 @@ struct Variant {
   Geometry geometry = Geometry::kAsBuilt;
 };
 
+/// A sensitivity variant: the paper's setting with one assumption changed.
+Variant sensitivity_variant(std::string name, std::string description,
+                            std::function<void(SearchParameters&, ContactModel&)> configure,
+                            Variant::Geometry geometry = Variant::Geometry::kAsBuilt) {
+  Variant v{std::move(name), std::move(description)};
+  v.sensitivity = true;
+  if (configure) v.configure = std::move(configure);
+  v.geometry = geometry;
+  return v;
+}
+
 std::vector<Variant> all_variants() {
+  using Geometry = Variant::Geometry;
   const std::vector<SearchMethod> three{SearchMethod::kGeneticAlgorithm,
                                         SearchMethod::kRandomSearch, SearchMethod::kExplore};
   std::vector<Variant> v;
@@ -56,52 +69,39 @@ std::vector<Variant> all_variants() {
                false, false, false, three});
   v.push_back({"fixed_set", "as paper, but one point set per cell shared by every repetition", true,
                false, false, three});
-  Variant rank{"rank_selection", "selection proportional to rank instead of GAlib's best-rank"};
-  rank.sensitivity = true;
-  rank.configure = [](SearchParameters& s, ContactModel&) {
-    s.selection = SelectionScheme::kRankProportional;
-  };
-  v.push_back(rank);
-  Variant gene{"per_gene_mutation",
-               "each gene mutated with probability 0.48 instead of GAlib's 2 "
-               "genes per child"};
-  gene.sensitivity = true;
-  gene.configure = [](SearchParameters& s, ContactModel&) {
-    s.mutation = MutationScheme::kPerGene;
-  };
-  v.push_back(gene);
-  Variant textbook{"textbook_ga", "rank-proportional selection and per-gene mutation together"};
-  textbook.sensitivity = true;
-  textbook.configure = [](SearchParameters& s, ContactModel&) {
-    s.selection = SelectionScheme::kRankProportional;
-    s.mutation = MutationScheme::kPerGene;
-  };
-  v.push_back(textbook);
-  Variant m8{"cone_m8", "8-edge friction pyramids instead of 4"};
-  m8.sensitivity = true;
-  m8.configure = [](SearchParameters&, ContactModel& c) { c.cone_edges = 8; };
-  v.push_back(m8);
-  Variant rotated{"rotated_object",
-                  "object randomly rotated per repetition: every pyramid turns about its normal"};
-  rotated.sensitivity = true;
-  rotated.geometry = Variant::Geometry::kRotated;
-  v.push_back(rotated);
-  Variant unscaled{"unscaled_torque",
-                   "torques not normalized (scale 1), objects in metres: torques small"};
-  unscaled.sensitivity = true;
-  unscaled.geometry = Variant::Geometry::kUnscaledTorque;
-  v.push_back(unscaled);
-  Variant millimetres{"unscaled_torque_mm",
-                      "torques not normalized (scale 1), objects in millimetres: torques large"};
-  millimetres.sensitivity = true;
-  millimetres.geometry = Variant::Geometry::kUnscaledTorqueMillimetres;
-  v.push_back(millimetres);
-  Variant budget{"budget_10000",
-                 "population x generations = 10,000 evaluations (99 generations after the "
-                 "initial population) instead of 10,100"};
-  budget.sensitivity = true;
-  budget.configure = [](SearchParameters& s, ContactModel&) { s.generations = 99; };
-  v.push_back(budget);
+  v.push_back(sensitivity_variant("rank_selection",
+                                  "selection proportional to rank instead of GAlib's best-rank",
+                                  [](SearchParameters& s, ContactModel&) {
+                                    s.selection = SelectionScheme::kRankProportional;
+                                  }));
+  v.push_back(sensitivity_variant(
+      "per_gene_mutation",
+      "each gene mutated with probability 0.48 instead of GAlib's 2 genes per child",
+      [](SearchParameters& s, ContactModel&) { s.mutation = MutationScheme::kPerGene; }));
+  v.push_back(sensitivity_variant("textbook_ga",
+                                  "rank-proportional selection and per-gene mutation together",
+                                  [](SearchParameters& s, ContactModel&) {
+                                    s.selection = SelectionScheme::kRankProportional;
+                                    s.mutation = MutationScheme::kPerGene;
+                                  }));
+  v.push_back(sensitivity_variant("cone_m8", "8-edge friction pyramids instead of 4",
+                                  [](SearchParameters&, ContactModel& c) { c.cone_edges = 8; }));
+  v.push_back(sensitivity_variant(
+      "rotated_object",
+      "object randomly rotated per repetition: every pyramid turns about its normal", {},
+      Geometry::kRotated));
+  v.push_back(sensitivity_variant(
+      "unscaled_torque", "torques not normalized (scale 1), objects in metres: torques small", {},
+      Geometry::kUnscaledTorque));
+  v.push_back(
+      sensitivity_variant("unscaled_torque_mm",
+                          "torques not normalized (scale 1), objects in millimetres: torques large",
+                          {}, Geometry::kUnscaledTorqueMillimetres));
+  v.push_back(sensitivity_variant(
+      "budget_10000",
+      "population x generations = 10,000 evaluations (99 generations after the initial "
+      "population) instead of 10,100",
+      [](SearchParameters& s, ContactModel&) { s.generations = 99; }));
   Variant table1{"table1",
                  "Table I workload: 1200 points, 101,000 evaluations (1009 generations), one run "
                  "at a time on one thread"};
@@ -143,23 +143,23 @@ std::uint64_t name_hash(const std::string& text) {
   return h;
 }
 
-/// The point set's seed: by object, resolution and repetition (fixed sets: repetition 0), the
-/// same for every variant, so the variants differ from "paper" only in what they change.
-std::uint64_t sampling_seed(const Task& task) {
-  const int repetition = task.variant->fixed_point_set ? -1 : task.repetition;
+/// The seed of one repetition of a cell: by object, resolution and repetition (and the Table I
+/// budget), the same in every variant, so a variant differs from "paper" only in what it changes.
+std::uint64_t repetition_seed(const Task& task, int repetition) {
   std::uint64_t h = mix(name_hash(task.object), static_cast<std::uint64_t>(task.points));
   h = mix(h, static_cast<std::uint64_t>(repetition + 1));
   if (task.variant->table1) h = mix(h, 1009);
   return h;
 }
 
-/// The search's seed: by object, resolution, repetition and method, the same for every variant
-/// (fixed point sets included, whose repetitions differ only in it).
+/// The point set's seed: fixed sets take one (repetition -1) for all their repetitions.
+std::uint64_t sampling_seed(const Task& task) {
+  return repetition_seed(task, task.variant->fixed_point_set ? -1 : task.repetition);
+}
+
+/// The search's seed: by repetition and method (so fixed sets' repetitions differ in it only).
 std::uint64_t search_seed(const Task& task, SearchMethod method) {
-  std::uint64_t h = mix(name_hash(task.object), static_cast<std::uint64_t>(task.points));
-  h = mix(h, static_cast<std::uint64_t>(task.repetition + 1));
-  if (task.variant->table1) h = mix(h, 1009);
-  return mix(h, 100 + static_cast<std::uint64_t>(method));
+  return mix(repetition_seed(task, task.repetition), 100 + static_cast<std::uint64_t>(method));
 }
 
 std::string json_number(double value) {
@@ -276,26 +276,6 @@ std::vector<std::string> run_task(const Task& task) {
   return lines;
 }
 
-[[noreturn]] void usage_error(const std::string& message) {
-  std::cerr << "graspga-reproduce: " << message << "\n(see graspga-reproduce --help)\n";
-  std::exit(2);
-}
-
-int parse_count(const std::string& name, const std::string& value, int lo, int hi) {
-  std::size_t used = 0;
-  int parsed = 0;
-  try {
-    parsed = std::stoi(value, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != value.size() || value.empty() || parsed < lo || parsed > hi) {
-    usage_error(name + " '" + value + "' is not an integer in [" + std::to_string(lo) + ", " +
-                std::to_string(hi) + "]");
-  }
-  return parsed;
-}
-
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
   std::stringstream stream(text);
@@ -335,28 +315,28 @@ Options parse_options(int argc, char** argv) {
       o.quick = true;
       continue;
     }
-    if (i + 1 >= argc) usage_error("missing value after " + name);
+    if (i + 1 >= argc) throw UsageError("missing value after " + name);
     const std::string value = argv[++i];
     if (name == "--out") {
       o.out = value;
     } else if (name == "--repetitions") {
-      o.repetitions = parse_count(name, value, 1, 100000);
+      o.repetitions = parse_int_in(name, value, 1, 100000);
       repetitions_set = true;
     } else if (name == "--sensitivity-repetitions") {
-      o.sensitivity_repetitions = parse_count(name, value, 1, 100000);
+      o.sensitivity_repetitions = parse_int_in(name, value, 1, 100000);
       sensitivity_set = true;
     } else if (name == "--table1-repetitions") {
-      o.table1_repetitions = parse_count(name, value, 1, 1000);
+      o.table1_repetitions = parse_int_in(name, value, 1, 1000);
       table1_set = true;
     } else if (name == "--threads") {
-      o.threads = parse_count(name, value, 0, 1024);
+      o.threads = parse_int_in(name, value, 0, 1024);
     } else if (name == "--variants") {
       o.variants = split(value);
     } else {
-      usage_error("unknown option " + name);
+      throw UsageError("unknown option " + name);
     }
   }
-  if (o.out.empty()) usage_error("--out DIR is required");
+  if (o.out.empty()) throw UsageError("--out DIR is required");
   if (o.quick) {
     if (!repetitions_set) o.repetitions = 2;
     if (!sensitivity_set) o.sensitivity_repetitions = 2;
@@ -370,7 +350,7 @@ Options parse_options(int argc, char** argv) {
       found = found || v.name == name;
       names += (names.empty() ? "" : ", ") + v.name;
     }
-    if (!found) usage_error("unknown variant '" + name + "' (expected one of " + names + ")");
+    if (!found) throw UsageError("unknown variant '" + name + "' (expected one of " + names + ")");
   }
   return o;
 }
@@ -500,6 +480,9 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return graspga::run(argc, argv);
+  } catch (const graspga::UsageError& error) {
+    std::cerr << "graspga-reproduce: " << error.what() << "\n(see graspga-reproduce --help)\n";
+    return 2;
   } catch (const std::exception& error) {
     std::cerr << "graspga-reproduce: " << error.what() << "\n";
     return 1;

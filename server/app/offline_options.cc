@@ -7,17 +7,22 @@
 #include <map>
 
 namespace graspga {
-namespace {
 
-long parse_integer(const std::string& name, const std::string& value) {
+int parse_int_in(const std::string& name, const std::string& value, long lo, long hi) {
   errno = 0;
   char* end = nullptr;
   const long parsed = std::strtol(value.c_str(), &end, 10);
   if (value.empty() || *end != '\0' || errno == ERANGE) {
     throw UsageError(name + ": expected an integer, got '" + value + "'");
   }
-  return parsed;
+  if (parsed < lo || parsed > hi) {
+    throw UsageError(name + ": " + value + " is outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  }
+  return static_cast<int>(parsed);
 }
+
+namespace {
 
 std::uint64_t parse_seed(const std::string& name, const std::string& value) {
   errno = 0;
@@ -37,15 +42,6 @@ double parse_real(const std::string& name, const std::string& value) {
     throw UsageError(name + ": expected a finite number, got '" + value + "'");
   }
   return parsed;
-}
-
-int parse_int_in(const std::string& name, const std::string& value, long lo, long hi) {
-  const long parsed = parse_integer(name, value);
-  if (parsed < lo || parsed > hi) {
-    throw UsageError(name + ": " + value + " is outside [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]");
-  }
-  return static_cast<int>(parsed);
 }
 
 template <typename Parse>

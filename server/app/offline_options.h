@@ -19,6 +19,11 @@ class UsageError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// An integer option value within [lo, hi] (lo and hi must fit an int).
+/// @throws UsageError "NAME: expected an integer, got 'VALUE'" or "NAME: VALUE is outside [LO,
+/// HI]".
+int parse_int_in(const std::string& name, const std::string& value, long lo, long hi);
+
 /// Options for planning on one object.
 struct OfflineOptions {
   std::string object = "duck";  ///< Built-in name or a mesh / point file.
