@@ -72,7 +72,8 @@ nlohmann::json run_to_json(const RunRecord& record) {
                    {"generations", record.search.generations},
                    {"crossover_probability", record.search.crossover_probability},
                    {"mutation_probability", record.search.mutation_probability},
-                   {"selection", to_string(record.search.selection)}};
+                   {"selection", to_string(record.search.selection)},
+                   {"mutation_scheme", to_string(record.search.mutation)}};
   run["evaluations"] = record.evaluations;
   run["unique_force_closure"] = record.unique_force_closure;
   run["final_population_force_closure"] = record.final_population_force_closure;

@@ -55,6 +55,7 @@ TEST(GraspgaOfflineTest, WritesTheRunSchema) {
   EXPECT_EQ(run["search"]["generations"], 8);
   EXPECT_EQ(run["search"]["crossover_probability"], 0.9);
   EXPECT_EQ(run["search"]["mutation_probability"], 0.48);
+  EXPECT_EQ(run["search"]["mutation_scheme"], "galib");
   EXPECT_EQ(run["evaluations"], 30 * 9);
   ASSERT_EQ(run["generations"].size(), 9u);
   const auto& last = run["generations"].back();
@@ -102,6 +103,15 @@ TEST(GraspgaOfflineTest, JsonToStandardOutputIsParseable) {
       "/dev/null");
   ASSERT_EQ(o.exit_code, 0);
   EXPECT_EQ(nlohmann::json::parse(o.output)["schema"], "graspga.run/1");
+}
+
+TEST(GraspgaOfflineTest, RecordsTheMutationScheme) {
+  const Outcome o = run_offline(
+      "--object ellipsoid42 --points 100 --population 10 --generations 2 -q "
+      "--mutation-scheme gene --json -",
+      "/dev/null");
+  ASSERT_EQ(o.exit_code, 0);
+  EXPECT_EQ(nlohmann::json::parse(o.output)["search"]["mutation_scheme"], "gene");
 }
 
 TEST(GraspgaOfflineTest, BadArgumentsExitWithUsageStatusNamingTheArgument) {

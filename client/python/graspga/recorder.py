@@ -338,7 +338,10 @@ class Recorder:
             "search": {"method": run["method"], "seed": run["seed"], "population": run["population"],
                        "generations": run["generations"],
                        "crossover_probability": run["crossover_probability"],
-                       "mutation_probability": run["mutation_probability"], "selection": run["selection"]},
+                       "mutation_probability": run["mutation_probability"], "selection": run["selection"],
+                       # Runs recorded here come from the service or plan_offline, which always use
+                       # GAlib's mutator (the scheme is an option of graspga-offline only).
+                       "mutation_scheme": "galib"},
             "evaluations": run["evaluations"] or 0,
             "unique_force_closure": run["unique_force_closure"] or 0,
             "final_population_force_closure": run["final_population_force_closure"],
