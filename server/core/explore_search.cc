@@ -38,6 +38,29 @@ Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, const std::v
   return child;
 }
 
+/// The best of kExploreTournament uniform picks among the force-closure grasps found, scored
+/// epsilon / sqrt(1 + u) with u the found grasps using its contacts: good grasps in
+/// little-explored regions win.
+const Grasp& pick_parent(const std::vector<ArchivedGrasp>& found, const std::vector<int>& usage,
+                         Random& rng) {
+  const auto score = [&](const ArchivedGrasp& g) {
+    int used = 0;
+    for (const auto index : g.indices) used += usage[static_cast<std::size_t>(index)];
+    return g.epsilon / std::sqrt(1.0 + used);
+  };
+  const ArchivedGrasp* parent = &found[rng.uniform_index(found.size())];
+  double best = score(*parent);
+  for (int pick = 1; pick < kExploreTournament; ++pick) {
+    const ArchivedGrasp& other = found[rng.uniform_index(found.size())];
+    const double s = score(other);
+    if (s > best) {
+      parent = &other;
+      best = s;
+    }
+  }
+  return parent->indices;
+}
+
 }  // namespace
 
 SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3Xd& positions,
@@ -66,22 +89,7 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
         if (found.empty() || rng.flip(kExploreRandomShare)) {
           candidate = random_distinct_grasp(num_points, rng);
         } else {
-          const auto score = [&](const ArchivedGrasp& g) {
-            int used = 0;
-            for (const auto index : g.indices) used += usage[static_cast<std::size_t>(index)];
-            return g.epsilon / std::sqrt(1.0 + used);
-          };
-          const ArchivedGrasp* parent = &found[rng.uniform_index(found.size())];
-          double best = score(*parent);
-          for (int pick = 1; pick < kExploreTournament; ++pick) {
-            const ArchivedGrasp& other = found[rng.uniform_index(found.size())];
-            const double s = score(other);
-            if (s > best) {
-              parent = &other;
-              best = s;
-            }
-          }
-          candidate = neighbour_of(parent->indices, neighbours, usage, rng);
+          candidate = neighbour_of(pick_parent(found, usage, rng), neighbours, usage, rng);
         }
         const Grasp key = ForceClosureArchive::canonical(candidate);
         is_fresh = !progress.seen(key) && this_generation.insert(key).second;
