@@ -73,8 +73,7 @@ NeighbourTable::NeighbourTable(const Eigen::Matrix3Xd& positions, int k) : posit
     }
   }
   starts_.push_back(static_cast<std::int32_t>(keyed.size()));
-  table_.resize(static_cast<std::size_t>(n) * static_cast<std::size_t>(k_));
-  computed_.assign(static_cast<std::size_t>(n), false);
+  row_of_.assign(static_cast<std::size_t>(n), -1);
 }
 
 std::uint64_t NeighbourTable::cell_key(Eigen::Index i) const {
@@ -87,9 +86,10 @@ std::uint64_t NeighbourTable::cell_key(Eigen::Index i) const {
 }
 
 std::int32_t NeighbourTable::neighbour(Eigen::Index i, int j) {
-  if (!computed_[static_cast<std::size_t>(i)]) compute(i);
-  return table_[static_cast<std::size_t>(i) * static_cast<std::size_t>(k_) +
-                static_cast<std::size_t>(j)];
+  if (row_of_[static_cast<std::size_t>(i)] < 0) compute(i);
+  return rows_[static_cast<std::size_t>(row_of_[static_cast<std::size_t>(i)]) *
+                   static_cast<std::size_t>(k_) +
+               static_cast<std::size_t>(j)];
 }
 
 void NeighbourTable::compute(Eigen::Index i) {
@@ -145,11 +145,9 @@ void NeighbourTable::compute(Eigen::Index i) {
     }
   }
   std::partial_sort(candidates_.begin(), candidates_.begin() + k_, candidates_.end());
-  for (int j = 0; j < k_; ++j) {
-    table_[static_cast<std::size_t>(i) * static_cast<std::size_t>(k_) +
-           static_cast<std::size_t>(j)] = candidates_[static_cast<std::size_t>(j)].second;
-  }
-  computed_[static_cast<std::size_t>(i)] = true;
+  row_of_[static_cast<std::size_t>(i)] =
+      static_cast<std::int32_t>(rows_.size() / static_cast<std::size_t>(k_));
+  for (int j = 0; j < k_; ++j) rows_.push_back(candidates_[static_cast<std::size_t>(j)].second);
 }
 
 }  // namespace graspga

@@ -38,8 +38,8 @@ class NeighbourTable {
   std::vector<std::uint64_t> keys_;    // distinct occupied cells, ascending
   std::vector<std::int32_t> starts_;   // members of cell c: members_[starts_[c] .. starts_[c+1])
   std::vector<std::int32_t> members_;  // point indices grouped by cell, ascending within one
-  std::vector<std::int32_t> table_;    // N x k, filled row by row on demand
-  std::vector<bool> computed_;
+  std::vector<std::int32_t> row_of_;   // point -> its row in rows_, -1 until first asked for
+  std::vector<std::int32_t> rows_;     // k neighbours per computed point, in the order computed
   std::vector<std::pair<double, std::int32_t>> candidates_;  // scratch
 };
 
