@@ -26,6 +26,7 @@
 #include "app/offline_options.h"
 #include "core/evaluator_factory.h"
 #include "core/search.h"
+#include "core/search_progress.h"
 #include "io/object_source.h"
 
 namespace graspga {
@@ -427,9 +428,7 @@ int run(int argc, char** argv) {
       progress();
     }
   };
-  const int threads = options.threads > 0
-                          ? options.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = resolve_threads(options.threads);
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
