@@ -14,6 +14,10 @@ namespace {
 // parent normals nearly cancel in that combination, the plane is recomputed from the vertices.
 constexpr double kPencilCancellation = 0.05;
 
+// A pivot needs the point's weight on the vertex it replaces above this: the rank-one update
+// divides by it (the planes of the result are checked against their vertices anyway).
+constexpr double kPivotWeight = 1e-9;
+
 // Up to this many facets the nearest is found by a scan, which beats a heap on small polytopes.
 constexpr int kHeapThreshold = 384;
 
@@ -37,6 +41,7 @@ double PointSetSupport::support(const Wrench& direction, Wrench& point, std::int
 ExpandingPolytope::ExpandingPolytope(int max_expansions, int max_facets)
     : max_expansions_(max_expansions), max_facets_(max_facets) {
   facets_.resize(1024);
+  keys_.resize(1024);
   vertices_.reserve(64);
   ids_.reserve(64);
   heap_.reserve(4096);
@@ -92,14 +97,14 @@ int ExpandingPolytope::nearest_facet() {
     }
   }
   if (!use_heap_) {
+    // A scan of the packed keys; the first of equal offsets wins, as a heap's order would not.
+    const double* const keys = keys_.data();
     int nearest = -1;
     double lowest = std::numeric_limits<double>::infinity();
     for (int f = 0; f < facet_count_; ++f) {
-      const Facet& facet = facets_[static_cast<std::size_t>(f)];
-      if (facet.alive && facet.offset < lowest) {
-        lowest = facet.offset;
-        nearest = f;
-      }
+      const bool lower = keys[f] < lowest;
+      lowest = lower ? keys[f] : lowest;
+      nearest = lower ? f : nearest;
     }
     return nearest;
   }
@@ -117,9 +122,46 @@ int ExpandingPolytope::nearest_facet() {
   return -1;
 }
 
+int ExpandingPolytope::pivot(const Wrench& point, Simplex6& simplex, SimplexFacets& facets) {
+  // The simplex method's ratio test: with lambda the barycentric coordinates of the point and
+  // mu those of the origin, the point replaces the vertex j of lambda_j > 0 that minimizes
+  // mu_j / lambda_j, which keeps every weight of the origin >= 0. The point is beyond the nearest
+  // facet (lambda < 0 on its opposite vertex), so that facet is one of those replaced.
+  const Eigen::Matrix<double, 7, 7>& inverse = facets.barycentric;
+  if (!(inverse.col(0).minCoeff() > 0.0)) return -1;  // the origin not strictly inside
+  const Eigen::Matrix<double, 7, 1> lambda = inverse.col(0) + inverse.rightCols<6>() * point;
+  int leave = -1;
+  double ratio = 0.0;
+  for (int j = 0; j < 7; ++j) {
+    if (!(lambda(j) > kPivotWeight)) continue;
+    const double r = inverse(j, 0) / lambda(j);
+    if (leave < 0 || r < ratio) {
+      leave = j;
+      ratio = r;
+    }
+  }
+  if (leave < 0) return -1;
+  // Column `leave` of [1; simplex] becomes [1; point]: a rank-one change of the inverse.
+  SimplexFacets moved;
+  Eigen::Matrix<double, 7, 1> change = lambda / lambda(leave);
+  change(leave) -= 1.0 / lambda(leave);
+  moved.barycentric = inverse - change * inverse.row(leave);
+  Simplex6 vertices = simplex;
+  vertices.col(leave) = point;
+  if (!facet_planes_from_barycentric(moved) ||
+      !(moved.offsets.minCoeff() > facets.offsets.minCoeff())) {
+    return -1;
+  }
+  check_facet_planes(vertices, moved);
+  if (!moved.valid) return -1;
+  simplex = vertices;
+  facets = moved;
+  return leave;
+}
+
 PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
-                                             const Simplex6& simplex,
-                                             const std::array<std::int64_t, 7>& ids) {
+                                             const Simplex6& start_simplex,
+                                             const std::array<std::int64_t, 7>& start_ids) {
   PolytopeDistance result;
   facet_count_ = 0;
   vertices_.clear();
@@ -128,21 +170,48 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
   use_heap_ = false;
   stamp_ = 0;
 
-  const SimplexFacets start = simplex_facets(simplex);
+  SimplexFacets start = simplex_facets(start_simplex);
   if (!start.valid) {
     result.failure = "flat starting simplex";
     return result;
   }
+  Simplex6 simplex = start_simplex;
+  std::array<std::int64_t, 7> ids = start_ids;
   double scale = 0.0;
-  for (int j = 0; j < 7; ++j) {
-    vertices_.push_back(simplex.col(j));
-    ids_.push_back(ids[static_cast<std::size_t>(j)]);
-    scale = std::max(scale, simplex.col(j).norm());
-  }
+  for (int j = 0; j < 7; ++j) scale = std::max(scale, simplex.col(j).norm());
   slack_ = kNearSimplexGap * scale;
   if (!(start.offsets.minCoeff() >= -slack_)) {
     result.failure = "origin not in the starting simplex";
     return result;
+  }
+
+  // Pivots of the simplex itself: far cheaper than expansions, and each one that moves the
+  // nearest facet away saves the polytope the facets it would have grown to get past it. The
+  // support point along the last nearest facet is kept for the first expansion.
+  Wrench point;
+  std::int64_t id = 0;
+  double value = 0.0;
+  Eigen::Index pending = -1;  // the facet `point` is the support point of
+  for (;;) {
+    Eigen::Index k = 0;
+    const double lowest = start.offsets.minCoeff(&k);
+    value = support.support(start.normals.col(k), point, id);
+    pending = k;
+    if (result.pivots >= kMaxPivots || !std::isfinite(value) ||
+        value - lowest <= kTolerance * std::max(scale, point.norm()) ||
+        std::find(ids.begin(), ids.end(), id) != ids.end()) {
+      break;
+    }
+    const int moved = pivot(point, simplex, start);
+    if (moved < 0) break;
+    ids[static_cast<std::size_t>(moved)] = id;
+    scale = std::max(scale, point.norm());
+    ++result.pivots;
+  }
+
+  for (int j = 0; j < 7; ++j) {
+    vertices_.push_back(simplex.col(j));
+    ids_.push_back(ids[static_cast<std::size_t>(j)]);
   }
   interior_ = simplex.rowwise().mean();
   reserve_facets(7);
@@ -158,12 +227,12 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
     }
     facet.normal = start.normals.col(k);
     facet.offset = start.offsets(k);
+    keys_[static_cast<std::size_t>(facet_count_ - 1)] = facet.offset;
     facet.height = 0.0;
     facet.mark = 0;
     facet.alive = true;
   }
 
-  Wrench point;
   for (;;) {
     const int nearest = nearest_facet();
     if (nearest < 0) {
@@ -171,8 +240,8 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
       break;
     }
     const Facet& facet = facets_[static_cast<std::size_t>(nearest)];
-    std::int64_t id = 0;
-    const double value = support.support(facet.normal, point, id);
+    if (nearest != pending) value = support.support(facet.normal, point, id);
+    pending = -1;
     if (!std::isfinite(value)) {
       result.failure = "support value not finite";
       break;
@@ -207,6 +276,7 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
 void ExpandingPolytope::reserve_facets(int more) {
   const auto needed = static_cast<std::size_t>(facet_count_ + more);
   if (facets_.size() < needed) facets_.resize(std::max(needed, 2 * facets_.size()));
+  if (keys_.size() < facets_.size()) keys_.resize(facets_.size());
 }
 
 const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::int64_t id,
@@ -279,17 +349,22 @@ const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::
     const Wrench combined = -ah * v.normal + av * h.normal;
     const double length = combined.norm();
     if (length >= kPencilCancellation * (std::abs(ah) + av)) {
-      f.normal = combined / length;
-      f.offset = (-ah * v.offset + av * h.offset) / length;
+      const double inverse = 1.0 / length;
+      f.normal = combined * inverse;
+      f.offset = (-ah * v.offset + av * h.offset) * inverse;
     } else if (!set_plane_from_vertices(f)) {
       return "flat new facet";
     }
     if (!(f.offset >= -slack_)) return "origin outside a new facet";
+    keys_[static_cast<std::size_t>(made)] = f.offset;
     f.height = 0.0;
     f.mark = 0;
     f.alive = true;
   }
-  for (int dead : visible_) facets_[static_cast<std::size_t>(dead)].alive = false;
+  for (int dead : visible_) {
+    facets_[static_cast<std::size_t>(dead)].alive = false;
+    keys_[static_cast<std::size_t>(dead)] = std::numeric_limits<double>::infinity();
+  }
   const char* failure = link_new_facets(first);
   if (*failure != '\0') return failure;
   if (use_heap_) {
@@ -341,22 +416,25 @@ const char* ExpandingPolytope::link_new_facets(int first) {
   }
 
   // One horizon, not several: the new facets must be connected through their shared ridges.
-  queue_.clear();
+  // Branch-free: each neighbour is written to the queue, which only grows past unseen ones.
+  queue_.resize(static_cast<std::size_t>(count) + 5);
+  int* const queue = queue_.data();
   const int mark = 2 * stamp_;  // the visible mark, never carried by a new facet
-  facets_[static_cast<std::size_t>(first)].mark = mark;
-  queue_.push_back(first);
-  for (std::size_t i = 0; i < queue_.size(); ++i) {
-    const Facet& f = facets_[static_cast<std::size_t>(queue_[i])];
+  facets[first].mark = mark;
+  queue[0] = first;
+  int size = 1;
+  for (int i = 0; i < size && size <= count; ++i) {
+    const Facet& f = facets[queue[i]];
     for (int j = 0; j < 5; ++j) {
       const int other = f.neighbor[static_cast<std::size_t>(j)];
-      Facet& g = facets_[static_cast<std::size_t>(other)];
-      if (g.mark != mark) {
-        g.mark = mark;
-        queue_.push_back(other);
-      }
+      Facet& g = facets[other];
+      const bool unseen = g.mark != mark;
+      g.mark = mark;
+      queue[size] = other;
+      size += unseen;
     }
   }
-  if (static_cast<int>(queue_.size()) != count) return "horizon in several pieces";
+  if (size != count) return "horizon in several pieces";
   return "";
 }
 

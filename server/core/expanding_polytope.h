@@ -6,7 +6,10 @@
 /// of its nearest facet until that facet is also a supporting hyperplane of the whole polytope.
 /// Its nearest facet distance d is then both a lower bound (the inner polytope is inside) and an
 /// upper bound (no point lies beyond the facet's hyperplane): the Ferrari-Canny epsilon, without
-/// the full hull. Each step is the beneath-beyond update of an incremental hull (visible facets
+/// the full hull. Before it grows, the simplex itself is pivoted (the simplex method's ratio
+/// test puts the support point in place of a vertex, keeping the origin inside) while that moves
+/// its nearest facet away: a pivot costs a rank-one update where an expansion costs a dozen
+/// facets. Each step is the beneath-beyond update of an incremental hull (visible facets
 /// replaced by cones from the new point over their horizon ridges), restricted to what is needed.
 /// New facet planes come from the pencil of their two parents' planes (exact, O(d)); the facets
 /// around each new 3-face are linked by walking the dying ones, with no hashing. Wrench sets are
@@ -52,7 +55,8 @@ struct PolytopeDistance {
   double distance = 0.0;   ///< Signed distance from the origin to the polytope's boundary
                            ///< (<= 0: the origin is on it or outside).
   Wrench normal = Wrench::Zero();  ///< Unit outward normal of the nearest facet.
-  int expansions = 0;              ///< Support points added to the starting simplex.
+  int pivots = 0;                  ///< Vertices of the starting simplex replaced first.
+  int expansions = 0;              ///< Support points added to the (pivoted) simplex.
   int facets_created = 0;          ///< Facets made in all (the starting 7 included).
   const char* failure = "";        ///< Why it could not certify (empty when certified).
 };
@@ -67,6 +71,9 @@ class ExpandingPolytope {
   /// against a 1e-4 smallest epsilon of random grasps: 1e-9 relative in the worst case; measured
   /// against Qhull, the error is ~2e-16 absolute).
   static constexpr double kTolerance = 1e-13;
+
+  /// Simplex pivots tried before the polytope starts to grow (see distance()).
+  static constexpr int kMaxPivots = 3;
 
   /// @param max_expansions  support points added before giving up (uncertified).
   /// @param max_facets      facets made before giving up (uncertified).
@@ -100,6 +107,7 @@ class ExpandingPolytope {
     double height;  // normal . point - offset of the point being added
   };
 
+  int pivot(const Wrench& point, Simplex6& simplex, SimplexFacets& facets);
   void push(int facet);
   int nearest_facet();
   void reserve_facets(int more);
@@ -110,6 +118,7 @@ class ExpandingPolytope {
   int max_expansions_;
   int max_facets_;
   std::vector<Facet> facets_;  // a pool: the first facet_count_ are this call's
+  std::vector<double> keys_;   // per facet: its offset while alive, +infinity once dead
   int facet_count_ = 0;
   bool use_heap_ = false;
   std::vector<Wrench> vertices_;

@@ -14,6 +14,9 @@ constexpr int kDim = 6;
 // after projection is affinely dependent on the corral (to rounding): Wolfe cannot proceed.
 constexpr double kDependence = 1e-12;
 
+// Gram-Schmidt runs a second pass when the first leaves less than this fraction of the length.
+constexpr double kReorthogonalize = 0.7071067811865476;  // 1 / sqrt(2)
+
 // Facet planes of a simplex must pass through their vertices to this (relative) accuracy.
 constexpr double kFacetResidual = 1e-11;
 
@@ -55,46 +58,70 @@ bool invert_homogeneous(const Simplex6& vertices, Eigen::Matrix<double, 7, 7>& i
 
 SimplexFacets simplex_facets(const Simplex6& vertices) {
   SimplexFacets facets;
+  if (!invert_homogeneous(vertices, facets.barycentric)) return facets;
+  facets_from_barycentric(vertices, facets);
+  return facets;
+}
+
+bool facet_planes_from_barycentric(SimplexFacets& facets) {
   // Barycentric coordinates lambda(x) = A^-1 [1; x]; facet k is lambda_k(x) = 0, and
   // lambda_k grows towards vertex k, so its outward normal is minus the gradient of lambda_k.
-  Eigen::Matrix<double, 7, 7> inverse;
-  if (!invert_homogeneous(vertices, inverse)) return facets;
-  double scale = 0.0;
-  for (int j = 0; j < 7; ++j) scale = std::max(scale, vertices.col(j).norm());
+  facets.valid = false;
+  const Eigen::Matrix<double, 7, 7>& inverse = facets.barycentric;
   for (int k = 0; k < 7; ++k) {
     const Wrench gradient = inverse.row(k).tail<6>().transpose();
     const double length = gradient.norm();
-    if (!(length > 0.0) || !std::isfinite(length)) return facets;
-    facets.normals.col(k) = -gradient / length;
-    facets.offsets(k) = inverse(k, 0) / length;
+    if (!(length > 0.0) || !std::isfinite(length)) return false;
+    const double reciprocal = 1.0 / length;
+    facets.normals.col(k) = -reciprocal * gradient;
+    facets.offsets(k) = reciprocal * inverse(k, 0);
+  }
+  return true;
+}
+
+void check_facet_planes(const Simplex6& vertices, SimplexFacets& facets) {
+  double scale = 0.0;
+  for (int j = 0; j < 7; ++j) scale = std::max(scale, vertices.col(j).norm());
+  const double bound = kFacetResidual * (scale + 1.0);
+  const Eigen::Matrix<double, 7, 7> heights = facets.normals.transpose() * vertices;
+  for (int k = 0; k < 7; ++k) {
     for (int j = 0; j < 7; ++j) {
-      if (j == k) continue;
-      const double residual = facets.normals.col(k).dot(vertices.col(j)) - facets.offsets(k);
-      if (!(std::abs(residual) <= kFacetResidual * (scale + 1.0))) return facets;
+      if (j != k && !(std::abs(heights(k, j) - facets.offsets(k)) <= bound)) return;
     }
   }
   facets.valid = true;
-  return facets;
+}
+
+void facets_from_barycentric(const Simplex6& vertices, SimplexFacets& facets) {
+  if (facet_planes_from_barycentric(facets)) check_facet_planes(vertices, facets);
 }
 
 bool OriginContainment::append_column(const double* point) {
   // Column k of the QR of the differences corral_j - corral_0 (the point is corral_ column
-  // size_ - 1), by modified Gram-Schmidt run twice so the basis stays orthogonal to rounding.
+  // size_ - 1), by modified Gram-Schmidt, run a second time when the first pass cancelled more
+  // than kReorthogonalize of the length ("twice is enough": the basis stays orthogonal).
   const int k = size_ - 2;
   Wrench d = Eigen::Map<const Wrench>(point) - corral_.col(0);
   const double length = d.norm();
-  for (int i = 0; i <= k; ++i) r_(i, k) = 0.0;
-  for (int pass = 0; pass < 2; ++pass) {
+  for (int i = 0; i < k; ++i) {
+    const double c = q_.col(i).dot(d);
+    d -= c * q_.col(i);
+    r_(i, k) = c;
+  }
+  double residual = d.norm();
+  if (residual < kReorthogonalize * length) {
     for (int i = 0; i < k; ++i) {
       const double c = q_.col(i).dot(d);
       d -= c * q_.col(i);
       r_(i, k) += c;
     }
+    residual = d.norm();
   }
-  const double residual = d.norm();
   if (!(residual > kDependence * length) || !(residual > kDependence * scale_)) return false;
-  q_.col(k) = d / residual;
+  const double reciprocal = 1.0 / residual;
+  q_.col(k) = reciprocal * d;
   r_(k, k) = residual;
+  r_inverse_diagonal_[static_cast<std::size_t>(k)] = reciprocal;
   return true;
 }
 
@@ -117,7 +144,7 @@ bool OriginContainment::affine_minimizer(std::array<double, 7>& coefficients) co
   for (int i = k - 1; i >= 0; --i) {
     double sum = beta[i];
     for (int j = i + 1; j < k; ++j) sum -= r_(i, j) * beta[j];
-    beta[i] = sum / r_(i, i);
+    beta[i] = sum * r_inverse_diagonal_[static_cast<std::size_t>(i)];
   }
   double total = 0.0;
   for (int i = 0; i < k; ++i) {

@@ -55,11 +55,24 @@ struct ContainmentResult {
 struct SimplexFacets {
   Eigen::Matrix<double, 6, 7> normals;
   Eigen::Matrix<double, 7, 1> offsets;
+  /// The barycentric map: row k of barycentric * [1; x] is x's weight on vertex k.
+  Eigen::Matrix<double, 7, 7> barycentric;
   bool valid = false;  ///< False if the vertices are affinely dependent (to rounding).
 };
 
 /// Facets of the simplex with the given vertices. Never throws; a flat simplex gives !valid.
 SimplexFacets simplex_facets(const Simplex6& vertices);
+
+/// Facets of `vertices` from `facets.barycentric`, already set to their barycentric map (say by
+/// a rank-one update after one vertex moved): valid only if every plane passes through its six
+/// vertices to rounding, so an inaccurate map is refused rather than used.
+void facets_from_barycentric(const Simplex6& vertices, SimplexFacets& facets);
+
+/// The two halves of facets_from_barycentric(): the planes alone (false, and !valid, if a
+/// gradient vanishes), and then the check that sets `valid` when every plane passes through its
+/// six vertices.
+bool facet_planes_from_barycentric(SimplexFacets& facets);
+void check_facet_planes(const Simplex6& vertices, SimplexFacets& facets);
 
 /// Scratch space of the containment test; one instance per thread, no allocation per call.
 class OriginContainment {
@@ -87,6 +100,7 @@ class OriginContainment {
   Eigen::Matrix<double, 6, 7> corral_;  // corral points, column j of index_[j]
   Eigen::Matrix<double, 6, 6> q_;
   Eigen::Matrix<double, 6, 6> r_;
+  std::array<double, 6> r_inverse_diagonal_{};
   double scale_ = 1.0;
 };
 

@@ -98,6 +98,7 @@ TEST(ExpandingPolytopeTest, EqualsQhullOnRandomClouds) {
 TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) {
   Random rng(3);
   ExpandingPolytope epa;
+  int pivots = 0;
   for (int trial = 0; trial < 30; ++trial) {
     Wrenches w(6, 40);
     for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
@@ -112,6 +113,8 @@ TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) 
     }
     const PolytopeDistance d = epa.distance(PointSetSupport(w), simplex, ids);
     ASSERT_TRUE(d.certified) << d.failure;
+    EXPECT_LE(d.pivots, ExpandingPolytope::kMaxPivots);
+    pivots += d.pivots;
     Wrenches normals, vertices;
     Eigen::VectorXd offsets;
     epa.inner_polytope(normals, offsets, vertices);
@@ -123,6 +126,7 @@ TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) 
     // And the nearest facet supports the whole point set.
     EXPECT_LE((d.normal.transpose() * w).maxCoeff(), d.distance + 1e-12);
   }
+  EXPECT_GT(pivots, 0);  // the simplex pivots ran, and the answers above stand with them
 }
 
 TEST(ExpandingPolytopeTest, RefusesStartsItCannotUse) {

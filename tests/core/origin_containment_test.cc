@@ -145,5 +145,41 @@ TEST(SimplexFacetsTest, KnownOffsetsAndFlatSimplices) {
   EXPECT_FALSE(simplex_facets(repeated).valid);
 }
 
+TEST(SimplexFacetsTest, BarycentricMapIsTheInverseAndABadOneIsRefused) {
+  Random rng(8);
+  for (int trial = 0; trial < 20; ++trial) {
+    Simplex6 s;
+    for (Eigen::Index i = 0; i < s.size(); ++i) s.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    const SimplexFacets f = simplex_facets(s);
+    ASSERT_TRUE(f.valid);
+    Eigen::Matrix<double, 7, 7> homogeneous;
+    homogeneous.row(0).setOnes();
+    homogeneous.bottomRows<6>() = s;
+    EXPECT_LE((f.barycentric * homogeneous - Eigen::Matrix<double, 7, 7>::Identity())
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-11);
+    // Recomputed from its own map: the same planes to the last bit.
+    SimplexFacets again;
+    again.barycentric = f.barycentric;
+    facets_from_barycentric(s, again);
+    ASSERT_TRUE(again.valid);
+    EXPECT_EQ(again.normals, f.normals);
+    EXPECT_EQ(again.offsets, f.offsets);
+    // A map that is off by 1e-6 puts planes 1e-6 off their vertices: refused.
+    SimplexFacets off;
+    off.barycentric = f.barycentric;
+    off.barycentric(3, 2) += 1e-6;
+    facets_from_barycentric(s, off);
+    EXPECT_FALSE(off.valid);
+    // A vanishing gradient is refused by the planes alone.
+    SimplexFacets zero;
+    zero.barycentric = f.barycentric;
+    zero.barycentric.row(4).tail<6>().setZero();
+    EXPECT_FALSE(facet_planes_from_barycentric(zero));
+    EXPECT_FALSE(zero.valid);
+  }
+}
+
 }  // namespace
 }  // namespace graspga
