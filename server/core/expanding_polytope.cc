@@ -160,8 +160,15 @@ int ExpandingPolytope::pivot(const Wrench& point, Simplex6& simplex, SimplexFace
 }
 
 PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
+                                             const Simplex6& simplex,
+                                             const std::array<std::int64_t, 7>& ids) {
+  return distance(support, simplex, ids, simplex_facets(simplex));
+}
+
+PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
                                              const Simplex6& start_simplex,
-                                             const std::array<std::int64_t, 7>& start_ids) {
+                                             const std::array<std::int64_t, 7>& start_ids,
+                                             const SimplexFacets& start_facets) {
   PolytopeDistance result;
   facet_count_ = 0;
   vertices_.clear();
@@ -170,7 +177,7 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
   use_heap_ = false;
   stamp_ = 0;
 
-  SimplexFacets start = simplex_facets(start_simplex);
+  SimplexFacets start = start_facets;
   if (!start.valid) {
     result.failure = "flat starting simplex";
     return result;

@@ -91,6 +91,11 @@ class ExpandingPolytope {
   PolytopeDistance distance(const SupportFunction& support, const Simplex6& simplex,
                             const std::array<std::int64_t, 7>& ids);
 
+  /// As above, with the simplex's facets already known (say from OriginContainment::facets());
+  /// !facets.valid is a flat starting simplex.
+  PolytopeDistance distance(const SupportFunction& support, const Simplex6& simplex,
+                            const std::array<std::int64_t, 7>& ids, const SimplexFacets& facets);
+
   /// The facets of the last call's final inner polytope, for tests: 6 x F unit outward normals
   /// and their F offsets, plus the 6 x V vertices.
   void inner_polytope(Wrenches& normals, Eigen::VectorXd& offsets, Wrenches& vertices) const;

@@ -147,6 +147,13 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
   return Verdict::kSimplex;
 }
 
+const SimplexFacets& FastGraspEvaluator::simplex_facets_of_containment() {
+  // From Wolfe's own factors, or, if those are not accurate enough, anew from the vertices.
+  simplex_facets_ = containment_.facets();
+  if (!simplex_facets_.valid) simplex_facets_ = simplex_facets(simplex_);
+  return simplex_facets_;
+}
+
 double FastGraspEvaluator::reference_epsilon(const Grasp& grasp) {
   ++counters_.fallbacks;
   return reference_->epsilon(grasp);
@@ -154,16 +161,17 @@ double FastGraspEvaluator::reference_epsilon(const Grasp& grasp) {
 
 double FastGraspEvaluator::polytope_epsilon(const Grasp& grasp) {
   ++counters_.polytope_runs;
+  const SimplexFacets& facets = simplex_facets_of_containment();
   PolytopeDistance result;
   if (problem_.model().metric == QualityMetric::kL1) {
-    result = polytope_.distance(PointSetSupport(wrenches_), simplex_, simplex_ids_);
+    result = polytope_.distance(PointSetSupport(wrenches_), simplex_, simplex_ids_, facets);
   } else {
     const MinkowskiSupport support(wrenches_, table_->m);
     std::array<std::int64_t, 7> ids{};
     for (std::size_t j = 0; j < ids.size(); ++j) {
       ids[j] = support.id_of_primitive(static_cast<int>(simplex_ids_[j]));
     }
-    result = polytope_.distance(support, simplex_, ids);
+    result = polytope_.distance(support, simplex_, ids, facets);
   }
   counters_.polytope_expansions += result.expansions;
   if (!result.certified) return reference_epsilon(grasp);
@@ -196,7 +204,7 @@ bool FastGraspEvaluator::force_closure(const Grasp& grasp) {
       break;
     case Verdict::kSimplex: {
       // The simplex is inside the hull: its nearest facet bounds epsilon from below.
-      const SimplexFacets facets = simplex_facets(simplex_);
+      const SimplexFacets& facets = simplex_facets_of_containment();
       closure = facets.valid && facets.offsets.minCoeff() > kForceClosureTolerance
                     ? true
                     : polytope_epsilon(grasp) > 0.0;

@@ -64,12 +64,14 @@ class FastGraspEvaluator final : public GraspEvaluator {
   Verdict classify(const Grasp& grasp);
   bool cones_in_open_hemisphere(const Grasp& grasp) const;
   double polytope_epsilon(const Grasp& grasp);
+  const SimplexFacets& simplex_facets_of_containment();
   double reference_epsilon(const Grasp& grasp);
 
   const GraspProblem& problem_;
   std::shared_ptr<const Table> table_;
   Wrenches wrenches_;  // 6 x 4m primitive wrenches of the grasp being evaluated
   Simplex6 simplex_;
+  SimplexFacets simplex_facets_;
   std::array<std::int64_t, 7> simplex_ids_{};
   ContainmentResult containment_result_;
   OriginContainment containment_;

@@ -184,8 +184,30 @@ OriginContainment::Completion OriginContainment::complete_simplex(
   return Completion::kDone;
 }
 
+SimplexFacets OriginContainment::facets() const {
+  // With D = [c_1 - c_0 ... c_6 - c_0] = Q R, the weights of x on c_1..c_6 are
+  // M (x - c_0) for M = R^-1 Q^T, and c_0 keeps 1 minus their sum.
+  SimplexFacets facets;
+  if (!found_simplex_) return facets;
+  Eigen::Matrix<double, 6, 6> m;
+  for (int i = kDim - 1; i >= 0; --i) {
+    Eigen::Matrix<double, 1, 6> row = q_.col(i).transpose();
+    for (int j = i + 1; j < kDim; ++j) row -= r_(i, j) * m.row(j);
+    m.row(i) = r_inverse_diagonal_[static_cast<std::size_t>(i)] * row;
+  }
+  const Eigen::Matrix<double, 6, 1> at_base = m * corral_.col(0);
+  Eigen::Matrix<double, 7, 7>& map = facets.barycentric;
+  map.bottomRightCorner<6, 6>() = m;
+  map.bottomLeftCorner<6, 1>() = -at_base;
+  map.topRightCorner<1, 6>() = -m.colwise().sum();
+  map(0, 0) = 1.0 + at_base.sum();
+  facets_from_barycentric(corral_, facets);
+  return facets;
+}
+
 ContainmentResult OriginContainment::test(const Eigen::Ref<const Wrenches>& points) {
   ContainmentResult result;
+  found_simplex_ = false;
   const auto count = static_cast<int>(points.cols());
   if (count < kDim + 1) {
     result.verdict = Containment::kOutside;
@@ -234,6 +256,7 @@ ContainmentResult OriginContainment::test(const Eigen::Ref<const Wrenches>& poin
       case Completion::kDone:
         result.verdict = Containment::kNearSimplexBoundary;
         result.simplex = index_;
+        found_simplex_ = true;
         break;
     }
     return result;
@@ -305,6 +328,7 @@ ContainmentResult OriginContainment::test(const Eigen::Ref<const Wrenches>& poin
         if (size_ == kDim + 1) {
           result.verdict = Containment::kInside;
           result.simplex = index_;
+          found_simplex_ = true;
           return result;
         }
         break;

@@ -85,6 +85,12 @@ class OriginContainment {
   ///                    kOutside. Non-finite coordinates give kUndecided.
   ContainmentResult test(const Eigen::Ref<const Wrenches>& points);
 
+  /// Facets of the simplex the last test() found (kInside, kNearSimplexBoundary), vertices in
+  /// ContainmentResult::simplex order, from the test's own QR factors: a triangular solve where
+  /// simplex_facets() inverts a 7 x 7 matrix, and checked the same way. Not valid if the
+  /// factors are not accurate enough, or the last test found no simplex.
+  SimplexFacets facets() const;
+
  private:
   // The corral of Wolfe's algorithm: affinely independent points with convex weights. Columns
   // of q_ are an orthonormal basis of the differences p_j - p_base, r_ the matching triangle.
@@ -102,6 +108,7 @@ class OriginContainment {
   Eigen::Matrix<double, 6, 6> r_;
   std::array<double, 6> r_inverse_diagonal_{};
   double scale_ = 1.0;
+  bool found_simplex_ = false;  // the last test() ended with a 7-point corral
 };
 
 }  // namespace graspga

@@ -108,6 +108,30 @@ TEST(OriginContainmentTest, AgreesWithQhullOnRandomClouds) {
   EXPECT_GT(outside, 50);
 }
 
+TEST(OriginContainmentTest, FacetsFromItsFactorsEqualThoseOfTheSimplex) {
+  Random rng(9);
+  OriginContainment containment;
+  int compared = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Wrenches w(6, 16);
+    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    const ContainmentResult result = containment.test(w);
+    const SimplexFacets own = containment.facets();
+    if (result.verdict != Containment::kInside &&
+        result.verdict != Containment::kNearSimplexBoundary) {
+      EXPECT_FALSE(own.valid) << "trial " << trial;
+      continue;
+    }
+    ASSERT_TRUE(own.valid) << "trial " << trial;
+    const SimplexFacets direct = simplex_facets(simplex_of(w, result));
+    ASSERT_TRUE(direct.valid);
+    EXPECT_LE((own.normals - direct.normals).cwiseAbs().maxCoeff(), 1e-12) << "trial " << trial;
+    EXPECT_LE((own.offsets - direct.offsets).cwiseAbs().maxCoeff(), 1e-13) << "trial " << trial;
+    ++compared;
+  }
+  EXPECT_GT(compared, 50);
+}
+
 TEST(SimplexFacetsTest, PlanesPassThroughTheirVerticesWithOutwardUnitNormals) {
   Random rng(5);
   for (int trial = 0; trial < 50; ++trial) {
