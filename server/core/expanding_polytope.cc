@@ -45,8 +45,8 @@ ExpandingPolytope::ExpandingPolytope(int max_expansions, int max_facets)
   vertices_.reserve(64);
   ids_.reserve(64);
   heap_.reserve(4096);
-  visible_.reserve(1024);
-  horizon_.reserve(1024);
+  visible_.resize(1024);
+  horizon_.resize(1024);
   queue_.reserve(1024);
 }
 
@@ -297,36 +297,42 @@ const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::
 
   // The visible facets form a ball around the nearest one (which the point is beyond); the
   // ridges from it to hidden facets are the horizon.
-  visible_.clear();
-  horizon_.clear();
+  // Without a branch per neighbour (their outcomes are unpredictable): every neighbour's height
+  // is computed (the same value each time) and written to both lists, which grow only past
+  // the facets that belong there.
   {
     Facet& seed = facets_[static_cast<std::size_t>(nearest)];
     seed.height = seed.normal.dot(point) - seed.offset;
     seed.mark = visible_mark;
-    visible_.push_back(nearest);
   }
-  for (std::size_t i = 0; i < visible_.size(); ++i) {
+  std::size_t visible_count = 1;
+  std::size_t horizon_count = 0;
+  visible_[0] = nearest;
+  for (std::size_t i = 0; i < visible_count; ++i) {
+    if (visible_.size() < visible_count + 6) visible_.resize(2 * visible_.size() + 6);
+    if (horizon_.size() < horizon_count + 6) horizon_.resize(2 * horizon_.size() + 6);
     const int current = visible_[i];
+    const Facet& c = facets_[static_cast<std::size_t>(current)];
     for (int k = 0; k < 6; ++k) {
-      const int other =
-          facets_[static_cast<std::size_t>(current)].neighbor[static_cast<std::size_t>(k)];
+      const int other = c.neighbor[static_cast<std::size_t>(k)];
       Facet& g = facets_[static_cast<std::size_t>(other)];
-      if (g.mark == visible_mark) continue;
-      if (g.mark != hidden_mark) {
-        g.height = g.normal.dot(point) - g.offset;
-        if (g.height > tolerance) {
-          g.mark = visible_mark;
-          visible_.push_back(other);
-          continue;
-        }
-        g.mark = hidden_mark;
-      }
-      horizon_.emplace_back(current, k);
+      const double height = g.normal.dot(point) - g.offset;
+      const bool was_visible = g.mark == visible_mark;
+      const bool fresh = !was_visible & (g.mark != hidden_mark);
+      const bool now_visible = fresh & (height > tolerance);
+      const bool visible = was_visible | now_visible;
+      g.height = height;
+      g.mark = visible ? visible_mark : hidden_mark;
+      visible_[visible_count] = other;
+      visible_count += now_visible;
+      horizon_[horizon_count] = {current, k};
+      horizon_count += !visible;
     }
   }
+  visible_count_ = static_cast<int>(visible_count);
 
   const int first = facet_count_;
-  const auto count = static_cast<int>(horizon_.size());
+  const auto count = static_cast<int>(horizon_count);
   if (first + count > max_facets_) return "facet limit";
   reserve_facets(count);
   facet_count_ += count;
@@ -368,7 +374,8 @@ const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::
     f.mark = 0;
     f.alive = true;
   }
-  for (int dead : visible_) {
+  for (int v = 0; v < visible_count_; ++v) {
+    const int dead = visible_[static_cast<std::size_t>(v)];
     facets_[static_cast<std::size_t>(dead)].alive = false;
     keys_[static_cast<std::size_t>(dead)] = std::numeric_limits<double>::infinity();
   }
@@ -385,6 +392,9 @@ const char* ExpandingPolytope::link_new_facets(int first) {
   // the facets form a cycle; from the visible facet a new facet came from, walk that cycle
   // through visible facets (leaving each by the ridge that keeps T) until a horizon ridge: the
   // new facet on it is the neighbour. Visible facets hold ~new_facet on their horizon slots.
+  // Each new facet walks all five of its ridges itself, rather than skipping those its partner
+  // already linked (an unpredictable branch costs more than the walk): the two walks traverse
+  // the same run of visible facets around T from its two ends, so they agree.
   // Vertex lists are ascending, so a vertex's slot follows from slots alone: dropping slot a
   // from a list moves slot b to b - (b > a); inserting at slot t moves r to r + (r >= t).
   const int count = facet_count_ - first;
@@ -393,7 +403,6 @@ const char* ExpandingPolytope::link_new_facets(int first) {
     Facet& f = facets[n];
     const auto [source, k] = horizon_[static_cast<std::size_t>(n - first)];
     for (int i = 0; i < 5; ++i) {
-      if (f.neighbor[static_cast<std::size_t>(i)] >= 0) continue;  // linked from the other side
       // In the source x: leave (f's vertex i) at slot out, other (x's vertex not in f) at k.
       const Facet* x = &facets[source];
       int out = i + (i >= k);
@@ -414,11 +423,8 @@ const char* ExpandingPolytope::link_new_facets(int first) {
       const int partner = ~next;
       const int back = other - (other > out);
       if (partner == n) return "broken facet cycle";
-      Facet& p = facets[partner];
       f.neighbor[static_cast<std::size_t>(i)] = partner;
       f.twin[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(back);
-      p.neighbor[static_cast<std::size_t>(back)] = n;
-      p.twin[static_cast<std::size_t>(back)] = static_cast<std::int8_t>(i);
     }
   }
 

@@ -129,8 +129,9 @@ class ExpandingPolytope {
   std::vector<Wrench> vertices_;
   std::vector<std::int64_t> ids_;
   std::vector<std::pair<double, int>> heap_;
-  std::vector<int> visible_;
+  std::vector<int> visible_;                  // the first visible_count_ are the visible facets
   std::vector<std::pair<int, int>> horizon_;  // (visible facet, slot of the non-visible neighbor)
+  int visible_count_ = 0;
   std::vector<int> queue_;
   Wrench interior_;     // centroid of the starting simplex: inside every inner polytope
   double slack_ = 0.0;  // how far outside a facet the origin may be (kNearSimplexGap scale)
