@@ -98,22 +98,24 @@ void facets_from_barycentric(const Simplex6& vertices, SimplexFacets& facets) {
 
 bool OriginContainment::append_column(const double* point) {
   // Column k of the QR of the differences corral_j - corral_0 (the point is corral_ column
-  // size_ - 1), by modified Gram-Schmidt, run a second time when the first pass cancelled more
-  // than kReorthogonalize of the length ("twice is enough": the basis stays orthogonal).
+  // size_ - 1), by classical Gram-Schmidt (the projections are independent, so they overlap),
+  // run a second time when the first pass cancelled more than kReorthogonalize of the length
+  // (Daniel-Gragg-Kaufman-Stewart: twice is enough, the basis stays orthogonal to rounding).
   const int k = size_ - 2;
   Wrench d = Eigen::Map<const Wrench>(point) - corral_.col(0);
   const double length = d.norm();
+  double c[kDim];
+  for (int i = 0; i < k; ++i) c[i] = q_.col(i).dot(d);
   for (int i = 0; i < k; ++i) {
-    const double c = q_.col(i).dot(d);
-    d -= c * q_.col(i);
-    r_(i, k) = c;
+    d -= c[i] * q_.col(i);
+    r_(i, k) = c[i];
   }
   double residual = d.norm();
   if (residual < kReorthogonalize * length) {
+    for (int i = 0; i < k; ++i) c[i] = q_.col(i).dot(d);
     for (int i = 0; i < k; ++i) {
-      const double c = q_.col(i).dot(d);
-      d -= c * q_.col(i);
-      r_(i, k) += c;
+      d -= c[i] * q_.col(i);
+      r_(i, k) += c[i];
     }
     residual = d.norm();
   }
@@ -121,7 +123,16 @@ bool OriginContainment::append_column(const double* point) {
   const double reciprocal = 1.0 / residual;
   q_.col(k) = reciprocal * d;
   r_(k, k) = residual;
-  r_inverse_diagonal_[static_cast<std::size_t>(k)] = reciprocal;
+  // The bordered inverse: R^-1 gains the column -R_old^-1 r_k / rho (rows independent, unlike
+  // a back substitution) and 1 / rho. The base's coordinates gain q_k . c_0.
+  for (int i = 0; i < k; ++i) {
+    double sum = 0.0;
+    for (int j = i; j < k; ++j) sum += r_inverse_(i, j) * r_(j, k);
+    r_inverse_(i, k) = -reciprocal * sum;
+    r_inverse_(k, i) = 0.0;
+  }
+  r_inverse_(k, k) = reciprocal;
+  base_coordinates_[static_cast<std::size_t>(k)] = q_.col(k).dot(corral_.col(0));
   return true;
 }
 
@@ -137,14 +148,13 @@ bool OriginContainment::rebuild(const Eigen::Ref<const Wrenches>& points) {
 }
 
 bool OriginContainment::affine_minimizer(std::array<double, 7>& coefficients) const {
-  // min |base + D beta|: with D = Q R, R beta = -Q^T base; the base keeps 1 - sum(beta).
+  // min |base + D beta|: with D = Q R, beta = -R^-1 Q^T base; the base keeps 1 - sum(beta).
   const int k = size_ - 1;
   double beta[kDim];
-  for (int i = 0; i < k; ++i) beta[i] = -q_.col(i).dot(corral_.col(0));
-  for (int i = k - 1; i >= 0; --i) {
-    double sum = beta[i];
-    for (int j = i + 1; j < k; ++j) sum -= r_(i, j) * beta[j];
-    beta[i] = sum * r_inverse_diagonal_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < k; ++i) {
+    double sum = 0.0;
+    for (int j = i; j < k; ++j) sum += r_inverse_(i, j) * base_coordinates_[static_cast<std::size_t>(j)];
+    beta[i] = -sum;
   }
   double total = 0.0;
   for (int i = 0; i < k; ++i) {
@@ -189,12 +199,7 @@ SimplexFacets OriginContainment::facets() const {
   // M (x - c_0) for M = R^-1 Q^T, and c_0 keeps 1 minus their sum.
   SimplexFacets facets;
   if (!found_simplex_) return facets;
-  Eigen::Matrix<double, 6, 6> m;
-  for (int i = kDim - 1; i >= 0; --i) {
-    Eigen::Matrix<double, 1, 6> row = q_.col(i).transpose();
-    for (int j = i + 1; j < kDim; ++j) row -= r_(i, j) * m.row(j);
-    m.row(i) = r_inverse_diagonal_[static_cast<std::size_t>(i)] * row;
-  }
+  const Eigen::Matrix<double, 6, 6> m = r_inverse_ * q_.transpose();
   const Eigen::Matrix<double, 6, 1> at_base = m * corral_.col(0);
   Eigen::Matrix<double, 7, 7>& map = facets.barycentric;
   map.bottomRightCorner<6, 6>() = m;
