@@ -122,7 +122,8 @@ int ExpandingPolytope::nearest_facet() {
   return -1;
 }
 
-int ExpandingPolytope::pivot(const Wrench& point, Simplex6& simplex, SimplexFacets& facets) {
+int ExpandingPolytope::pivot(const Wrench& point, Simplex6& simplex, const SimplexFacets& facets,
+                             SimplexFacets& moved) const {
   // The simplex method's ratio test: with lambda the barycentric coordinates of the point and
   // mu those of the origin, the point replaces the vertex j of lambda_j > 0 that minimizes
   // mu_j / lambda_j, which keeps every weight of the origin >= 0. The point is beyond the nearest
@@ -142,20 +143,20 @@ int ExpandingPolytope::pivot(const Wrench& point, Simplex6& simplex, SimplexFace
   }
   if (leave < 0) return -1;
   // Column `leave` of [1; simplex] becomes [1; point]: a rank-one change of the inverse.
-  SimplexFacets moved;
   Eigen::Matrix<double, 7, 1> change = lambda / lambda(leave);
   change(leave) -= 1.0 / lambda(leave);
   moved.barycentric = inverse - change * inverse.row(leave);
-  Simplex6 vertices = simplex;
-  vertices.col(leave) = point;
   if (!facet_planes_from_barycentric(moved) ||
       !(moved.offsets.minCoeff() > facets.offsets.minCoeff())) {
     return -1;
   }
-  check_facet_planes(vertices, moved);
-  if (!moved.valid) return -1;
-  simplex = vertices;
-  facets = moved;
+  const Wrench replaced = simplex.col(leave);
+  simplex.col(leave) = point;
+  check_facet_planes(simplex, moved);
+  if (!moved.valid) {
+    simplex.col(leave) = replaced;
+    return -1;
+  }
   return leave;
 }
 
@@ -177,17 +178,18 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
   use_heap_ = false;
   stamp_ = 0;
 
-  SimplexFacets start = start_facets;
-  if (!start.valid) {
+  const SimplexFacets* start = &start_facets;  // copied only by a pivot
+  if (!start->valid) {
     result.failure = "flat starting simplex";
     return result;
   }
-  Simplex6 simplex = start_simplex;
+  Simplex6& simplex = simplex_;
+  simplex = start_simplex;
   std::array<std::int64_t, 7> ids = start_ids;
   double scale = 0.0;
   for (int j = 0; j < 7; ++j) scale = std::max(scale, simplex.col(j).norm());
   slack_ = kNearSimplexGap * scale;
-  if (!(start.offsets.minCoeff() >= -slack_)) {
+  if (!(start->offsets.minCoeff() >= -slack_)) {
     result.failure = "origin not in the starting simplex";
     return result;
   }
@@ -201,16 +203,18 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
   Eigen::Index pending = -1;  // the facet `point` is the support point of
   for (;;) {
     Eigen::Index k = 0;
-    const double lowest = start.offsets.minCoeff(&k);
-    value = support.support(start.normals.col(k), point, id);
+    const double lowest = start->offsets.minCoeff(&k);
+    value = support.support(start->normals.col(k), point, id);
     pending = k;
     if (result.pivots >= kMaxPivots || !std::isfinite(value) ||
         value - lowest <= kTolerance * std::max(scale, point.norm()) ||
         std::find(ids.begin(), ids.end(), id) != ids.end()) {
       break;
     }
-    const int moved = pivot(point, simplex, start);
+    SimplexFacets& next = start == &pivoted_[0] ? pivoted_[1] : pivoted_[0];
+    const int moved = pivot(point, simplex, *start, next);
     if (moved < 0) break;
+    start = &next;
     ids[static_cast<std::size_t>(moved)] = id;
     scale = std::max(scale, point.norm());
     ++result.pivots;
@@ -232,8 +236,8 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
       facet.twin[static_cast<std::size_t>(slot)] = static_cast<std::int8_t>(k - (k > j));
       ++slot;
     }
-    facet.normal = start.normals.col(k);
-    facet.offset = start.offsets(k);
+    facet.normal = start->normals.col(k);
+    facet.offset = start->offsets(k);
     keys_[static_cast<std::size_t>(facet_count_ - 1)] = facet.offset;
     facet.height = 0.0;
     facet.mark = 0;

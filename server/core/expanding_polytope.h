@@ -112,7 +112,8 @@ class ExpandingPolytope {
     double height;  // normal . point - offset of the point being added
   };
 
-  int pivot(const Wrench& point, Simplex6& simplex, SimplexFacets& facets);
+  int pivot(const Wrench& point, Simplex6& simplex, const SimplexFacets& facets,
+            SimplexFacets& moved) const;
   void push(int facet);
   int nearest_facet();
   void reserve_facets(int more);
@@ -133,6 +134,8 @@ class ExpandingPolytope {
   std::vector<std::pair<int, int>> horizon_;  // (visible facet, slot of the non-visible neighbor)
   int visible_count_ = 0;
   std::vector<int> queue_;
+  Simplex6 simplex_;               // the starting simplex as pivoted
+  SimplexFacets pivoted_[2];       // its facets after a pivot, taking turns
   Wrench interior_;     // centroid of the starting simplex: inside every inner polytope
   double slack_ = 0.0;  // how far outside a facet the origin may be (kNearSimplexGap scale)
   int stamp_ = 0;

@@ -149,7 +149,7 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
 
 const SimplexFacets& FastGraspEvaluator::simplex_facets_of_containment() {
   // From Wolfe's own factors, or, if those are not accurate enough, anew from the vertices.
-  simplex_facets_ = containment_.facets();
+  containment_.facets(simplex_facets_);
   if (!simplex_facets_.valid) simplex_facets_ = simplex_facets(simplex_);
   return simplex_facets_;
 }

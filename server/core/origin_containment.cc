@@ -194,11 +194,11 @@ OriginContainment::Completion OriginContainment::complete_simplex(
   return Completion::kDone;
 }
 
-SimplexFacets OriginContainment::facets() const {
+void OriginContainment::facets(SimplexFacets& facets) const {
   // With D = [c_1 - c_0 ... c_6 - c_0] = Q R, the weights of x on c_1..c_6 are
   // M (x - c_0) for M = R^-1 Q^T, and c_0 keeps 1 minus their sum.
-  SimplexFacets facets;
-  if (!found_simplex_) return facets;
+  facets.valid = false;
+  if (!found_simplex_) return;
   const Eigen::Matrix<double, 6, 6> m = r_inverse_ * q_.transpose();
   const Eigen::Matrix<double, 6, 1> at_base = m * corral_.col(0);
   Eigen::Matrix<double, 7, 7>& map = facets.barycentric;
@@ -207,7 +207,6 @@ SimplexFacets OriginContainment::facets() const {
   map.topRightCorner<1, 6>() = -m.colwise().sum();
   map(0, 0) = 1.0 + at_base.sum();
   facets_from_barycentric(corral_, facets);
-  return facets;
 }
 
 ContainmentResult OriginContainment::test(const Eigen::Ref<const Wrenches>& points) {

@@ -89,7 +89,8 @@ class OriginContainment {
   /// ContainmentResult::simplex order, from the test's own QR factors: a triangular solve where
   /// simplex_facets() inverts a 7 x 7 matrix, and checked the same way. Not valid if the
   /// factors are not accurate enough, or the last test found no simplex.
-  SimplexFacets facets() const;
+  /// @param[out] facets  written in place (no copy of the 98 numbers), valid or not.
+  void facets(SimplexFacets& facets) const;
 
  private:
   // The corral of Wolfe's algorithm: affinely independent points with convex weights. Columns

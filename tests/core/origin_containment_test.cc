@@ -116,7 +116,8 @@ TEST(OriginContainmentTest, FacetsFromItsFactorsEqualThoseOfTheSimplex) {
     Wrenches w(6, 16);
     for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
     const ContainmentResult result = containment.test(w);
-    const SimplexFacets own = containment.facets();
+    SimplexFacets own;
+    containment.facets(own);
     if (result.verdict != Containment::kInside &&
         result.verdict != Containment::kNearSimplexBoundary) {
       EXPECT_FALSE(own.valid) << "trial " << trial;
