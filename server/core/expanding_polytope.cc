@@ -357,7 +357,7 @@ const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::
     f.twin[5] = static_cast<std::int8_t>(back);
     h.neighbor[static_cast<std::size_t>(back)] = made;
     h.twin[static_cast<std::size_t>(back)] = 5;
-    v.neighbor[static_cast<std::size_t>(k)] = ~made;  // v dies; link_new_facets walks it
+    v.neighbor[static_cast<std::size_t>(k)] = ~made;  // v dies; link_by_walking walks it
     // Pencil through the horizon ridge: -a_h (plane of v) + a_v (plane of h) vanishes on the
     // ridge (both planes do) and at the point; a_v > 0 >= a_h (up to the tolerance) keeps the
     // normal outward.
@@ -391,7 +391,7 @@ const char* ExpandingPolytope::add_point(int nearest, const Wrench& point, std::
   return "";
 }
 
-const char* ExpandingPolytope::link_new_facets(int first) {
+const char* ExpandingPolytope::link_by_walking(int first) {
   // New facets meet across ridges made of the new point and a 3-face T of the horizon. Around T
   // the facets form a cycle; from the visible facet a new facet came from, walk that cycle
   // through visible facets (leaving each by the ridge that keeps T) until a horizon ridge: the
@@ -431,6 +431,64 @@ const char* ExpandingPolytope::link_new_facets(int first) {
       f.twin[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(back);
     }
   }
+  return "";
+}
+
+const char* ExpandingPolytope::link_by_ridge_keys(int first) {
+  // The new facets on horizon ridges R and R' meet across T + new point exactly when R and R'
+  // share the 3-face T, so each T (a 4-bit mask of vertex slots) is found twice among the new
+  // facets' ridges: once it is stored, once it is matched. No walk and no branch on whether a
+  // ridge is matched yet: an unmatched ridge links its facet to itself until the partner comes.
+  const int count = facet_count_ - first;
+  int bits = 6;
+  while ((std::size_t{1} << bits) < static_cast<std::size_t>(20 * count)) ++bits;  // <= 1/4 full
+  const std::size_t size = std::size_t{1} << bits;
+  if (ridge_keys_.size() < size) ridge_keys_.resize(size);
+  const std::size_t wrap = size - 1;
+  const int shift = 64 - bits;
+  if (++ridge_stamp_ == 0) {  // wrapped after 2^32 expansions: forget every entry
+    for (RidgeKey& entry : ridge_keys_) entry.stamp = 0;
+    ridge_stamp_ = 1;
+  }
+  Facet* const facets = facets_.data();
+  RidgeKey* const table = ridge_keys_.data();
+  int matched = 0;
+  for (int n = first; n < first + count; ++n) {
+    Facet& f = facets[n];
+    std::uint64_t ridge = 0;  // the horizon ridge: the vertices before the new point
+    for (int j = 0; j < 5; ++j) ridge |= std::uint64_t{1} << f.vertex[static_cast<std::size_t>(j)];
+    for (int i = 0; i < 5; ++i) {
+      const std::uint64_t key =
+          ridge & ~(std::uint64_t{1} << f.vertex[static_cast<std::size_t>(i)]);
+      std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
+      while (table[h].stamp == ridge_stamp_ && table[h].key != key) h = (h + 1) & wrap;
+      RidgeKey& entry = table[h];
+      const bool found = entry.stamp == ridge_stamp_;
+      const int partner = found ? entry.facet : n;
+      const int back = found ? entry.slot : i;
+      f.neighbor[static_cast<std::size_t>(i)] = partner;
+      f.twin[static_cast<std::size_t>(i)] = static_cast<std::int8_t>(back);
+      facets[partner].neighbor[static_cast<std::size_t>(back)] = n;
+      facets[partner].twin[static_cast<std::size_t>(back)] = static_cast<std::int8_t>(i);
+      // A matched key stays in the table (probe chains run through it) under a key no 3-face
+      // has, so that a third ridge on the same T would be stored, and counted, as unmatched.
+      entry.key = found ? ~std::uint64_t{0} : key;
+      entry.facet = n;
+      entry.slot = i;
+      entry.stamp = ridge_stamp_;
+      matched += found;
+    }
+  }
+  if (2 * matched != 5 * count) return "broken facet cycle";
+  return "";
+}
+
+const char* ExpandingPolytope::link_new_facets(int first) {
+  const char* failure =
+      vertices_.size() <= 64 ? link_by_ridge_keys(first) : link_by_walking(first);
+  if (*failure != '\0') return failure;
+  const int count = facet_count_ - first;
+  Facet* const facets = facets_.data();
 
   // One horizon, not several: the new facets must be connected through their shared ridges.
   // Branch-free: each neighbour is written to the queue, which only grows past unseen ones.

@@ -120,6 +120,8 @@ class ExpandingPolytope {
   bool set_plane_from_vertices(Facet& facet) const;
   const char* add_point(int nearest, const Wrench& point, std::int64_t id, double tolerance);
   const char* link_new_facets(int first);
+  const char* link_by_ridge_keys(int first);
+  const char* link_by_walking(int first);
 
   int max_expansions_;
   int max_facets_;
@@ -134,6 +136,14 @@ class ExpandingPolytope {
   std::vector<std::pair<int, int>> horizon_;  // (visible facet, slot of the non-visible neighbor)
   int visible_count_ = 0;
   std::vector<int> queue_;
+  struct RidgeKey {  // a 3-face of the horizon, by vertex slots, and the new facet that has it
+    std::uint64_t key;
+    int facet;
+    int slot;
+    std::uint32_t stamp;
+  };
+  std::vector<RidgeKey> ridge_keys_;  // open addressing; entries of older stamps are empty
+  std::uint32_t ridge_stamp_ = 0;
   Simplex6 simplex_;               // the starting simplex as pivoted
   SimplexFacets pivoted_[2];       // its facets after a pivot, taking turns
   Wrench interior_;     // centroid of the starting simplex: inside every inner polytope

@@ -95,6 +95,25 @@ TEST(ExpandingPolytopeTest, EqualsQhullOnRandomClouds) {
   EXPECT_GT(checked, 100);
 }
 
+TEST(ExpandingPolytopeTest, PolytopesOfMoreThan64VerticesLinkByWalkingAndStillEqualQhull) {
+  // Up to 64 vertices the new facets are linked by 3-face keys (bit masks of vertex slots);
+  // beyond, by walking around each 3-face. A round cloud makes EPA take far more vertices.
+  Random rng(21);
+  QhullQuality hull;
+  for (int trial = 0; trial < 3; ++trial) {
+    Wrenches w(6, 400);
+    for (Eigen::Index j = 0; j < w.cols(); ++j) {
+      for (int k = 0; k < 6; ++k) w(k, j) = 2.0 * rng.uniform01() - 1.0;
+      w.col(j).normalize();
+    }
+    const PolytopeDistance d = epa_distance(w);
+    ASSERT_TRUE(d.certified) << "trial " << trial << ": " << d.failure;
+    EXPECT_GT(7 + d.expansions, 64) << "trial " << trial;
+    const double reference = hull.evaluate(w).epsilon;
+    EXPECT_NEAR(d.distance, reference, 1e-12 * reference) << "trial " << trial;
+  }
+}
+
 TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) {
   Random rng(3);
   ExpandingPolytope epa;
