@@ -491,6 +491,10 @@ const char* ExpandingPolytope::link_new_facets(int first) {
   Facet* const facets = facets_.data();
 
   // One horizon, not several: the new facets must be connected through their shared ridges.
+  // Up to three visible facets, connected (they were found through their ridges), always make a
+  // ball, whose boundary is one sphere: a second simplex meets the first in a ridge, and a
+  // third meets their union in one ridge or in two that share its 3-face with the other two.
+  if (visible_count_ <= 3) return "";
   // Branch-free: each neighbour is written to the queue, which only grows past unseen ones.
   queue_.resize(static_cast<std::size_t>(count) + 5);
   int* const queue = queue_.data();
