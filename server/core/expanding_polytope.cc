@@ -484,8 +484,7 @@ const char* ExpandingPolytope::link_by_ridge_keys(int first) {
 }
 
 const char* ExpandingPolytope::link_new_facets(int first) {
-  const char* failure =
-      vertices_.size() <= 64 ? link_by_ridge_keys(first) : link_by_walking(first);
+  const char* failure = vertices_.size() <= 64 ? link_by_ridge_keys(first) : link_by_walking(first);
   if (*failure != '\0') return failure;
   const int count = facet_count_ - first;
   Facet* const facets = facets_.data();

@@ -144,10 +144,10 @@ class ExpandingPolytope {
   };
   std::vector<RidgeKey> ridge_keys_;  // open addressing; entries of older stamps are empty
   std::uint32_t ridge_stamp_ = 0;
-  Simplex6 simplex_;               // the starting simplex as pivoted
-  SimplexFacets pivoted_[2];       // its facets after a pivot, taking turns
-  Wrench interior_;     // centroid of the starting simplex: inside every inner polytope
-  double slack_ = 0.0;  // how far outside a facet the origin may be (kNearSimplexGap scale)
+  Simplex6 simplex_;          // the starting simplex as pivoted
+  SimplexFacets pivoted_[2];  // its facets after a pivot, taking turns
+  Wrench interior_;           // centroid of the starting simplex: inside every inner polytope
+  double slack_ = 0.0;        // how far outside a facet the origin may be (kNearSimplexGap scale)
   int stamp_ = 0;
 };
 

@@ -153,7 +153,8 @@ bool OriginContainment::affine_minimizer(std::array<double, 7>& coefficients) co
   double beta[kDim];
   for (int i = 0; i < k; ++i) {
     double sum = 0.0;
-    for (int j = i; j < k; ++j) sum += r_inverse_(i, j) * base_coordinates_[static_cast<std::size_t>(j)];
+    for (int j = i; j < k; ++j)
+      sum += r_inverse_(i, j) * base_coordinates_[static_cast<std::size_t>(j)];
     beta[i] = -sum;
   }
   double total = 0.0;

@@ -107,8 +107,8 @@ class OriginContainment {
   Eigen::Matrix<double, 6, 7> corral_;  // corral points, column j of index_[j]
   Eigen::Matrix<double, 6, 6> q_;
   Eigen::Matrix<double, 6, 6> r_;
-  Eigen::Matrix<double, 6, 6> r_inverse_;       // upper triangular, zeros below
-  std::array<double, 6> base_coordinates_{};    // Q^T c_0
+  Eigen::Matrix<double, 6, 6> r_inverse_;     // upper triangular, zeros below
+  std::array<double, 6> base_coordinates_{};  // Q^T c_0
   double scale_ = 1.0;
   bool found_simplex_ = false;  // the last test() ended with a 7-point corral
 };

@@ -78,7 +78,7 @@ TEST(ExpandingPolytopeTest, EqualsQhullOnRandomClouds) {
   int checked = 0;
   for (int trial = 0; trial < 300; ++trial) {
     Wrenches w(6, 8 + trial % 40);
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(w, rng);
     Wrench offset;
     for (int k = 0; k < 6; ++k) offset[k] = 0.3 * (2.0 * rng.uniform01() - 1.0);
     w.colwise() += offset;
@@ -120,7 +120,7 @@ TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) 
   int pivots = 0;
   for (int trial = 0; trial < 30; ++trial) {
     Wrenches w(6, 40);
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(w, rng);
     OriginContainment containment;
     const ContainmentResult found = containment.test(w);
     ASSERT_EQ(found.verdict, Containment::kInside);

@@ -22,7 +22,7 @@ Simplex6 simplex_of(const Wrenches& points, const ContainmentResult& result) {
 
 Wrenches random_cloud(int count, double shift, Random& rng) {
   Wrenches w(6, count);
-  for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+  testing::fill_uniform(w, rng);
   Wrench offset;
   for (int k = 0; k < 6; ++k) offset[k] = shift * (2.0 * rng.uniform01() - 1.0);
   w.colwise() += offset;
@@ -114,7 +114,7 @@ TEST(OriginContainmentTest, FacetsFromItsFactorsEqualThoseOfTheSimplex) {
   int compared = 0;
   for (int trial = 0; trial < 200; ++trial) {
     Wrenches w(6, 16);
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(w, rng);
     const ContainmentResult result = containment.test(w);
     SimplexFacets own;
     containment.facets(own);
@@ -137,7 +137,7 @@ TEST(SimplexFacetsTest, PlanesPassThroughTheirVerticesWithOutwardUnitNormals) {
   Random rng(5);
   for (int trial = 0; trial < 50; ++trial) {
     Simplex6 s;
-    for (Eigen::Index i = 0; i < s.size(); ++i) s.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(s, rng);
     const SimplexFacets f = simplex_facets(s);
     ASSERT_TRUE(f.valid);
     for (int k = 0; k < 7; ++k) {
@@ -174,7 +174,7 @@ TEST(SimplexFacetsTest, BarycentricMapIsTheInverseAndABadOneIsRefused) {
   Random rng(8);
   for (int trial = 0; trial < 20; ++trial) {
     Simplex6 s;
-    for (Eigen::Index i = 0; i < s.size(); ++i) s.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(s, rng);
     const SimplexFacets f = simplex_facets(s);
     ASSERT_TRUE(f.valid);
     Eigen::Matrix<double, 7, 7> homogeneous;

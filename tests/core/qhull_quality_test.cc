@@ -76,7 +76,7 @@ TEST(QhullQualityTest, EveryPointIsInsideEveryFacetOfARandomHull) {
   QhullQuality hull;
   for (int trial = 0; trial < 20; ++trial) {
     Wrenches w(6, 40);
-    for (Eigen::Index i = 0; i < w.size(); ++i) w.data()[i] = 2.0 * rng.uniform01() - 1.0;
+    testing::fill_uniform(w, rng);
     const double epsilon = hull.evaluate(w).epsilon;
     ASSERT_GT(epsilon, 0.0);
     for (int d = 0; d < 2000; ++d) {
