@@ -18,6 +18,10 @@ constexpr double kPencilCancellation = 0.05;
 // divides by it (the planes of the result are checked against their vertices anyway).
 constexpr double kPivotWeight = 1e-9;
 
+// The answer's plane is recomputed from its vertices if it misses one by more than this
+// (relative to the largest vertex norm).
+constexpr double kPlaneResidual = 2e-16;
+
 // Up to this many facets the nearest is found by a scan, which beats a heap on small polytopes.
 constexpr int kHeapThreshold = 384;
 
@@ -260,9 +264,22 @@ PolytopeDistance ExpandingPolytope::distance(const SupportFunction& support,
     scale = std::max(scale, point.norm());
     const double tolerance = kTolerance * scale;
     if (value - facet.offset <= tolerance) {
+      // The facets' planes come from chains of pencils and rank-one updates: if the answer's
+      // misses one of its own six vertices by more than kPlaneResidual, it is made anew from
+      // them, so that the chain's rounding does not reach the result.
+      double residual = 0.0;
+      for (const int v : facet.vertex) {
+        residual = std::max(
+            residual,
+            std::abs(facet.normal.dot(vertices_[static_cast<std::size_t>(v)]) - facet.offset));
+      }
+      Facet polished = facet;
+      if (residual > kPlaneResidual * scale && !set_plane_from_vertices(polished)) {
+        polished = facet;
+      }
       result.certified = true;
-      result.distance = facet.offset;
-      result.normal = facet.normal;
+      result.distance = polished.offset;
+      result.normal = polished.normal;
       break;
     }
     if (result.expansions >= max_expansions_) {

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <string>
 
+#include "core/grasp_evaluator.h"
 #include "core/qhull_quality.h"
 #include "core/random.h"
 #include "known_hulls.h"
+#include "test_objects.h"
 
 namespace graspga {
 namespace {
@@ -90,6 +92,9 @@ TEST(ExpandingPolytopeTest, EqualsQhullOnRandomClouds) {
     }
     ASSERT_TRUE(d.certified) << "trial " << trial << ": " << d.failure;
     EXPECT_NEAR(d.distance, reference, 1e-12 * reference) << "trial " << trial;
+    // The answer's plane is exact to rounding (a few ulps of the coordinates, ~1.5): no error
+    // of the planes it was derived from reaches it.
+    EXPECT_NEAR(d.distance, reference, 1e-15) << "trial " << trial;
     ++checked;
   }
   EXPECT_GT(checked, 100);
@@ -112,6 +117,40 @@ TEST(ExpandingPolytopeTest, PolytopesOfMoreThan64VerticesLinkByWalkingAndStillEq
     const double reference = hull.evaluate(w).epsilon;
     EXPECT_NEAR(d.distance, reference, 1e-12 * reference) << "trial " << trial;
   }
+}
+
+TEST(ExpandingPolytopeTest, AnswerPlanesOfGraspWrenchesAreExactToRounding) {
+  // On a grasp's wrenches the facets' planes come through chains of pencils and pivots; the
+  // answer's own plane must still hold its wrenches to rounding: the support value along the
+  // returned normal equals the returned distance within 3e-16 of the wrench scale.
+  ContactModel model;
+  model.cone_edges = 4;
+  const GraspProblem problem(testing::ellipsoid_points(1200, 0.06, 0.04, 0.03, 5), model);
+  Random rng(6);
+  OriginContainment containment;
+  ExpandingPolytope epa;
+  int closure = 0;
+  double worst = 0.0;
+  for (int trial = 0; trial < 40000; ++trial) {
+    Grasp grasp{};
+    for (auto& index : grasp) index = static_cast<int>(rng.uniform01() * 1200.0);
+    const Wrenches w = problem.wrenches(grasp);
+    const ContainmentResult found = containment.test(w);
+    if (found.verdict != Containment::kInside) continue;
+    Simplex6 simplex;
+    std::array<std::int64_t, 7> ids{};
+    for (int j = 0; j < 7; ++j) {
+      ids[static_cast<std::size_t>(j)] = found.simplex[static_cast<std::size_t>(j)];
+      simplex.col(j) = w.col(found.simplex[static_cast<std::size_t>(j)]);
+    }
+    const PolytopeDistance d = epa.distance(PointSetSupport(w), simplex, ids);
+    ASSERT_TRUE(d.certified) << "trial " << trial << ": " << d.failure;
+    const double scale = w.colwise().norm().maxCoeff();
+    worst = std::max(worst, std::abs((d.normal.transpose() * w).maxCoeff() - d.distance) / scale);
+    ++closure;
+  }
+  EXPECT_GT(closure, 500);
+  EXPECT_LE(worst, 3e-16);
 }
 
 TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) {
