@@ -2,7 +2,9 @@
 // evaluator (its force-closure test alone, and epsilon), on random grasps of the built-in objects
 // (1200 points) with 4 and 8 cone edges, and on force-closure grasps (where epsilon costs most).
 // Every fast benchmark reports its speed-up over the reference measured in the same run, in
-// thread CPU time ("speedup"), and the grasps it sent to the reference ("fallbacks").
+// thread CPU time ("speedup"), and the grasps it sent to the reference ("fallbacks"). On
+// force-closure grasps (L1) the reference is timed on the same grasps right before and after the
+// fast loop ("reference_us").
 
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -51,7 +53,9 @@ const Workload& workload(const std::string& object, int edges, QualityMetric met
   Random rng(2);
   for (int i = 0; i < kRandomGrasps; ++i) w.random.push_back(random_distinct_grasp(kPoints, rng));
   FastGraspEvaluator fast(*w.problem);
-  while (static_cast<int>(w.closure.size()) < kClosureGrasps) {
+  // Fewer at m = 8, where the reference takes 3 ms a grasp and times them twice per fast run.
+  const int closure_grasps = edges > 4 ? kClosureGrasps / 4 : kClosureGrasps;
+  while (static_cast<int>(w.closure.size()) < closure_grasps) {
     const Grasp g = random_distinct_grasp(kPoints, rng);
     if (fast.force_closure(g)) w.closure.push_back(g);
   }
@@ -108,11 +112,27 @@ void qhull_epsilon(benchmark::State& state, const std::string& object, int edges
   state.SetItemsProcessed(state.iterations());
 }
 
+/// The reference's cost per grasp (ns) on `grasps`, measured now.
+double reference_now(const GraspProblem& problem, const std::vector<Grasp>& grasps) {
+  QhullGraspEvaluator reference(problem);
+  const double start = cpu_ns();
+  for (const Grasp& g : grasps) benchmark::DoNotOptimize(reference.epsilon(g));
+  return (cpu_ns() - start) / static_cast<double>(grasps.size());
+}
+
+/// Force-closure grasps of the L1 speed-up target: the reference is timed on the same grasps
+/// right before and right after the fast loop, so both fall in the same phase of a machine whose
+/// speed drifts by ~15 % over seconds.
+bool adjacent_reference(QualityMetric metric, GraspSet set) {
+  return metric == QualityMetric::kL1 && set == GraspSet::kForceClosure;
+}
+
 void fast_evaluation(benchmark::State& state, const std::string& object, int edges,
                      QualityMetric metric, GraspSet set, bool test_only) {
   const Workload& w = workload(object, edges, metric);
+  const bool adjacent = adjacent_reference(metric, set);
   const auto& grasps = w.grasps(set);
-  const double reference = reference_cost(object, edges, metric, set);
+  const double before = adjacent ? reference_now(*w.problem, grasps) : 0.0;
   FastGraspEvaluator fast(*w.problem);
   std::size_t next = 0;
   const double start = cpu_ns();
@@ -128,9 +148,12 @@ void fast_evaluation(benchmark::State& state, const std::string& object, int edg
     }
   }
   const double ns = (cpu_ns() - start) / static_cast<double>(state.iterations());
+  const double reference = adjacent ? 0.5 * (before + reference_now(*w.problem, grasps))
+                                    : reference_cost(object, edges, metric, set);
   const FastEvaluatorCounters& c = fast.counters();
   state.SetItemsProcessed(state.iterations());
   if (reference > 0.0) state.counters["speedup"] = reference / ns;
+  if (adjacent) state.counters["reference_us"] = reference / 1000.0;
   state.counters["fallbacks"] = static_cast<double>(c.fallbacks);
   state.counters["closure_pct"] =
       100.0 * static_cast<double>(c.force_closure) / static_cast<double>(c.evaluations);

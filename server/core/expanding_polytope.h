@@ -11,10 +11,13 @@
 /// its nearest facet away: a pivot costs a rank-one update where an expansion costs a dozen
 /// facets. Each step is the beneath-beyond update of an incremental hull (visible facets
 /// replaced by cones from the new point over their horizon ridges), restricted to what is needed.
-/// New facet planes come from the pencil of their two parents' planes (exact, O(d)); the facets
-/// around each new 3-face are linked by walking the dying ones, with no hashing. Wrench sets are
-/// degenerate (each contact's m edge wrenches are coplanar), so points within kTolerance of a
-/// facet's plane count as beneath it and triangulated facets may be coplanar.
+/// New facet planes come from the pencil of their two parents' planes (exact, O(d)), and the
+/// answer's plane is made anew from its own vertices if that chain left it off them by more than
+/// rounding. New facets sharing a 3-face are paired by the 3-face's vertex-slot mask (up to 64
+/// vertices) or by walking the dying facets around it. The bookkeeping avoids data-dependent
+/// branches, which cost more than the arithmetic here. Wrench sets are degenerate (each
+/// contact's m edge wrenches are coplanar), so points within kTolerance of a facet's plane count
+/// as beneath it and triangulated facets may be coplanar.
 
 #include <Eigen/Core>
 #include <array>
