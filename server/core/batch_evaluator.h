@@ -39,12 +39,12 @@ class BatchEvaluator {
   std::mutex mutex_;
   std::condition_variable start_;
   std::condition_variable done_;
-  std::uint64_t batch_ = 0;   // incremented per batch; workers wait for a new value
-  int busy_ = 0;              // workers still on the current batch
+  std::uint64_t batch_ = 0;  // incremented per batch; workers wait for a new value
+  int busy_ = 0;             // workers still on the current batch
   bool closing_ = false;
   const std::vector<Grasp>* grasps_ = nullptr;
   std::vector<double>* epsilon_ = nullptr;
-  std::size_t next_ = 0;      // next grasp index to take (under mutex_)
+  std::size_t next_ = 0;  // next grasp index to take (under mutex_)
   std::exception_ptr error_;
 };
 

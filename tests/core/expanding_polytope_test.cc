@@ -16,6 +16,15 @@ namespace {
 
 using testing::cross_polytope;
 
+/// The simplex OriginContainment found in `points`: its vertices and their column ids.
+void take_simplex(const Wrenches& points, const ContainmentResult& found, Simplex6& simplex,
+                  std::array<std::int64_t, 7>& ids) {
+  for (int j = 0; j < 7; ++j) {
+    ids[static_cast<std::size_t>(j)] = found.simplex[static_cast<std::size_t>(j)];
+    simplex.col(j) = points.col(found.simplex[static_cast<std::size_t>(j)]);
+  }
+}
+
 /// Distance by EPA from the simplex OriginContainment finds; -1 if it finds none.
 PolytopeDistance epa_distance(const Wrenches& points) {
   OriginContainment containment;
@@ -27,10 +36,7 @@ PolytopeDistance epa_distance(const Wrenches& points) {
   }
   Simplex6 simplex;
   std::array<std::int64_t, 7> ids{};
-  for (int j = 0; j < 7; ++j) {
-    ids[static_cast<std::size_t>(j)] = found.simplex[static_cast<std::size_t>(j)];
-    simplex.col(j) = points.col(found.simplex[static_cast<std::size_t>(j)]);
-  }
+  take_simplex(points, found, simplex, ids);
   ExpandingPolytope epa;
   return epa.distance(PointSetSupport(points), simplex, ids);
 }
@@ -139,10 +145,7 @@ TEST(ExpandingPolytopeTest, AnswerPlanesOfGraspWrenchesAreExactToRounding) {
     if (found.verdict != Containment::kInside) continue;
     Simplex6 simplex;
     std::array<std::int64_t, 7> ids{};
-    for (int j = 0; j < 7; ++j) {
-      ids[static_cast<std::size_t>(j)] = found.simplex[static_cast<std::size_t>(j)];
-      simplex.col(j) = w.col(found.simplex[static_cast<std::size_t>(j)]);
-    }
+    take_simplex(w, found, simplex, ids);
     const PolytopeDistance d = epa.distance(PointSetSupport(w), simplex, ids);
     ASSERT_TRUE(d.certified) << "trial " << trial << ": " << d.failure;
     const double scale = w.colwise().norm().maxCoeff();
@@ -165,10 +168,7 @@ TEST(ExpandingPolytopeTest, InnerPolytopeIsConvexAndItsNearestFacetIsTheAnswer) 
     ASSERT_EQ(found.verdict, Containment::kInside);
     Simplex6 simplex;
     std::array<std::int64_t, 7> ids{};
-    for (int j = 0; j < 7; ++j) {
-      ids[static_cast<std::size_t>(j)] = found.simplex[static_cast<std::size_t>(j)];
-      simplex.col(j) = w.col(found.simplex[static_cast<std::size_t>(j)]);
-    }
+    take_simplex(w, found, simplex, ids);
     const PolytopeDistance d = epa.distance(PointSetSupport(w), simplex, ids);
     ASSERT_TRUE(d.certified) << d.failure;
     EXPECT_LE(d.pivots, ExpandingPolytope::kMaxPivots);
