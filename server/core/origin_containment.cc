@@ -105,29 +105,29 @@ bool OriginContainment::append_column(const double* point) {
   Wrench d = Eigen::Map<const Wrench>(point) - corral_.col(0);
   const double length = d.norm();
   double c[kDim];
+  double r[kDim];  // column k of R above its diagonal: only R^-1 is kept
   for (int i = 0; i < k; ++i) c[i] = q_.col(i).dot(d);
   for (int i = 0; i < k; ++i) {
     d -= c[i] * q_.col(i);
-    r_(i, k) = c[i];
+    r[i] = c[i];
   }
   double residual = d.norm();
   if (residual < kReorthogonalize * length) {
     for (int i = 0; i < k; ++i) c[i] = q_.col(i).dot(d);
     for (int i = 0; i < k; ++i) {
       d -= c[i] * q_.col(i);
-      r_(i, k) += c[i];
+      r[i] += c[i];
     }
     residual = d.norm();
   }
   if (!(residual > kDependence * length) || !(residual > kDependence * scale_)) return false;
   const double reciprocal = 1.0 / residual;
   q_.col(k) = reciprocal * d;
-  r_(k, k) = residual;
   // The bordered inverse: R^-1 gains the column -R_old^-1 r_k / rho (rows independent, unlike
   // a back substitution) and 1 / rho. The base's coordinates gain q_k . c_0.
   for (int i = 0; i < k; ++i) {
     double sum = 0.0;
-    for (int j = i; j < k; ++j) sum += r_inverse_(i, j) * r_(j, k);
+    for (int j = i; j < k; ++j) sum += r_inverse_(i, j) * r[j];
     r_inverse_(i, k) = -reciprocal * sum;
     r_inverse_(k, i) = 0.0;
   }

@@ -94,7 +94,8 @@ class OriginContainment {
 
  private:
   // The corral of Wolfe's algorithm: affinely independent points with convex weights. Columns
-  // of q_ are an orthonormal basis of the differences p_j - p_base, r_ the matching triangle.
+  // of q_ are an orthonormal basis of the differences p_j - p_base, r_inverse_ the inverse of
+  // the matching triangle R.
   bool append_column(const double* point);
   bool rebuild(const Eigen::Ref<const Wrenches>& points);
   bool affine_minimizer(std::array<double, 7>& coefficients) const;
@@ -106,7 +107,6 @@ class OriginContainment {
   std::array<double, 7> weight_{};
   Eigen::Matrix<double, 6, 7> corral_;  // corral points, column j of index_[j]
   Eigen::Matrix<double, 6, 6> q_;
-  Eigen::Matrix<double, 6, 6> r_;
   Eigen::Matrix<double, 6, 6> r_inverse_;     // upper triangular, zeros below
   std::array<double, 6> base_coordinates_{};  // Q^T c_0
   double scale_ = 1.0;
