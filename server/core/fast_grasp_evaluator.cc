@@ -144,14 +144,11 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
     simplex_.col(j) = wrenches_.col(column);
     simplex_ids_[static_cast<std::size_t>(j)] = column;
   }
-  return Verdict::kSimplex;
-}
-
-const SimplexFacets& FastGraspEvaluator::simplex_facets_of_containment() {
-  // From Wolfe's own factors, or, if those are not accurate enough, anew from the vertices.
+  // Its facets, which both callers need: from Wolfe's own factors, or, if those are not
+  // accurate enough, anew from the vertices.
   containment_.facets(simplex_facets_);
   if (!simplex_facets_.valid) simplex_facets_ = simplex_facets(simplex_);
-  return simplex_facets_;
+  return Verdict::kSimplex;
 }
 
 double FastGraspEvaluator::reference_epsilon(const Grasp& grasp) {
@@ -161,7 +158,7 @@ double FastGraspEvaluator::reference_epsilon(const Grasp& grasp) {
 
 double FastGraspEvaluator::polytope_epsilon(const Grasp& grasp) {
   ++counters_.polytope_runs;
-  const SimplexFacets& facets = simplex_facets_of_containment();
+  const SimplexFacets& facets = simplex_facets_;
   PolytopeDistance result;
   if (problem_.model().metric == QualityMetric::kL1) {
     result = polytope_.distance(PointSetSupport(wrenches_), simplex_, simplex_ids_, facets);
@@ -204,8 +201,7 @@ bool FastGraspEvaluator::force_closure(const Grasp& grasp) {
       break;
     case Verdict::kSimplex: {
       // The simplex is inside the hull: its nearest facet bounds epsilon from below.
-      const SimplexFacets& facets = simplex_facets_of_containment();
-      closure = facets.valid && facets.offsets.minCoeff() > kForceClosureTolerance
+      closure = simplex_facets_.valid && simplex_facets_.offsets.minCoeff() > kForceClosureTolerance
                     ? true
                     : polytope_epsilon(grasp) > 0.0;
       break;

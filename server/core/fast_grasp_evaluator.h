@@ -58,13 +58,13 @@ class FastGraspEvaluator final : public GraspEvaluator {
 
  private:
   struct Table;
-  enum class Verdict { kOutside, kSimplex, kUndecided };  // kSimplex: in simplex_ (or near)
+  // kSimplex: the origin is in simplex_ (or near it), whose facets are in simplex_facets_.
+  enum class Verdict { kOutside, kSimplex, kUndecided };
 
   FastGraspEvaluator(const GraspProblem& problem, std::shared_ptr<const Table> table);
   Verdict classify(const Grasp& grasp);
   bool cones_in_open_hemisphere(const Grasp& grasp) const;
   double polytope_epsilon(const Grasp& grasp);
-  const SimplexFacets& simplex_facets_of_containment();
   double reference_epsilon(const Grasp& grasp);
 
   const GraspProblem& problem_;
