@@ -56,11 +56,12 @@ long peak_rss_kb(pid_t pid) {
 }
 
 graspga::client::Goal goal_for(const graspga::LoadedObject& o, int population, int generations) {
-  graspga::SearchParameters search;
-  search.population = population;
-  search.generations = generations;
+  graspga::PlanParameters parameters;
+  parameters.search.population = population;
+  parameters.search.generations = generations;
+  parameters.top_k = 10;
   return graspga::dds::make_goal(o.name, o.source, o.points.positions, o.points.normals,
-                                 graspga::ContactModel{}, search, 10, 1, 0.0);
+                                 parameters);
 }
 
 graspga::LoadedObject ellipsoid(Eigen::Index points) {

@@ -10,6 +10,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(app)
+add_subdirectory(protocol)
 add_subdirectory(dds)
 
 # The reproduction report (bench/reproduce_report.py) on synthetic data.

@@ -8,8 +8,9 @@
 #include <thread>
 
 #include "action_msgsPubSubTypes.h"
-#include "dds/action_topics.h"
-#include "dds/participant.h"
+#include "protocol/action_topics.h"
+#include "protocol/participant.h"
+#include "protocol/take_listener.h"
 #include "graspgaPubSubTypes.h"
 
 namespace graspga::client {
@@ -32,31 +33,6 @@ struct GoalHandle::State {
 };
 
 namespace {
-
-/// Takes samples into a callback and counts matched remote writers.
-template <typename Sample>
-class ClientListener final : public fdds::DataReaderListener {
- public:
-  ClientListener(std::function<void(Sample&&)> on_sample, std::function<void(int)> on_matched)
-      : on_sample_(std::move(on_sample)), on_matched_(std::move(on_matched)) {}
-
-  void on_data_available(fdds::DataReader* reader) override {
-    Sample sample;
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(std::move(sample));
-    }
-  }
-
-  void on_subscription_matched(fdds::DataReader*,
-                               const fdds::SubscriptionMatchedStatus& status) override {
-    on_matched_(status.current_count);
-  }
-
- private:
-  std::function<void(Sample&&)> on_sample_;
-  std::function<void(int)> on_matched_;
-};
 
 /// Counts matched remote readers of a writer.
 class WriterMatchListener final : public fdds::DataWriterListener {
@@ -355,11 +331,11 @@ class Client::Impl {
   std::string action_name_;
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
-  ClientListener<wire::GoalEvent_> event_listener_;
-  ClientListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
-  ClientListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
-  ClientListener<wire_action::PlanGrasps_ResultMessage_> result_listener_;
-  ClientListener<wire::CancelReply_> cancel_reply_listener_;
+  dds::TakeListener<wire::GoalEvent_> event_listener_;
+  dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
+  dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
+  dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> result_listener_;
+  dds::TakeListener<wire::CancelReply_> cancel_reply_listener_;
   WriterMatchListener goal_writer_listener_;
   WriterMatchListener cancel_writer_listener_;
   fdds::DataWriter* goal_writer_ = nullptr;

@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "dds/goal_conversion.h"
+#include "protocol/action_topics.h"
+#include "protocol/goal_conversion.h"
 
 namespace graspga::client {
 
@@ -87,7 +88,7 @@ class Client {
  public:
   /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
   ///         bad action name.
-  Client(int domain, const std::string& action_name = "graspga/plan_grasps",
+  Client(int domain, const std::string& action_name = dds::kDefaultActionName,
          const std::string& profile_file = "");
   ~Client();
   Client(const Client&) = delete;

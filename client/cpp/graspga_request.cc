@@ -1,6 +1,6 @@
 // graspga-request: submits one planning goal to a running graspga-server over DDS, prints its
-// progress and best grasps, and writes the graspga.run/1 record. Takes graspga-offline's
-// options plus the DDS ones.
+// progress and best grasps, and writes the graspga.run/1 record. Takes the request fields of
+// the table (core/plan_parameters.h) plus its own object and DDS options.
 
 #include <atomic>
 #include <chrono>
@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "app/offline_options.h"
-#include "dds/action_topics.h"
+#include "app/command_line.h"
+#include "protocol/action_topics.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "io/run_json.h"
+#include "protocol/status.h"
 
 namespace {
 
@@ -27,81 +28,62 @@ struct RequestOptions {
   std::string action_name = graspga::dds::kDefaultActionName;
   std::string profile;
   double server_timeout_s = 10.0;
-  int feedback_every = 1;
-  double time_limit_s = 0.0;
   bool send_normals = true;
-  graspga::OfflineOptions offline;
+  std::string object = "duck";
+  graspga::PlanParameters parameters;  ///< Every request field planning on a server takes.
+  std::string json_path;
+  bool quiet = false;
+  bool help = false;
 };
-
-const char* const kUsage = R"(Usage: graspga-request [graspga-offline options] [DDS options]
-
-Submits a goal to graspga-server (DDS action graspga/plan_grasps), prints one line per generation
-of feedback and the best grasps, and writes the graspga.run/1 record with --json.
-Ctrl-C cancels the goal and waits for its canceled result.
-
-DDS options
-  --domain N            DDS domain id (default: ROS_DOMAIN_ID, else 0)
-  --action-name NAME    action name (default graspga/plan_grasps)
-  --profile FILE        Fast DDS XML profile for transports
-  --server-timeout S    seconds to wait for a server (default 10)
-  --feedback-every N    feedback every N generations (default 1)
-  --time-limit S        the server stops the search after S seconds (default: none)
-  --no-normals          send positions only: the server estimates normals
-
-Exit status: 0 succeeded, 1 bad input or failure, 2 bad command line, 3 no server,
-4 goal rejected, 5 canceled, 6 aborted.
-
-)";
 
 std::atomic<bool> interrupted{false};
 void on_sigint(int) { interrupted = true; }
 
+graspga::CommandLine request_command_line(RequestOptions* o) {
+  graspga::CommandLine line(graspga::kUseService);
+  line.option("--object", "NAME|PATH",
+              "duck, ellipsoid42, torus, a mesh file or a point file (default duck)",
+              [o](const std::string& v) { o->object = v; })
+      .flag("--no-normals", "", "send positions only: the server estimates normals",
+            [o] { o->send_normals = false; })
+      .option("--json", "FILE", "write the graspga.run/1 record (\"-\": standard output)",
+              [o](const std::string& v) { o->json_path = v; })
+      .option("--domain", "N", "DDS domain id (default: ROS_DOMAIN_ID, else 0)",
+              [o](const std::string& v) { o->domain = graspga::dds::parse_domain_id(v); })
+      .option("--action-name", "NAME",
+              std::string("action name (default ") + graspga::dds::kDefaultActionName + ")",
+              [o](const std::string& v) {
+                graspga::dds::action_topics(v);  // rejects a name ROS 2 would not take
+                o->action_name = v;
+              })
+      .option("--profile", "FILE", "Fast DDS XML profile for transports",
+              [o](const std::string& v) { o->profile = v; })
+      .option("--server-timeout", "S", "seconds to wait for a server (default 10)",
+              [o](const std::string& v) {
+                o->server_timeout_s = graspga::parse_real_in("--server-timeout", v, 0.0, 86400.0);
+              })
+      .flag("--quiet", "-q", "no per-generation progress", [o] { o->quiet = true; })
+      .flag("--help", "-h", "this text", [o] { o->help = true; });
+  return line;
+}
+
 RequestOptions parse(const std::vector<std::string>& args) {
   RequestOptions o;
   o.domain = graspga::dds::default_domain_id();
-  std::vector<std::string> rest;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& name = args[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw graspga::UsageError(name + ": missing value");
-      return args[++i];
-    };
-    auto number = [&](const std::string& text) {
-      char* end = nullptr;
-      const double parsed = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0' || !(parsed >= 0.0)) {
-        throw graspga::UsageError(name + ": expected a non-negative number, got '" + text + "'");
-      }
-      return parsed;
-    };
-    if (name == "--domain") {
-      try {
-        o.domain = graspga::dds::parse_domain_id(value());
-      } catch (const std::invalid_argument& e) {
-        if (dynamic_cast<const graspga::UsageError*>(&e)) throw;
-        throw graspga::UsageError("--domain: " + std::string(e.what()));
-      }
-    } else if (name == "--action-name") {
-      o.action_name = value();
-    } else if (name == "--profile") {
-      o.profile = value();
-    } else if (name == "--server-timeout") {
-      o.server_timeout_s = number(value());
-    } else if (name == "--feedback-every") {
-      const double n = number(value());
-      if (n < 1 || n != static_cast<int>(n))
-        throw graspga::UsageError("--feedback-every: expected an integer >= 1");
-      o.feedback_every = static_cast<int>(n);
-    } else if (name == "--time-limit") {
-      o.time_limit_s = number(value());
-    } else if (name == "--no-normals") {
-      o.send_normals = false;
-    } else {
-      rest.push_back(name);
-    }
-  }
-  o.offline = graspga::parse_offline_options(rest);
+  request_command_line(&o).parse(args, o.parameters);
   return o;
+}
+
+std::string usage() {
+  const graspga::CommandLine line = request_command_line(nullptr);
+  return "Usage: graspga-request [options]\n\n"
+         "Submits a goal to graspga-server (DDS action graspga/plan_grasps), prints one line per "
+         "generation\nof feedback and the best grasps, and writes the graspga.run/1 record with "
+         "--json.\nCtrl-C cancels the goal and waits for its canceled result.\n\n"
+         "Exit status: 0 succeeded, 1 bad input or failure, 2 bad command line, 3 no server,\n"
+         "4 goal rejected, 5 canceled, 6 aborted.\n\nOptions\n" +
+         line.own_options_help() + "Request fields (docs/run-schema.md)\n" +
+         line.request_fields_help();
 }
 
 std::string grasp_text(const std::array<std::int32_t, 4>& g) {
@@ -111,10 +93,10 @@ std::string grasp_text(const std::array<std::int32_t, 4>& g) {
 }
 
 int run(const RequestOptions& options) {
-  const graspga::OfflineOptions& offline = options.offline;
-  graspga::Random sampling(graspga::derive_seed(offline.search.seed, graspga::kSamplingStream));
+  const graspga::PlanParameters& parameters = options.parameters;
+  graspga::Random sampling(graspga::derive_seed(parameters.search.seed, graspga::kSamplingStream));
   const graspga::LoadedObject object =
-      graspga::load_object(offline.object, offline.points, sampling);
+      graspga::load_object(options.object, parameters.points, sampling);
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
                options.send_normals ? object.normals_origin.c_str() : "the server (not sent)");
@@ -132,8 +114,7 @@ int run(const RequestOptions& options) {
   const Eigen::Matrix3Xd no_normals(3, 0);
   auto goal = graspga::dds::make_goal(object.name, object.source, object.points.positions,
                                       options.send_normals ? object.points.normals : no_normals,
-                                      offline.contact_model, offline.search, offline.top_k,
-                                      options.feedback_every, options.time_limit_s);
+                                      parameters);
   const auto handle = client.submit(goal);
   std::fprintf(stderr, "goal %s submitted\n", graspga::dds::to_string(handle->id()).c_str());
   const Acceptance acceptance = handle->wait_accepted(timeout);
@@ -151,9 +132,9 @@ int run(const RequestOptions& options) {
   std::signal(SIGINT, on_sigint);
   auto print_feedback = [&] {
     while (auto feedback = handle->next_feedback(0ms)) {
-      if (offline.quiet) continue;
+      if (options.quiet) continue;
       std::fprintf(stderr, "gen %4d/%d  evals %7lld  best eps %.6e  mean %.3e  unique %6u  %s\n",
-                   feedback->generation(), offline.search.generations,
+                   feedback->generation(), parameters.search.generations,
                    static_cast<long long>(feedback->evaluations()), feedback->best_epsilon(),
                    feedback->mean_fitness(), feedback->unique_force_closure(),
                    grasp_text(feedback->best_grasp().indices()).c_str());
@@ -173,17 +154,17 @@ int run(const RequestOptions& options) {
   print_feedback();
 
   const auto& r = result->result();
-  FILE* summary = offline.json_path == "-" ? stderr : stdout;
+  FILE* summary = options.json_path == "-" ? stderr : stdout;
   std::fprintf(summary, "%s\n", r.message().c_str());
   if (!r.grasps().empty()) std::fprintf(summary, "rank  epsilon        contacts\n");
   for (std::size_t i = 0; i < r.grasps().size(); ++i) {
     std::fprintf(summary, "%4zu  %.6e  %s\n", i + 1, r.grasps()[i].epsilon(),
                  grasp_text(r.grasps()[i].indices()).c_str());
   }
-  if (!offline.json_path.empty()) {
+  if (!options.json_path.empty()) {
     graspga::RunRecord record = graspga::dds::run_record_from_result(
         goal, r, result->status() == graspga::dds::kStatusCanceled);
-    graspga::write_run_json(record, offline.json_path);
+    graspga::write_run_json(record, options.json_path);
   }
   switch (result->status()) {
     case graspga::dds::kStatusSucceeded:
@@ -200,17 +181,14 @@ int run(const RequestOptions& options) {
 int main(int argc, char** argv) {
   RequestOptions options;
   try {
-    const std::vector<std::string> args(argv + 1, argv + argc);
-    for (const auto& a : args) {
-      if (a == "--help" || a == "-h") {
-        std::cout << kUsage << graspga::offline_usage();
-        return 0;
-      }
-    }
-    options = parse(args);
-  } catch (const std::invalid_argument& error) {
+    options = parse(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const graspga::UsageError& error) {
     std::cerr << "graspga-request: " << error.what() << "\n";
     return 2;
+  }
+  if (options.help) {
+    std::cout << usage();
+    return 0;
   }
   try {
     return run(options);

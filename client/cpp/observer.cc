@@ -4,9 +4,9 @@
 #include <deque>
 #include <mutex>
 
-#include "dds/action_topics.h"
-#include "dds/participant.h"
-#include "dds/take_listener.h"
+#include "protocol/action_topics.h"
+#include "protocol/participant.h"
+#include "protocol/take_listener.h"
 #include "graspgaPubSubTypes.h"
 
 namespace graspga::client {
@@ -21,7 +21,11 @@ class Observer::Impl {
         participant_(std::make_unique<dds::Participant>(domain, "graspga_observer", profile_file)),
         goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& m) { push(std::move(m)); }),
         event_listener_([this](wire::GoalEvent_&& m) { push(std::move(m)); }),
-        status_listener_(*this),
+        status_listener_([this](action_msgs::msg::dds_::GoalStatusArray_&& m) { push(std::move(m)); },
+                         [this](int writers) {
+                           std::lock_guard<std::mutex> lock(mutex_);
+                           status_writers_ = writers;  // one status writer per server
+                         }),
         feedback_listener_([this](wire_action::PlanGrasps_FeedbackMessage_&& m) { push(std::move(m)); }),
         result_listener_([this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }) {
     participant_->reader(participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
@@ -64,32 +68,11 @@ class Observer::Impl {
   }
 
  private:
-  /// Status samples plus the count of matched status writers (one per server).
-  class StatusListener final : public eprosima::fastdds::dds::DataReaderListener {
-   public:
-    explicit StatusListener(Impl& owner) : owner_(owner) {}
-    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-      action_msgs::msg::dds_::GoalStatusArray_ sample;
-      eprosima::fastdds::dds::SampleInfo info;
-      while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) owner_.push(std::move(sample));
-      }
-    }
-    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
-                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
-      std::lock_guard<std::mutex> lock(owner_.mutex_);
-      owner_.status_writers_ = status.current_count;
-    }
-
-   private:
-    Impl& owner_;
-  };
-
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
   dds::TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   dds::TakeListener<wire::GoalEvent_> event_listener_;
-  StatusListener status_listener_;
+  dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
   dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
   dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> result_listener_;
   mutable std::mutex mutex_;

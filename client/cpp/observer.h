@@ -29,7 +29,7 @@ class Observer {
  public:
   /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
   ///         bad action name.
-  Observer(int domain, const std::string& action_name = "graspga/plan_grasps",
+  Observer(int domain, const std::string& action_name = dds::kDefaultActionName,
            const std::string& profile_file = "");
   ~Observer();
   Observer(const Observer&) = delete;

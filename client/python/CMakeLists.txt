@@ -8,7 +8,8 @@ pybind11_add_module(_native NO_EXTRAS
   src/native_module.cc
   src/objects_bindings.cc
   src/core_bindings.cc
-  src/client_bindings.cc)
+  src/client_bindings.cc
+  src/schema_bindings.cc)
 target_link_libraries(_native PRIVATE graspga_client graspga_io graspga_run_json)
 set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRASPGA_PYTHON_STAGE}/graspga)
 

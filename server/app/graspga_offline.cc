@@ -34,9 +34,9 @@ void print_progress(const GenerationReport& g, int generations) {
 
 int run(const graspga::OfflineOptions& options) {
   using Clock = std::chrono::steady_clock;
-  graspga::Random sampling_rng(graspga::derive_seed(options.search.seed, graspga::kSamplingStream));
+  graspga::Random sampling_rng(graspga::derive_seed(options.parameters.search.seed, graspga::kSamplingStream));
   const graspga::LoadedObject object =
-      graspga::load_object(options.object, options.points, sampling_rng);
+      graspga::load_object(options.object, options.parameters.points, sampling_rng);
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
                object.normals_origin.c_str());
@@ -45,13 +45,14 @@ int run(const graspga::OfflineOptions& options) {
     std::fprintf(stderr, "wrote %s\n", options.points_out_path.c_str());
   }
 
-  const graspga::GraspProblem problem(object.points, options.contact_model);
-  const auto evaluator = graspga::make_evaluator(problem, options.evaluator);
-  graspga::Random search_rng(options.search.seed);
-  const int generations = options.search.generations;
+  const graspga::PlanParameters& parameters = options.parameters;
+  const graspga::GraspProblem problem(object.points, parameters.contact_model);
+  const auto evaluator = graspga::make_evaluator(problem, parameters.evaluator);
+  graspga::Random search_rng(parameters.search.seed);
+  const int generations = parameters.search.generations;
   const auto start = Clock::now();
   const graspga::SearchResult result = graspga::run_search(
-      *evaluator, problem.points(), options.search, search_rng, [&](const GenerationReport& g) {
+      *evaluator, problem.points(), parameters.search, search_rng, [&](const GenerationReport& g) {
         if (!options.quiet) print_progress(g, generations);
         return true;
       });
@@ -62,10 +63,10 @@ int run(const graspga::OfflineOptions& options) {
   std::fprintf(summary,
                "%s on %s: %lld evaluations in %.3f s, %zu unique force-closure grasps "
                "(%zu in the final population)\n",
-               graspga::to_string(options.search.method).c_str(), object.name.c_str(),
+               graspga::to_string(parameters.search.method).c_str(), object.name.c_str(),
                static_cast<long long>(result.evaluations), elapsed, result.archive.size(),
                result.final_population_force_closure);
-  const auto best = result.archive.best(options.top_k);
+  const auto best = result.archive.best(static_cast<std::size_t>(parameters.top_k));
   if (!best.empty()) std::fprintf(summary, "rank  epsilon        contacts\n");
   for (std::size_t i = 0; i < best.size(); ++i) {
     std::fprintf(summary, "%4zu  %.6e  %s\n", i + 1, best[i].epsilon,
@@ -75,8 +76,7 @@ int run(const graspga::OfflineOptions& options) {
   if (!options.json_path.empty()) {
     graspga::write_run_json(
         graspga::make_run_record(object.name, object.source, problem.points(), problem.frame(),
-                                 options.contact_model, options.search, result, elapsed,
-                                 options.top_k),
+                                 parameters, result, elapsed),
         options.json_path);
   }
   return 0;

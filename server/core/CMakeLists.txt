@@ -17,7 +17,10 @@ add_library(graspga_core
   random_search.cc
   point_neighbours.cc
   explore_search.cc
+  search_types.cc
   search.cc
+  plan_parameters.cc
+  run_record.cc
   search_progress.cc
   batch_evaluator.cc
 )

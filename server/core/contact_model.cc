@@ -1,5 +1,7 @@
 #include "core/contact_model.h"
 
+#include "core/enum_names.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
@@ -8,15 +10,10 @@
 
 namespace graspga {
 
-std::string to_string(QualityMetric metric) { return metric == QualityMetric::kL1 ? "L1" : "Linf"; }
+std::string to_string(QualityMetric metric) { return enum_name(metric, kQualityMetricNames); }
 
 QualityMetric parse_quality_metric(const std::string& text) {
-  std::string lower = text;
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  if (lower == "l1") return QualityMetric::kL1;
-  if (lower == "linf") return QualityMetric::kLinf;
-  throw std::invalid_argument("unknown quality metric '" + text + "' (expected l1 or linf)");
+  return parse_enum<QualityMetric>(text, kQualityMetricNames, "quality metric");
 }
 
 double ContactModel::friction_coefficient() const {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "core/point_set.h"
 
@@ -25,6 +26,9 @@ enum class QualityMetric {
   kLinf,  ///< Hull of the Minkowski sum over contacts of {0, edge wrenches} (each normal force
           ///< <= 1), (m+1)^4 points, as GraspIt.
 };
+
+/// Names of the metrics, in enumerator order.
+inline constexpr std::array<std::string_view, 2> kQualityMetricNames = {"L1", "Linf"};
 
 /// "L1" / "Linf".
 std::string to_string(QualityMetric metric);

@@ -1,19 +1,17 @@
 #include "core/evaluator_factory.h"
 
+#include "core/enum_names.h"
+
 #include <stdexcept>
 
 #include "core/fast_grasp_evaluator.h"
 
 namespace graspga {
 
-std::string to_string(EvaluatorKind kind) {
-  return kind == EvaluatorKind::kQhull ? "qhull" : "fast";
-}
+std::string to_string(EvaluatorKind kind) { return enum_name(kind, kEvaluatorKindNames); }
 
 EvaluatorKind parse_evaluator_kind(const std::string& text) {
-  if (text == "qhull") return EvaluatorKind::kQhull;
-  if (text == "fast") return EvaluatorKind::kFast;
-  throw std::invalid_argument("unknown evaluator '" + text + "' (expected qhull or fast)");
+  return parse_enum<EvaluatorKind>(text, kEvaluatorKindNames, "evaluator");
 }
 
 std::unique_ptr<GraspEvaluator> make_evaluator(const GraspProblem& problem, EvaluatorKind kind) {

@@ -3,7 +3,9 @@
 /// Choosing a grasp evaluator by name: the Qhull reference or the exact fast one.
 
 #include <memory>
+#include <array>
 #include <string>
+#include <string_view>
 
 #include "core/grasp_evaluator.h"
 
@@ -14,6 +16,9 @@ enum class EvaluatorKind {
   kQhull,  ///< QhullGraspEvaluator: a full Qhull hull per grasp ("qhull").
   kFast,   ///< FastGraspEvaluator: containment test + expanding polytope ("fast").
 };
+
+/// Names of the evaluators, in enumerator order.
+inline constexpr std::array<std::string_view, 2> kEvaluatorKindNames = {"qhull", "fast"};
 
 /// "qhull" / "fast".
 std::string to_string(EvaluatorKind kind);

@@ -14,9 +14,11 @@
 
 #include "action_msgsPubSubTypes.h"
 #include "core/grasp_evaluator.h"
-#include "dds/action_topics.h"
-#include "dds/participant.h"
-#include "dds/take_listener.h"
+#include "core/search.h"
+#include "protocol/action_topics.h"
+#include "protocol/participant.h"
+#include "protocol/status.h"
+#include "protocol/take_listener.h"
 #include "graspgaPubSubTypes.h"
 #include "io/normal_estimation.h"
 
@@ -46,27 +48,11 @@ struct Goal {
 std::string describe(const PlanRequest& request) {
   return request.object_name + ", " + std::to_string(request.points.size()) + " points" +
          (request.normals_given ? "" : " (normals to estimate)") + ", " +
-         to_string(request.search.method) + " " + std::to_string(request.search.population) +
-         " x " + std::to_string(request.search.generations);
+         to_string(request.parameters.search.method) + " " +
+         std::to_string(request.parameters.search.population) + " x " +
+         std::to_string(request.parameters.search.generations);
 }
 
-const char* status_name(std::int8_t status) {
-  switch (status) {
-    case kStatusAccepted:
-      return "accepted";
-    case kStatusExecuting:
-      return "executing";
-    case kStatusCanceling:
-      return "canceling";
-    case kStatusSucceeded:
-      return "succeeded";
-    case kStatusCanceled:
-      return "canceled";
-    case kStatusAborted:
-      return "aborted";
-  }
-  return "unknown";
-}
 
 /// Remembers the participants whose feedback readers the feedback writer has matched, so a goal
 /// starts only once its client will hear its feedback (discovery is not symmetric in time: the
@@ -414,14 +400,17 @@ class GraspServer::Impl {
     const auto start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
     const PlanRequest& request = goal.request;
+    const PlanParameters& parameters = request.parameters;
+    SearchParameters search = parameters.search;
+    search.threads = 1;  // goals run in parallel on the --workers threads, one thread each
     wire_action::PlanGrasps_ResultMessage_ message;
     message.goal_id().uuid(goal.id);
     try {
       PointSet points = request.points;
       if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
-      const GraspProblem problem(std::move(points), request.contact_model);
+      const GraspProblem problem(std::move(points), parameters.contact_model);
       const auto evaluator = make_evaluator(problem, options_.evaluator);
-      Random rng(request.search.seed);
+      Random rng(search.seed);
       bool timed_out = false;
       wire_action::PlanGrasps_FeedbackMessage_ feedback;
       feedback.goal_id().uuid(goal.id);
@@ -433,23 +422,23 @@ class GraspServer::Impl {
       const SearchResult result =
           goal.cancel_requested
               ? SearchResult{}
-              : run_search(*evaluator, problem.points(), request.search, rng,
+              : run_search(*evaluator, problem.points(), search, rng,
                            [&](const GenerationReport& report) {
                              bool go_on = true;
                              if (goal.cancel_requested) go_on = false;
-                             if (request.time_limit_s > 0.0 && elapsed() >= request.time_limit_s) {
+                             if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
                                timed_out = true;
                                go_on = false;
                              }
-                             if (report.generation % request.feedback_every == 0 ||
-                                 report.generation == request.search.generations || !go_on) {
+                             if (report.generation % parameters.feedback_every == 0 ||
+                                 report.generation == search.generations || !go_on) {
                                publish(report);
                              }
                              return go_on;
                            });
-      const RunRecord record = make_run_record(
-          request.object_name, request.object_source, problem.points(), problem.frame(),
-          request.contact_model, request.search, result, elapsed(), request.top_k);
+      const RunRecord record =
+          make_run_record(request.object_name, request.object_source, problem.points(),
+                          problem.frame(), parameters, result, elapsed());
       auto& out = message.result();
       for (const GraspRecord& grasp : record.grasps) out.grasps().push_back(to_wire_grasp(grasp));
       for (const GenerationReport& g : record.generations)
@@ -480,7 +469,7 @@ class GraspServer::Impl {
                     " generations: " + summary);
       } else if (timed_out) {
         message.status(kStatusAborted);
-        out.message("time limit of " + std::to_string(request.time_limit_s) + " s reached after " +
+        out.message("time limit of " + std::to_string(parameters.time_limit_s) + " s reached after " +
                     std::to_string(record.generations.size()) + " generations: " + summary);
       } else {
         message.status(kStatusSucceeded);

@@ -10,14 +10,15 @@
 #include <string>
 
 #include "core/evaluator_factory.h"
-#include "dds/goal_conversion.h"
+#include "protocol/action_topics.h"
+#include "protocol/goal_conversion.h"
 
 namespace graspga::dds {
 
 /// Everything graspga-server is configured with.
 struct ServerOptions {
   int domain = 0;
-  std::string action_name = "graspga/plan_grasps";
+  std::string action_name = kDefaultActionName;
   std::string profile_file;     ///< Fast DDS XML profile; empty: Fast DDS's default transports.
   int workers = 1;              ///< Goals run concurrently.
   std::size_t max_queued = 16;  ///< Accepted goals waiting for a worker; beyond: rejected.

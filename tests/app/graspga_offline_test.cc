@@ -138,7 +138,7 @@ TEST(GraspgaOfflineTest, BadObjectsExitWithAnInputError) {
 TEST(GraspgaOfflineTest, HelpListsTheOptions) {
   const Outcome o = run_offline("--help");
   EXPECT_EQ(o.exit_code, 0);
-  EXPECT_THAT(o.output, HasSubstr("--metric l1|linf"));
+  EXPECT_THAT(o.output, HasSubstr("--metric L1|Linf"));
 }
 
 }  // namespace

@@ -7,21 +7,23 @@ namespace graspga {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::ThrowsMessage;
 
 TEST(OfflineOptionsTest, DefaultsAreThePapers) {
   const OfflineOptions o = parse_offline_options({});
   EXPECT_EQ(o.object, "duck");
-  EXPECT_EQ(o.points, 1200);
-  EXPECT_EQ(o.search.population, 100);
-  EXPECT_EQ(o.search.generations, 100);
-  EXPECT_EQ(o.search.crossover_probability, 0.9);
-  EXPECT_EQ(o.search.mutation_probability, 0.48);
-  EXPECT_EQ(o.search.selection, SelectionScheme::kPaper);
-  EXPECT_EQ(o.contact_model.friction_half_angle_deg, 10.0);
-  EXPECT_EQ(o.contact_model.cone_edges, 8);
-  EXPECT_EQ(o.contact_model.metric, QualityMetric::kL1);
-  EXPECT_EQ(o.top_k, 20u);
+  EXPECT_EQ(o.parameters.points, 1200);
+  EXPECT_EQ(o.parameters.search.population, 100);
+  EXPECT_EQ(o.parameters.search.generations, 100);
+  EXPECT_EQ(o.parameters.search.crossover_probability, 0.9);
+  EXPECT_EQ(o.parameters.search.mutation_probability, 0.48);
+  EXPECT_EQ(o.parameters.search.selection, SelectionScheme::kPaper);
+  EXPECT_EQ(o.parameters.contact_model.friction_half_angle_deg, 10.0);
+  EXPECT_EQ(o.parameters.contact_model.cone_edges, 8);
+  EXPECT_EQ(o.parameters.contact_model.metric, QualityMetric::kL1);
+  EXPECT_EQ(o.parameters.top_k, 20);
+  EXPECT_EQ(o.parameters.search.threads, 0);  // every core: the offline tool has the machine
 }
 
 TEST(OfflineOptionsTest, ParsesEveryOptionInBothForms) {
@@ -29,7 +31,7 @@ TEST(OfflineOptionsTest, ParsesEveryOptionInBothForms) {
                                                   "torus",
                                                   "--points=400",
                                                   "--seed",
-                                                  "18446744073709551615",
+                                                  "9223372036854775807",
                                                   "--method",
                                                   "random",
                                                   "--population",
@@ -41,7 +43,7 @@ TEST(OfflineOptionsTest, ParsesEveryOptionInBothForms) {
                                                   "0.1",
                                                   "--selection",
                                                   "tournament",
-                                                  "--half-angle",
+                                                  "--friction-half-angle-deg",
                                                   "15",
                                                   "--cone-edges",
                                                   "4",
@@ -55,18 +57,18 @@ TEST(OfflineOptionsTest, ParsesEveryOptionInBothForms) {
                                                   "p.ply",
                                                   "-q"});
   EXPECT_EQ(o.object, "torus");
-  EXPECT_EQ(o.points, 400);
-  EXPECT_EQ(o.search.seed, 18446744073709551615ull);
-  EXPECT_EQ(o.search.method, SearchMethod::kRandomSearch);
-  EXPECT_EQ(o.search.population, 50);
-  EXPECT_EQ(o.search.generations, 7);
-  EXPECT_EQ(o.search.crossover_probability, 0.5);
-  EXPECT_EQ(o.search.mutation_probability, 0.1);
-  EXPECT_EQ(o.search.selection, SelectionScheme::kTournament);
-  EXPECT_EQ(o.contact_model.friction_half_angle_deg, 15.0);
-  EXPECT_EQ(o.contact_model.cone_edges, 4);
-  EXPECT_EQ(o.contact_model.metric, QualityMetric::kLinf);
-  EXPECT_EQ(o.top_k, 5u);
+  EXPECT_EQ(o.parameters.points, 400);
+  EXPECT_EQ(o.parameters.search.seed, 9223372036854775807ull);
+  EXPECT_EQ(o.parameters.search.method, SearchMethod::kRandomSearch);
+  EXPECT_EQ(o.parameters.search.population, 50);
+  EXPECT_EQ(o.parameters.search.generations, 7);
+  EXPECT_EQ(o.parameters.search.crossover_probability, 0.5);
+  EXPECT_EQ(o.parameters.search.mutation_probability, 0.1);
+  EXPECT_EQ(o.parameters.search.selection, SelectionScheme::kTournament);
+  EXPECT_EQ(o.parameters.contact_model.friction_half_angle_deg, 15.0);
+  EXPECT_EQ(o.parameters.contact_model.cone_edges, 4);
+  EXPECT_EQ(o.parameters.contact_model.metric, QualityMetric::kLinf);
+  EXPECT_EQ(o.parameters.top_k, 5);
   EXPECT_EQ(o.json_path, "-");
   EXPECT_EQ(o.points_out_path, "p.ply");
   EXPECT_TRUE(o.quiet);
@@ -82,28 +84,38 @@ TEST(OfflineOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--points"}, "--points: missing value");
   expect_usage_error({"--points", "many"}, "--points: expected an integer, got 'many'");
   expect_usage_error({"--points", "3"}, "--points: 3 is outside [4, 100000000]");
-  expect_usage_error({"--seed", "-1"}, "--seed: expected a non-negative integer, got '-1'");
+  expect_usage_error({"--seed", "-1"}, "--seed: -1 is outside [0, 9223372036854775807]");
+  expect_usage_error({"--seed", "18446744073709551615"},
+                     "--seed: expected an integer, got '18446744073709551615'");
   expect_usage_error({"--population", "1"}, "--population: 1 is outside [2, 1000000]");
   expect_usage_error({"--generations", "0"}, "--generations: 0 is outside [1, 1000000]");
-  expect_usage_error({"--crossover", "1.5"}, "--crossover: 1.500000 is outside [0, 1]");
+  expect_usage_error({"--crossover", "1.5"}, "--crossover: 1.5 is outside [0, 1]");
+  expect_usage_error({"--crossover-probability", "-0.25"},
+                     "--crossover-probability: -0.25 is outside [0, 1]");
   expect_usage_error({"--mutation", "nan"}, "--mutation: expected a finite number, got 'nan'");
-  expect_usage_error({"--half-angle", "90"}, "--half-angle: 90.000000 is outside (0, 90) degrees");
-  expect_usage_error({"--half-angle", "0"}, "--half-angle: 0.000000 is outside (0, 90)");
+  expect_usage_error({"--half-angle", "90"}, "--half-angle: 90 deg is outside (0, 90)");
+  expect_usage_error({"--friction-half-angle-deg", "0"},
+                     "--friction-half-angle-deg: 0 deg is outside (0, 90)");
   expect_usage_error({"--cone-edges", "2"}, "--cone-edges: 2 is outside [3, 64]");
-  expect_usage_error({"--metric", "l2"}, "--metric: unknown quality metric 'l2'");
-  expect_usage_error({"--method", "anneal"}, "--method: unknown search method 'anneal'");
-  expect_usage_error({"--selection", "roulette"}, "--selection: unknown selection scheme");
+  expect_usage_error({"--metric", "l2"}, "--metric: unknown value 'l2' (expected L1 or Linf)");
+  expect_usage_error({"--method", "anneal"},
+                     "--method: unknown value 'anneal' (expected ga, random or explore)");
+  expect_usage_error({"--selection", "roulette"}, "--selection: unknown value 'roulette'");
   expect_usage_error({"--mutation-scheme", "swap"},
-                     "--mutation-scheme: unknown mutation scheme 'swap' (expected galib or gene)");
+                     "--mutation-scheme: unknown value 'swap' (expected galib or gene)");
+  expect_usage_error({"--evaluator", "exact"}, "--evaluator: unknown value 'exact'");
+  expect_usage_error({"--top_k", "3"}, "unknown argument '--top_k'");
+  expect_usage_error({"--feedback-every", "3"}, "unknown argument '--feedback-every'");
+  expect_usage_error({"--quiet=yes"}, "--quiet: takes no value");
   expect_usage_error({"--top-k", "-2"}, "--top-k: -2 is outside [0, 1000000]");
 }
 
 TEST(OfflineOptionsTest, ParsesTheExploreMethodAndTheMutationScheme) {
   const OfflineOptions o =
       parse_offline_options({"--method", "explore", "--mutation-scheme", "gene"});
-  EXPECT_EQ(o.search.method, SearchMethod::kExplore);
-  EXPECT_EQ(o.search.mutation, MutationScheme::kPerGene);
-  EXPECT_EQ(parse_offline_options({}).search.mutation, MutationScheme::kGAlib);
+  EXPECT_EQ(o.parameters.search.method, SearchMethod::kExplore);
+  EXPECT_EQ(o.parameters.search.mutation, MutationScheme::kPerGene);
+  EXPECT_EQ(parse_offline_options({}).parameters.search.mutation, MutationScheme::kGAlib);
 }
 
 TEST(OfflineOptionsTest, HelpIsRecognized) {
@@ -111,6 +123,23 @@ TEST(OfflineOptionsTest, HelpIsRecognized) {
   EXPECT_THAT(offline_usage(), HasSubstr("--selection paper|rank|tournament"));
   EXPECT_THAT(offline_usage(), HasSubstr("--method ga|random|explore"));
   EXPECT_THAT(offline_usage(), HasSubstr("--mutation-scheme galib|gene"));
+  EXPECT_THAT(offline_usage(), HasSubstr("(default 0.9; [0, 1]); also --crossover"));
+  EXPECT_THAT(offline_usage(), Not(HasSubstr("--feedback-every")));  // service only
+}
+
+TEST(OfflineOptionsTest, EveryOfflineFieldOfTheTableIsAnOption) {
+  // Each field graspga-offline takes parses from its flag; a field added to the table is too.
+  for (const RequestField& field : request_fields()) {
+    if ((field.use & kUseOffline) == 0) continue;
+    FieldValue sample = field.max_open ? field.min : field.max;
+    if (field.type == FieldType::kChoice) sample = field.choices.back();
+    if (field.min_open && field.max_open) {
+      sample = (std::get<double>(field.min) + std::get<double>(field.max)) / 2;
+    }
+    const std::string value = format_field_value(sample);
+    const OfflineOptions o = parse_offline_options({field.flag(), value});
+    EXPECT_EQ(format_field_value(field.get(o.parameters)), value) << field.name;
+  }
 }
 
 }  // namespace

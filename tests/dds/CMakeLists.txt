@@ -1,9 +1,9 @@
 graspga_test_binary(dds_tests
   SOURCES
-    goal_conversion_test.cc
     grasp_service_test.cc
     graspga_request_test.cc
-  LIBS graspga_client graspga_io nlohmann_json::nlohmann_json)
+    server_options_test.cc
+  LIBS graspga_client graspga_dds_server graspga_io graspga_run_json nlohmann_json::nlohmann_json)
 target_compile_definitions(dds_tests PRIVATE
   GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>"
   GRASPGA_REQUEST_BIN="$<TARGET_FILE:graspga-request>"

@@ -32,20 +32,20 @@ LoadedObject object(const std::string& name, Eigen::Index points, std::uint64_t 
   return load_object(name, points, rng);
 }
 
-SearchParameters small_search(std::uint64_t seed, int population = 30, int generations = 8) {
-  SearchParameters search;
-  search.seed = seed;
-  search.population = population;
-  search.generations = generations;
-  return search;
+PlanParameters small_search(std::uint64_t seed, int population = 30, int generations = 8) {
+  PlanParameters parameters;
+  parameters.search.seed = seed;
+  parameters.search.population = population;
+  parameters.search.generations = generations;
+  parameters.top_k = 10;
+  return parameters;
 }
 
-client::Goal goal_for(const LoadedObject& o, const SearchParameters& search,
-                      bool send_normals = true, int top_k = 10) {
+client::Goal goal_for(const LoadedObject& o, const PlanParameters& parameters,
+                      bool send_normals = true) {
   const Eigen::Matrix3Xd none(3, 0);
   return dds::make_goal(o.name, o.source, o.points.positions,
-                        send_normals ? o.points.normals : none, ContactModel{}, search,
-                        static_cast<std::size_t>(top_k), 1, 0.0);
+                        send_normals ? o.points.normals : none, parameters);
 }
 
 /// Collects every feedback of a goal until its result.
@@ -80,7 +80,7 @@ TEST_P(GraspServiceTest, DuckRunStreamsEveryGenerationAndMatchesOffline) {
   ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
 
   const LoadedObject duck = object("duck", 1200, 7);
-  const SearchParameters search = small_search(7, 40, 12);
+  const PlanParameters search = small_search(7, 40, 12);
   const auto handle = client.submit(goal_for(duck, search));
   ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
   const Finished run = finish(*handle);
@@ -96,8 +96,8 @@ TEST_P(GraspServiceTest, DuckRunStreamsEveryGenerationAndMatchesOffline) {
   // The same search offline, in this process.
   const GraspProblem problem(duck.points, ContactModel{});
   const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);  // the server's default
-  Random rng(search.seed);
-  const SearchResult offline = run_search(*evaluator, problem.size(), search, rng);
+  Random rng(search.search.seed);
+  const SearchResult offline = run_search(*evaluator, problem.size(), search.search, rng);
   const auto expected = best_grasp_records(offline.archive, problem.points(), 10);
   const auto& got = run.result.result();
   ASSERT_EQ(got.grasps().size(), expected.size());
@@ -127,8 +127,8 @@ TEST(GraspServiceTest, ExploreMethodRunsOverDdsAsOffline) {
   Client client(domain);
   ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
   const LoadedObject torus = object("torus", 600, 9);
-  SearchParameters search = small_search(9, 50, 10);
-  search.method = SearchMethod::kExplore;
+  PlanParameters search = small_search(9, 50, 10);
+  search.search.method = SearchMethod::kExplore;
   const auto handle = client.submit(goal_for(torus, search));
   ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
   const Finished run = finish(*handle);
@@ -136,8 +136,8 @@ TEST(GraspServiceTest, ExploreMethodRunsOverDdsAsOffline) {
 
   const GraspProblem problem(torus.points, ContactModel{});
   const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);
-  Random rng(search.seed);
-  const SearchResult offline = run_search(*evaluator, problem.points(), search, rng);
+  Random rng(search.search.seed);
+  const SearchResult offline = run_search(*evaluator, problem.points(), search.search, rng);
   const auto& got = run.result.result();
   EXPECT_EQ(got.unique_force_closure(), offline.archive.size());
   EXPECT_EQ(got.evaluations(), offline.evaluations);
@@ -244,17 +244,17 @@ TEST(GraspServiceTest, EveryBadGoalIsRejectedAndTheServerKeepsServing) {
   expect_rejected(goal, "normal of point 2 is zero");
   expect_rejected(goal_for(object("torus", 600, 6), small_search(6)),
                   "has 600 points, more than the server's limit of 500");
-  expect_rejected(goal_for(torus, small_search(6, 1)), "population 1 is below 2");
-  expect_rejected(goal_for(torus, small_search(6, 10, 0)), "generations 0 is below 1");
+  expect_rejected(goal_for(torus, small_search(6, 1)), "population: 1 is outside [2, 1000000]");
+  expect_rejected(goal_for(torus, small_search(6, 10, 0)), "generations: 0 is outside [1, 1000000]");
   goal = goal_for(torus, small_search(6));
   goal.search().crossover_probability(2.0);
-  expect_rejected(goal, "crossover probability 2.000000 is outside [0, 1]");
+  expect_rejected(goal, "crossover_probability: 2 is outside [0, 1]");
   goal = goal_for(torus, small_search(6));
   goal.contact_model().friction_half_angle_deg(95.0);
-  expect_rejected(goal, "half-angle 95.000000 degrees is outside (0, 90)");
+  expect_rejected(goal, "friction_half_angle_deg: 95 deg is outside (0, 90)");
   goal = goal_for(torus, small_search(6));
   goal.contact_model().cone_edges(2);
-  expect_rejected(goal, "cone edges 2 is outside [3, 64]");
+  expect_rejected(goal, "cone_edges: 2 is outside [3, 64]");
 
   const auto first = client.submit(goal_for(torus, small_search(6)));
   EXPECT_EQ(first->wait_accepted(10s), Acceptance::kAccepted);
@@ -266,7 +266,7 @@ TEST(GraspServiceTest, EveryBadGoalIsRejectedAndTheServerKeepsServing) {
               HasSubstr("duplicate goal id " + dds::to_string(first->id())));
   // The original goal is unaffected and the server still serves.
   EXPECT_EQ(finish(*first).result.status(), dds::kStatusSucceeded);
-  EXPECT_THAT(server.log(), HasSubstr("rejected: population 1 is below 2"));
+  EXPECT_THAT(server.log(), HasSubstr("rejected: population: 1 is outside [2, 1000000]"));
 }
 
 TEST(GraspServiceTest, GoalsBeyondTheQueueAreRejected) {

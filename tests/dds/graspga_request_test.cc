@@ -78,7 +78,7 @@ TEST(GraspgaRequestTest, BadCommandLinesExitTwo) {
   EXPECT_THAT(o.output, HasSubstr("--domain: domain id '999' is not an integer in [0, 232]"));
   o = run(kRequest + " --server-timeout soon");
   EXPECT_EQ(o.exit_code, 2);
-  EXPECT_THAT(o.output, HasSubstr("--server-timeout: expected a non-negative number, got 'soon'"));
+  EXPECT_THAT(o.output, HasSubstr("--server-timeout: expected a number, got 'soon'"));
   o = run(std::string(GRASPGA_SERVER_BIN) + " --workers 0");
   EXPECT_EQ(o.exit_code, 2);
   EXPECT_THAT(o.output, HasSubstr("graspga-server: --workers: 0 is outside [1, 1024]"));

@@ -39,6 +39,7 @@ export const api = {
   run: (id) => request('GET', `/api/runs/${id}`),
   points: (id) => request('GET', `/api/runs/${id}/points`),
   server: () => request('GET', '/api/server'),
+  schema: () => request('GET', '/api/schema'),
   goal: (goalId) => request('GET', `/api/goals/${encodeURIComponent(goalId)}`),
   startRun: (params) => request('POST', '/api/runs', params),
   cancelRun: (id) => request('POST', `/api/runs/${id}/cancel`),

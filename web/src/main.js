@@ -37,6 +37,9 @@ const state = {
   stopFollowing: null,
   selection: 0, // bumps on every selection so late answers for an old one are dropped
   server: null,
+  schema: null, // GET /api/schema once it answered; the start form is built from it
+  formFields: [], // T.formFields(schema): the start form's controls
+  schemaLoading: false,
   pendingGoal: null,
   playTimer: null,
 };
@@ -46,6 +49,7 @@ const debug = {
   webgl: false, rendered: false, frames: 0, runId: null, status: null, live: false,
   pointCount: 0, contactCount: 0, generation: null, view: null, grasp: null,
   chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null,
+  formFields: null, // names of the start form's controls once built from /api/schema
 };
 window.__graspga = debug;
 
@@ -501,30 +505,75 @@ function setMessage(text, error = false) {
   message.classList.toggle('error', error);
 }
 
+/** A start-form control: the control of `name` in #start-form, or null. */
+const formControl = (name) => {
+  const control = $('#start-form').elements.namedItem(name);
+  return control instanceof Element ? control : null;
+};
+
+/** One labelled control from a T.formFields entry. */
+function fieldControl(field) {
+  const control = field.kind === 'select'
+    ? el('select', { name: field.name }, ...field.options.map((value) => el('option', { value,
+      textContent: value })))
+    : el('input', { name: field.name, type: field.kind === 'number' ? 'number' : 'text' });
+  if (field.kind === 'number') {
+    control.step = field.step;
+    if (field.min !== null) control.min = String(field.min);
+    if (field.max !== null) control.max = String(field.max);
+  }
+  control.value = field.default;
+  return el('label', { title: field.title }, `${field.label} `, control);
+}
+
+/** Builds the start form from GET /api/schema; until that answers (it is retried with the
+ * service status) the panel says why there is no form, and the rest of the page works. */
+async function loadSchema() {
+  if (state.schema || state.schemaLoading) return;
+  state.schemaLoading = true;
+  let schema;
+  let fields;
+  try {
+    schema = await api.schema();
+    fields = T.formFields(schema);
+  } catch (error) {
+    const reason = error.message.replace(/^GET \/api\/schema: /, '');
+    $('#start-fields').replaceChildren(el('p', { className: 'message error',
+      textContent: `No run form: GET /api/schema failed (${reason}).\n` +
+        `Recorded runs can still be viewed; retrying every ${SERVER_POLL_MS / 1000} s.` }));
+    return;
+  } finally {
+    state.schemaLoading = false;
+  }
+  state.schema = schema;
+  state.formFields = fields;
+  $('#start-fields').replaceChildren(...fields.map(fieldControl));
+  debug.formFields = fields.map((field) => field.name);
+  updateControls();
+}
+
 function setupStartForm() {
   const form = $('#start-form');
-  form.elements.object.replaceChildren(...T.OBJECTS.map((name) => el('option', { value: name,
-    textContent: name })));
-  for (const [name, field] of Object.entries(T.START_FIELDS)) form.elements[name].value = String(field.default);
   form.addEventListener('submit', async (event) => {
     event.preventDefault();
-    const values = Object.fromEntries(Object.keys(T.START_FIELDS).map((name) => [name,
-      form.elements[name].value]));
-    const { body, error, field } = T.startParameters(values);
+    if (!state.schema) return;
+    const values = Object.fromEntries(state.formFields.map(({ name }) => [name,
+      formControl(name)?.value]));
+    const { body, error, field } = T.startParameters(values, state.schema);
     if (error) {
       setMessage(error, true);
-      form.elements[field].focus();
+      formControl(field)?.focus();
       return;
     }
     $('#start-button').disabled = true;
     try {
       const { goal_id: goalId } = await api.startRun(body);
       state.pendingGoal = goalId;
-      setMessage(`Starting ${body.method} on ${body.object} (goal ${goalId.slice(0, 8)})…`);
+      setMessage(`Starting ${body.method ?? 'a run'} on ${body.object} (goal ${goalId.slice(0, 8)})…`);
       pollGoal(goalId);
     } catch (failure) {
       setMessage(failure.message, true);
-      if (failure instanceof ApiError && failure.field) form.elements[failure.field]?.focus();
+      if (failure instanceof ApiError && failure.field) formControl(failure.field)?.focus();
     }
     updateControls();
   });
@@ -590,11 +639,12 @@ async function refreshServer() {
     : `Starting runs needs a grasp-planning service: ${message}`;
   debug.serverAvailable = available;
   updateControls();
+  loadSchema(); // again, if it failed before
 }
 
 function updateControls() {
   const available = state.server?.available === true;
-  $('#start-button').disabled = !available || state.pendingGoal !== null;
+  $('#start-button').disabled = !available || state.schema === null || state.pendingGoal !== null;
   for (const control of $('#start-form').elements) {
     if (control.id !== 'cancel-button' && control.id !== 'start-button') control.disabled = !available;
   }
@@ -621,6 +671,7 @@ function main() {
   renderRun();
   applyHash();
   refreshRuns();
+  loadSchema();
   refreshServer();
   setInterval(refreshRuns, RUNS_POLL_MS);
   setInterval(refreshServer, SERVER_POLL_MS);

@@ -4,21 +4,6 @@
 /** Contact colors, in the order of a grasp's four contacts (lists and 3D view agree). */
 export const CONTACT_COLORS = ['#ff6b6b', '#ffd166', '#3ddc97', '#4cc9f0'];
 
-/** Built-in objects and their start-form defaults; the server validates the same fields. */
-export const OBJECTS = ['duck', 'ellipsoid42', 'torus'];
-
-export const START_FIELDS = {
-  object: { kind: 'choice', options: OBJECTS, default: 'duck' },
-  method: { kind: 'choice', options: ['ga', 'random', 'explore'], default: 'ga' },
-  points: { kind: 'int', min: 4, max: 1000000, default: 1200 },
-  population: { kind: 'int', min: 2, max: 100000, default: 100 },
-  generations: { kind: 'int', min: 1, max: 100000, default: 100 },
-  seed: { kind: 'int', min: 0, max: Number.MAX_SAFE_INTEGER, default: 1 },
-  half_angle: { kind: 'real', min: 0, max: 90, default: 10 },
-  cone_edges: { kind: 'int', min: 3, max: 64, default: 8 },
-  metric: { kind: 'choice', options: ['l1', 'linf'], default: 'l1' },
-};
-
 // -- run list ------------------------------------------------------------------------------
 
 /** One row of the run list from a /api/runs row. */
@@ -244,30 +229,147 @@ export function niceTicks(min, max, count = 5) {
   return ticks;
 }
 
-// -- start form ------------------------------------------------------------------------------
+// -- start form (built from GET /api/schema) ----------------------------------------------------
+//
+// The schema is {objects: [name, ...], fields: [{name, type, default, min, max, min_open,
+// max_open, choices, unit, help, ...}, ...]}: exactly what POST /api/runs takes besides the
+// object. Nothing here names a field, so a new row in the server's table is a new control.
 
-/** Form values (strings) -> the POST /api/runs body, or {error, field} for the first bad one. */
-export function startParameters(values) {
+const NUMBER_TEXT = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
+
+/** The pseudo-field for the required `object`, one of the schema's built-in objects. */
+function objectField(schema) {
+  return { name: 'object', type: 'choice', choices: schema.objects, default: schema.objects[0] ?? '',
+    unit: '', help: 'the built-in object to plan on', required: true };
+}
+
+function checkSchema(schema) {
+  if (!schema || !Array.isArray(schema.objects) || !Array.isArray(schema.fields)) {
+    throw new Error('schema: expected {"objects": [...], "fields": [...]}');
+  }
+  for (const field of schema.fields) {
+    if (typeof field?.name !== 'string' || field.name === '') throw new Error('schema: a field has no name');
+    if (field.type === 'choice' && !Array.isArray(field.choices)) {
+      throw new Error(`schema: ${field.name} has no choices`);
+    }
+  }
+}
+
+/** object, then every schema field, in the schema's order. */
+function parameterFields(schema) {
+  checkSchema(schema);
+  return [objectField(schema), ...schema.fields];
+}
+
+/** A field's bounds as JS numbers: a missing one is -Infinity / Infinity. Integer bounds are
+ * clamped to +-Number.MAX_SAFE_INTEGER: JSON.parse rounds larger ones (the seed's maximum
+ * 2^63 - 1 arrives as 9223372036854775808, which the server would reject), and integers beyond
+ * it are not exact as JS numbers anyway. */
+export function fieldBounds(field) {
+  const bound = (value, none) => {
+    if (typeof value !== 'number' || Number.isNaN(value)) return none;
+    if (field.type !== 'integer') return value;
+    return Math.min(Math.max(value, -Number.MAX_SAFE_INTEGER), Number.MAX_SAFE_INTEGER);
+  };
+  return { min: bound(field.min, -Infinity), max: bound(field.max, Infinity),
+    minOpen: field.min_open === true, maxOpen: field.max_open === true };
+}
+
+/** "[2, 1000000]", "(0, 90)", "ga, random or explore" (the server's wording). */
+export function rangeText(field) {
+  if (field.type === 'choice') {
+    const choices = field.choices ?? [];
+    return choices.length < 2 ? choices.join('')
+      : `${choices.slice(0, -1).join(', ')} or ${choices.at(-1)}`;
+  }
+  const { min, max, minOpen, maxOpen } = fieldBounds(field);
+  const number = (value) => (Number.isFinite(value) ? String(value) : value < 0 ? '-∞' : '∞');
+  return `${minOpen || min === -Infinity ? '(' : '['}${number(min)}, ${number(max)}` +
+    `${maxOpen || max === Infinity ? ')' : ']'}`;
+}
+
+/** What a field takes, for messages: "an integer in [2, 1000000]", "a number in (0, 90) deg". */
+function expectedText(field) {
+  const unit = field.unit ? ` ${field.unit}` : '';
+  if (field.type === 'choice') return `one of ${rangeText(field)}`;
+  if (field.type === 'integer') return `an integer in ${rangeText(field)}${unit}`;
+  if (field.type === 'real') return `a number in ${rangeText(field)}${unit}`;
+  return `a ${field.type ?? 'value'}`;
+}
+
+/** A readable label from a field's name: "friction_half_angle_deg" with unit "deg" ->
+ * "Friction half angle (deg)", "time_limit_s" -> "Time limit (s)", "top_k" -> "Top k". */
+export function fieldLabel(name, unit = '') {
+  let words = String(name).split(/[_\s]+/).filter(Boolean);
+  if (unit && words.length > 1 && words.at(-1) === unit) words = words.slice(0, -1);
+  const text = words.join(' ');
+  const label = text.charAt(0).toUpperCase() + text.slice(1);
+  return unit ? `${label} (${unit})` : label;
+}
+
+/** The start form's controls from /api/schema: the object, then one per field, in order.
+ * kind is 'select' (options: the values), 'number' (step '1' or 'any', min / max for the input,
+ * null when unbounded) or 'text' (a type this page does not know: sent as typed); `default` is
+ * the control's initial value as text; `title` is help, range, unit and default.
+ * @throws Error for a schema without objects or fields. */
+export function formFields(schema) {
+  return parameterFields(schema).map((field) => {
+    const initial = field.default === null || field.default === undefined ? '' : String(field.default);
+    const defaultText = field.required || initial === '' ? ''
+      : `; default ${initial}${field.unit ? ` ${field.unit}` : ''}`;
+    const control = {
+      name: field.name,
+      label: fieldLabel(field.name, field.unit),
+      kind: 'text',
+      options: null,
+      step: null,
+      min: null,
+      max: null,
+      default: initial,
+      title: [field.help, expectedText(field) + defaultText].filter(Boolean).join('\n'),
+    };
+    if (field.type === 'choice') {
+      Object.assign(control, { kind: 'select', options: [...field.choices] });
+    } else if (field.type === 'integer' || field.type === 'real') {
+      const { min, max } = fieldBounds(field);
+      Object.assign(control, { kind: 'number', step: field.type === 'integer' ? '1' : 'any',
+        min: Number.isFinite(min) ? min : null, max: Number.isFinite(max) ? max : null });
+    }
+    return control;
+  });
+}
+
+/** One form string as the field's value, or undefined if the field does not take it. */
+function fieldValue(field, text) {
+  if (field.type === 'choice') {
+    const lower = text.toLowerCase();
+    return field.choices.some((choice) => String(choice).toLowerCase() === lower) ? text : undefined;
+  }
+  if (field.type !== 'integer' && field.type !== 'real') return text;
+  if (!NUMBER_TEXT.test(text)) return undefined;
+  const value = Number(text);
+  if (!Number.isFinite(value) || (field.type === 'integer' && !Number.isSafeInteger(value))) return undefined;
+  const { min, max, minOpen, maxOpen } = fieldBounds(field);
+  const inside = (minOpen ? value > min : value >= min) && (maxOpen ? value < max : value <= max);
+  return inside ? value : undefined;
+}
+
+/** Form values (strings by field name) -> the POST /api/runs body, or {error, field} for the
+ * first bad one (in schema order). Numbers become numbers, choices stay as given (the server
+ * matches them ignoring case). A field missing from `values` (undefined) is left out, so the
+ * server's default applies, except the object; an empty string is an error for objects, choices
+ * and numbers. Names that are not in the schema are not sent. */
+export function startParameters(values, schema) {
   const body = {};
-  for (const [name, field] of Object.entries(START_FIELDS)) {
-    const text = String(values[name] ?? '').trim();
-    if (field.kind === 'choice') {
-      if (!field.options.includes(text)) {
-        return { error: `${name}: expected one of ${field.options.join(', ')}`, field: name };
-      }
-      body[name] = text;
-      continue;
-    }
-    const value = Number(text);
-    const valid = text !== '' && Number.isFinite(value) &&
-      (field.kind === 'int' ? Number.isInteger(value) && value >= field.min && value <= field.max
-        : value > field.min && value < field.max);
-    if (!valid) {
-      const range = field.kind === 'int' ? `an integer in [${field.min}, ${field.max}]`
-        : `a number in (${field.min}, ${field.max})`;
-      return { error: `${name}: expected ${range}`, field: name };
-    }
-    body[name] = value;
+  for (const field of parameterFields(schema)) {
+    const raw = values?.[field.name];
+    if ((raw === undefined || raw === null) && !field.required) continue;
+    const text = String(raw ?? '').trim();
+    const known = field.type === 'choice' || field.type === 'integer' || field.type === 'real';
+    if (!known && text === '') continue;
+    const value = fieldValue(field, text);
+    if (value === undefined) return { error: `${field.name}: expected ${expectedText(field)}`, field: field.name };
+    body[field.name] = value;
   }
   return { body };
 }

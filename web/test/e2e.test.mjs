@@ -1,8 +1,9 @@
 // End to end: the built viewer (web/dist) in Debian's headless Chromium against a real
 // `graspga serve` (test/serve_fixture.py) over a database of real graspga-offline runs, with
 // client/python/tests/fake_plan.py as the plan command. Fails on any console error; waits for
-// the page's data-rendered signal; checks the data contract (window.__graspga against the API)
-// and the pixels; screenshots go to $GRASPGA_WEB_ARTIFACTS (default web/test-artifacts/).
+// the page's data-rendered signal; checks the data contract (window.__graspga against the API,
+// the start form against GET /api/schema) and the pixels; screenshots go to
+// $GRASPGA_WEB_ARTIFACTS (default web/test-artifacts/).
 //
 //   GRASPGA_PYTHONPATH=build/python node --test test/e2e.test.mjs     (from web/, after npm run build)
 
@@ -98,6 +99,13 @@ async function screenshot(page, name, locator) {
 const state = (page) => page.evaluate(() => ({ ...window.__graspga }));
 const waitState = (page, predicate, arg) => page.waitForFunction(predicate, arg, { timeout: STEP_MS });
 const getJson = async (server, path) => (await fetch(new URL(path, server.url))).json();
+const formReady = (page) => waitState(page, () => window.__graspga.formFields !== null);
+/** The start form's parameter controls (everything but its buttons), as plain data. */
+const formControls = (page) => page.$eval('#start-form', (form) => [...form.elements]
+  .filter((node) => node.tagName !== 'BUTTON' && node.tagName !== 'FIELDSET')
+  .map((node) => ({ name: node.name, tag: node.tagName, type: node.type, value: node.value,
+    step: node.step ?? '', disabled: node.disabled,
+    options: node.tagName === 'SELECT' ? [...node.options].map((option) => option.value) : null })));
 
 let main;
 let browser;
@@ -125,6 +133,7 @@ test('the page loads without console errors and lists the recorded runs', async 
   assert.equal((await state(page)).runCount, 3);
   assert.equal(await page.locator('#empty-hint').isHidden(), true);
   await waitState(page, () => window.__graspga.serverAvailable === true);
+  await formReady(page);
   assert.equal(await page.locator('#start-button').isEnabled(), true);
   await screenshot(page, '01-loaded');
   assert.deepEqual(errors, []);
@@ -144,6 +153,50 @@ test("the API still answers with the fields of transforms.test.js's fixture", as
   }
   assert.deepEqual(keys(record.generations[0]), keys(fixture.record.generations[0]), hint);
   assert.deepEqual(keys(record.grasps[0]), keys(fixture.record.grasps[0]), hint);
+
+  // GET /api/schema: the same keys as fixtures/api-schema.json (its fields may differ: the form
+  // follows them), and only field types the form draws as selects and number inputs.
+  const schemaFixture = JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', 'api-schema.json')));
+  const schema = await getJson(main, '/api/schema');
+  const schemaHint = 'update test/fixtures/api-schema.json and transforms.js';
+  assert.deepEqual(keys(schema), keys(schemaFixture), schemaHint);
+  assert.ok(schema.objects.includes('duck') && schema.objects.includes('torus'), `objects: ${schema.objects}`);
+  for (const field of schema.fields) {
+    assert.deepEqual(keys(field), keys(schemaFixture.fields[0]), `${field.name}: ${schemaHint}`);
+    assert.ok(['integer', 'real', 'choice'].includes(field.type),
+      `${field.name}: type ${field.type} would be a plain text input (${schemaHint})`);
+  }
+});
+
+test('the start form has one control per /api/schema field, and no other', async () => {
+  const { page, errors } = browser;
+  const schema = await getJson(main, '/api/schema');
+  await formReady(page);
+  const controls = await formControls(page);
+  const named = new Map(controls.map((control) => [control.name, control]));
+  assert.equal(named.size, controls.length, `controls share a name: ${controls.map((c) => c.name)}`);
+  assert.ok(named.has('object'), 'no start-form control for object');
+  assert.equal(named.get('object').tag, 'SELECT');
+  assert.deepEqual(named.get('object').options, schema.objects, 'object: options are /api/schema objects');
+  for (const field of schema.fields) {
+    const control = named.get(field.name);
+    assert.ok(control, `no start-form control for schema field ${field.name}`);
+    if (field.type === 'choice') {
+      assert.equal(control.tag, 'SELECT', `${field.name}: not a select`);
+      assert.deepEqual(control.options, field.choices, `${field.name}: options are not its choices`);
+      assert.equal(control.value, field.default, `${field.name}: not its default`);
+    } else {
+      assert.equal(control.type, 'number', `${field.name}: not a number input`);
+      assert.equal(control.step, field.type === 'integer' ? '1' : 'any', `${field.name}: step`);
+      assert.equal(Number(control.value), field.default, `${field.name}: not its default`);
+    }
+  }
+  const expected = ['object', ...schema.fields.map((field) => field.name)];
+  const extra = controls.map((control) => control.name || '(unnamed)').filter((name) => !expected.includes(name));
+  assert.deepEqual(extra, [], `start-form controls that are not /api/schema fields: ${extra.join(', ')}`);
+  assert.deepEqual((await state(page)).formFields, expected);
+  await screenshot(page, '01-start-form', '#start-panel');
+  assert.deepEqual(errors, []);
 });
 
 test('selecting a run renders its cloud and the four contacts of its best grasp', async () => {
@@ -264,22 +317,36 @@ test('a run being recorded elsewhere updates the page live, without a reload', {
   assert.deepEqual(errors, []);
 });
 
+/** Fills the start form (field name -> text) and starts; resolves to the new run's id and the
+ * body the page posted to /api/runs. */
 async function startFromPage(page, values) {
+  await formReady(page);
   for (const [name, value] of Object.entries(values)) {
     const field = page.locator(`#start-form [name="${name}"]`);
+    assert.equal(await field.count(), 1, `no start-form control named ${name}`);
     if (await field.evaluate((e) => e.tagName === 'SELECT')) await field.selectOption(value);
     else await field.fill(value);
   }
   const before = (await state(page)).runId;
+  const posted = page.waitForRequest((request) => request.method() === 'POST' &&
+    new URL(request.url()).pathname === '/api/runs', { timeout: STEP_MS });
   await page.click('#start-button');
+  const body = (await posted).postDataJSON();
   await waitState(page, (old) => window.__graspga.runId !== old && window.__graspga.rendered, before);
-  return (await state(page)).runId;
+  return { id: (await state(page)).runId, body };
 }
 
 test('a run started from the page completes', { timeout: 45000 }, async () => {
   const { page, errors } = browser;
-  const id = await startFromPage(page, { object: 'torus', method: 'random', points: '300',
-    population: '20', generations: '6', seed: '5', half_angle: '12', cone_edges: '6' });
+  const schema = await getJson(main, '/api/schema');
+  const { id, body } = await startFromPage(page, { object: 'torus', method: 'random', points: '300',
+    population: '20', generations: '6', seed: '5', friction_half_angle_deg: '12', cone_edges: '6',
+    metric: 'Linf' });
+  // Every schema field is posted by its name, numbers as JSON numbers.
+  assert.deepEqual(Object.keys(body).sort(), ['object', ...schema.fields.map((f) => f.name)].sort());
+  assert.equal(body.population, 20);
+  assert.equal(body.friction_half_angle_deg, 12);
+  assert.equal(body.metric, 'Linf');
   assert.match(await page.locator('#start-message').textContent(), new RegExp(`Started run #${id}`));
   await waitState(page, () => window.__graspga.status === 'succeeded' && !window.__graspga.live);
   const record = await getJson(main, `/api/runs/${id}`);
@@ -287,6 +354,7 @@ test('a run started from the page completes', { timeout: 45000 }, async () => {
   assert.equal(record.search.method, 'random');
   assert.equal(record.contact_model.cone_edges, 6);
   assert.equal(record.contact_model.friction_half_angle_deg, 12);
+  assert.equal(record.contact_model.metric, 'Linf');
   const shown = await state(page);
   assert.equal(shown.chartPoints, 7);
   assert.equal(shown.pointCount, 300);
@@ -297,14 +365,16 @@ test('a run started from the page completes', { timeout: 45000 }, async () => {
 
 test('a running run is canceled from the page', { timeout: 45000 }, async () => {
   const { page, errors } = browser;
-  const id = await startFromPage(page, { object: 'duck', method: 'ga', points: '300',
-    population: '20', generations: '60', seed: '1', half_angle: '10', cone_edges: '8' });
+  const { id } = await startFromPage(page, { object: 'duck', method: 'ga', points: '300',
+    population: '20', generations: '60', seed: '1', friction_half_angle_deg: '10', cone_edges: '8',
+    metric: 'L1', mutation_scheme: 'gene' });
   await waitState(page, () => window.__graspga.status === 'running' && window.__graspga.chartPoints >= 2);
   assert.equal(await page.locator('#cancel-button').isEnabled(), true);
   await page.click('#cancel-button');
   await waitState(page, () => window.__graspga.status === 'canceled' && !window.__graspga.live);
   const record = await getJson(main, `/api/runs/${id}`);
   assert.equal(record.status, 'canceled');
+  assert.equal(record.search.mutation_scheme, 'gene', 'a field the old form did not have reaches the run');
   assert.ok(record.generations.length < 61);
   assert.equal((await state(page)).chartPoints, record.generations.length);
   assert.equal(await page.locator('#cancel-button').isDisabled(), true);
@@ -319,7 +389,10 @@ test('an empty database shows how to make runs; no service disables starting', {
   await page.waitForSelector('#empty-hint:not([hidden])', { timeout: STEP_MS });
   assert.match(await page.locator('#empty-hint').textContent(), /graspga plan duck.*graspga demo/s);
   await waitState(page, () => window.__graspga.serverAvailable === false);
+  await formReady(page);
   assert.equal(await page.locator('#start-button').isDisabled(), true);
+  const enabled = (await formControls(page)).filter((control) => !control.disabled).map((c) => c.name);
+  assert.deepEqual(enabled, [], `start-form controls enabled without a service: ${enabled.join(', ')}`);
   assert.match(await page.locator('#service-message').textContent(), /no grasp-planning server/);
   assert.match(await page.locator('#server-status').textContent(), /no planning service/);
   assert.equal((await state(page)).runCount, 0);
@@ -343,5 +416,28 @@ test('without WebGL the page says so instead of going blank', { timeout: 45000 }
   assert.ok((await page.locator('#grasp-list li').count()) > 0);
   await screenshot(page, '10-no-webgl');
   assert.deepEqual(errors, []);
+  await page.context().close();
+});
+
+test('without /api/schema the start panel says so and the rest of the page works', { timeout: 45000 }, async () => {
+  const { context, page, errors } = await openBrowser('no-schema');
+  await context.route('**/api/schema', (route) => route.fulfill({ status: 404,
+    contentType: 'application/json', body: JSON.stringify({ error: 'no such endpoint' }) }));
+  const id = main.runs['duck-ga'];
+  await page.goto(`${main.url}#run=${id}`);
+  await page.waitForSelector('#start-fields .message.error', { timeout: STEP_MS });
+  assert.match(await page.locator('#start-fields').textContent(),
+    /No run form: GET \/api\/schema failed \(no such endpoint\)/);
+  await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+  await waitState(page, () => window.__graspga.serverAvailable === true);
+  const shown = await state(page);
+  assert.equal(shown.formFields, null);
+  assert.equal(shown.contactCount, 4);
+  assert.deepEqual(await formControls(page), []);
+  assert.equal(await page.locator('#start-button').isDisabled(), true);
+  assert.ok((await page.locator('#run-list tbody tr').count()) >= 3);
+  await screenshot(page, '11-no-schema');
+  // Chromium logs the refused request itself (once per retry); nothing else may be logged.
+  assert.deepEqual(errors.filter((e) => !/Failed to load resource: .*404/.test(e)), []);
   await page.context().close();
 });

@@ -1,6 +1,7 @@
 // The page's data contract: transforms.js on what `graspga serve` really answers
-// (fixtures/api-duck-ga.json, captured by fixtures/capture.py from a real graspga-offline run),
-// and the friction-cone convention of docs/contact-model.md.
+// (fixtures/api-duck-ga.json, captured by fixtures/capture.py from a real graspga-offline run;
+// fixtures/api-schema.json, its GET /api/schema), and the friction-cone convention of
+// docs/contact-model.md.
 //
 //   node --test test/transforms.test.js
 
@@ -11,6 +12,8 @@ import * as T from '../src/transforms.js';
 
 const fixture = JSON.parse(readFileSync(new URL('./fixtures/api-duck-ga.json', import.meta.url)));
 const { record, points } = fixture;
+// GET /api/schema as the server answers it (written from core/plan_parameters.cc's table).
+const schema = JSON.parse(readFileSync(new URL('./fixtures/api-schema.json', import.meta.url)));
 
 const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -204,7 +207,7 @@ describe('live updates and charts', () => {
   });
 });
 
-describe('run list, URL and start form', () => {
+describe('run list and URL', () => {
   const rows = [
     { ...fixture.run_row, id: 3, object_name: 'torus', method: 'ga', status: 'running' },
     { ...fixture.run_row, id: 2, object_name: 'duck', method: 'random' },
@@ -251,17 +254,150 @@ describe('run list, URL and start form', () => {
     assert.equal(T.formatDate(null), '');
   });
 
-  test('the start form gives the POST /api/runs body or names the bad field', () => {
-    const values = Object.fromEntries(Object.entries(T.START_FIELDS).map(([k, f]) => [k, String(f.default)]));
-    assert.deepEqual(T.startParameters(values).body, { object: 'duck', method: 'ga', points: 1200,
-      population: 100, generations: 100, seed: 1, half_angle: 10, cone_edges: 8, metric: 'l1' });
-    for (const [field, value] of [['object', 'cube'], ['points', '3'], ['points', '1.5'],
-      ['population', ''], ['half_angle', '90'], ['half_angle', '0'], ['cone_edges', '65'],
-      ['metric', 'l2'], ['generations', 'many']]) {
-      const answer = T.startParameters({ ...values, [field]: value });
-      assert.equal(answer.field, field, `${field}=${value}`);
-      assert.match(answer.error, new RegExp(`^${field}: expected`));
+});
+
+describe('start form from /api/schema (fixtures/api-schema.json)', () => {
+  const byName = (fields, name) => fields.find((field) => field.name === name);
+  const defaults = (fields) => Object.fromEntries(fields.map((field) => [field.name, field.default]));
+
+  test('labels come from the names, with the unit once', () => {
+    assert.equal(T.fieldLabel('friction_half_angle_deg', 'deg'), 'Friction half angle (deg)');
+    assert.equal(T.fieldLabel('time_limit_s', 's'), 'Time limit (s)');
+    assert.equal(T.fieldLabel('top_k'), 'Top k');
+    assert.equal(T.fieldLabel('mutation_scheme', ''), 'Mutation scheme');
+    assert.equal(T.fieldLabel('span', 'mm'), 'Span (mm)');
+    assert.equal(T.fieldLabel('s', 's'), 'S (s)');
+  });
+
+  test('ranges read as the server writes them; huge integer bounds are clamped', () => {
+    const seed = byName(schema.fields, 'seed');
+    assert.ok(seed.max > Number.MAX_SAFE_INTEGER, '2^63 - 1 is rounded by JSON.parse');
+    assert.deepEqual(T.fieldBounds(seed), { min: 0, max: Number.MAX_SAFE_INTEGER, minOpen: false, maxOpen: false });
+    assert.equal(T.rangeText(byName(schema.fields, 'population')), '[2, 1000000]');
+    assert.equal(T.rangeText(byName(schema.fields, 'friction_half_angle_deg')), '(0, 90)');
+    assert.equal(T.rangeText(byName(schema.fields, 'method')), 'ga, random or explore');
+    assert.equal(T.rangeText({ type: 'real', min: null, max: 1 }), '(-∞, 1]');
+  });
+
+  test('one control per schema field, after the object, in the schema\'s order', () => {
+    const fields = T.formFields(schema);
+    assert.deepEqual(fields.map((f) => f.name), ['object', ...schema.fields.map((f) => f.name)]);
+    assert.deepEqual(byName(fields, 'object'), { name: 'object', label: 'Object', kind: 'select',
+      options: ['duck', 'ellipsoid42', 'torus'], step: null, min: null, max: null, default: 'duck',
+      title: 'the built-in object to plan on\none of duck, ellipsoid42 or torus' });
+    // A field the hard-coded form never had.
+    const scheme = byName(fields, 'mutation_scheme');
+    assert.equal(scheme.label, 'Mutation scheme');
+    assert.equal(scheme.kind, 'select');
+    assert.deepEqual(scheme.options, ['galib', 'gene']);
+    assert.equal(scheme.default, 'galib');
+    assert.match(scheme.title, /^GAlib's flip mutator/);
+    assert.deepEqual(byName(fields, 'metric').options, ['L1', 'Linf']);
+    const population = byName(fields, 'population');
+    assert.deepEqual([population.kind, population.step, population.min, population.max, population.default],
+      ['number', '1', 2, 1000000, '100']);
+    const half = byName(fields, 'friction_half_angle_deg');
+    assert.deepEqual([half.label, half.kind, half.step, half.min, half.max, half.default],
+      ['Friction half angle (deg)', 'number', 'any', 0, 90, '10']);
+    assert.equal(half.title, 'friction cone half-angle; mu = tan of it\na number in (0, 90) deg; default 10 deg');
+    assert.equal(byName(fields, 'time_limit_s').label, 'Time limit (s)');
+    assert.equal(byName(fields, 'seed').max, Number.MAX_SAFE_INTEGER);
+    assert.equal(byName(fields, 'crossover_probability').default, '0.9');
+  });
+
+  test('the defaults give the body of POST /api/runs, numbers as numbers', () => {
+    const answer = T.startParameters(defaults(T.formFields(schema)), schema);
+    assert.deepEqual(answer, { body: { object: 'duck', method: 'ga', seed: 1, population: 100,
+      generations: 100, crossover_probability: 0.9, mutation_probability: 0.48, selection: 'paper',
+      mutation_scheme: 'galib', friction_half_angle_deg: 10, cone_edges: 8, metric: 'L1', top_k: 20,
+      feedback_every: 1, time_limit_s: 0, points: 1200 } });
+  });
+
+  test('a bad value names its field and what it takes', () => {
+    const values = defaults(T.formFields(schema));
+    for (const [field, value, message] of [
+      ['object', 'cube', 'object: expected one of duck, ellipsoid42 or torus'],
+      ['object', '', 'object: expected one of duck, ellipsoid42 or torus'],
+      ['method', 'hill', 'method: expected one of ga, random or explore'],
+      ['metric', 'L2', 'metric: expected one of L1 or Linf'],
+      ['population', '1', 'population: expected an integer in [2, 1000000]'],
+      ['population', '', 'population: expected an integer in [2, 1000000]'],
+      ['points', '1.5', 'points: expected an integer in [4, 100000000]'],
+      ['generations', 'many', 'generations: expected an integer in [1, 1000000]'],
+      ['cone_edges', '0x10', 'cone_edges: expected an integer in [3, 64]'],
+      ['seed', '-1', 'seed: expected an integer in [0, 9007199254740991]'],
+      ['seed', '9007199254740992', 'seed: expected an integer in [0, 9007199254740991]'],
+      ['friction_half_angle_deg', '90', 'friction_half_angle_deg: expected a number in (0, 90) deg'],
+      ['friction_half_angle_deg', '0', 'friction_half_angle_deg: expected a number in (0, 90) deg'],
+      ['crossover_probability', '1.01', 'crossover_probability: expected a number in [0, 1]'],
+      ['time_limit_s', 'Infinity', 'time_limit_s: expected a number in [0, 1000000000] s'],
+    ]) {
+      assert.deepEqual(T.startParameters({ ...values, [field]: value }, schema), { error: message, field },
+        `${field}=${value}`);
     }
+  });
+
+  test('inclusive bounds take their ends; numbers and choices are read leniently', () => {
+    const values = defaults(T.formFields(schema));
+    const body = (extra) => T.startParameters({ ...values, ...extra }, schema).body;
+    assert.equal(body({ crossover_probability: '1' }).crossover_probability, 1);
+    assert.equal(body({ crossover_probability: '0' }).crossover_probability, 0);
+    assert.equal(body({ seed: String(Number.MAX_SAFE_INTEGER) }).seed, Number.MAX_SAFE_INTEGER);
+    assert.equal(body({ population: ' 1e3 ' }).population, 1000);
+    assert.equal(body({ friction_half_angle_deg: '89.5' }).friction_half_angle_deg, 89.5);
+    assert.equal(body({ mutation_probability: '.25' }).mutation_probability, 0.25);
+    // The server matches choices ignoring case; they are sent as given.
+    assert.equal(body({ metric: 'linf' }).metric, 'linf');
+    assert.equal(body({ method: 'GA' }).method, 'GA');
+  });
+
+  test('the first bad field in schema order is reported', () => {
+    const values = { ...defaults(T.formFields(schema)), points: '2', population: '1', method: 'x' };
+    assert.equal(T.startParameters(values, schema).field, 'method');
+    assert.equal(T.startParameters({ ...values, method: 'ga' }, schema).field, 'population');
+  });
+
+  test('fields missing from the values take the server defaults; the object is required', () => {
+    assert.deepEqual(T.startParameters({ object: 'torus', population: '30' }, schema),
+      { body: { object: 'torus', population: 30 } });
+    assert.deepEqual(T.startParameters({ population: '30' }, schema),
+      { error: 'object: expected one of duck, ellipsoid42 or torus', field: 'object' });
+    assert.deepEqual(T.startParameters({ object: 'duck', half_angle: '12', cone: '4' }, schema),
+      { body: { object: 'duck' } }, 'names not in the schema are not sent');
+  });
+
+  test('a field added to the server\'s table shows up and is sent, with no change here', () => {
+    const grown = { ...schema, fields: [...schema.fields,
+      { name: 'restart_after_generations', type: 'integer', default: 0, min: 0, max: 1000, min_open: false,
+        max_open: true, choices: [], unit: '', help: 'restart a stalled population', aliases: [] },
+      { name: 'jitter_mm', type: 'real', default: 0.5, min: 0, max: null, min_open: true, max_open: false,
+        choices: [], unit: 'mm', help: '', aliases: [] },
+      { name: 'tag', type: 'text', default: null, help: 'a type this page does not know' }] };
+    const fields = T.formFields(grown);
+    const restart = byName(fields, 'restart_after_generations');
+    assert.deepEqual([restart.label, restart.kind, restart.min, restart.max, restart.default],
+      ['Restart after generations', 'number', 0, 1000, '0']);
+    const jitter = byName(fields, 'jitter_mm');
+    assert.deepEqual([jitter.label, jitter.step, jitter.min, jitter.max], ['Jitter (mm)', 'any', 0, null]);
+    assert.deepEqual([byName(fields, 'tag').kind, byName(fields, 'tag').default], ['text', '']);
+    const values = defaults(fields);
+    const { body } = T.startParameters({ ...values, restart_after_generations: '7', tag: ' x ' }, grown);
+    assert.equal(body.restart_after_generations, 7);
+    assert.equal(body.jitter_mm, 0.5);
+    assert.equal(body.tag, 'x');
+    assert.equal('tag' in T.startParameters(values, grown).body, false, 'an empty unknown-type field is left out');
+    assert.deepEqual(T.startParameters({ ...values, restart_after_generations: '1000' }, grown),
+      { error: 'restart_after_generations: expected an integer in [0, 1000)', field: 'restart_after_generations' });
+    assert.deepEqual(T.startParameters({ ...values, jitter_mm: '0' }, grown),
+      { error: 'jitter_mm: expected a number in (0, ∞) mm', field: 'jitter_mm' });
+  });
+
+  test('a schema without objects or fields is an error, not an empty form', () => {
+    assert.throws(() => T.formFields(null), /^Error: schema: expected/);
+    assert.throws(() => T.formFields({ objects: ['duck'] }), /schema: expected/);
+    assert.throws(() => T.formFields({ objects: [], fields: [{ type: 'integer' }] }), /a field has no name/);
+    assert.throws(() => T.startParameters({ object: 'duck' }, { fields: [] }), /schema: expected/);
+    assert.throws(() => T.formFields({ objects: [], fields: [{ name: 'm', type: 'choice' }] }), /m has no choices/);
   });
 });
 

@@ -10,16 +10,18 @@ core::
                           on_feedback=lambda f: print(f["generation"], f["best_epsilon"]))
     print(run.status, run.best_epsilon, run.grasps[0]["indices"])
 
-Offline (no server): :func:`plan_offline` and :func:`epsilon`.
+Offline (no server): :func:`plan_offline` and :func:`epsilon`. The request fields every front
+end takes, with defaults and ranges: :func:`schema`.
 """
 
 from ._native import ServerLost, builtin_objects, estimate_normals, write_ply
 from .client import Client, GoalRejected, GraspgaError, Run, ServerNotFound, epsilon, load_object, plan_offline
+from .fields import schema
 from .recorder import Recorder, RecorderError
 
 __all__ = [
     "Client", "Run", "GraspgaError", "GoalRejected", "ServerNotFound", "ServerLost",
     "Recorder", "RecorderError", "load_object", "plan_offline", "epsilon",
-    "estimate_normals", "write_ply", "builtin_objects",
+    "estimate_normals", "write_ply", "builtin_objects", "schema",
 ]
 __version__ = "0.1.0"

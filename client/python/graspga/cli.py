@@ -55,18 +55,21 @@ def _real_in(lo: float, hi: float, open_low: bool = False, open_high: bool = Fal
 
 
 def _domain(text: str) -> int:
-    return _int_in(0, 232)(text)
+    from . import _native
 
-
-def _default_domain() -> int:
-    value = os.environ.get("ROS_DOMAIN_ID", "")
-    return int(value) if value.isdigit() and int(value) <= 232 else 0
+    try:
+        return _native.parse_domain_id(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
 
 
 def _add_dds(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--domain", type=_domain, default=_default_domain(),
+    from . import _native
+
+    parser.add_argument("--domain", type=_domain, default=None,
                         help="DDS domain id (default: ROS_DOMAIN_ID, else 0)")
-    parser.add_argument("--action-name", default="graspga/plan_grasps", help="action name")
+    parser.add_argument("--action-name", default=_native.DEFAULT_ACTION_NAME,
+                        help=f"action name (default {_native.DEFAULT_ACTION_NAME})")
     parser.add_argument("--profile", default=os.environ.get("GRASPGA_PROFILE", ""),
                         help="Fast DDS XML transport profile (default: $GRASPGA_PROFILE)")
 
@@ -78,45 +81,14 @@ def _add_db(parser: argparse.ArgumentParser) -> None:
 
 
 def _add_planning(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_argument_group("object")
-    group.add_argument("object", help="duck, ellipsoid42, torus, or a mesh / point file")
-    group.add_argument("--points", type=_int_in(4, 10_000_000), default=1200, help="surface samples (default 1200)")
-    group.add_argument("--no-normals", action="store_true", help="send positions only: the server estimates normals")
-    group = parser.add_argument_group("contact model")
-    group.add_argument("--half-angle", type=_real_in(0, 90, True, True), default=10.0, help="friction cone half-angle, degrees")
-    group.add_argument("--cone-edges", type=_int_in(3, 64), default=8, help="pyramid edges per contact")
-    group.add_argument("--metric", choices=["l1", "linf"], default="l1")
-    group = parser.add_argument_group("search")
-    group.add_argument("--method", choices=["ga", "random", "explore"], default="ga")
-    group.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=1)
-    group.add_argument("--population", type=_int_in(2, 1_000_000), default=100)
-    group.add_argument("--generations", type=_int_in(1, 1_000_000), default=100)
-    group.add_argument("--crossover", type=_real_in(0, 1), default=0.9)
-    group.add_argument("--mutation", type=_real_in(0, 1), default=0.48)
-    group.add_argument("--selection", choices=["paper", "rank", "tournament"], default="paper")
-    group.add_argument("--top-k", type=_int_in(0, 100_000), default=20)
-    group.add_argument("--feedback-every", type=_int_in(1, 1_000_000), default=1)
-    group.add_argument("--time-limit", type=_real_in(0, 1e9), default=0.0, help="seconds; 0: none")
+    from . import fields
+
+    parser.add_argument("object", help="duck, ellipsoid42, torus, or a mesh / point file")
+    parser.add_argument("--no-normals", action="store_true", help="send positions only: the server estimates normals")
+    fields.add_arguments(parser, fields.service_fields())
 
 
 # -- plan ---------------------------------------------------------------------------------------
-def _goal_options(args: argparse.Namespace) -> dict[str, Any]:
-    return {"method": args.method, "seed": args.seed, "population": args.population,
-            "generations": args.generations, "crossover": args.crossover, "mutation": args.mutation,
-            "selection": args.selection, "half_angle": args.half_angle, "cone_edges": args.cone_edges,
-            "metric": "L1" if args.metric == "l1" else "Linf", "top_k": args.top_k,
-            "feedback_every": args.feedback_every, "time_limit": args.time_limit}
-
-
-def _search_row(args: argparse.Namespace) -> tuple[dict[str, Any], dict[str, Any]]:
-    search = {"method": args.method, "seed": args.seed, "population": args.population,
-              "generations": args.generations, "crossover_probability": args.crossover,
-              "mutation_probability": args.mutation, "selection": args.selection}
-    contact = {"friction_half_angle_deg": args.half_angle, "cone_edges": args.cone_edges,
-               "metric": "L1" if args.metric == "l1" else "Linf"}
-    return search, contact
-
-
 def _print_grasps(grasps: list[dict[str, Any]], out=sys.stdout) -> None:
     if not grasps:
         print("no force-closure grasp found", file=out)
@@ -130,14 +102,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
     import graspga
     from tqdm import tqdm
 
+    from . import fields
     from .recorder import Recorder
+    from .recording import GoalRecording, follow_goal, wait_accepted
 
+    options = fields.with_defaults(fields.options_from_args(args, fields.service_fields()), fields.service_fields())
+    points = options.pop("points")
     try:
-        loaded = graspga.load_object(args.object, args.points, args.seed)
+        loaded = graspga.load_object(args.object, points, options["seed"])
     except (ValueError, RuntimeError) as error:
         return _fail(str(error))
-    goal_id = args.goal_id or str(uuid.uuid4())
-    search, contact = _search_row(args)
     normals = None if args.no_normals else loaded.normals
     with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
         if not client.wait_for_server(args.server_timeout):
@@ -146,58 +120,44 @@ def cmd_plan(args: argparse.Namespace) -> int:
                          f"--domain and --action-name)", EXIT_NO_SERVER)
         try:
             goal = client.submit(loaded.positions, normals, name=loaded.name, source=loaded.source,
-                                 goal_id=goal_id, **_goal_options(args))
+                                 goal_id=args.goal_id or str(uuid.uuid4()), **options)
         except ValueError as error:
             return _fail(str(error))
-        run_id = recorder.start_run(goal_id=goal.id, origin="plan", object_name=loaded.name,
-                                    object_source=loaded.source, positions=loaded.positions,
-                                    normals=normals, search=search, contact_model=contact, top_k=args.top_k)
+        recording = GoalRecording.start(recorder, goal_id=goal.id, origin="plan", object_name=loaded.name,
+                                        object_source=loaded.source, positions=loaded.positions, normals=normals,
+                                        parameters=goal.parameters)
         try:
-            goal.wait_accepted(args.server_timeout)
+            wait_accepted(goal, args.server_timeout, recording)
         except graspga.GoalRejected as error:
-            recorder.finish_run(run_id, "rejected", str(error), None)
             return _fail(f"goal rejected: {error}", EXIT_REJECTED)
         except graspga.ServerNotFound as error:
-            recorder.finish_run(run_id, "aborted", str(error), None)
             return _fail(str(error), EXIT_NO_SERVER)
-        print(f"run {run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
-              f"{args.method} {args.population} x {args.generations})", file=sys.stderr)
-        bar = tqdm(total=args.generations + 1, unit="gen", file=sys.stderr, disable=args.quiet,
-                   dynamic_ncols=True, leave=True)
+        generations = options["generations"]
+        print(f"run {recording.run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
+              f"{options['method']} {options['population']} x {generations})", file=sys.stderr)
+        bar = tqdm(total=generations + 1, unit="gen", file=sys.stderr, disable=args.quiet, dynamic_ncols=True,
+                   leave=True)
         start = time.monotonic()
-        canceled = False
-        run = None
+
+        def progress(item: dict[str, Any]) -> None:
+            rate = item["evaluations"] / max(time.monotonic() - start, 1e-9)
+            bar.n = item["generation"] + 1
+            bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e}  unique {item['unique_force_closure']}  "
+                                f"{rate:,.0f} evals/s", refresh=False)
+            bar.refresh()
+
+        def interrupted() -> None:
+            bar.write("interrupted: canceling the goal (Ctrl-C again to stop waiting)", file=sys.stderr)
+
         try:
-            while run is None:
-                try:
-                    item = goal.next_feedback(0.1)
-                    while item is not None:
-                        recorder.add_generation(run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
-                        rate = item["evaluations"] / max(time.monotonic() - start, 1e-9)
-                        bar.n = item["generation"] + 1
-                        bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e}  unique "
-                                            f"{item['unique_force_closure']}  {rate:,.0f} evals/s", refresh=False)
-                        bar.refresh()
-                        item = goal.next_feedback(0.0)
-                    run = goal.result(0.0)
-                except KeyboardInterrupt:
-                    if canceled:
-                        raise
-                    canceled = True
-                    bar.write("interrupted: canceling the goal (Ctrl-C again to stop waiting)", file=sys.stderr)
-                    goal.cancel(5.0)
+            run = follow_goal(goal, recording=recording, on_feedback=progress, on_interrupt=interrupted)
         except graspga.ServerLost as error:
-            bar.close()
-            recorder.finish_run(run_id, "interrupted", str(error), None)
             return _fail(str(error), EXIT_NO_SERVER)
         except KeyboardInterrupt:
-            bar.close()
-            recorder.finish_run(run_id, "interrupted", "stopped waiting for the canceled goal", None)
             return _fail("stopped waiting; the run is recorded as interrupted", EXIT_CANCELED)
-        bar.close()
-        recorder.finish_run(run_id, run.status, run.message, run.record,
-                            run.estimated_normals if args.no_normals else None)
-    print(f"run {run_id} {run.status}: {run.message}")
+        finally:
+            bar.close()
+    print(f"run {recording.run_id} {run.status}: {run.message}")
     _print_grasps(run.grasps[: min(10, len(run.grasps))])
     if args.json:
         text = run.to_json() + "\n"
@@ -209,6 +169,18 @@ def cmd_plan(args: argparse.Namespace) -> int:
             except OSError as error:
                 return _fail(f"cannot write '{args.json}': {error.strerror}")
     return STATUS_EXIT.get(run.status, EXIT_ABORTED)
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from . import fields
+
+    if args.json:
+        print(fields.json_text())
+    elif args.markdown:
+        print(fields.markdown_table())
+    else:
+        print(fields.text_table())
+    return EXIT_OK
 
 
 def cmd_ping(args: argparse.Namespace) -> int:
@@ -251,11 +223,13 @@ def cmd_show(args: argparse.Namespace) -> int:
         record = recorder.run_record(recorder.find_run(args.run))
     print(f"run {record['id']} ({record['goal_id']}): {record['status']}  {record['message'] or ''}")
     print(f"object {record['object']['name']} ({record['object']['source']}), {record['object']['num_points']} points")
-    s, c = record["search"], record["contact_model"]
-    print(f"search {s['method']} seed {s['seed']}, population {s['population']} x {s['generations']} "
-          f"generations, crossover {s['crossover_probability']}, mutation {s['mutation_probability']}, "
-          f"selection {s['selection']}")
-    print(f"contact model: half-angle {c['friction_half_angle_deg']} deg, {c['cone_edges']} edges, {c['metric']}")
+    from . import fields
+
+    for group in ("search", "contact_model"):
+        fields = [e for e in fields.wire_fields() if fields.record_group(e) == group]
+        values = ", ".join(f"{e['name']} {record[group].get(e['name'])}{(' ' + e['unit']) if e['unit'] else ''}"
+                           for e in fields)
+        print(f"{group.replace('_', ' ')}: {values}")
     print(f"{record['evaluations']} evaluations, {record['unique_force_closure']} unique force-closure grasps, "
           f"{len(record['generations'])} generations recorded")
     _print_grasps(record["grasps"])
@@ -333,6 +307,12 @@ def build_parser() -> argparse.ArgumentParser:
     plan.add_argument("--quiet", "-q", action="store_true", help="no progress bar")
     plan.set_defaults(func=cmd_plan)
 
+    schema_parser = sub.add_parser("schema", help="the request fields: name, type, default, range, help")
+    form = schema_parser.add_mutually_exclusive_group()
+    form.add_argument("--json", action="store_true", help="as JSON (what GET /api/schema serves)")
+    form.add_argument("--markdown", action="store_true", help="as the table of docs/run-schema.md")
+    schema_parser.set_defaults(func=cmd_schema)
+
     ping = sub.add_parser("ping", help="exit 0 if a graspga server answers, 3 if not")
     _add_dds(ping)
     ping.add_argument("--server-timeout", type=_real_in(0, 3600), default=2.0)
@@ -378,8 +358,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--port", type=_int_in(0, 65535), default=8000)
     demo.add_argument("--web-root")
     demo.add_argument("--server-bin", help="graspga-server executable (default: this build's)")
-    demo.add_argument("--generations", type=_int_in(1, 1_000_000), default=100)
-    demo.add_argument("--population", type=_int_in(2, 1_000_000), default=100)
+    from . import fields
+
+    fields.add_arguments(demo, [fields.field("population"), fields.field("generations")])
     demo.add_argument("--no-serve", action="store_true", help="record the runs, then exit")
     demo.set_defaults(func=cmd_demo)
     return parser
@@ -388,7 +369,14 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    from . import _native
     from .recorder import RecorderError
+
+    if getattr(args, "domain", 0) is None:
+        try:
+            args.domain = _native.default_domain_id()
+        except ValueError as error:
+            return _fail(f"ROS_DOMAIN_ID: {error}", EXIT_USAGE)
 
     try:
         return args.func(args)

@@ -44,11 +44,14 @@ def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedO
                         loaded["normals_origin"])
 
 
-def epsilon(positions: np.ndarray, normals: np.ndarray, grasps: np.ndarray, *, half_angle: float = 10.0,
-            cone_edges: int = 8, metric: str = "L1", evaluator: str = "fast") -> np.ndarray:
+def epsilon(positions: np.ndarray, normals: np.ndarray, grasps: np.ndarray, *,
+            friction_half_angle_deg: float = 10.0, cone_edges: int = 8, metric: str = "L1",
+            evaluator: str = "fast", half_angle: float | None = None) -> np.ndarray:
     """Ferrari-Canny epsilon of each grasp (K, 4); 0 where not force closure. ``evaluator``:
-    "fast" (exact) or "qhull" (the reference)."""
-    return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), half_angle, cone_edges, metric,
+    "fast" (exact) or "qhull" (the reference). ``half_angle`` is the older name of
+    ``friction_half_angle_deg``."""
+    angle = friction_half_angle_deg if half_angle is None else half_angle
+    return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), angle, cone_edges, metric,
                            evaluator)
 
 
@@ -90,22 +93,13 @@ class Run:
         return json.dumps(self.record, indent=2)
 
 
-_SEARCH_KEYS = {"method": "method", "seed": "seed", "population": "population", "generations": "generations",
-                "crossover": "crossover_probability", "mutation": "mutation_probability", "selection": "selection",
-                "threads": "threads"}
-
-
 def plan_offline(positions: np.ndarray, normals: np.ndarray, *, name: str = "object", source: str = "python",
-                 half_angle: float = 10.0, cone_edges: int = 8, metric: str = "L1", top_k: int = 20,
-                 on_generation: FeedbackCallback | None = None, evaluator: str = "fast", **search: Any) -> Run:
-    """Plans in this process (no server). ``search``: method, seed, population, generations,
-    crossover, mutation, selection, threads. ``on_generation`` may return False to stop."""
-    unknown = set(search) - set(_SEARCH_KEYS)
-    if unknown:
-        raise TypeError(f"unknown search option(s): {', '.join(sorted(unknown))}")
-    options = {_SEARCH_KEYS[k]: v for k, v in search.items()}
-    text = _native.plan_offline(positions, normals, name, source, options, half_angle, cone_edges, metric,
-                                top_k, on_generation, evaluator)
+                 on_generation: FeedbackCallback | None = None, **options: Any) -> Run:
+    """Plans in this process (no server). ``options``: the request fields graspga-offline takes
+    (``graspga.schema()``, by name or alias: method, seed, population, ..., threads, evaluator);
+    the others take their defaults. ``on_generation`` may return False to stop.
+    :raises ValueError: naming a bad or unknown option."""
+    text = _native.plan_offline(positions, normals, name, source, options, on_generation)
     record = json.loads(text)
     return Run(record, "canceled" if record.get("stopped") else "succeeded", "", None,
                np.asarray(positions, dtype=float), np.asarray(normals, dtype=float))
@@ -122,6 +116,11 @@ class Goal:
     @property
     def id(self) -> str:
         return self._handle.id
+
+    @property
+    def parameters(self) -> dict[str, Any] | None:
+        """The request fields the goal carries, by name, as sent (None for an attached goal)."""
+        return self._handle.parameters
 
     def wait_accepted(self, timeout: float = 10.0) -> None:
         """:raises GoalRejected: with the server's reason. :raises ServerNotFound: no answer."""
@@ -151,7 +150,8 @@ class Goal:
 class Client:
     """A DDS client of graspga-server. ``with Client() as c:`` closes its DDS entities on exit."""
 
-    def __init__(self, domain: int | None = None, action_name: str = "graspga/plan_grasps", profile: str = ""):
+    def __init__(self, domain: int | None = None, action_name: str = _native.DEFAULT_ACTION_NAME,
+                 profile: str = ""):
         self.domain = _native.default_domain_id() if domain is None else int(domain)
         self.action_name = action_name
         self._native = _native.Client(self.domain, action_name, profile)
@@ -188,28 +188,19 @@ class Client:
 
     def plan(self, positions: np.ndarray, normals: np.ndarray | None = None, *, name: str = "object",
              source: str = "python", on_feedback: FeedbackCallback | None = None, server_timeout: float = 10.0,
-             goal_id: str | None = None, **options: Any) -> Run:
+             goal_id: str | None = None, recorder: Any = None, **options: Any) -> Run:
         """Plans on a server and waits for the result, calling ``on_feedback(dict)`` per
-        generation. Options: method, seed, population, generations, crossover, mutation,
-        selection, half_angle, cone_edges, metric, top_k, feedback_every, time_limit.
+        generation. ``options``: the request fields a goal carries (``graspga.schema()``, by name
+        or alias). With a :class:`graspga.Recorder`, the run is recorded as it goes.
         :raises ServerNotFound, GoalRejected, ServerLost:"""
+        from .recording import GoalRecording, follow_goal, wait_accepted
+
         self.require_server(server_timeout)
         goal = self.submit(positions, normals, name=name, source=source, goal_id=goal_id, **options)
-        goal.wait_accepted(server_timeout)
-        feedback: list[dict[str, Any]] = []
-
-        def drain(first_timeout: float) -> None:
-            item = goal.next_feedback(first_timeout)
-            while item is not None:
-                feedback.append(item)
-                if on_feedback is not None:
-                    on_feedback(item)
-                item = goal.next_feedback(0.0)
-
-        while True:
-            drain(0.1)
-            run = goal.result(0.0)
-            if run is not None:
-                drain(0.0)  # feedback that arrived with the result
-                run.feedback = feedback
-                return run
+        recording = None
+        if recorder is not None:
+            recording = GoalRecording.start(recorder, goal_id=goal.id, origin="client", object_name=name,
+                                            object_source=source, positions=positions, normals=normals,
+                                            parameters=goal.parameters)
+        wait_accepted(goal, server_timeout, recording)
+        return follow_goal(goal, recording=recording, on_feedback=on_feedback)

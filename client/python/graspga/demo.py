@@ -17,7 +17,9 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
     import graspga
     from tqdm import tqdm
 
+    from . import fields
     from .recorder import Recorder
+    from .recording import GoalRecording, follow_goal, wait_accepted
 
     server_bin = args.server_bin or os.environ.get("GRASPGA_SERVER_BIN") or _paths.SERVER_BIN
     if not Path(server_bin).exists():
@@ -25,33 +27,30 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         return 1
     server = subprocess.Popen([server_bin, "--domain", str(args.domain), "--action-name", args.action_name]
                               + (["--profile", args.profile] if args.profile else []))
+    options = fields.with_defaults(
+        {name: getattr(args, name) for name in ("population", "generations") if getattr(args, name) is not None},
+        [fields.field("population"), fields.field("generations")])
     try:
         duck = graspga.load_object("duck", 1200, seed=1)
         with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
             client.require_server(15.0)
             for method in ("ga", "random", "explore"):
-                search = {"method": method, "seed": 1, "population": args.population, "generations": args.generations,
-                          "crossover_probability": 0.9, "mutation_probability": 0.48, "selection": "paper"}
-                contact = {"friction_half_angle_deg": 10.0, "cone_edges": 8, "metric": "L1"}
                 goal = client.submit(duck.positions, duck.normals, name="duck", source=duck.source, method=method,
-                                     seed=1, population=args.population, generations=args.generations)
-                run_id = recorder.start_run(goal_id=goal.id, origin="demo", object_name="duck",
-                                            object_source=duck.source, positions=duck.positions,
-                                            normals=duck.normals, search=search, contact_model=contact, top_k=20)
-                goal.wait_accepted(15.0)
-                with tqdm(total=args.generations + 1, desc=f"{method:6} on duck", unit="gen", file=sys.stderr) as bar:
-                    run = None
-                    while run is None:
-                        item = goal.next_feedback(0.1)
-                        while item is not None:
-                            recorder.add_generation(run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
-                            bar.n = item["generation"] + 1
-                            bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e} unique {item['unique_force_closure']}")
-                            item = goal.next_feedback(0.0)
-                        run = goal.result(0.0)
-                recorder.finish_run(run_id, run.status, run.message, run.record)
-                print(f"run {run_id}: {method} {run.status}, {run.unique_force_closure} unique force-closure grasps, "
-                      f"best epsilon {run.best_epsilon:.6e}")
+                                     seed=1, **options)
+                recording = GoalRecording.start(recorder, goal_id=goal.id, origin="demo", object_name="duck",
+                                                object_source=duck.source, positions=duck.positions,
+                                                normals=duck.normals, parameters=goal.parameters)
+                wait_accepted(goal, 15.0, recording)
+                with tqdm(total=options["generations"] + 1, desc=f"{method:7} on duck", unit="gen",
+                          file=sys.stderr) as bar:
+
+                    def progress(item: dict, bar=bar) -> None:
+                        bar.n = item["generation"] + 1
+                        bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e} unique {item['unique_force_closure']}")
+
+                    run = follow_goal(goal, recording=recording, on_feedback=progress)
+                print(f"run {recording.run_id}: {method} {run.status}, {run.unique_force_closure} unique "
+                      f"force-closure grasps, best epsilon {run.best_epsilon:.6e}")
     finally:
         server.send_signal(signal.SIGTERM)
         server.wait(timeout=30)

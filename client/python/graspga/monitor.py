@@ -4,12 +4,14 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sqlite3
 import sys
 import time
 from typing import Any
 
 from . import _native
+from .recording import GoalRecording
 
 
 class _Tracked:
@@ -22,8 +24,7 @@ class _Tracked:
         self.best_epsilon = 0.0
         self.unique = 0
         self.status = "unknown"
-        self.run_id: int | None = None
-        self.goal: dict[str, Any] | None = None
+        self.recording: GoalRecording | None = None
 
 
 def _table(goals: dict[str, _Tracked]) -> str:
@@ -80,35 +81,28 @@ def _apply(event: dict[str, Any], goals: dict[str, _Tracked], recorder) -> None:
     tracked = goals.setdefault(goal_id, _Tracked(goal_id))
     if kind == "goal":
         tracked.name = event["name"]
-        tracked.method = event["search"]["method"]
-        tracked.generations = event["search"]["generations"]
-        tracked.goal = event
+        tracked.method = event["parameters"]["method"] or "ga"
+        tracked.generations = event["parameters"]["generations"]
         if recorder is not None:
             try:
-                tracked.run_id = recorder.start_run(
-                    goal_id=goal_id, origin="monitor", object_name=event["name"], object_source=event["source"],
-                    positions=event["positions"], normals=event["normals"], search=event["search"],
-                    contact_model=event["contact_model"], top_k=event["top_k"])
+                tracked.recording = GoalRecording.start(
+                    recorder, goal_id=goal_id, origin="monitor", object_name=event["name"],
+                    object_source=event["source"], positions=event["positions"], normals=event["normals"],
+                    parameters=event["parameters"])
             except sqlite3.IntegrityError:
-                tracked.run_id = None  # another graspga process records this goal already
+                tracked.recording = None  # another graspga process records this goal already
     elif kind == "feedback":
         f = event["feedback"]
         tracked.generation = f["generation"]
         tracked.best_epsilon = f["best_epsilon"]
         tracked.unique = f["unique_force_closure"]
-        if recorder is not None and tracked.run_id is not None:
-            recorder.add_generation(tracked.run_id, {**f, "best_grasp": f["best_grasp"]["indices"]})
+        if tracked.recording is not None:
+            tracked.recording.feedback(f)
     elif kind == "result":
         result = event["result"]
         tracked.status = result["status_name"]
-        tracked.unique = event["unique_force_closure"]
-        if event["grasps"]:
-            tracked.best_epsilon = event["grasps"][0]["epsilon"]
-        if recorder is not None and tracked.run_id is not None:
-            record = {"generations": [dict(g, best_grasp=list(g["best_grasp"])) for g in event["generations"]],
-                      "grasps": [{"indices": list(g["indices"]), "contacts": g["contacts"].tolist(),
-                                  "normals": g["normals"].tolist(), "epsilon": g["epsilon"]} for g in event["grasps"]],
-                      "evaluations": event["evaluations"], "unique_force_closure": event["unique_force_closure"],
-                      "elapsed_s": event["elapsed_s"], "object": {}}
-            recorder.finish_run(tracked.run_id, result["status_name"], result["message"], record,
-                                result["estimated_normals"])
+        tracked.unique = result["unique_force_closure"]
+        tracked.best_epsilon = max(tracked.best_epsilon, result["best_epsilon"])
+        if tracked.recording is not None:
+            record = json.loads(result["record"]) if result["record"] else None
+            tracked.recording.finish(result["status_name"], result["message"], record, result["estimated_normals"])

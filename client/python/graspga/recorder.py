@@ -18,6 +18,8 @@ from typing import Any, Iterable, Mapping
 
 import numpy as np
 
+from . import fields
+
 #: Where runs are recorded unless ``--db`` says otherwise.
 DEFAULT_DB = Path(os.environ.get("XDG_DATA_HOME", Path.home() / ".local" / "share")) / "graspga" / "runs.sqlite"
 
@@ -86,7 +88,16 @@ MIGRATIONS: list[str] = [
     );
     CREATE INDEX runs_created ON runs(created_at);
     """,
+    # 2: the mutation scheme, now on the wire. Runs recorded before came from the service or
+    # plan_offline, which had GAlib's mutator only, or were imported (the scheme was not kept).
+    """
+    ALTER TABLE runs ADD COLUMN mutation_scheme TEXT;
+    UPDATE runs SET mutation_scheme = 'galib' WHERE origin != 'import';
+    """,
 ]
+
+#: SQL column types of the request fields' types.
+_COLUMN_TYPES = {"integer": "INTEGER", "real": "REAL", "choice": "TEXT"}
 
 
 def _statements(script: str) -> list[str]:
@@ -156,6 +167,7 @@ class Recorder:
             for script in MIGRATIONS[version:]:
                 for statement in _statements(script):
                     self._db.execute(statement)
+            self._add_field_columns()
             if row is None:
                 self._db.execute("INSERT INTO schema_version VALUES (?)", (len(MIGRATIONS),))
             else:
@@ -164,6 +176,14 @@ class Recorder:
         except BaseException:
             self._db.execute("ROLLBACK")
             raise
+
+    def _add_field_columns(self) -> None:
+        """A column for every request field a goal carries (fields.wire_fields()), named after it:
+        a field added to the table is recorded without a migration of its own."""
+        columns = {row["name"] for row in self._db.execute("PRAGMA table_info(runs)")}
+        for entry in fields.wire_fields():
+            if entry["name"] not in columns:
+                self._db.execute(f'ALTER TABLE runs ADD COLUMN "{entry["name"]}" {_COLUMN_TYPES[entry["type"]]}')
 
     @property
     def schema_version(self) -> int:
@@ -180,23 +200,20 @@ class Recorder:
 
     # -- writing -------------------------------------------------------------------------
     def start_run(self, *, goal_id: str | None, origin: str, object_name: str, object_source: str,
-                  positions: np.ndarray, normals: np.ndarray | None, search: Mapping[str, Any],
-                  contact_model: Mapping[str, Any], top_k: int) -> int:
-        """Records a run that is starting; returns its id. Points are stored right away."""
+                  positions: np.ndarray, normals: np.ndarray | None, parameters: Mapping[str, Any]) -> int:
+        """Records a run that is starting; returns its id. ``parameters`` holds the request fields
+        by name (those a goal carries are stored; see :func:`graspga.fields.record_parameters`).
+        Points are stored right away."""
         positions = np.ascontiguousarray(positions, dtype="<f8").reshape(-1, 3)
+        names = [entry["name"] for entry in fields.wire_fields()]
+        columns = ["goal_id", "created_at", "origin", "recorder_pid", "recorder_host", "object_name",
+                   "object_source", "num_points", "status", *names]
+        values = [goal_id, _now(), origin, os.getpid(), os.uname().nodename, object_name, object_source,
+                  len(positions), "running", *(parameters.get(name) for name in names)]
         with self._transaction():
             cursor = self._db.execute(
-                """INSERT INTO runs (goal_id, created_at, origin, recorder_pid, recorder_host,
-                       object_name, object_source, num_points, method, seed, population,
-                       generations, crossover_probability, mutation_probability, selection,
-                       friction_half_angle_deg, cone_edges, metric, top_k, status)
-                   VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, 'running')""",
-                (goal_id, _now(), origin, os.getpid(), os.uname().nodename, object_name,
-                 object_source, len(positions), search.get("method", "ga"), search.get("seed"),
-                 search.get("population"), search.get("generations"),
-                 search.get("crossover_probability"), search.get("mutation_probability"),
-                 search.get("selection", "paper"), contact_model.get("friction_half_angle_deg"),
-                 contact_model.get("cone_edges"), contact_model.get("metric"), top_k))
+                f"INSERT INTO runs ({', '.join(f'[{column}]' for column in columns)}) "
+                f"VALUES ({', '.join('?' for _ in columns)})", values)
             run_id = int(cursor.lastrowid)
             self._db.execute(
                 "INSERT INTO points (run_id, count, positions, normals) VALUES (?, ?, ?, ?)",
@@ -326,6 +343,9 @@ class Recorder:
     def run_record(self, run_id: int) -> dict[str, Any]:
         """The run as a ``graspga.run/1`` record (plus id, status and message)."""
         run = self.get_run(run_id)
+        groups: dict[str, dict[str, Any]] = {}
+        for entry in fields.wire_fields():
+            groups.setdefault(fields.record_group(entry), {})[entry["name"]] = run[entry["name"]]
         return {
             "schema": "graspga.run/1",
             "id": run["id"], "goal_id": run["goal_id"], "status": run["status"],
@@ -333,15 +353,7 @@ class Recorder:
             "object": {"name": run["object_name"], "source": run["object_source"],
                        "num_points": run["num_points"], "centroid": run["centroid"],
                        "torque_scale": run["torque_scale"]},
-            "contact_model": {"friction_half_angle_deg": run["friction_half_angle_deg"],
-                              "cone_edges": run["cone_edges"], "metric": run["metric"]},
-            "search": {"method": run["method"], "seed": run["seed"], "population": run["population"],
-                       "generations": run["generations"],
-                       "crossover_probability": run["crossover_probability"],
-                       "mutation_probability": run["mutation_probability"], "selection": run["selection"],
-                       # Runs recorded here come from the service or plan_offline, which always use
-                       # GAlib's mutator (the scheme is an option of graspga-offline only).
-                       "mutation_scheme": "galib"},
+            **groups,
             "evaluations": run["evaluations"] or 0,
             "unique_force_closure": run["unique_force_closure"] or 0,
             "final_population_force_closure": run["final_population_force_closure"],
@@ -380,7 +392,6 @@ def import_record(recorder: Recorder, record: Mapping[str, Any], positions: Iter
                                 object_source=record["object"].get("source", ""),
                                 positions=np.asarray(positions, dtype=float),
                                 normals=None if normals is None else np.asarray(normals, dtype=float),
-                                search=record["search"], contact_model=record["contact_model"],
-                                top_k=len(record.get("grasps", [])))
+                                parameters=fields.record_parameters(record))
     recorder.finish_run(run_id, status, message, record)
     return run_id

@@ -3,13 +3,14 @@
 
 #include <pybind11/stl.h>
 
-#include <set>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
-#include "dds/action_topics.h"
+#include "protocol/action_topics.h"
 #include "graspga_client.h"
+#include "io/run_json.h"
 #include "numpy_eigen.h"
 #include "observer.h"
 
@@ -20,22 +21,11 @@ namespace {
 using namespace std::chrono_literals;
 using client::Client;
 using client::GoalHandle;
+using dds::status_name;
 
 std::chrono::milliseconds millis(double seconds) {
   if (!(seconds >= 0.0)) throw std::invalid_argument("timeout must be >= 0 seconds");
   return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
-}
-
-const char* status_name(std::int8_t status) {
-  switch (status) {
-    case dds::kStatusAccepted: return "accepted";
-    case dds::kStatusExecuting: return "executing";
-    case dds::kStatusCanceling: return "canceling";
-    case dds::kStatusSucceeded: return "succeeded";
-    case dds::kStatusCanceled: return "canceled";
-    case dds::kStatusAborted: return "aborted";
-  }
-  return "unknown";
 }
 
 py::dict grasp_dict(const ::graspga::msg::dds_::Grasp_& grasp) {
@@ -70,12 +60,15 @@ py::dict cancel_dict(const client::CancelOutcome& outcome) {
 }
 
 /// The result as a dict; `record` is the graspga.run/1 JSON text when the goal is known.
-py::dict result_dict(const client::ResultMessage& result, const client::Goal* goal) {
+py::dict result_dict(const client::ResultMessage& result, const dds::GoalSummary* goal) {
   py::dict out;
   out["goal_id"] = dds::to_string(result.goal_id().uuid());
   out["status"] = static_cast<int>(result.status());
   out["status_name"] = status_name(result.status());
   out["message"] = result.result().message();
+  out["unique_force_closure"] = result.result().unique_force_closure();
+  out["best_epsilon"] =
+      result.result().grasps().empty() ? 0.0 : result.result().grasps().front().epsilon();
   out["record"] = goal == nullptr ? py::none()
                                   : py::object(py::str(run_to_json(dds::run_record_from_result(
                                                            *goal, result.result(),
@@ -90,7 +83,7 @@ py::dict result_dict(const client::ResultMessage& result, const client::Goal* go
 struct PyGoal {
   std::weak_ptr<Client> client;
   std::shared_ptr<GoalHandle> handle;
-  std::optional<client::Goal> goal;  ///< What was sent (absent for attached goals).
+  std::optional<dds::GoalSummary> goal;  ///< What was sent (absent for attached goals).
 
   std::shared_ptr<Client> lock() const {
     auto alive = client.lock();
@@ -109,37 +102,33 @@ struct PyClient {
 
 client::Goal make_wire_goal(const py::object& positions, const py::object& normals,
                             const std::string& name, const std::string& source, const py::dict& o) {
-  auto get = [&](const char* key, auto fallback) {
-    return o.contains(key) ? o[key].cast<decltype(fallback)>() : fallback;
-  };
-  ContactModel model;
-  model.friction_half_angle_deg = get("half_angle", 10.0);
-  model.cone_edges = get("cone_edges", 8);
-  model.metric = parse_quality_metric(get("metric", std::string("L1")));
-  SearchParameters search;
-  search.method = parse_search_method(get("method", std::string("ga")));
-  search.seed = get("seed", std::uint64_t{1});
-  search.population = get("population", 100);
-  search.generations = get("generations", 100);
-  search.crossover_probability = get("crossover", 0.9);
-  search.mutation_probability = get("mutation", 0.48);
-  search.selection = parse_selection_scheme(get("selection", std::string("paper")));
-  for (auto item : o) {
-    static const std::set<std::string> known{"half_angle", "cone_edges", "metric", "method", "seed",
-                                             "population", "generations", "crossover", "mutation",
-                                             "selection", "top_k", "feedback_every", "time_limit"};
-    const std::string key = py::str(item.first);
-    if (known.count(key) == 0) throw std::invalid_argument("unknown goal option '" + key + "'");
-  }
-  return dds::make_goal(name, source, to_matrix(positions, "positions"), to_matrix(normals, "normals"),
-                        model, search, static_cast<std::size_t>(get("top_k", 20)), get("feedback_every", 1),
-                        get("time_limit", 0.0));
+  return dds::make_goal(name, source, to_matrix(positions, "positions"),
+                        to_matrix(normals, "normals"), parameters_from_options(o, kUseService, "goal"));
 }
+
+/// The goal's wire fields by name, as sent (unchecked).
+py::dict goal_parameters(const client::Goal& goal) {
+  py::dict out;
+  for (const auto& [field, value] : dds::goal_field_values(goal)) {
+    out[field->name.c_str()] = field_to_python(value);
+  }
+  return out;
+}
+
+/// The observer, and what it needs to give a result its record: the summaries of the goals it
+/// saw submitted, until their results come.
+struct PyObserver {
+  std::unique_ptr<client::Observer> observer;
+  std::map<dds::Uuid, dds::GoalSummary> goals;
+};
 
 }  // namespace
 
 void bind_client(py::module_& m) {
   m.def("default_domain_id", &dds::default_domain_id, "ROS_DOMAIN_ID if set, else 0.");
+  m.def("parse_domain_id", &dds::parse_domain_id, py::arg("text"),
+        "A domain id (0..232) from text; ValueError naming the value otherwise.");
+  m.attr("DEFAULT_ACTION_NAME") = dds::kDefaultActionName;
 
   py::class_<PyGoal>(m, "GoalHandle", "A goal submitted to (or attached on) a graspga server.")
       .def_property_readonly("id", [](const PyGoal& g) { return dds::to_string(g.handle->id()); })
@@ -156,6 +145,19 @@ void bind_client(py::module_& m) {
                    : a == client::Acceptance::kRejected ? "rejected" : "pending";
           },
           py::arg("timeout"), "'accepted', 'rejected' or 'pending' (no answer within the timeout).")
+      .def_property_readonly(
+          "parameters",
+          [](const PyGoal& g) -> py::object {
+            if (!g.goal) return py::none();
+            py::dict out;
+            for (const RequestField& field : request_fields()) {
+              if (!field.wire.empty()) {
+                out[field.name.c_str()] = field_to_python(field.get(g.goal->parameters));
+              }
+            }
+            return out;
+          },
+          "The request fields the goal carries, by name, as sent (None for an attached goal).")
       .def_property_readonly("rejection_reason", [](const PyGoal& g) { return g.handle->rejection_reason(); })
       .def_property_readonly("status", [](const PyGoal& g) { return static_cast<int>(g.handle->status()); })
       .def(
@@ -215,10 +217,10 @@ void bind_client(py::module_& m) {
              const std::string& name, const std::string& source, const py::object& goal_id,
              const py::kwargs& options) {
             Client& client = c.get();
-            PyGoal goal{c.client, nullptr, make_wire_goal(positions, normals, name, source, options)};
+            client::Goal wire = make_wire_goal(positions, normals, name, source, options);
+            PyGoal goal{c.client, nullptr, dds::summarize_goal(wire)};
             std::optional<dds::Uuid> id;
             if (!goal_id.is_none()) id = dds::parse_uuid(py::str(goal_id));
-            client::Goal wire = *goal.goal;
             {
               py::gil_scoped_release release;
               goal.handle = client.submit(std::move(wire), id);
@@ -227,9 +229,8 @@ void bind_client(py::module_& m) {
           },
           py::arg("positions"), py::arg("normals") = py::none(), py::arg("name") = "object",
           py::arg("source") = "python", py::arg("goal_id") = py::none(),
-          R"(Publishes a goal. Options: method, seed, population, generations, crossover, mutation,
-selection, half_angle, cone_edges, metric, top_k, feedback_every, time_limit. normals=None asks
-the server to estimate them.)")
+          R"(Publishes a goal. Options: the request fields that travel (graspga.schema(), by name or
+alias). normals=None asks the server to estimate them.)")
       .def(
           "attach",
           [](const PyClient& c, const std::string& goal_id) {
@@ -257,20 +258,22 @@ the server to estimate them.)")
           },
           "Deletes the DDS entities now (goal handles of this client then raise).");
 
-  py::class_<client::Observer>(m, "Observer", "Reads every goal event, status, feedback and result.")
+  py::class_<PyObserver>(m, "Observer", "Reads every goal event, status, feedback and result.")
       .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
              py::gil_scoped_release release;
-             return std::make_unique<client::Observer>(domain, action_name, profile);
+             return PyObserver{std::make_unique<client::Observer>(domain, action_name, profile), {}};
            }),
-           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName, py::arg("profile") = "")
-      .def_property_readonly("server_available", &client::Observer::server_available)
+           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
+           py::arg("profile") = "")
+      .def_property_readonly("server_available",
+                             [](const PyObserver& o) { return o.observer->server_available(); })
       .def(
           "next",
-          [](client::Observer& observer, double timeout) -> py::object {
+          [](PyObserver& self, double timeout) -> py::object {
             std::optional<client::ObservedEvent> event;
             {
               py::gil_scoped_release release;
-              event = observer.next(millis(timeout));
+              event = self.observer->next(millis(timeout));
             }
             if (!event) return py::none();
             py::dict out;
@@ -287,21 +290,12 @@ the server to estimate them.)")
                     out["normals"] = goal.target().normals().empty()
                                          ? py::object(py::none())
                                          : py::object(to_array(goal.target().normals()));
-                    py::dict search;
-                    search["method"] = goal.search().method();
-                    search["seed"] = goal.search().seed();
-                    search["population"] = goal.search().population();
-                    search["generations"] = goal.search().generations();
-                    search["crossover_probability"] = goal.search().crossover_probability();
-                    search["mutation_probability"] = goal.search().mutation_probability();
-                    search["selection"] = goal.search().selection();
-                    out["search"] = search;
-                    py::dict contact;
-                    contact["friction_half_angle_deg"] = goal.contact_model().friction_half_angle_deg();
-                    contact["cone_edges"] = goal.contact_model().cone_edges();
-                    contact["metric"] = goal.contact_model().metric();
-                    out["contact_model"] = contact;
-                    out["top_k"] = goal.search().top_k();
+                    out["parameters"] = goal_parameters(goal);
+                    try {
+                      self.goals[message.goal_id().uuid()] = dds::summarize_goal(goal);
+                    } catch (const FieldError&) {
+                      // the server rejects it: no result will need its record
+                    }
                   } else if constexpr (std::is_same_v<T, client::ObservedEvent::Event>) {
                     out["kind"] = "goal_event";
                     out["goal_id"] = dds::to_string(message.goal_id().uuid());
@@ -321,32 +315,18 @@ the server to estimate them.)")
                     out["feedback"] = feedback_dict(message.feedback());
                   } else {
                     out["kind"] = "result";
-                    out["result"] = result_dict(message, nullptr);
-                    const auto& r = message.result();
-                    py::list generations;
-                    for (const auto& s : r.generations()) {
-                      py::dict g;
-                      g["generation"] = s.generation();
-                      g["evaluations"] = s.evaluations();
-                      g["best_epsilon"] = s.best_epsilon();
-                      g["mean_fitness"] = s.mean_fitness();
-                      g["unique_force_closure"] = s.unique_force_closure();
-                      g["best_grasp"] = py::make_tuple(s.best_grasp()[0], s.best_grasp()[1], s.best_grasp()[2], s.best_grasp()[3]);
-                      generations.append(g);
-                    }
-                    py::list grasps;
-                    for (const auto& g : r.grasps()) grasps.append(grasp_dict(g));
-                    out["generations"] = generations;
-                    out["grasps"] = grasps;
-                    out["evaluations"] = r.evaluations();
-                    out["unique_force_closure"] = r.unique_force_closure();
-                    out["elapsed_s"] = r.elapsed_s();
+                    const auto summary = self.goals.find(message.goal_id().uuid());
+                    out["result"] = result_dict(
+                        message, summary == self.goals.end() ? nullptr : &summary->second);
+                    if (summary != self.goals.end()) self.goals.erase(summary);
                   }
                 },
                 event->message);
             return out;
           },
-          py::arg("timeout"), "The next event dict (kind: goal_event, status, feedback, result) or None.");
+          py::arg("timeout"),
+          "The next event dict (kind: goal, goal_event, status, feedback, result) or None. A "
+          "result's record is there when the goal was seen submitted.");
 }
 
 }  // namespace graspga::python

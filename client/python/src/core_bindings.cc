@@ -8,6 +8,7 @@
 #include "bindings.h"
 #include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
+#include "core/plan_parameters.h"
 #include "core/search.h"
 #include "io/run_json.h"
 #include "numpy_eigen.h"
@@ -16,13 +17,13 @@ namespace graspga::python {
 
 namespace {
 
+/// The contact model checked as a request's (the table's ranges).
 ContactModel contact_model(double half_angle, int cone_edges, const std::string& metric) {
-  ContactModel model;
-  model.friction_half_angle_deg = half_angle;
-  model.cone_edges = cone_edges;
-  model.metric = parse_quality_metric(metric);
-  validate_contact_model(model);
-  return model;
+  PlanParameters parameters;
+  set_field(parameters, *find_request_field("friction_half_angle_deg"), half_angle);
+  set_field(parameters, *find_request_field("cone_edges"), std::int64_t{cone_edges});
+  set_field(parameters, *find_request_field("metric"), metric);
+  return parameters.contact_model;
 }
 
 }  // namespace
@@ -53,7 +54,7 @@ void bind_core(py::module_& m) {
         }
         return out;
       },
-      py::arg("positions"), py::arg("normals"), py::arg("grasps"), py::arg("half_angle") = 10.0,
+      py::arg("positions"), py::arg("normals"), py::arg("grasps"), py::arg("friction_half_angle_deg") = 10.0,
       py::arg("cone_edges") = 8, py::arg("metric") = "L1", py::arg("evaluator") = "fast",
       R"(Ferrari-Canny epsilon of each grasp (K, 4) of indices into the points; 0 where a grasp is
 not force closure (docs/contact-model.md). Raises ValueError for bad inputs, IndexError for an
@@ -62,74 +63,47 @@ index outside the points.)");
   m.def(
       "plan_offline",
       [](const py::object& positions, const py::object& normals, const std::string& name,
-         const std::string& source, const py::dict& search_options, double half_angle,
-         int cone_edges, const std::string& metric, int top_k, const py::object& on_generation,
-         const std::string& kind) {
+         const std::string& source, const py::dict& options, const py::object& on_generation) {
         PointSet set{to_matrix(positions, "positions"), to_matrix(normals, "normals")};
         set.normals = normalized_normals(set.normals, "normals");
-        SearchParameters search;
-        for (auto item : search_options) {
-          const std::string key = py::str(item.first);
-          const py::handle value = item.second;
-          if (key == "method")
-            search.method = parse_search_method(py::str(value));
-          else if (key == "seed")
-            search.seed = value.cast<std::uint64_t>();
-          else if (key == "population")
-            search.population = value.cast<int>();
-          else if (key == "generations")
-            search.generations = value.cast<int>();
-          else if (key == "crossover_probability")
-            search.crossover_probability = value.cast<double>();
-          else if (key == "mutation_probability")
-            search.mutation_probability = value.cast<double>();
-          else if (key == "selection")
-            search.selection = parse_selection_scheme(py::str(value));
-          else if (key == "threads")
-            search.threads = value.cast<int>();
-          else
-            throw std::invalid_argument("unknown search option '" + key + "'");
-        }
-        validate_search_parameters(search);
-        const ContactModel model = contact_model(half_angle, cone_edges, metric);
-        const GraspProblem problem(std::move(set), model);
-        const auto evaluator = make_evaluator(problem, parse_evaluator_kind(kind));
-        Random rng(search.seed);
+        const PlanParameters parameters = parameters_from_options(options, kUseOffline, "plan");
+        const GraspProblem problem(std::move(set), parameters.contact_model);
+        const auto evaluator = make_evaluator(problem, parameters.evaluator);
+        Random rng(parameters.search.seed);
         const auto start = std::chrono::steady_clock::now();
         SearchResult result;
         {
           py::gil_scoped_release release;
-          result =
-              run_search(*evaluator, problem.points(), search, rng, [&](const GenerationReport& g) {
-                if (on_generation.is_none()) return true;
-                py::gil_scoped_acquire acquire;
-                py::dict report;
-                report["generation"] = g.generation;
-                report["evaluations"] = g.evaluations;
-                report["best_epsilon"] = g.best_epsilon;
-                report["mean_fitness"] = g.mean_fitness;
-                report["unique_force_closure"] = g.unique_force_closure;
-                report["best_grasp"] = py::make_tuple(g.best_grasp[0], g.best_grasp[1],
-                                                      g.best_grasp[2], g.best_grasp[3]);
-                const py::object go_on = on_generation(report);
-                return go_on.is_none() || go_on.cast<bool>();
-              });
+          result = run_search(*evaluator, problem.points(), parameters.search, rng,
+                              [&](const GenerationReport& g) {
+                                if (on_generation.is_none()) return true;
+                                py::gil_scoped_acquire acquire;
+                                py::dict report;
+                                report["generation"] = g.generation;
+                                report["evaluations"] = g.evaluations;
+                                report["best_epsilon"] = g.best_epsilon;
+                                report["mean_fitness"] = g.mean_fitness;
+                                report["unique_force_closure"] = g.unique_force_closure;
+                                report["best_grasp"] = py::make_tuple(
+                                    g.best_grasp[0], g.best_grasp[1], g.best_grasp[2],
+                                    g.best_grasp[3]);
+                                const py::object go_on = on_generation(report);
+                                return go_on.is_none() || go_on.cast<bool>();
+                              });
         }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return run_to_json(make_run_record(name, source, problem.points(), problem.frame(), model,
-                                           search, result, elapsed,
-                                           static_cast<std::size_t>(top_k)))
+        return run_to_json(make_run_record(name, source, problem.points(), problem.frame(),
+                                           parameters, result, elapsed))
             .dump();
       },
       py::arg("positions"), py::arg("normals"), py::arg("name") = "object",
-      py::arg("source") = "python", py::arg("search") = py::dict(), py::arg("half_angle") = 10.0,
-      py::arg("cone_edges") = 8, py::arg("metric") = "L1", py::arg("top_k") = 20,
-      py::arg("on_generation") = py::none(), py::arg("evaluator") = "fast",
+      py::arg("source") = "python", py::arg("options") = py::dict(),
+      py::arg("on_generation") = py::none(),
       R"(Runs the search in this process (no server) and returns the graspga.run/1 record as JSON
-text. `search` holds method, seed, population, generations, crossover_probability,
-mutation_probability, selection. `on_generation(report)` is called after every generation;
-returning False stops the search. The GIL is released while the search runs.)");
+text. `options` holds request fields by name or alias (graspga.schema(), those with offline
+use). `on_generation(report)` is called after every generation; returning False stops the
+search. The GIL is released while the search runs.)");
 }
 
 }  // namespace graspga::python

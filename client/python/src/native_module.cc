@@ -9,6 +9,7 @@ PYBIND11_MODULE(_native, m) {
   m.doc() = "graspga's C++ core, point-set sources and DDS client (use the graspga package).";
   namespace py = pybind11;
   py::register_exception<graspga::client::ServerLost>(m, "ServerLost", PyExc_ConnectionError);
+  graspga::python::bind_schema(m);
   graspga::python::bind_objects(m);
   graspga::python::bind_core(m);
   graspga::python::bind_client(m);

@@ -20,7 +20,8 @@ import signal
 import sys
 import time
 
-from graspga.recorder import Recorder  # graspga from PYTHONPATH, as the server passes it
+from graspga import fields  # graspga from PYTHONPATH, as the server passes it
+from graspga.recorder import Recorder
 from offline_runs import offline_run  # beside this script
 
 
@@ -31,14 +32,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     plan.add_argument("object")
     plan.add_argument("--db", required=True)
     plan.add_argument("--goal-id", required=True)
-    plan.add_argument("--points", type=int, default=1200)
-    plan.add_argument("--method", default="ga")
-    plan.add_argument("--population", type=int, default=100)
-    plan.add_argument("--generations", type=int, default=100)
-    plan.add_argument("--seed", type=int, default=1)
-    plan.add_argument("--half-angle", type=float, default=10.0)
-    plan.add_argument("--cone-edges", type=int, default=8)
-    plan.add_argument("--metric", default="l1")
+    fields.add_arguments(plan, fields.service_fields())  # the real CLI's request fields
     plan.add_argument("--domain", type=int, default=0)
     plan.add_argument("--action-name", default="graspga/plan_grasps")
     plan.add_argument("--quiet", action="store_true")
@@ -61,17 +55,15 @@ def plan(args: argparse.Namespace) -> int:
         print("fake_plan: no grasp-planning server answered", file=sys.stderr)
         return int(os.environ["FAKE_PLAN_EXIT"])
     delay = float(os.environ.get("FAKE_PLAN_DELAY", "0.05"))
+    given = fields.with_defaults(fields.options_from_args(args, fields.service_fields()),
+                                 fields.service_fields())
     record, positions, normals = offline_run(
-        args.object, points=args.points, method=args.method, population=args.population,
-        generations=args.generations, seed=args.seed, half_angle=args.half_angle,
-        cone_edges=args.cone_edges, metric=args.metric)
+        args.object, **{name: value for name, value in given.items() if fields.field(name)["offline"]})
     with Recorder(args.db) as recorder:
         run_id = recorder.start_run(goal_id=args.goal_id, origin="plan",
                                     object_name=record["object"]["name"],
                                     object_source=record["object"]["source"], positions=positions,
-                                    normals=normals, search=record["search"],
-                                    contact_model=record["contact_model"],
-                                    top_k=len(record["grasps"]))
+                                    normals=normals, parameters=fields.record_parameters(record))
         done = []
         for generation in record["generations"]:
             if canceled:

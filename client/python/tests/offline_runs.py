@@ -35,13 +35,18 @@ def read_ply(path: str | os.PathLike[str]) -> tuple[list[list[float]], list[list
     return [list(r[:3]) for r in rows], [list(r[3:]) for r in rows]
 
 
-def offline_args(object_name: str = "duck", *, points: int = 300, method: str = "ga",
-                 population: int = 20, generations: int = 5, seed: int = 1,
-                 half_angle: float = 10.0, cone_edges: int = 8, metric: str = "l1") -> list[str]:
-    return ["--object", object_name, "--points", str(points), "--method", method,
-            "--population", str(population), "--generations", str(generations),
-            "--seed", str(seed), "--half-angle", repr(float(half_angle)),
-            "--cone-edges", str(cone_edges), "--metric", metric]
+#: Small runs unless a test asks for more.
+TEST_DEFAULTS = {"points": 300, "population": 20, "generations": 5}
+
+
+def offline_args(object_name: str = "duck", **options) -> list[str]:
+    """graspga-offline's command line: request fields by name or alias (graspga.schema)."""
+    from graspga import fields
+
+    args = ["--object", object_name]
+    for name, value in {**TEST_DEFAULTS, **options}.items():
+        args += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
+    return args
 
 
 def offline_run(object_name: str = "duck", **options) -> tuple[dict, list, list]:

@@ -29,10 +29,16 @@ def test_bad_inputs_raise_clear_errors():
     torus = graspga.load_object("torus", 100)
     with pytest.raises(IndexError, match="grasp index 100 is outside the 100 points"):
         graspga.epsilon(torus.positions, torus.normals, [[0, 1, 2, 100]])
-    with pytest.raises(ValueError, match="population 1 is below 2"):
+    with pytest.raises(ValueError, match=r"^population: 1 is outside \[2, 1000000\]$"):
         graspga.plan_offline(torus.positions, torus.normals, population=1)
-    with pytest.raises(TypeError, match="unknown search option"):
+    with pytest.raises(ValueError, match="^friction_half_angle_deg: 90 deg is outside"):
+        graspga.plan_offline(torus.positions, torus.normals, half_angle=90)
+    with pytest.raises(ValueError, match="^population: expected a number, got True"):
+        graspga.plan_offline(torus.positions, torus.normals, population=True)
+    with pytest.raises(TypeError, match="unknown plan option 'colour' \\(expected method, seed"):
         graspga.plan_offline(torus.positions, torus.normals, colour="red")
+    with pytest.raises(TypeError, match="unknown plan option 'points'"):  # the points are given
+        graspga.plan_offline(torus.positions, torus.normals, points=10)
 
 
 def test_offline_callback_can_stop_the_search():
@@ -108,7 +114,7 @@ def test_server_that_never_answers_raises_server_not_found(domain):
 
 def test_recorder_schema_is_versioned(tmp_path):
     with graspga.Recorder(tmp_path / "r.sqlite") as recorder:
-        assert recorder.schema_version == 1
+        assert recorder.schema_version == 2
     (tmp_path / "junk.sqlite").write_text("not a database")
     with pytest.raises(graspga.RecorderError, match="is not a graspga run database"):
         graspga.Recorder(tmp_path / "junk.sqlite")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import signal
 import sqlite3
 import subprocess
@@ -45,7 +46,8 @@ def test_plan_records_the_run_and_export_matches_the_json(server, db, tmp_path):
     assert "unique force-closure grasps" in run_cli("show", "1", "--db", str(db)).stdout
     assert run_cli("delete", "1", "--db", str(db)).returncode == 0
     missing = run_cli("show", "1", "--db", str(db))
-    assert missing.returncode == 1 and "no run '1'" in missing.stderr or "no run 1" in missing.stderr
+    assert missing.returncode == 1, missing.stderr
+    assert "no run 1 in" in missing.stderr
 
 
 def test_plan_matches_an_offline_run_with_the_same_seed(server, db):
@@ -72,7 +74,7 @@ def test_plan_runs_the_explore_method_as_offline(server, db):
     ga = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
     assert offline.unique_force_closure > ga.unique_force_closure
     bad = run_cli("plan", "torus", "--method", "anneal", "--domain", str(server.domain), "--db", str(db))
-    assert bad.returncode == 2 and "invalid choice: 'anneal'" in bad.stderr
+    assert bad.returncode == 2 and "unknown value 'anneal' (expected ga, random or explore)" in bad.stderr
 
 
 def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
@@ -121,10 +123,13 @@ def test_two_concurrent_plans_record_into_one_database(server, db):
 @pytest.mark.parametrize("args, code, message", [
     (["plan", "teapot"], 1, "unknown object 'teapot'"),
     (["plan", "/nonexistent/part.stl"], 1, "/nonexistent/part.stl"),
-    (["plan", "duck", "--population", "1"], 2, "--population: 1 is outside [2, 1000000]"),
-    (["plan", "duck", "--half-angle", "90"], 2, "--half-angle: 90 is outside (0, 90)"),
-    (["plan", "duck", "--metric", "l2"], 2, "invalid choice: 'l2'"),
-    (["plan", "duck", "--domain", "999"], 2, "--domain: 999 is outside [0, 232]"),
+    (["plan", "duck", "--population", "1"], 2, "argument --population: 1 is outside [2, 1000000]"),
+    (["plan", "duck", "--half-angle", "90"], 2, "--half-angle: 90 deg is outside (0, 90)"),
+    (["plan", "duck", "--friction-half-angle-deg", "0"], 2, "0 deg is outside (0, 90)"),
+    (["plan", "duck", "--metric", "l2"], 2, "--metric: unknown value 'l2' (expected L1 or Linf)"),
+    (["plan", "duck", "--mutation-scheme", "swap"], 2, "unknown value 'swap' (expected galib or gene)"),
+    (["plan", "duck", "--threads", "2"], 2, "unrecognized arguments: --threads"),  # offline only
+    (["plan", "duck", "--domain", "999"], 2, "--domain: domain id '999' is not an integer in [0, 232]"),
     (["show", "42"], 1, "no run 42"),
 ])
 def test_bad_inputs_give_their_message_and_exit_code(db, args, code, message):
@@ -216,3 +221,34 @@ def test_a_planned_run_is_served_with_the_grasps_export_gives(server, db, tmp_pa
     assert served["grasps"] == exported["grasps"]
     assert served["generations"] == exported["generations"]
     assert points["count"] == 300 and len(points["positions"]) == 900
+
+
+def test_plan_records_the_mutation_scheme_it_sent(server, db):
+    run = run_cli("plan", "torus", *SMALL, "--mutation-scheme", "gene", "--domain", str(server.domain), "--db",
+                  str(db), "--json", "-", "-q")
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout[run.stdout.index("{"):])
+    assert record["search"]["mutation_scheme"] == "gene"
+    exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
+    assert exported["search"]["mutation_scheme"] == "gene"
+    torus = graspga.load_object("torus", 300, seed=3)
+    offline = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20,
+                                   generations=6, mutation_scheme="gene")
+    assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
+    galib = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
+    assert [g["indices"] for g in galib.grasps] != [g["indices"] for g in offline.grasps]
+
+
+def test_schema_command_lists_every_field(db):
+    text = run_cli("schema").stdout
+    as_json = json.loads(run_cli("schema", "--json").stdout)
+    assert [f["name"] for f in as_json] == [f["name"] for f in graspga.schema()]
+    for field in as_json:
+        assert field["name"] in text
+    assert "mutation_scheme" in text and "[2, 1000000]" in text
+
+
+def test_bad_ros_domain_id_is_refused(db):
+    result = run_cli("ping", env={**os.environ, "ROS_DOMAIN_ID": "banana"})
+    assert result.returncode == 2
+    assert "ROS_DOMAIN_ID" in result.stderr and "banana" in result.stderr

@@ -14,6 +14,7 @@ from urllib.parse import urlsplit
 
 import pytest
 
+from graspga import fields
 from graspga.recorder import Recorder, import_record
 from graspga.server.http import make_server
 from offline_runs import offline_run
@@ -257,8 +258,7 @@ def test_events_stream_a_run_being_written_and_end_with_it(serve, db, offline):
     with Recorder(db[0]) as recorder:
         run_id = recorder.start_run(goal_id="live", origin="plan", object_name="duck",
                                     object_source="builtin:duck", positions=positions,
-                                    normals=normals, search=record["search"],
-                                    contact_model=record["contact_model"], top_k=20)
+                                    normals=normals, parameters=fields.record_parameters(record))
     writing = threading.Event()
 
     def write():
@@ -306,15 +306,19 @@ def test_events_resume_after_last_event_id(serve, db):
 
 # -- starting and canceling runs -----------------------------------------------------------------
 GOOD = {"object": "duck", "method": "ga", "points": 300, "population": 20, "generations": 5,
-        "seed": 1, "half_angle": 10.0, "cone_edges": 8, "metric": "l1"}
+        "seed": 1, "friction_half_angle_deg": 10.0, "cone_edges": 8, "metric": "L1"}
 
 
 @pytest.mark.parametrize("change, field", [
     ({"object": "cube"}, "object"), ({"object": None}, "object"), ({"method": "annealing"}, "method"),
     ({"points": "many"}, "points"), ({"points": 3}, "points"), ({"points": True}, "points"),
     ({"population": 1}, "population"), ({"generations": 0}, "generations"),
-    ({"generations": 2.5}, "generations"), ({"seed": -1}, "seed"), ({"half_angle": 90}, "half_angle"),
-    ({"half_angle": 0}, "half_angle"), ({"half_angle": "10"}, "half_angle"),
+    ({"generations": 2.5}, "generations"), ({"seed": -1}, "seed"),
+    ({"friction_half_angle_deg": 90}, "friction_half_angle_deg"),
+    ({"friction_half_angle_deg": 0}, "friction_half_angle_deg"),
+    ({"friction_half_angle_deg": "10"}, "friction_half_angle_deg"),
+    ({"half_angle": 10.0}, "friction_half_angle_deg"),  # the alias, given twice
+    ({"mutation_scheme": "swap"}, "mutation_scheme"), ({"time_limit_s": -1}, "time_limit_s"),
     ({"cone_edges": 2}, "cone_edges"), ({"cone_edges": 65}, "cone_edges"),
     ({"metric": "l2"}, "metric"), ({"colour": "red"}, "colour")])
 def test_start_validates_every_field(serve, change, field, tmp_path):
@@ -337,6 +341,28 @@ def test_start_refuses_bad_requests(serve, body, headers, status, tmp_path):
     assert argv_log(tmp_path) == []
 
 
+def test_schema_lists_every_field_a_run_takes(serve):
+    answer = serve().get("/api/schema")
+    assert answer["objects"] == ["duck", "ellipsoid42", "torus"]
+    names = [entry["name"] for entry in answer["fields"]]
+    assert names == [entry["name"] for entry in fields.schema() if entry["service"]]
+    population = answer["fields"][names.index("population")]
+    assert (population["default"], population["min"], population["max"]) == (100, 2, 1_000_000)
+    assert "mutation_scheme" in names and "threads" not in names  # threads: offline only
+
+
+def test_start_takes_aliases_and_canonical_choices(serve, tmp_path):
+    status, _ = serve().json("POST", "/api/runs", {"object": "DUCK", "half_angle": 12.5, "metric": "linf",
+                                                  "mutation_scheme": "gene", "points": 300,
+                                                  "generations": 2, "population": 10})
+    assert status == 202
+    argv = wait_for(lambda: argv_log(tmp_path), "the plan command")[0]
+    assert argv[1] == "duck"
+    assert argv[argv.index("--friction-half-angle-deg") + 1] == "12.5"
+    assert argv[argv.index("--metric") + 1] == "Linf"
+    assert argv[argv.index("--mutation-scheme") + 1] == "gene"
+
+
 def test_start_runs_the_plan_command_and_the_run_completes(serve, db, offline, tmp_path):
     api = serve(domain=7, action_name="test/plan")
     status, answer = api.json("POST", "/api/runs", {"object": "duck", "method": "random",
@@ -351,9 +377,8 @@ def test_start_runs_the_plan_command_and_the_run_completes(serve, db, offline, t
     assert record["grasps"] == offline["random"][0]["grasps"]  # same parameters, same seed
     assert argv_log(tmp_path) == [[
         "plan", "duck", "--db", str(db[0].resolve()), "--goal-id", goal_id, "--method", "random",
-        "--points", "300", "--population", "20", "--generations", "5", "--seed", "1",
-        "--half-angle", "10.0", "--cone-edges", "8", "--metric", "l1", "--domain", "7",
-        "--action-name", "test/plan", "--quiet"]]
+        "--points", "300", "--population", "20", "--generations", "5", "--domain", "7",
+        "--action-name", "test/plan", "--quiet"]]  # the other fields: the table's defaults
     goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
                     "the planner to exit")
     assert (goal["returncode"], goal["run_id"]) == (0, row["id"])
@@ -380,8 +405,7 @@ def test_cancel_of_a_run_not_started_here_is_409(serve, db, offline):
     with Recorder(db[0]) as recorder:  # running, recorded by this (live) process
         run_id = recorder.start_run(goal_id="elsewhere", origin="plan", object_name="duck",
                                     object_source="", positions=positions, normals=normals,
-                                    search=record["search"], contact_model=record["contact_model"],
-                                    top_k=20)
+                                    parameters=fields.record_parameters(record))
     api = serve()
     status, answer = api.json("POST", f"/api/runs/{run_id}/cancel")
     assert status == 409 and "not started by this server" in answer["error"]

@@ -13,9 +13,10 @@ API (JSON; errors are {"error": message} with a 4xx status)::
     GET  /api/runs/<id>/events        text/event-stream: `generation` and `status` events, ends
                                       once the run is no longer running
     GET  /api/server                  {"available", "domain", "action_name", "message"}
+    GET  /api/schema                  {"objects", "fields"}: what POST /api/runs takes (graspga.schema)
     GET  /api/goals/<goal_id>         a run started here: {"goal_id", "running", "returncode",
                                       "stderr", "run_id"} (run_id null until it is recorded)
-    POST /api/runs                    {object, method, points, ...} -> 202 {"goal_id"}
+    POST /api/runs                    {object, <request field>: value, ...} -> 202 {"goal_id"}
     POST /api/runs/<id>/cancel        SIGINT to the run's `graspga plan` -> 202, or 409
 """
 
@@ -40,6 +41,7 @@ from pathlib import Path
 from typing import Any, Callable, Mapping
 from urllib.parse import unquote, urlsplit
 
+from .. import _native, fields
 from ..recorder import Recorder, RecorderError
 
 
@@ -65,8 +67,8 @@ PACKAGE_PARENT = _package_parent()
 #: The viewer served unless make_server is told otherwise; GRASPGA_WEB_ROOT overrides it.
 DEFAULT_WEB_ROOT = Path(os.environ.get("GRASPGA_WEB_ROOT") or _source_web_root())
 
-DEFAULT_ACTION_NAME = "graspga/plan_grasps"
-OBJECTS = ("duck", "ellipsoid42", "torus")
+DEFAULT_ACTION_NAME = _native.DEFAULT_ACTION_NAME
+OBJECTS = tuple(_native.builtin_objects())
 POLL_INTERVAL_S = 0.2        # how often an event stream looks at the database
 KEEPALIVE_S = 15.0           # comment lines on a quiet event stream, to notice gone clients
 PING_CACHE_S = 2.0           # /api/server runs `graspga ping` at most this often
@@ -89,65 +91,42 @@ class RequestError(Exception):
 
 
 # -- POST /api/runs validation --------------------------------------------------------------
-def _choice(*allowed: str) -> Callable[[Any], str]:
-    def parse(value: Any) -> str:
-        if not isinstance(value, str) or value.lower() not in allowed:
-            raise ValueError(f"expected one of {', '.join(allowed)}, got {json.dumps(value)}")
-        return value.lower()
-    return parse
-
-
-def _integer(low: int, high: int) -> Callable[[Any], int]:
-    def parse(value: Any) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise ValueError(f"expected an integer in [{low}, {high}], got {json.dumps(value)}")
-        return value
-    return parse
-
-
-def _real_open(low: float, high: float) -> Callable[[Any], float]:
-    def parse(value: Any) -> float:
-        if (isinstance(value, bool) or not isinstance(value, (int, float))
-                or not math.isfinite(value) or not low < value < high):
-            raise ValueError(f"expected a number in ({low:g}, {high:g}), got {json.dumps(value)}")
-        return float(value)
-    return parse
-
-
-#: Fields of POST /api/runs: (command-line flag, default, parser). `object` is positional.
-PLAN_FIELDS: dict[str, tuple[str | None, Any, Callable[[Any], Any]]] = {
-    "object": (None, None, _choice(*OBJECTS)),
-    "method": ("--method", "ga", _choice("ga", "random", "explore")),
-    "points": ("--points", 1200, _integer(4, 1_000_000)),
-    "population": ("--population", 100, _integer(2, 100_000)),
-    "generations": ("--generations", 100, _integer(1, 100_000)),
-    "seed": ("--seed", 1, _integer(0, 2**63 - 1)),
-    "half_angle": ("--half-angle", 10.0, _real_open(0.0, 90.0)),
-    "cone_edges": ("--cone-edges", 8, _integer(3, 64)),
-    "metric": ("--metric", "l1", _choice("l1", "linf")),
-}
+def plan_schema() -> dict[str, Any]:
+    """GET /api/schema: the built-in objects and every field POST /api/runs takes, from the
+    request-field table (graspga.schema), with types, defaults, ranges, units and help."""
+    return {"objects": list(OBJECTS), "fields": fields.service_fields()}
 
 
 def validate_plan_request(body: Any) -> dict[str, Any]:
-    """The parameters of a run to start, defaults filled in. :raises RequestError: (400) naming
-    the first bad field."""
+    """The parameters of a run to start: ``object`` and the given request fields by their names
+    (aliases accepted), checked by the table. :raises RequestError: (400) naming the first bad
+    field."""
     if not isinstance(body, dict):
         raise RequestError(HTTPStatus.BAD_REQUEST, "the request body must be a JSON object")
-    unknown = sorted(set(body) - set(PLAN_FIELDS))
-    if unknown:
-        raise RequestError(HTTPStatus.BAD_REQUEST, f"{unknown[0]}: unknown field (expected "
-                           f"{', '.join(PLAN_FIELDS)})", field=unknown[0])
-    params = {}
-    for name, (_, default, parse) in PLAN_FIELDS.items():
-        if name not in body:
-            if default is None:
-                raise RequestError(HTTPStatus.BAD_REQUEST, f"{name}: required", field=name)
-            params[name] = default
+    if "object" not in body:
+        raise RequestError(HTTPStatus.BAD_REQUEST, "object: required", field="object")
+    if not isinstance(body["object"], str) or body["object"].lower() not in OBJECTS:
+        raise RequestError(HTTPStatus.BAD_REQUEST, f"object: expected one of {', '.join(OBJECTS)}, got "
+                           f"{json.dumps(body['object'])}", field="object")
+    params: dict[str, Any] = {"object": body["object"].lower()}
+    names = [entry["name"] for entry in fields.service_fields()]
+    for key, value in body.items():
+        if key == "object":
             continue
         try:
-            params[name] = parse(body[name])
+            entry = fields.field(key)
+        except KeyError:
+            entry = None
+        if entry is None or entry["name"] not in names:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"{key}: unknown field (expected object, "
+                               f"{', '.join(names)})", field=key)
+        if entry["name"] in params:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"{entry['name']}: given twice (also as {key})",
+                               field=entry["name"])
+        try:
+            params[entry["name"]] = fields.check(entry["name"], value)
         except ValueError as error:
-            raise RequestError(HTTPStatus.BAD_REQUEST, f"{name}: {error}", field=name) from None
+            raise RequestError(HTTPStatus.BAD_REQUEST, str(error), field=entry["name"]) from None
     return params
 
 
@@ -211,10 +190,9 @@ class _Launcher:
     def command(self, goal_id: str, params: Mapping[str, Any]) -> list[str]:
         command = [*self.plan_command, "plan", params["object"], "--db", str(self.db_path),
                    "--goal-id", goal_id]
-        for name, (flag, _, _) in PLAN_FIELDS.items():
-            if flag is not None:
-                value = params[name]
-                command += [flag, repr(value) if isinstance(value, float) else str(value)]
+        for name, value in params.items():
+            if name != "object":
+                command += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
         return command + ["--domain", str(self.domain), "--action-name", self.action_name, "--quiet"]
 
     def start(self, params: Mapping[str, Any]) -> str:
@@ -351,6 +329,7 @@ _ROUTES: list[tuple[str, re.Pattern[str], str]] = [
     ("GET", re.compile(_RUN + "/events"), "_run_events"),
     ("POST", re.compile(_RUN + "/cancel"), "_cancel_run"),
     ("GET", re.compile(r"/api/server"), "_server_status"),
+    ("GET", re.compile(r"/api/schema"), "_schema"),
     ("GET", re.compile(r"/api/goals/([^/]+)"), "_goal_status"),
 ]
 
@@ -478,6 +457,9 @@ class _Handler(BaseHTTPRequestHandler):
         self.wfile.write((text + f"data: {_dumps(data)}\n\n").encode())
 
     # -- starting and canceling runs ----------------------------------------------------------
+    def _schema(self) -> None:
+        self._send_json(plan_schema())
+
     def _server_status(self) -> None:
         self._send_json(self.server.availability.get())
 

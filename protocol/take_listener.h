@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// A DataReaderListener that takes every valid sample and hands it to a callback. The callback
-/// runs on a Fast DDS thread: it must only queue the sample, never block or create entities.
+/// The one DataReaderListener of graspga: takes every valid sample into a callback and,
+/// optionally, reports the count of matched remote writers. Callbacks run on a Fast DDS thread:
+/// they must only queue, never block or create entities.
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -15,7 +16,10 @@ template <typename Sample>
 class TakeListener final : public eprosima::fastdds::dds::DataReaderListener {
  public:
   using Callback = std::function<void(Sample&&)>;
-  explicit TakeListener(Callback on_sample) : on_sample_(std::move(on_sample)) {}
+  using MatchedCallback = std::function<void(int matched_writers)>;
+
+  explicit TakeListener(Callback on_sample, MatchedCallback on_matched = {})
+      : on_sample_(std::move(on_sample)), on_matched_(std::move(on_matched)) {}
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     Sample sample;
@@ -25,8 +29,15 @@ class TakeListener final : public eprosima::fastdds::dds::DataReaderListener {
     }
   }
 
+  void on_subscription_matched(
+      eprosima::fastdds::dds::DataReader*,
+      const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    if (on_matched_) on_matched_(status.current_count);
+  }
+
  private:
   Callback on_sample_;
+  MatchedCallback on_matched_;
 };
 
 }  // namespace graspga::dds

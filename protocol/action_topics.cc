@@ -1,4 +1,4 @@
-#include "dds/action_topics.h"
+#include "protocol/action_topics.h"
 
 #include <cctype>
 #include <cstdlib>

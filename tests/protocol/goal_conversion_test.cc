@@ -1,11 +1,11 @@
-#include "dds/goal_conversion.h"
+#include "protocol/goal_conversion.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <limits>
 
-#include "dds/action_topics.h"
+#include "protocol/action_topics.h"
 
 namespace graspga::dds {
 namespace {
@@ -16,8 +16,7 @@ using ::testing::ThrowsMessage;
 wire_action::PlanGrasps_Goal_ valid_goal(int points = 10) {
   Eigen::Matrix3Xd positions = Eigen::Matrix3Xd::Random(3, points);
   Eigen::Matrix3Xd normals = -positions.colwise().normalized();
-  return make_goal("blob", "test", positions, normals, ContactModel{}, SearchParameters{}, 20, 1,
-                   0.0);
+  return make_goal("blob", "test", positions, normals, PlanParameters{});
 }
 
 void expect_rejected(const wire_action::PlanGrasps_Goal_& goal, const std::string& reason,
@@ -34,9 +33,41 @@ TEST(GoalConversionTest, ValidGoalRoundTrips) {
   EXPECT_TRUE(request.normals_given);
   EXPECT_EQ(Eigen::Map<const Eigen::Matrix3Xd>(goal.target().positions().data(), 3, 10),
             request.points.positions);
-  EXPECT_EQ(request.search.population, 100);
-  EXPECT_EQ(request.contact_model.cone_edges, 8);
-  EXPECT_EQ(request.top_k, 20u);
+  EXPECT_EQ(request.parameters.search.population, 100);
+  EXPECT_EQ(request.parameters.contact_model.cone_edges, 8);
+  EXPECT_EQ(request.parameters.top_k, 20);
+}
+
+TEST(GoalConversionTest, EveryWireFieldRoundTripsAndEmptyStringsTakeDefaults) {
+  PlanParameters sent;
+  sent.search.method = SearchMethod::kExplore;
+  sent.search.seed = 9223372036854775807ull;
+  sent.search.population = 1'000'000;
+  sent.search.crossover_probability = 0.1;
+  sent.search.selection = SelectionScheme::kTournament;
+  sent.search.mutation = MutationScheme::kPerGene;
+  sent.contact_model.friction_half_angle_deg = 89.5;
+  sent.contact_model.metric = QualityMetric::kLinf;
+  sent.top_k = 0;  // numbers are taken as sent: no grasps asked for
+  sent.feedback_every = 7;
+  sent.time_limit_s = 2.5;
+  auto goal = valid_goal();
+  write_parameters(sent, goal);
+  EXPECT_EQ(goal.search().mutation_scheme(), "gene");
+  const PlanParameters got = to_plan_request(goal, {}).parameters;
+  for (const RequestField& field : request_fields()) {
+    if (field.wire.empty()) continue;
+    EXPECT_EQ(field.get(got), field.get(sent)) << field.name;
+  }
+  goal.search().method("");
+  goal.search().mutation_scheme("");
+  goal.contact_model().metric("");
+  const PlanParameters defaults = parameters_from_goal(goal);
+  EXPECT_EQ(defaults.search.method, SearchMethod::kGeneticAlgorithm);
+  EXPECT_EQ(defaults.search.mutation, MutationScheme::kGAlib);
+  EXPECT_EQ(defaults.contact_model.metric, QualityMetric::kL1);
+  goal.search().method("EXPLORE");  // choices match ignoring case
+  EXPECT_EQ(parameters_from_goal(goal).search.method, SearchMethod::kExplore);
 }
 
 TEST(GoalConversionTest, EmptyNormalsAskForEstimation) {
@@ -71,42 +102,51 @@ TEST(GoalConversionTest, EveryBadGoalIsRejectedWithItsReason) {
   expect_rejected(goal, "has 20 points, more than the server's limit of 10 (--max-points)", small);
   goal = valid_goal();
   goal.search().population(1);
-  expect_rejected(goal, "population 1 is below 2");
+  expect_rejected(goal, "population: 1 is outside [2, 1000000]");
   goal = valid_goal();
   goal.search().generations(0);
-  expect_rejected(goal, "generations 0 is below 1");
+  expect_rejected(goal, "generations: 0 is outside [1, 1000000]");
   goal = valid_goal();
   goal.search().crossover_probability(1.1);
-  expect_rejected(goal, "crossover probability 1.100000 is outside [0, 1]");
+  expect_rejected(goal, "crossover_probability: 1.1 is outside [0, 1]");
   goal = valid_goal();
   goal.search().mutation_probability(-0.5);
-  expect_rejected(goal, "mutation probability -0.500000 is outside [0, 1]");
+  expect_rejected(goal, "mutation_probability: -0.5 is outside [0, 1]");
+  goal = valid_goal();
+  goal.search().mutation_probability(std::numeric_limits<double>::quiet_NaN());
+  expect_rejected(goal, "mutation_probability: expected a finite number, got nan");
   goal = valid_goal();
   goal.contact_model().friction_half_angle_deg(0.0);
-  expect_rejected(goal, "friction half-angle 0.000000 degrees is outside (0, 90)");
+  expect_rejected(goal, "friction_half_angle_deg: 0 deg is outside (0, 90)");
   goal.contact_model().friction_half_angle_deg(90.0);
-  expect_rejected(goal, "friction half-angle 90.000000 degrees is outside (0, 90)");
+  expect_rejected(goal, "friction_half_angle_deg: 90 deg is outside (0, 90)");
   goal = valid_goal();
   goal.contact_model().cone_edges(2);
-  expect_rejected(goal, "cone edges 2 is outside [3, 64]");
+  expect_rejected(goal, "cone_edges: 2 is outside [3, 64]");
   goal = valid_goal();
   goal.contact_model().metric("L2");
-  expect_rejected(goal, "unknown quality metric 'L2'");
+  expect_rejected(goal, "metric: unknown value 'L2' (expected L1 or Linf)");
   goal = valid_goal();
   goal.search().method("anneal");
-  expect_rejected(goal, "unknown search method 'anneal'");
+  expect_rejected(goal, "method: unknown value 'anneal' (expected ga, random or explore)");
   goal = valid_goal();
   goal.search().selection("roulette");
-  expect_rejected(goal, "unknown selection scheme 'roulette'");
+  expect_rejected(goal, "selection: unknown value 'roulette'");
+  goal = valid_goal();
+  goal.search().mutation_scheme("swap");
+  expect_rejected(goal, "mutation_scheme: unknown value 'swap' (expected galib or gene)");
   goal = valid_goal();
   goal.search().feedback_every(0);
-  expect_rejected(goal, "feedback every 0 generations is below 1");
+  expect_rejected(goal, "feedback_every: 0 is outside [1, 1000000]");
   goal = valid_goal();
   goal.search().time_limit_s(-1.0);
-  expect_rejected(goal, "time limit -1.000000 s is negative");
+  expect_rejected(goal, "time_limit_s: -1 s is outside [0, 1000000000]");
   goal = valid_goal();
   goal.search().top_k(-1);
-  expect_rejected(goal, "top-k -1 is negative");
+  expect_rejected(goal, "top_k: -1 is outside [0, 1000000]");
+  goal = valid_goal();
+  goal.search().seed(18446744073709551615ull);  // above every integer field's range
+  expect_rejected(goal, "seed: expected an integer, got 1.8446744073709552e+19");
 }
 
 TEST(GoalConversionTest, UuidsFormatAndParse) {

@@ -1,4 +1,4 @@
-#include "dds/participant.h"
+#include "protocol/participant.h"
 
 #include <algorithm>
 #include <cmath>

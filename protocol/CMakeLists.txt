@@ -1,0 +1,25 @@
+# graspga_protocol: what the server and every client share about the wire: goal conversion
+# (the request fields through accessors generated from the IDL), topic names and QoS, the
+# participant, status codes, ids and the take-listener.
+set(wire_fields_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(
+  OUTPUT ${wire_fields_dir}/wire_fields.h
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${wire_fields_dir}
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/wire_fields.py
+          ${PROJECT_SOURCE_DIR}/idl/graspga.idl ${wire_fields_dir}/wire_fields.h
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/wire_fields.py ${PROJECT_SOURCE_DIR}/idl/graspga.idl
+  COMMENT "Generating the request fields' wire accessors from idl/graspga.idl"
+  VERBATIM)
+
+add_library(graspga_protocol
+  action_topics.cc
+  goal_conversion.cc
+  participant.cc
+  status.cc
+  uuid.cc
+  ${wire_fields_dir}/wire_fields.h
+)
+target_include_directories(graspga_protocol PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${wire_fields_dir})
+target_link_libraries(graspga_protocol PUBLIC graspga_core graspga_idl fastrtps)
+set_target_properties(graspga_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)

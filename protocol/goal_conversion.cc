@@ -1,0 +1,222 @@
+#include "protocol/goal_conversion.h"
+
+#include <map>
+#include <stdexcept>
+
+#include "wire_fields.h"
+
+namespace graspga::dds {
+
+namespace {
+
+[[noreturn]] void reject(const std::string& reason) { throw std::invalid_argument(reason); }
+
+Eigen::Matrix3Xd matrix_from_flat(const std::vector<double>& flat) {
+  return Eigen::Map<const Eigen::Matrix3Xd>(flat.data(), 3,
+                                            static_cast<Eigen::Index>(flat.size() / 3));
+}
+
+std::vector<double> flat_from_matrix(const Eigen::Matrix3Xd& m) {
+  return std::vector<double>(m.data(), m.data() + m.size());
+}
+
+using generated::kWireMembers;
+using generated::WireMember;
+
+/// The generated accessor of each table field that travels, by field.
+const std::vector<std::pair<const RequestField*, const WireMember*>>& wire_fields() {
+  static const auto fields = [] {
+    std::map<std::string, const WireMember*> by_path;
+    for (const WireMember& member : kWireMembers) by_path[member.path] = &member;
+    std::vector<std::pair<const RequestField*, const WireMember*>> pairs;
+    for (const RequestField& field : request_fields()) {
+      if (field.wire.empty()) continue;
+      const auto member = by_path.find(field.wire);
+      if (member == by_path.end()) {
+        throw std::logic_error("request field '" + field.name + "' names wire member '" +
+                               field.wire + "', which idl/graspga.idl does not have");
+      }
+      pairs.emplace_back(&field, member->second);
+    }
+    return pairs;
+  }();
+  return fields;
+}
+
+}  // namespace
+
+std::vector<std::string> wire_parameter_paths() {
+  std::vector<std::string> paths;
+  for (const WireMember& member : kWireMembers) paths.emplace_back(member.path);
+  return paths;
+}
+
+PlanParameters parameters_from_goal(const wire_action::PlanGrasps_Goal_& goal) {
+  PlanParameters parameters;
+  for (const auto& [field, member] : wire_fields()) {
+    FieldValue value = member->get(goal);
+    const auto* text = std::get_if<std::string>(&value);
+    if (text != nullptr && text->empty()) continue;  // the default
+    set_field(parameters, *field, std::move(value));
+  }
+  return parameters;
+}
+
+void write_parameters(const PlanParameters& parameters, wire_action::PlanGrasps_Goal_& goal) {
+  for (const auto& [field, member] : wire_fields()) member->set(goal, field->get(parameters));
+}
+
+PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits) {
+  const wire::ObjectPoints_& object = goal.target();
+  PlanRequest request;
+  request.object_name = object.name().empty() ? "unnamed" : object.name();
+  request.object_source = object.source().empty() ? "dds" : object.source();
+  const std::string what = "object '" + request.object_name + "'";
+
+  const auto& positions = object.positions();
+  if (positions.size() % 3 != 0) {
+    reject(what + ": positions hold " + std::to_string(positions.size()) +
+           " numbers, not a multiple of 3 (x y z per point)");
+  }
+  const std::size_t count = positions.size() / 3;
+  if (count > limits.max_points) {
+    reject(what + ": has " + std::to_string(count) + " points, more than the server's limit of " +
+           std::to_string(limits.max_points) + " (--max-points)");
+  }
+  request.points.positions = matrix_from_flat(positions);
+  validate_positions(request.points.positions, what);
+
+  const auto& normals = object.normals();
+  if (normals.empty()) {
+    request.normals_given = false;
+    request.points.normals.resize(3, 0);
+  } else {
+    if (normals.size() != positions.size()) {
+      reject(what + ": has " + std::to_string(normals.size() / 3) +
+             (normals.size() % 3 ? "+" : "") + " normals for " + std::to_string(count) + " points");
+    }
+    request.points.normals = normalized_normals(matrix_from_flat(normals), what);
+  }
+
+  request.parameters = parameters_from_goal(goal);
+  return request;
+}
+
+wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
+                                        const std::string& object_source,
+                                        const Eigen::Matrix3Xd& positions,
+                                        const Eigen::Matrix3Xd& normals,
+                                        const PlanParameters& parameters) {
+  wire_action::PlanGrasps_Goal_ goal;
+  goal.target().name(object_name);
+  goal.target().source(object_source);
+  goal.target().positions(flat_from_matrix(positions));
+  goal.target().normals(flat_from_matrix(normals));
+  write_parameters(parameters, goal);
+  return goal;
+}
+
+wire::Grasp_ to_wire_grasp(const GraspRecord& grasp) {
+  wire::Grasp_ out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out.indices()[i] = grasp.indices[i];
+    for (std::size_t k = 0; k < 3; ++k) {
+      out.contacts()[3 * i + k] = grasp.contacts[i][static_cast<Eigen::Index>(k)];
+      out.normals()[3 * i + k] = grasp.normals[i][static_cast<Eigen::Index>(k)];
+    }
+  }
+  out.epsilon(grasp.epsilon);
+  return out;
+}
+
+GraspRecord from_wire_grasp(const wire::Grasp_& grasp) {
+  GraspRecord out;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out.indices[i] = grasp.indices()[i];
+    out.contacts[i] = Eigen::Vector3d(grasp.contacts()[3 * i], grasp.contacts()[3 * i + 1],
+                                      grasp.contacts()[3 * i + 2]);
+    out.normals[i] = Eigen::Vector3d(grasp.normals()[3 * i], grasp.normals()[3 * i + 1],
+                                     grasp.normals()[3 * i + 2]);
+  }
+  out.epsilon = grasp.epsilon();
+  return out;
+}
+
+wire::GenerationStats_ to_wire_stats(const GenerationReport& report) {
+  wire::GenerationStats_ stats;
+  stats.generation(report.generation);
+  stats.evaluations(report.evaluations);
+  stats.best_epsilon(report.best_epsilon);
+  stats.mean_fitness(report.mean_fitness);
+  stats.unique_force_closure(static_cast<std::uint32_t>(report.unique_force_closure));
+  for (std::size_t i = 0; i < 4; ++i) stats.best_grasp()[i] = report.best_grasp[i];
+  return stats;
+}
+
+GenerationReport from_wire_stats(const wire::GenerationStats_& stats) {
+  GenerationReport report;
+  report.generation = stats.generation();
+  report.evaluations = stats.evaluations();
+  report.best_epsilon = stats.best_epsilon();
+  report.mean_fitness = stats.mean_fitness();
+  report.unique_force_closure = stats.unique_force_closure();
+  for (std::size_t i = 0; i < 4; ++i) report.best_grasp[i] = stats.best_grasp()[i];
+  return report;
+}
+
+wire_action::PlanGrasps_Feedback_ make_feedback(const GenerationReport& report,
+                                                const PointSet& points, double elapsed_s) {
+  wire_action::PlanGrasps_Feedback_ feedback;
+  feedback.generation(report.generation);
+  feedback.evaluations(report.evaluations);
+  feedback.best_grasp(to_wire_grasp(grasp_record(points, report.best_grasp, report.best_epsilon)));
+  feedback.best_epsilon(report.best_epsilon);
+  feedback.mean_fitness(report.mean_fitness);
+  feedback.unique_force_closure(static_cast<std::uint32_t>(report.unique_force_closure));
+  feedback.elapsed_s(elapsed_s);
+  return feedback;
+}
+
+GoalSummary summarize_goal(const wire_action::PlanGrasps_Goal_& goal) {
+  GoalSummary summary;
+  summary.object_name = goal.target().name();
+  summary.object_source = goal.target().source();
+  summary.num_points = static_cast<Eigen::Index>(goal.target().positions().size() / 3);
+  summary.parameters = parameters_from_goal(goal);
+  return summary;
+}
+
+std::vector<std::pair<const RequestField*, FieldValue>> goal_field_values(
+    const wire_action::PlanGrasps_Goal_& goal) {
+  std::vector<std::pair<const RequestField*, FieldValue>> values;
+  for (const auto& [field, member] : wire_fields()) values.emplace_back(field, member->get(goal));
+  return values;
+}
+
+RunRecord run_record_from_result(const GoalSummary& goal,
+                                 const wire_action::PlanGrasps_Result_& result, bool stopped) {
+  RunRecord record;
+  record.object_name = goal.object_name;
+  record.object_source = goal.object_source;
+  record.num_points = goal.num_points;
+  record.parameters = goal.parameters;
+  record.frame.centroid =
+      Eigen::Vector3d(result.centroid()[0], result.centroid()[1], result.centroid()[2]);
+  record.frame.torque_scale = result.torque_scale();
+  record.evaluations = result.evaluations();
+  record.unique_force_closure = result.unique_force_closure();
+  record.final_population_force_closure = result.final_population_force_closure();
+  record.stopped = stopped;
+  record.elapsed_s = result.elapsed_s();
+  for (const auto& stats : result.generations())
+    record.generations.push_back(from_wire_stats(stats));
+  for (const auto& grasp : result.grasps()) record.grasps.push_back(from_wire_grasp(grasp));
+  return record;
+}
+
+RunRecord run_record_from_result(const wire_action::PlanGrasps_Goal_& goal,
+                                 const wire_action::PlanGrasps_Result_& result, bool stopped) {
+  return run_record_from_result(summarize_goal(goal), result, stopped);
+}
+
+}  // namespace graspga::dds

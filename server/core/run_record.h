@@ -1,0 +1,56 @@
+#pragma once
+/// @file
+/// The record of one search run, independent of where it ran (offline, on a server, in Python)
+/// and of how it is stored: io/run_json.h writes it as `graspga.run/1` JSON (docs/run-schema.md).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/archive.h"
+#include "core/contact_model.h"
+#include "core/plan_parameters.h"
+#include "core/point_set.h"
+#include "core/search_types.h"
+
+namespace graspga {
+
+/// A reported grasp with its contacts copied from the point set.
+struct GraspRecord {
+  Grasp indices{};
+  std::array<Eigen::Vector3d, 4> contacts;
+  std::array<Eigen::Vector3d, 4> normals;
+  double epsilon = 0.0;
+};
+
+/// Everything a run record holds.
+struct RunRecord {
+  std::string object_name;
+  std::string object_source;
+  Eigen::Index num_points = 0;
+  WrenchFrame frame;
+  PlanParameters parameters;  ///< What was asked (its wire fields are the record's).
+  std::int64_t evaluations = 0;
+  std::size_t unique_force_closure = 0;
+  std::size_t final_population_force_closure = 0;
+  bool stopped = false;
+  double elapsed_s = 0.0;
+  std::vector<GenerationReport> generations;
+  std::vector<GraspRecord> grasps;  ///< Best first.
+};
+
+/// A grasp with its contacts and normals looked up in `points`.
+GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon);
+
+/// The best `top_k` grasps of an archive with their contacts looked up in `points`.
+std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
+                                            const PointSet& points, std::size_t top_k);
+
+/// A record of a finished search on `points` (grasps: the archive's best parameters.top_k).
+RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
+                          const PointSet& points, const WrenchFrame& frame,
+                          const PlanParameters& parameters, const SearchResult& result,
+                          double elapsed_s);
+
+}  // namespace graspga

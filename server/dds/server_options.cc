@@ -1,0 +1,64 @@
+#include "dds/server_options.h"
+
+#include <thread>
+
+namespace graspga::dds {
+namespace {
+
+CommandLine server_command_line(ServerOptions* o, bool* help) {
+  CommandLine line(0);  // no request field: those come with each goal
+  line.option("--domain", "N", "DDS domain id (default: ROS_DOMAIN_ID, else 0)",
+              [o](const std::string& v) { o->domain = parse_domain_id(v); })
+      .option("--action-name", "NAME",
+              std::string("action name (default ") + kDefaultActionName + ")",
+              [o](const std::string& v) {
+                action_topics(v);  // rejects a name ROS 2 would not take
+                o->action_name = v;
+              })
+      .option("--profile", "FILE", "Fast DDS XML profile for transports (see server/dds/profiles/)",
+              [o](const std::string& v) { o->profile_file = v; })
+      .option("--workers", "N", "goals run concurrently (default: the number of cores)",
+              [o](const std::string& v) { o->workers = parse_int_in("--workers", v, 1, 1024); })
+      .option("--max-queued", "N", "accepted goals that may wait for a worker (default 16)",
+              [o](const std::string& v) {
+                o->max_queued = static_cast<std::size_t>(parse_int_in("--max-queued", v, 0, 1000000));
+              })
+      .option("--max-points", "N", "largest object accepted (default 2000000)",
+              [o](const std::string& v) {
+                o->limits.max_points =
+                    static_cast<std::size_t>(parse_int_in("--max-points", v, 4, 100000000));
+              })
+      .option("--result-expiry", "S",
+              "seconds a result stays readable after completion (default 600)",
+              [o](const std::string& v) {
+                o->result_expiry_s = parse_int_in("--result-expiry", v, 0, 86400 * 365);
+              })
+      .option("--evaluator", "KIND", "fast (default) or qhull (the reference evaluator, for checks)",
+              [o](const std::string& v) { o->evaluator = parse_evaluator_kind(v); })
+      .option("--health-file", "FILE",
+              "rewritten every 200 ms while serving (for container health checks)",
+              [o](const std::string& v) { o->health_file = v; })
+      .flag("--help", "-h", "this text", [help] { *help = true; });
+  return line;
+}
+
+}  // namespace
+
+ServerOptions parse_server_options(const std::vector<std::string>& arguments, bool& help) {
+  ServerOptions o;
+  o.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.domain = default_domain_id();
+  PlanParameters unused;
+  server_command_line(&o, &help).parse(arguments, unused);
+  return o;
+}
+
+std::string server_usage() {
+  return "Usage: graspga-server [options]\n\n"
+         "Serves grasp planning as the DDS action graspga/plan_grasps (ROS 2 naming) until "
+         "SIGINT/SIGTERM,\nwhich stop accepting goals, cancel the running ones, publish their "
+         "results and exit 0.\n\n" +
+         server_command_line(nullptr, nullptr).own_options_help();
+}
+
+}  // namespace graspga::dds
