@@ -42,8 +42,16 @@ PAPER_TABLE1_SECONDS = {
     "torus": {"ga": 112.0, "random": 73.0},
     "duck": {"ga": 78.0, "random": 47.0},
 }
-METRICS = ("unique_force_closure", "average_epsilon", "best_epsilon", "seconds", "evaluations",
-           "distinct_evaluations", "final_population_force_closure", "contact_points")
+METRICS = (
+    "unique_force_closure",
+    "average_epsilon",
+    "best_epsilon",
+    "seconds",
+    "evaluations",
+    "distinct_evaluations",
+    "final_population_force_closure",
+    "contact_points",
+)
 COMPARED_METRICS = ("unique_force_closure", "average_epsilon")
 
 
@@ -78,16 +86,33 @@ NUMBERS = FieldKind("an array of finite numbers", lambda value: isinstance(value
 STRINGS = FieldKind("an array of strings", lambda value: isinstance(value, list), STRING)
 
 RUN_FIELDS = {
-    "variant": STRING, "object": STRING, "points": INTEGER, "method": STRING, "repetition": INTEGER,
-    "seed": INTEGER, "evaluations": INTEGER, "distinct_evaluations": INTEGER,
-    "unique_force_closure": INTEGER, "average_epsilon": NUMBER, "best_epsilon": NUMBER,
-    "final_population_force_closure": INTEGER, "contact_points": INTEGER, "seconds": NUMBER,
+    "variant": STRING,
+    "object": STRING,
+    "points": INTEGER,
+    "method": STRING,
+    "repetition": INTEGER,
+    "seed": INTEGER,
+    "evaluations": INTEGER,
+    "distinct_evaluations": INTEGER,
+    "unique_force_closure": INTEGER,
+    "average_epsilon": NUMBER,
+    "best_epsilon": NUMBER,
+    "final_population_force_closure": INTEGER,
+    "contact_points": INTEGER,
+    "seconds": NUMBER,
     "unique_by_generation": INTEGERS,
     "best_by_generation": NUMBERS,
 }
 META_FIELDS = {
-    "format": STRING, "mode": STRING, "repetitions": INTEGER, "date": STRING, "machine": STRING,
-    "variants": OBJECT, "objects": STRINGS, "resolutions": INTEGERS, "methods": STRINGS,
+    "format": STRING,
+    "mode": STRING,
+    "repetitions": INTEGER,
+    "date": STRING,
+    "machine": STRING,
+    "variants": OBJECT,
+    "objects": STRINGS,
+    "resolutions": INTEGERS,
+    "methods": STRINGS,
 }
 
 
@@ -123,8 +148,10 @@ def check_fields(record: Any, fields: dict[str, FieldKind], required: Iterable[s
         if kind.element is not None:
             for index, item in enumerate(value):
                 if not kind.element.accepts(item):
-                    raise InputError(f"{where}: field '{name}' element {index} must be "
-                                     f"{kind.element.description}, got {_json_type(item)}")
+                    raise InputError(
+                        f"{where}: field '{name}' element {index} must be "
+                        f"{kind.element.description}, got {_json_type(item)}"
+                    )
 
 
 def load_meta(path: Path) -> dict[str, Any]:
@@ -140,8 +167,9 @@ def load_meta(path: Path) -> dict[str, Any]:
         raise InputError(f"meta.json: unknown format '{meta['format']}' (expected '{FORMAT}')")
     for name, description in meta.get("variants", {}).items():
         if not isinstance(description, str):
-            raise InputError(f"meta.json: description of variant '{name}' must be a string, "
-                             f"got {_json_type(description)}")
+            raise InputError(
+                f"meta.json: description of variant '{name}' must be a string, " f"got {_json_type(description)}"
+            )
     return meta
 
 
@@ -164,8 +192,10 @@ def load_runs(path: Path) -> list[dict[str, Any]]:
             check_fields(run, RUN_FIELDS, RUN_FIELDS.keys(), where)
             key = (run["variant"], run["object"], run["points"], run["method"], run["repetition"])
             if key in first_line:
-                raise InputError(f"{where}: repeats the run on line {first_line[key]} (variant '{key[0]}', "
-                                 f"object '{key[1]}', points {key[2]}, method '{key[3]}', repetition {key[4]})")
+                raise InputError(
+                    f"{where}: repeats the run on line {first_line[key]} (variant '{key[0]}', "
+                    f"object '{key[1]}', points {key[2]}, method '{key[3]}', repetition {key[4]})"
+                )
             first_line[key] = number
             runs.append(run)
     return runs
@@ -213,14 +243,19 @@ class Dataset:
 
     def methods(self, variant: str, obj: str | None = None, points: int | None = None) -> list[str]:
         """Methods with runs in ``variant`` (optionally one object / resolution): ga, random, then the rest."""
-        return _ordered((key[3] for key in self.cells
-                         if key[0] == variant and obj in (None, key[1]) and points in (None, key[2])),
-                        [*BASELINE_METHODS, *self.meta.get("methods", [])])
+        return _ordered(
+            (key[3] for key in self.cells if key[0] == variant and obj in (None, key[1]) and points in (None, key[2])),
+            [*BASELINE_METHODS, *self.meta.get("methods", [])],
+        )
 
     def variant_runs(self, variant: str, obj: str | None = None, method: str | None = None) -> list[dict[str, Any]]:
         """All runs of ``variant`` (optionally one object / method), over all resolutions."""
-        return [run for key, runs in self.cells.items() if key[0] == variant and obj in (None, key[1])
-                and method in (None, key[3]) for run in runs]
+        return [
+            run
+            for key, runs in self.cells.items()
+            if key[0] == variant and obj in (None, key[1]) and method in (None, key[3])
+            for run in runs
+        ]
 
     def description(self, variant: str) -> str:
         """meta.json's one-line description of ``variant``, or an empty string."""
@@ -242,8 +277,13 @@ def load_dataset(directory: Path) -> Dataset:
 def describe(values: Sequence[float]) -> dict[str, float | None]:
     """Mean, sample sd (None below two values), min, median and max of a non-empty sample."""
     data = np.asarray(values, dtype=float)
-    return {"mean": float(np.mean(data)), "sd": float(np.std(data, ddof=1)) if data.size > 1 else None,
-            "min": float(np.min(data)), "median": float(np.median(data)), "max": float(np.max(data))}
+    return {
+        "mean": float(np.mean(data)),
+        "sd": float(np.std(data, ddof=1)) if data.size > 1 else None,
+        "min": float(np.min(data)),
+        "median": float(np.median(data)),
+        "max": float(np.max(data)),
+    }
 
 
 def method_stats(runs: Sequence[dict[str, Any]]) -> dict[str, Any]:
@@ -284,8 +324,9 @@ def compare(a_values: Sequence[float], b_values: Sequence[float]) -> dict[str, f
 
 def compare_methods(a_runs: Sequence[dict], b_runs: Sequence[dict]) -> dict[str, dict[str, float | None]]:
     """compare() on unique force-closure counts and on average epsilon."""
-    return {metric: compare([run[metric] for run in a_runs], [run[metric] for run in b_runs])
-            for metric in COMPARED_METRICS}
+    return {
+        metric: compare([run[metric] for run in a_runs], [run[metric] for run in b_runs]) for metric in COMPARED_METRICS
+    }
 
 
 def beats_on_both(comparison: dict[str, dict[str, float | None]]) -> bool | None:
@@ -324,27 +365,35 @@ def summarize(data: Dataset) -> dict[str, Any]:
         for obj in data.objects(variant):
             cells: dict[str, Any] = {}
             for points in data.points(variant, obj):
-                runs = {method: data.cell(variant, obj, points, method)
-                        for method in data.methods(variant, obj, points)}
+                runs = {
+                    method: data.cell(variant, obj, points, method) for method in data.methods(variant, obj, points)
+                }
                 comparisons: dict[str, Any] = {}
                 if all(method in runs for method in BASELINE_METHODS):
                     comparisons["ga_vs_random"] = compare_methods(runs["ga"], runs["random"])
-                    comparisons["ga_vs_random"]["ga_beats_random_on_both"] = beats_on_both(
-                        comparisons["ga_vs_random"])
+                    comparisons["ga_vs_random"]["ga_beats_random_on_both"] = beats_on_both(comparisons["ga_vs_random"])
                 for method in other_methods(runs) if "ga" in runs else []:
                     comparison = compare_methods(runs[method], runs["ga"])
                     comparison["meets_goal"] = meets_goal(comparison)
                     comparisons[f"{method}_vs_ga"] = comparison
-                cells[str(points)] = {"methods": {method: method_stats(method_runs)
-                                                  for method, method_runs in runs.items()},
-                                      "comparisons": comparisons}
+                cells[str(points)] = {
+                    "methods": {method: method_stats(method_runs) for method, method_runs in runs.items()},
+                    "comparisons": comparisons,
+                }
             objects[obj] = cells
-        variants[variant] = {"description": data.description(variant),
-                             "runs": len(data.variant_runs(variant)), "objects": objects}
-    return {"format": SUMMARY_FORMAT,
-            "input": {key: data.meta.get(key) for key in ("format", "mode", "repetitions", "date", "machine")},
-            "runs": len(data.runs), "sensitivity_points": sensitivity_points(data),
-            "variants": variants, "table1": table1_summary(data)}
+        variants[variant] = {
+            "description": data.description(variant),
+            "runs": len(data.variant_runs(variant)),
+            "objects": objects,
+        }
+    return {
+        "format": SUMMARY_FORMAT,
+        "input": {key: data.meta.get(key) for key in ("format", "mode", "repetitions", "date", "machine")},
+        "runs": len(data.runs),
+        "sensitivity_points": sensitivity_points(data),
+        "variants": variants,
+        "table1": table1_summary(data),
+    }
 
 
 def sensitivity_points(data: Dataset) -> int:
@@ -361,11 +410,13 @@ def table1_summary(data: Dataset) -> dict[str, Any]:
         for method in data.methods(TABLE1_VARIANT, obj):
             runs = data.variant_runs(TABLE1_VARIANT, obj, method)
             table[obj][method] = {
-                "n": len(runs), "points": sorted({run["points"] for run in runs}),
+                "n": len(runs),
+                "points": sorted({run["points"] for run in runs}),
                 "evaluations": describe([run["evaluations"] for run in runs]),
                 "worst_seconds": max(run["seconds"] for run in runs),
                 "median_seconds": float(np.median([run["seconds"] for run in runs])),
-                "paper_worst_seconds": PAPER_TABLE1_SECONDS.get(obj, {}).get(method)}
+                "paper_worst_seconds": PAPER_TABLE1_SECONDS.get(obj, {}).get(method),
+            }
     return table
 
 
@@ -425,8 +476,9 @@ def _numeric_cell(text: str) -> bool:
 def markdown_table(headers: Sequence[str], rows: Iterable[Sequence[str]]) -> str:
     """A GitHub Markdown table; columns of numbers right-aligned, others left-aligned."""
     rows = [list(row) for row in rows]
-    align = ["---:" if rows and all(_numeric_cell(row[index]) for row in rows) else "---"
-             for index in range(len(headers))]
+    align = [
+        "---:" if rows and all(_numeric_cell(row[index]) for row in rows) else "---" for index in range(len(headers))
+    ]
     lines = ["| " + " | ".join(headers) + " |", "|" + "|".join(align) + "|"]
     lines += ["| " + " | ".join(row) + " |" for row in rows]
     return "\n".join(lines)
@@ -444,33 +496,78 @@ def variant_tables(summary: dict[str, Any], variant: str) -> str:
     rows = []
     for obj, points, cell in _cells(summary, variant):
         for method, s in cell["methods"].items():
-            rows.append([obj, points, method, str(s["n"]), format_number(s["evaluations"]["mean"]),
-                         format_mean_sd(s["unique_force_closure"]), format_mean_sd(s["average_epsilon"]),
-                         format_mean_sd(s["best_epsilon"]),
-                         format_number(s["final_population_force_closure"]["mean"]),
-                         format_number(s["contact_points"]["mean"]), format_number(s["seconds"]["mean"]),
-                         format_number(s["seconds"]["max"])])
-    methods = markdown_table(["object", "points", "method", "n", "evaluations", "unique FC (mean ± sd)",
-                              "average ε (mean ± sd)", "best ε (mean ± sd)", "final population FC",
-                              "contact points", "mean s", "worst s"], rows)
+            rows.append(
+                [
+                    obj,
+                    points,
+                    method,
+                    str(s["n"]),
+                    format_number(s["evaluations"]["mean"]),
+                    format_mean_sd(s["unique_force_closure"]),
+                    format_mean_sd(s["average_epsilon"]),
+                    format_mean_sd(s["best_epsilon"]),
+                    format_number(s["final_population_force_closure"]["mean"]),
+                    format_number(s["contact_points"]["mean"]),
+                    format_number(s["seconds"]["mean"]),
+                    format_number(s["seconds"]["max"]),
+                ]
+            )
+    methods = markdown_table(
+        [
+            "object",
+            "points",
+            "method",
+            "n",
+            "evaluations",
+            "unique FC (mean ± sd)",
+            "average ε (mean ± sd)",
+            "best ε (mean ± sd)",
+            "final population FC",
+            "contact points",
+            "mean s",
+            "worst s",
+        ],
+        rows,
+    )
     rows = []
     for obj, points, cell in _cells(summary, variant):
         comparison = cell["comparisons"].get("ga_vs_random")
         if comparison is None:
             continue
         unique, epsilon = comparison["unique_force_closure"], comparison["average_epsilon"]
-        rows.append([obj, points, format_number(unique["ratio"]), format_p(unique["welch_p"]),
-                     format_p(unique["mannwhitney_p"]), format_number(epsilon["ratio"]),
-                     format_p(epsilon["welch_p"]), format_p(epsilon["mannwhitney_p"]),
-                     format_verdict(comparison["ga_beats_random_on_both"])])
-    tests = markdown_table(["object", "points", "unique GA/random", "Welch p", "Mann-Whitney p",
-                            "average ε GA/random", "Welch p", "Mann-Whitney p", "GA beats random on both"],
-                           rows)
-    legend = ("*final population FC*: distinct force-closure grasps in the last generation (GA) or the last "
-              "block of one population (random), another reading of \"number of solutions\"; *contact points*: "
-              "distinct surface points used by the grasps found, how much of the surface they cover.")
-    return (f"{methods}\n\n{legend}\n\nGA against random search (ratios of means; two-sided p-values):\n\n"
-            f"{tests}\n")
+        rows.append(
+            [
+                obj,
+                points,
+                format_number(unique["ratio"]),
+                format_p(unique["welch_p"]),
+                format_p(unique["mannwhitney_p"]),
+                format_number(epsilon["ratio"]),
+                format_p(epsilon["welch_p"]),
+                format_p(epsilon["mannwhitney_p"]),
+                format_verdict(comparison["ga_beats_random_on_both"]),
+            ]
+        )
+    tests = markdown_table(
+        [
+            "object",
+            "points",
+            "unique GA/random",
+            "Welch p",
+            "Mann-Whitney p",
+            "average ε GA/random",
+            "Welch p",
+            "Mann-Whitney p",
+            "GA beats random on both",
+        ],
+        rows,
+    )
+    legend = (
+        "*final population FC*: distinct force-closure grasps in the last generation (GA) or the last "
+        'block of one population (random), another reading of "number of solutions"; *contact points*: '
+        "distinct surface points used by the grasps found, how much of the surface they cover."
+    )
+    return f"{methods}\n\n{legend}\n\nGA against random search (ratios of means; two-sided p-values):\n\n" f"{tests}\n"
 
 
 def explore_table(summary: dict[str, Any]) -> str | None:
@@ -484,17 +581,40 @@ def explore_table(summary: dict[str, Any]) -> str | None:
                     continue
                 unique, epsilon = comparison["unique_force_closure"], comparison["average_epsilon"]
                 means = cell["methods"]
-                rows.append([variant, obj, points, method,
-                             f"{format_number(means[method]['unique_force_closure']['mean'])} vs "
-                             f"{format_number(means['ga']['unique_force_closure']['mean'])}",
-                             format_number(unique["ratio"]), format_p(unique["mannwhitney_p"]),
-                             format_number(epsilon["ratio"]), format_p(epsilon["welch_p_lower"]),
-                             format_p(epsilon["mannwhitney_p"]), format_verdict(comparison["meets_goal"])])
+                rows.append(
+                    [
+                        variant,
+                        obj,
+                        points,
+                        method,
+                        f"{format_number(means[method]['unique_force_closure']['mean'])} vs "
+                        f"{format_number(means['ga']['unique_force_closure']['mean'])}",
+                        format_number(unique["ratio"]),
+                        format_p(unique["mannwhitney_p"]),
+                        format_number(epsilon["ratio"]),
+                        format_p(epsilon["welch_p_lower"]),
+                        format_p(epsilon["mannwhitney_p"]),
+                        format_verdict(comparison["meets_goal"]),
+                    ]
+                )
     if not rows:
         return None
-    return markdown_table(["variant", "object", "points", "method", "unique mean (method vs GA)", "unique ratio",
-                           "Mann-Whitney p", "average ε ratio", "Welch p (method lower)", "Mann-Whitney p",
-                           "meets goal"], rows)
+    return markdown_table(
+        [
+            "variant",
+            "object",
+            "points",
+            "method",
+            "unique mean (method vs GA)",
+            "unique ratio",
+            "Mann-Whitney p",
+            "average ε ratio",
+            "Welch p (method lower)",
+            "Mann-Whitney p",
+            "meets goal",
+        ],
+        rows,
+    )
 
 
 def sensitivity_rows(summary: dict[str, Any]) -> list[dict[str, Any]]:
@@ -506,8 +626,15 @@ def sensitivity_rows(summary: dict[str, Any]) -> list[dict[str, Any]]:
             cell = cells.get(points)
             if cell is None or "ga_vs_random" not in cell["comparisons"]:
                 continue
-            rows.append({"variant": variant, "object": obj, "ga": cell["methods"]["ga"],
-                         "random": cell["methods"]["random"], "comparison": cell["comparisons"]["ga_vs_random"]})
+            rows.append(
+                {
+                    "variant": variant,
+                    "object": obj,
+                    "ga": cell["methods"]["ga"],
+                    "random": cell["methods"]["random"],
+                    "comparison": cell["comparisons"]["ga_vs_random"],
+                }
+            )
     return rows
 
 
@@ -517,15 +644,39 @@ def sensitivity_table(rows: Sequence[dict[str, Any]]) -> str:
     for row in rows:
         ga, rnd, comparison = row["ga"], row["random"], row["comparison"]
         unique, epsilon = comparison["unique_force_closure"], comparison["average_epsilon"]
-        lines.append([row["variant"], row["object"], f"{ga['n']}/{rnd['n']}",
-                      format_number(ga["unique_force_closure"]["mean"]),
-                      format_number(rnd["unique_force_closure"]["mean"]), format_number(unique["ratio"]),
-                      format_p(unique["mannwhitney_p"]), format_number(ga["average_epsilon"]["mean"]),
-                      format_number(rnd["average_epsilon"]["mean"]), format_number(epsilon["ratio"]),
-                      format_p(epsilon["mannwhitney_p"]), format_verdict(comparison["ga_beats_random_on_both"])])
-    return markdown_table(["variant", "object", "n (GA/random)", "GA unique", "random unique", "ratio",
-                           "Mann-Whitney p", "GA average ε", "random average ε", "ratio", "Mann-Whitney p",
-                           "GA beats random on both"], lines)
+        lines.append(
+            [
+                row["variant"],
+                row["object"],
+                f"{ga['n']}/{rnd['n']}",
+                format_number(ga["unique_force_closure"]["mean"]),
+                format_number(rnd["unique_force_closure"]["mean"]),
+                format_number(unique["ratio"]),
+                format_p(unique["mannwhitney_p"]),
+                format_number(ga["average_epsilon"]["mean"]),
+                format_number(rnd["average_epsilon"]["mean"]),
+                format_number(epsilon["ratio"]),
+                format_p(epsilon["mannwhitney_p"]),
+                format_verdict(comparison["ga_beats_random_on_both"]),
+            ]
+        )
+    return markdown_table(
+        [
+            "variant",
+            "object",
+            "n (GA/random)",
+            "GA unique",
+            "random unique",
+            "ratio",
+            "Mann-Whitney p",
+            "GA average ε",
+            "random average ε",
+            "ratio",
+            "Mann-Whitney p",
+            "GA beats random on both",
+        ],
+        lines,
+    )
 
 
 def table1_section(summary: dict[str, Any]) -> str:
@@ -537,20 +688,37 @@ def table1_section(summary: dict[str, Any]) -> str:
     for obj, methods in table.items():
         for method, entry in methods.items():
             evaluations = entry["evaluations"]
-            evaluation_text = (format_number(evaluations["min"]) if evaluations["min"] == evaluations["max"]
-                               else f"{format_number(evaluations['min'])}-{format_number(evaluations['max'])}")
-            rows.append([obj, method, ", ".join(map(str, entry["points"])), str(entry["n"]), evaluation_text,
-                         format_number(entry["worst_seconds"]), format_number(entry["median_seconds"]),
-                         format_number(entry["paper_worst_seconds"]) if entry["paper_worst_seconds"] else "-"])
+            evaluation_text = (
+                format_number(evaluations["min"])
+                if evaluations["min"] == evaluations["max"]
+                else f"{format_number(evaluations['min'])}-{format_number(evaluations['max'])}"
+            )
+            rows.append(
+                [
+                    obj,
+                    method,
+                    ", ".join(map(str, entry["points"])),
+                    str(entry["n"]),
+                    evaluation_text,
+                    format_number(entry["worst_seconds"]),
+                    format_number(entry["median_seconds"]),
+                    format_number(entry["paper_worst_seconds"]) if entry["paper_worst_seconds"] else "-",
+                ]
+            )
         if "ga" in methods and "random" in methods and methods["random"]["worst_seconds"] > 0:
             paper = PAPER_TABLE1_SECONDS.get(obj)
-            ratios.append([obj, format_number(methods["ga"]["worst_seconds"] / methods["random"]["worst_seconds"]),
-                           format_number(paper["ga"] / paper["random"]) if paper else "-"])
-    text = markdown_table(["object", "method", "points", "n", "evaluations", "worst s", "median s",
-                           "paper worst s"], rows)
+            ratios.append(
+                [
+                    obj,
+                    format_number(methods["ga"]["worst_seconds"] / methods["random"]["worst_seconds"]),
+                    format_number(paper["ga"] / paper["random"]) if paper else "-",
+                ]
+            )
+    text = markdown_table(
+        ["object", "method", "points", "n", "evaluations", "worst s", "median s", "paper worst s"], rows
+    )
     if ratios:
-        text += "\n\nGA time / random time (worst case):\n\n" + markdown_table(
-            ["object", "measured", "paper"], ratios)
+        text += "\n\nGA time / random time (worst case):\n\n" + markdown_table(["object", "measured", "paper"], ratios)
     return text + "\n"
 
 
@@ -558,24 +726,33 @@ def write_report(summary: dict[str, Any], figures: dict[str, list[str]], path: P
     """report.md from the summary; ``figures`` maps a section name to the figure file names in it."""
     meta = summary["input"]
     points = summary["sensitivity_points"]
-    parts = ["# Reproduction: 4-finger force-closure grasps from surface points with a GA\n",
-             f"Input: format `{meta['format']}`, mode `{meta.get('mode') or '?'}`, {meta.get('repetitions') or '?'} "
-             f"repetitions, date {meta.get('date') or '?'}, machine {meta.get('machine') or '?'}; "
-             f"{summary['runs']} runs.\n"]
+    parts = [
+        "# Reproduction: 4-finger force-closure grasps from surface points with a GA\n",
+        f"Input: format `{meta['format']}`, mode `{meta.get('mode') or '?'}`, {meta.get('repetitions') or '?'} "
+        f"repetitions, date {meta.get('date') or '?'}, machine {meta.get('machine') or '?'}; "
+        f"{summary['runs']} runs.\n",
+    ]
     if meta.get("mode") == "quick":
         parts.append("**Quick mode**: few repetitions; the p-values say little.\n")
     parts.append("## Variants\n")
-    parts += [f"- `{variant}` ({content['runs']} runs): {content['description'] or 'no description'}"
-              for variant, content in summary["variants"].items()]
+    parts += [
+        f"- `{variant}` ({content['runs']} runs): {content['description'] or 'no description'}"
+        for variant, content in summary["variants"].items()
+    ]
     parts.append("\nAll cells of every variant are in `summary.json`.\n")
 
     parts.append(f"## Main experiment (variant `{MAIN_VARIANT}`)\n")
     parts.append(variant_tables(summary, MAIN_VARIANT))
-    cells = [cell["comparisons"]["ga_vs_random"] for _, _, cell in _cells(summary, MAIN_VARIANT)
-             if "ga_vs_random" in cell["comparisons"]]
-    parts.append(f"The paper: \"In all results, GA outperforms random search in both measure[s]\". Here GA beats "
-                 f"random on both measures (both ratios > 1 with Mann-Whitney p < {SIGNIFICANCE}) in "
-                 f"{count_verdicts([comparison['ga_beats_random_on_both'] for comparison in cells])}.\n")
+    cells = [
+        cell["comparisons"]["ga_vs_random"]
+        for _, _, cell in _cells(summary, MAIN_VARIANT)
+        if "ga_vs_random" in cell["comparisons"]
+    ]
+    parts.append(
+        f'The paper: "In all results, GA outperforms random search in both measure[s]". Here GA beats '
+        f"random on both measures (both ratios > 1 with Mann-Whitney p < {SIGNIFICANCE}) in "
+        f"{count_verdicts([comparison['ga_beats_random_on_both'] for comparison in cells])}.\n"
+    )
     parts += [f"![{name}]({name})" for name in figures.get(MAIN_VARIANT, [])]
 
     if "fixed_set" in summary["variants"]:
@@ -586,28 +763,36 @@ def write_report(summary: dict[str, Any], figures: dict[str, list[str]], path: P
     if explore is not None:
         parts.append("\n## Other methods against GA\n")
         parts.append(explore)
-        parts.append(f"\n*Meets goal*: unique ratio (method / GA) >= {GOAL_UNIQUE_RATIO:g} and average ε not "
-                     f"significantly worse, i.e. average ε ratio >= 1 or one-sided Welch p for 'method lower' >= "
-                     f"{SIGNIFICANCE}; n/a when the average ε ratio is < 1 and that test cannot run.\n")
+        parts.append(
+            f"\n*Meets goal*: unique ratio (method / GA) >= {GOAL_UNIQUE_RATIO:g} and average ε not "
+            f"significantly worse, i.e. average ε ratio >= 1 or one-sided Welch p for 'method lower' >= "
+            f"{SIGNIFICANCE}; n/a when the average ε ratio is < 1 and that test cannot run.\n"
+        )
 
     parts.append(f"\n## Sensitivity: GA against random at {points} points\n")
     rows = sensitivity_rows(summary)
     parts.append(sensitivity_table(rows) if rows else f"No variant has runs of both GA and random at {points} points.")
-    parts.append(f"\n*GA beats random on both*: unique and average ε ratios (GA / random) both > 1, each with "
-                 f"two-sided Mann-Whitney p < {SIGNIFICANCE}; n/a when both ratios are > 1 but a test cannot run.\n")
+    parts.append(
+        f"\n*GA beats random on both*: unique and average ε ratios (GA / random) both > 1, each with "
+        f"two-sided Mann-Whitney p < {SIGNIFICANCE}; n/a when both ratios are > 1 but a test cannot run.\n"
+    )
     parts += [f"![{name}]({name})" for name in figures.get("sensitivity", [])]
 
     parts.append(f"\n## Table I: run time at the `{TABLE1_VARIANT}` budget\n")
     parts.append(table1_section(summary))
-    parts.append(f"Paper (Table I): worst-case run time at 101,000 evaluations of 1,200 points, Visual C++ on a "
-                 f"3.0 GHz Intel CPU. Here: machine {meta.get('machine') or '?'}.\n")
+    parts.append(
+        f"Paper (Table I): worst-case run time at 101,000 evaluations of 1,200 points, Visual C++ on a "
+        f"3.0 GHz Intel CPU. Here: machine {meta.get('machine') or '?'}.\n"
+    )
 
     parts.append("\n## Notes\n")
-    parts.append("- ± is the sample standard deviation (ddof=1), shown only for n >= 2.\n"
-                 "- Average ε is the mean ε over a run's unique force-closure grasps, 0 for a run that found none.\n"
-                 "- Ratios are ratios of means; p-values are Welch's t-test and the Mann-Whitney U test "
-                 "(two-sided unless stated); \"n/a\" when either sample has fewer than 2 runs or both have "
-                 "zero variance.")
+    parts.append(
+        "- ± is the sample standard deviation (ddof=1), shown only for n >= 2.\n"
+        "- Average ε is the mean ε over a run's unique force-closure grasps, 0 for a run that found none.\n"
+        "- Ratios are ratios of means; p-values are Welch's t-test and the Mann-Whitney U test "
+        '(two-sided unless stated); "n/a" when either sample has fewer than 2 runs or both have '
+        "zero variance."
+    )
     path.write_text("\n".join(parts) + "\n", encoding="utf-8")
 
 
@@ -624,8 +809,9 @@ def _save(figure: Figure, path: Path) -> None:
     figure.savefig(path, dpi=110)
 
 
-def plot_cell_metric(summary: dict[str, Any], obj: str, metric: str, labels: tuple[str, str],
-                     colors: dict[str, str], path: Path) -> None:
+def plot_cell_metric(
+    summary: dict[str, Any], obj: str, metric: str, labels: tuple[str, str], colors: dict[str, str], path: Path
+) -> None:
     """Grouped bars of one metric's mean (error bar: sd) per resolution and method, one object;
     ``labels`` are the y axis label and the title."""
     ylabel, title = labels
@@ -661,8 +847,11 @@ def plot_convergence(data: Dataset, points: int, colors: dict[str, str], path: P
     for index, obj in enumerate(objects):
         axes = figure.add_subplot(1, len(objects), index + 1)
         for method in data.methods(MAIN_VARIANT, obj, points):
-            curves = [run["unique_by_generation"] for run in data.cell(MAIN_VARIANT, obj, points, method)
-                      if run["unique_by_generation"]]
+            curves = [
+                run["unique_by_generation"]
+                for run in data.cell(MAIN_VARIANT, obj, points, method)
+                if run["unique_by_generation"]
+            ]
             if not curves:
                 continue
             length = min(map(len, curves))  # runs of one method normally share their length
@@ -716,8 +905,9 @@ def write_figures(summary: dict[str, Any], data: Dataset, out: Path) -> dict[str
     colors = _method_colors(data.methods(MAIN_VARIANT))  # one color per method in every figure
     for obj in data.objects(MAIN_VARIANT):
         for metric, suffix, labels in (
-                ("unique_force_closure", "solutions", ("unique force-closure grasps", "number of solutions")),
-                ("average_epsilon", "fitness", ("average ε of the solutions", "average fitness ε"))):
+            ("unique_force_closure", "solutions", ("unique force-closure grasps", "number of solutions")),
+            ("average_epsilon", "fitness", ("average ε of the solutions", "average fitness ε")),
+        ):
             name = f"fig_{obj}_{suffix}.png"
             plot_cell_metric(summary, obj, metric, labels, colors, out / name)
             names.append(name)
@@ -750,12 +940,19 @@ def console_summary(summary: dict[str, Any], report: Path) -> str:
             continue
         comparison, means = cell["comparisons"]["ga_vs_random"], cell["methods"]
         unique, epsilon = comparison["unique_force_closure"], comparison["average_epsilon"]
-        lines.append(f"{obj} @ {points}: unique GA {format_number(means['ga']['unique_force_closure']['mean'])} vs "
-                     f"random {format_number(means['random']['unique_force_closure']['mean'])} "
-                     f"(x{format_number(unique['ratio'])}, p {format_p(unique['mannwhitney_p'])}); average ε "
-                     f"x{format_number(epsilon['ratio'])} (p {format_p(epsilon['mannwhitney_p'])})")
-    goals = [comparison["meets_goal"] for variant in summary["variants"] for _, _, cell in _cells(summary, variant)
-             for name, comparison in cell["comparisons"].items() if name != "ga_vs_random"]
+        lines.append(
+            f"{obj} @ {points}: unique GA {format_number(means['ga']['unique_force_closure']['mean'])} vs "
+            f"random {format_number(means['random']['unique_force_closure']['mean'])} "
+            f"(x{format_number(unique['ratio'])}, p {format_p(unique['mannwhitney_p'])}); average ε "
+            f"x{format_number(epsilon['ratio'])} (p {format_p(epsilon['mannwhitney_p'])})"
+        )
+    goals = [
+        comparison["meets_goal"]
+        for variant in summary["variants"]
+        for _, _, cell in _cells(summary, variant)
+        for name, comparison in cell["comparisons"].items()
+        if name != "ga_vs_random"
+    ]
     if goals:
         lines.append(f"other methods meet the goal in {count_verdicts(goals)}")
     return "\n".join(lines)
@@ -766,7 +963,8 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(
         prog="reproduce_report.py",
         description="Figures, report.md and summary.json from a graspga-reproduce output directory.",
-        epilog="Exit codes: 0 success, 1 cannot write the output, 2 bad command line or bad input.")
+        epilog="Exit codes: 0 success, 1 cannot write the output, 2 bad command line or bad input.",
+    )
     parser.add_argument("dir", type=Path, help="directory with meta.json and runs.jsonl")
     parser.add_argument("--out", type=Path, help="output directory (default: the input directory)")
     return parser.parse_args(argv)
@@ -787,8 +985,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         figures = write_figures(summary, data, out)
         report = out / "report.md"
         write_report(summary, figures, report)
-        (out / "summary.json").write_text(json.dumps(_json_ready(summary), indent=1, allow_nan=False) + "\n",
-                                          encoding="utf-8")
+        (out / "summary.json").write_text(
+            json.dumps(_json_ready(summary), indent=1, allow_nan=False) + "\n", encoding="utf-8"
+        )
     except OSError as error:
         print(f"reproduce_report: cannot write the output: {error}", file=sys.stderr)
         return EXIT_WRITE_FAILED

@@ -4,6 +4,8 @@
 /// the server and the clients create topics, writers and readers in one line each and tear them
 /// all down deterministically.
 
+#include <array>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -13,8 +15,6 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <array>
-#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>

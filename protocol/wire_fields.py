@@ -65,8 +65,10 @@ def parameter_members(idl_text: str) -> list[tuple[str, str]]:
         struct_name = goal[group].split("::")[-1]
         for type_name, member in all_structs[struct_name]:
             if type_name not in CPP_TYPES:
-                raise ValueError(f"{group}.{member}: IDL type '{type_name}' cannot be a request "
-                                 f"field (use one of {', '.join(CPP_TYPES)})")
+                raise ValueError(
+                    f"{group}.{member}: IDL type '{type_name}' cannot be a request "
+                    f"field (use one of {', '.join(CPP_TYPES)})"
+                )
             members.append((f"{group}.{member}", type_name))
     return members
 
@@ -83,16 +85,20 @@ def header(members: list[tuple[str, str]], source: str) -> str:
             get = f"FieldValue(static_cast<double>(g.{group}().{member}()))"
             set_ = f"g.{group}().{member}(static_cast<{cpp}>(std::get<double>(v)))"
         elif type_name == "uint64":  # above int64's range: a real, which no integer field takes
-            get = (f"g.{group}().{member}() > std::uint64_t(INT64_MAX) ? "
-                   f"FieldValue(static_cast<double>(g.{group}().{member}())) : "
-                   f"FieldValue(static_cast<std::int64_t>(g.{group}().{member}()))")
+            get = (
+                f"g.{group}().{member}() > std::uint64_t(INT64_MAX) ? "
+                f"FieldValue(static_cast<double>(g.{group}().{member}())) : "
+                f"FieldValue(static_cast<std::int64_t>(g.{group}().{member}()))"
+            )
             set_ = f"g.{group}().{member}(static_cast<{cpp}>(std::get<std::int64_t>(v)))"
         else:
             get = f"FieldValue(static_cast<std::int64_t>(g.{group}().{member}()))"
             set_ = f"g.{group}().{member}(static_cast<{cpp}>(std::get<std::int64_t>(v)))"
-        rows.append(f'    {{"{path}", "{type_name}",\n'
-                    f"     [](const Goal& g) {{ return {get}; }},\n"
-                    f"     [](Goal& g, const FieldValue& v) {{ {set_}; }}}},")
+        rows.append(
+            f'    {{"{path}", "{type_name}",\n'
+            f"     [](const Goal& g) {{ return {get}; }},\n"
+            f"     [](Goal& g, const FieldValue& v) {{ {set_}; }}}},"
+        )
     return f"""// Generated from {source} by protocol/wire_fields.py at build time: do not edit.
 #pragma once
 

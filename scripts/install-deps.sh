@@ -21,7 +21,7 @@ build_packages=(
 dev_packages=(
   "${build_packages[@]}"
   python3-pytest python3-matplotlib python3-scipy
-  clang-format
+  clang-format black flake8
   chromium
   podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl
 )

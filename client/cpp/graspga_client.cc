@@ -8,10 +8,10 @@
 #include <thread>
 
 #include "action_msgsPubSubTypes.h"
+#include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"
 #include "protocol/take_listener.h"
-#include "graspgaPubSubTypes.h"
 
 namespace graspga::client {
 
@@ -77,18 +77,19 @@ class Client::Impl {
         dds::writer_qos(dds::TopicKind::kRequest), &goal_writer_listener_);
     cancel_writer_ =
         participant_->writer(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
-                            dds::writer_qos(dds::TopicKind::kRequest), &cancel_writer_listener_);
+                             dds::writer_qos(dds::TopicKind::kRequest), &cancel_writer_listener_);
     participant_->reader(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
-                        dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
-    participant_->reader(participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
-                        dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
+                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
+    participant_->reader(
+        participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
+        dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
     participant_->reader(
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
     participant_->reader(participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
-                        dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
+                         dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
     participant_->reader(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
-                        dds::reader_qos(dds::TopicKind::kEvent), &cancel_reply_listener_);
+                         dds::reader_qos(dds::TopicKind::kEvent), &cancel_reply_listener_);
     dispatcher_ = std::thread([this] { dispatch(); });
   }
 

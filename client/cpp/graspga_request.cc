@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "app/command_line.h"
-#include "protocol/action_topics.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "io/run_json.h"
+#include "protocol/action_topics.h"
 #include "protocol/status.h"
 
 namespace {

@@ -4,10 +4,10 @@
 #include <deque>
 #include <mutex>
 
+#include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"
 #include "protocol/take_listener.h"
-#include "graspgaPubSubTypes.h"
 
 namespace graspga::client {
 
@@ -19,19 +19,24 @@ class Observer::Impl {
   Impl(int domain, const std::string& action_name, const std::string& profile_file)
       : topics_(dds::action_topics(action_name)),
         participant_(std::make_unique<dds::Participant>(domain, "graspga_observer", profile_file)),
-        goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& m) { push(std::move(m)); }),
+        goal_listener_(
+            [this](wire_action::PlanGrasps_SendGoal_Request_&& m) { push(std::move(m)); }),
         event_listener_([this](wire::GoalEvent_&& m) { push(std::move(m)); }),
-        status_listener_([this](action_msgs::msg::dds_::GoalStatusArray_&& m) { push(std::move(m)); },
-                         [this](int writers) {
-                           std::lock_guard<std::mutex> lock(mutex_);
-                           status_writers_ = writers;  // one status writer per server
-                         }),
-        feedback_listener_([this](wire_action::PlanGrasps_FeedbackMessage_&& m) { push(std::move(m)); }),
-        result_listener_([this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }) {
-    participant_->reader(participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
-                        dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
+        status_listener_(
+            [this](action_msgs::msg::dds_::GoalStatusArray_&& m) { push(std::move(m)); },
+            [this](int writers) {
+              std::lock_guard<std::mutex> lock(mutex_);
+              status_writers_ = writers;  // one status writer per server
+            }),
+        feedback_listener_(
+            [this](wire_action::PlanGrasps_FeedbackMessage_&& m) { push(std::move(m)); }),
+        result_listener_(
+            [this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }) {
+    participant_->reader(
+        participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
+        dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
     participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
-                        dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
+                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
     participant_->reader(
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
@@ -84,7 +89,9 @@ class Observer::Impl {
 Observer::Observer(int domain, const std::string& action_name, const std::string& profile_file)
     : impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {}
 Observer::~Observer() = default;
-std::optional<ObservedEvent> Observer::next(std::chrono::milliseconds timeout) { return impl_->next(timeout); }
+std::optional<ObservedEvent> Observer::next(std::chrono::milliseconds timeout) {
+  return impl_->next(timeout);
+}
 bool Observer::server_available() const { return impl_->server_available(); }
 
 }  // namespace graspga::client

@@ -23,7 +23,7 @@ setup(
     package_data={"graspga": ["_native*.so"]},
     include_package_data=True,
     distclass=BinaryDistribution,
-    python_requires=">=3.9",
+    python_requires=">=3.11",  # Debian bookworm's, as pyproject.toml targets
     install_requires=[],  # numpy and tqdm come from Debian (python3-numpy, python3-tqdm)
     entry_points={"console_scripts": ["graspga = graspga.cli:main"]},
 )

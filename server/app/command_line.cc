@@ -42,14 +42,15 @@ std::string help_line(const std::string& left, const std::string& help) {
   constexpr std::size_t kWidth = 100;
   std::string text = "  " + left;
   std::string line = text.size() + 2 > kColumn ? text + "\n" + std::string(kColumn, ' ')
-                                              : text + std::string(kColumn - text.size(), ' ');
+                                               : text + std::string(kColumn - text.size(), ' ');
   std::size_t line_start = line.rfind('\n') == std::string::npos ? 0 : line.rfind('\n') + 1;
   std::string out;
   std::size_t i = 0;
   bool first = true;
   while (i < help.size()) {
     const std::size_t space = help.find(' ', i);
-    const std::string word = help.substr(i, space == std::string::npos ? std::string::npos : space - i);
+    const std::string word =
+        help.substr(i, space == std::string::npos ? std::string::npos : space - i);
     i = space == std::string::npos ? help.size() : space + 1;
     if (!first && line.size() - line_start + 1 + word.size() > kWidth) {
       out += line + "\n";
@@ -84,7 +85,8 @@ CommandLine::CommandLine(unsigned field_use) : field_use_(field_use) {}
 
 CommandLine& CommandLine::option(std::string flag, std::string metavar, std::string help,
                                  std::function<void(const std::string&)> set) {
-  options_.push_back({std::move(flag), "", std::move(metavar), std::move(help), std::move(set), {}});
+  options_.push_back(
+      {std::move(flag), "", std::move(metavar), std::move(help), std::move(set), {}});
   return *this;
 }
 
@@ -120,7 +122,8 @@ void CommandLine::parse(const std::vector<std::string>& arguments,
     if (option == nullptr && name.rfind("--", 0) == 0) {
       field = find_request_field(name);
       // Only spelled as a flag ("--top-k", not "--top_k"), and only the fields this program takes.
-      if (field != nullptr && ((field->use & field_use_) == 0 || name.find('_') != std::string::npos)) {
+      if (field != nullptr &&
+          ((field->use & field_use_) == 0 || name.find('_') != std::string::npos)) {
         field = nullptr;
       }
     }

@@ -34,7 +34,8 @@ void print_progress(const GenerationReport& g, int generations) {
 
 int run(const graspga::OfflineOptions& options) {
   using Clock = std::chrono::steady_clock;
-  graspga::Random sampling_rng(graspga::derive_seed(options.parameters.search.seed, graspga::kSamplingStream));
+  graspga::Random sampling_rng(
+      graspga::derive_seed(options.parameters.search.seed, graspga::kSamplingStream));
   const graspga::LoadedObject object =
       graspga::load_object(options.object, options.parameters.points, sampling_rng);
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
@@ -74,10 +75,9 @@ int run(const graspga::OfflineOptions& options) {
   }
 
   if (!options.json_path.empty()) {
-    graspga::write_run_json(
-        graspga::make_run_record(object.name, object.source, problem.points(), problem.frame(),
-                                 parameters, result, elapsed),
-        options.json_path);
+    graspga::write_run_json(graspga::make_run_record(object.name, object.source, problem.points(),
+                                                     problem.frame(), parameters, result, elapsed),
+                            options.json_path);
   }
   return 0;
 }

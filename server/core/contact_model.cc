@@ -1,12 +1,12 @@
 #include "core/contact_model.h"
 
-#include "core/enum_names.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <stdexcept>
+
+#include "core/enum_names.h"
 
 namespace graspga {
 

@@ -1,9 +1,8 @@
 #include "core/evaluator_factory.h"
 
-#include "core/enum_names.h"
-
 #include <stdexcept>
 
+#include "core/enum_names.h"
 #include "core/fast_grasp_evaluator.h"
 
 namespace graspga {

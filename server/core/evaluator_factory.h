@@ -2,8 +2,8 @@
 /// @file
 /// Choosing a grasp evaluator by name: the Qhull reference or the exact fast one.
 
-#include <memory>
 #include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 

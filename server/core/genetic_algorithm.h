@@ -20,7 +20,10 @@ std::vector<double> linear_scaling(const std::vector<double>& scores, double mul
 /// Picks parents from one generation's scaled fitness.
 class ParentSelector {
  public:
+  /// Keeps a reference to `scaled_fitness`, which must outlive the selector.
   ParentSelector(const std::vector<double>& scaled_fitness, SelectionScheme scheme);
+  /// A temporary would dangle: refused at compile time.
+  ParentSelector(std::vector<double>&& scaled_fitness, SelectionScheme scheme) = delete;
 
   /// Index of the chosen parent.
   std::size_t select(Random& rng) const;
@@ -30,7 +33,6 @@ class ParentSelector {
   SelectionScheme scheme_;
   std::vector<std::size_t> best_;     // kPaper: individuals tied at the best fitness.
   std::vector<std::size_t> by_rank_;  // kRankProportional: individuals, worst first.
-  double rank_total_ = 0.0;
 };
 
 /// One-point crossover of GAlib: a cut uniform in [0, 4] (both ends included); sis takes mom's

@@ -270,7 +270,9 @@ const RequestField* find_request_field(std::string_view name) {
 }
 
 FieldValue check_field_value(const RequestField& field, FieldValue value) {
-  auto fail = [&](const std::string& detail) -> FieldError { return FieldError(field.name, detail); };
+  auto fail = [&](const std::string& detail) -> FieldError {
+    return FieldError(field.name, detail);
+  };
   switch (field.type) {
     case FieldType::kInteger: {
       const auto* integer = std::get_if<std::int64_t>(&value);
@@ -286,7 +288,8 @@ FieldValue check_field_value(const RequestField& field, FieldValue value) {
       }
       const auto* real = std::get_if<double>(&value);
       if (real == nullptr) throw fail("expected a number, got '" + format_field_value(value) + "'");
-      if (!std::isfinite(*real)) throw fail("expected a finite number, got " + format_field_value(value));
+      if (!std::isfinite(*real))
+        throw fail("expected a finite number, got " + format_field_value(value));
       if (!within(field, *real)) {
         throw fail(format_field_value(value) + (field.unit.empty() ? "" : " " + field.unit) +
                    " is outside " + field.range_text());
@@ -353,7 +356,8 @@ std::string format_field_value(const FieldValue& value) {
 }
 
 void validate_plan_parameters(const PlanParameters& parameters) {
-  for (const RequestField& field : request_fields()) check_field_value(field, field.get(parameters));
+  for (const RequestField& field : request_fields())
+    check_field_value(field, field.get(parameters));
 }
 
 }  // namespace graspga

@@ -50,8 +50,8 @@ using FieldValue = std::variant<std::int64_t, double, std::string>;
 
 /// Where a field is taken (bits of RequestField::use).
 enum FieldUse : unsigned {
-  kUseOffline = 1u,  ///< graspga-offline and Python's plan_offline.
-  kUseService = 2u,  ///< Planning on a server: graspga-request, graspga plan, HTTP API, viewer.
+  kUseOffline = 1u,   ///< graspga-offline and Python's plan_offline.
+  kUseService = 2u,   ///< Planning on a server: graspga-request, graspga plan, HTTP API, viewer.
   kUseSampling = 4u,  ///< How a client draws points from an object; APIs that take the points
                       ///< as arrays do not take it.
 };
@@ -63,7 +63,7 @@ struct RequestField {
   std::string wire;  ///< Member of PlanGrasps_Goal_ as "group.member"; empty if not sent.
   FieldType type = FieldType::kInteger;
   FieldValue default_value;
-  FieldValue min, max;            ///< Bounds of integers and reals (inclusive unless open).
+  FieldValue min, max;  ///< Bounds of integers and reals (inclusive unless open).
   bool min_open = false, max_open = false;
   std::vector<std::string> choices;  ///< kChoice: canonical spellings, matched ignoring case.
   std::string unit;                  ///< "deg", "s", or empty.

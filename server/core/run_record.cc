@@ -38,8 +38,8 @@ RunRecord make_run_record(const std::string& object_name, const std::string& obj
   record.stopped = result.stopped;
   record.elapsed_s = elapsed_s;
   record.generations = result.generations;
-  record.grasps = best_grasp_records(result.archive, points,
-                                     static_cast<std::size_t>(parameters.top_k));
+  record.grasps =
+      best_grasp_records(result.archive, points, static_cast<std::size_t>(parameters.top_k));
   return record;
 }
 

@@ -43,7 +43,7 @@ enum class MutationScheme {
 /// Names of the methods, of the selection and of the mutation schemes, in enumerator order.
 inline constexpr std::array<std::string_view, 3> kSearchMethodNames = {"ga", "random", "explore"};
 inline constexpr std::array<std::string_view, 3> kSelectionSchemeNames = {"paper", "rank",
-                                                                         "tournament"};
+                                                                          "tournament"};
 inline constexpr std::array<std::string_view, 2> kMutationSchemeNames = {"galib", "gene"};
 
 std::string to_string(SearchMethod method);

@@ -15,12 +15,12 @@
 #include "action_msgsPubSubTypes.h"
 #include "core/grasp_evaluator.h"
 #include "core/search.h"
+#include "graspgaPubSubTypes.h"
+#include "io/normal_estimation.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"
 #include "protocol/status.h"
 #include "protocol/take_listener.h"
-#include "graspgaPubSubTypes.h"
-#include "io/normal_estimation.h"
 
 namespace graspga::dds {
 
@@ -52,7 +52,6 @@ std::string describe(const PlanRequest& request) {
          std::to_string(request.parameters.search.population) + " x " +
          std::to_string(request.parameters.search.generations);
 }
-
 
 /// Remembers the participants whose feedback readers the feedback writer has matched, so a goal
 /// starts only once its client will hear its feedback (discovery is not symmetric in time: the
@@ -422,20 +421,20 @@ class GraspServer::Impl {
       const SearchResult result =
           goal.cancel_requested
               ? SearchResult{}
-              : run_search(*evaluator, problem.points(), search, rng,
-                           [&](const GenerationReport& report) {
-                             bool go_on = true;
-                             if (goal.cancel_requested) go_on = false;
-                             if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
-                               timed_out = true;
-                               go_on = false;
-                             }
-                             if (report.generation % parameters.feedback_every == 0 ||
-                                 report.generation == search.generations || !go_on) {
-                               publish(report);
-                             }
-                             return go_on;
-                           });
+              : run_search(
+                    *evaluator, problem.points(), search, rng, [&](const GenerationReport& report) {
+                      bool go_on = true;
+                      if (goal.cancel_requested) go_on = false;
+                      if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
+                        timed_out = true;
+                        go_on = false;
+                      }
+                      if (report.generation % parameters.feedback_every == 0 ||
+                          report.generation == search.generations || !go_on) {
+                        publish(report);
+                      }
+                      return go_on;
+                    });
       const RunRecord record =
           make_run_record(request.object_name, request.object_source, problem.points(),
                           problem.frame(), parameters, result, elapsed());
@@ -469,8 +468,9 @@ class GraspServer::Impl {
                     " generations: " + summary);
       } else if (timed_out) {
         message.status(kStatusAborted);
-        out.message("time limit of " + std::to_string(parameters.time_limit_s) + " s reached after " +
-                    std::to_string(record.generations.size()) + " generations: " + summary);
+        out.message("time limit of " + std::to_string(parameters.time_limit_s) +
+                    " s reached after " + std::to_string(record.generations.size()) +
+                    " generations: " + summary);
       } else {
         message.status(kStatusSucceeded);
         out.message(summary);

@@ -25,7 +25,7 @@ struct ServerOptions {
   GoalLimits limits;
   double result_expiry_s = 600.0;  ///< Results stay readable this long after completion.
   double lease_s = 3.0;            ///< DDS lease: clients notice a dead server within this.
-  std::function<void(const std::string&)> log;  ///< One line per goal event; empty: silent.
+  std::function<void(const std::string&)> log;     ///< One line per goal event; empty: silent.
   EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< qhull: the reference, for checks.
   std::string health_file;  ///< If set, touched every 200 ms while serving (container health).
 };

@@ -21,7 +21,8 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               [o](const std::string& v) { o->workers = parse_int_in("--workers", v, 1, 1024); })
       .option("--max-queued", "N", "accepted goals that may wait for a worker (default 16)",
               [o](const std::string& v) {
-                o->max_queued = static_cast<std::size_t>(parse_int_in("--max-queued", v, 0, 1000000));
+                o->max_queued =
+                    static_cast<std::size_t>(parse_int_in("--max-queued", v, 0, 1000000));
               })
       .option("--max-points", "N", "largest object accepted (default 2000000)",
               [o](const std::string& v) {
@@ -33,7 +34,8 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               [o](const std::string& v) {
                 o->result_expiry_s = parse_int_in("--result-expiry", v, 0, 86400 * 365);
               })
-      .option("--evaluator", "KIND", "fast (default) or qhull (the reference evaluator, for checks)",
+      .option("--evaluator", "KIND",
+              "fast (default) or qhull (the reference evaluator, for checks)",
               [o](const std::string& v) { o->evaluator = parse_evaluator_kind(v); })
       .option("--health-file", "FILE",
               "rewritten every 200 ms while serving (for container health checks)",

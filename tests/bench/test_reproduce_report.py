@@ -19,7 +19,9 @@ from conftest import EQUAL_CELL, EXPLORE, OBJECTS, SCRIPT, write_reproduce_dir
 
 PYTHON = "/usr/bin/python3"
 FIGURES = [f"fig_{obj}_{kind}.png" for obj in OBJECTS for kind in ("solutions", "fitness")] + [
-    "fig_convergence.png", "fig_sensitivity.png"]
+    "fig_convergence.png",
+    "fig_sensitivity.png",
+]
 
 
 def _cell(summary: dict, obj: str, points: int, variant: str = "paper") -> dict:
@@ -41,9 +43,13 @@ def test_figures_are_valid_pngs(full_report, name):
 
 def test_report_has_the_expected_rows(full_report):
     report = full_report["report"]
-    for heading in ("## Main experiment (variant `paper`)", "## One point set per cell (variant `fixed_set`)",
-                    "## Other methods against GA", "## Sensitivity: GA against random at 1200 points",
-                    "## Table I: run time at the `table1` budget"):
+    for heading in (
+        "## Main experiment (variant `paper`)",
+        "## One point set per cell (variant `fixed_set`)",
+        "## Other methods against GA",
+        "## Sensitivity: GA against random at 1200 points",
+        "## Table I: run time at the `table1` budget",
+    ):
         assert heading in report
     for obj in OBJECTS:
         for points in (400, 800, 1200):
@@ -99,8 +105,11 @@ def test_meets_goal_in_the_right_cells(full_report, cell):
     expected = EXPLORE[cell][2]
     comparison = _cell(full_report["summary"], obj, points)["comparisons"]["explore_vs_ga"]
     assert comparison["meets_goal"] is expected
-    row = next(line for line in full_report["report"].splitlines()
-               if line.startswith(f"| paper | {obj} | {points} | explore |"))
+    row = next(
+        line
+        for line in full_report["report"].splitlines()
+        if line.startswith(f"| paper | {obj} | {points} | explore |")
+    )
     assert row.endswith("| yes |" if expected else "| no |")
 
 
@@ -130,8 +139,9 @@ def test_quick_mode_single_repetition_gives_na(tmp_path, report_module, capsys):
     assert _cell(summary, "torus", 400)["comparisons"]["explore_vs_ga"]["meets_goal"] is False
     report = (tmp_path / "report.md").read_text()
     assert "**Quick mode**" in report
-    assert re.search(r"^\| ellipsoid42 \| 400 \| [0-9.]+ \| n/a \| n/a \| [0-9.]+ \| n/a \| n/a \| n/a \|$",
-                     report, re.M)
+    assert re.search(
+        r"^\| ellipsoid42 \| 400 \| [0-9.]+ \| n/a \| n/a \| [0-9.]+ \| n/a \| n/a \| n/a \|$", report, re.M
+    )
     assert "other methods meet the goal in 2 of 5 cells (2 undecided: a test could not run)" in capsys.readouterr().out
 
 
@@ -139,11 +149,16 @@ def test_script_runs_as_a_subprocess_with_generic_names(tmp_path):
     source, out = tmp_path / "in", tmp_path / "out"
     write_reproduce_dir(source, repetitions=3)
     lines = (source / "runs.jsonl").read_text().splitlines()
-    renamed = [line.replace('"method": "explore"', '"method": "tabu"')
-               .replace('"variant": "rank_selection"', '"variant": "cone_m8"') for line in lines]
+    renamed = [
+        line.replace('"method": "explore"', '"method": "tabu"').replace(
+            '"variant": "rank_selection"', '"variant": "cone_m8"'
+        )
+        for line in lines
+    ]
     (source / "runs.jsonl").write_text("\n".join(renamed) + "\n")
-    done = subprocess.run([PYTHON, str(SCRIPT), str(source), "--out", str(out)], capture_output=True, text=True,
-                          timeout=60)
+    done = subprocess.run(
+        [PYTHON, str(SCRIPT), str(source), "--out", str(out)], capture_output=True, text=True, timeout=60
+    )
     assert done.returncode == 0, done.stderr
     assert done.stdout.splitlines()[0] == f"report: {out / 'report.md'}"
     assert done.stderr == ""
@@ -165,8 +180,18 @@ def test_help():
 
 
 # -- statistics and formatting --------------------------------------------------------------------
-@pytest.mark.parametrize("p, text", [(3.2e-41, "3e-41"), (0.27, "0.27"), (0.0012, "0.0012"), (4.6e-4, "5e-4"),
-                                     (1.0, "1"), (0.0, "<1e-300"), (None, "n/a")])
+@pytest.mark.parametrize(
+    "p, text",
+    [
+        (3.2e-41, "3e-41"),
+        (0.27, "0.27"),
+        (0.0012, "0.0012"),
+        (4.6e-4, "5e-4"),
+        (1.0, "1"),
+        (0.0, "<1e-300"),
+        (None, "n/a"),
+    ],
+)
 def test_format_p(report_module, p, text):
     assert report_module.format_p(p) == text
 
@@ -182,14 +207,19 @@ def test_tests_cannot_run_on_single_runs_or_two_constant_samples(report_module):
 def test_ratio_with_zero_denominator(report_module):
     assert report_module.ratio_of_means(np.array([1.0, 2.0]), np.array([0.0, 0.0])) == math.inf
     assert report_module.ratio_of_means(np.array([0.0]), np.array([0.0])) is None
-    assert report_module._json_ready({"ratio": math.inf, "list": [math.nan, 1.5]}) == {"ratio": None,
-                                                                                        "list": [None, 1.5]}
+    assert report_module._json_ready({"ratio": math.inf, "list": [math.nan, 1.5]}) == {
+        "ratio": None,
+        "list": [None, 1.5],
+    }
 
 
 def test_goal_rule(report_module):
     def comparison(unique_ratio, epsilon_ratio, p_lower):
-        return {"unique_force_closure": {"ratio": unique_ratio},
-                "average_epsilon": {"ratio": epsilon_ratio, "welch_p_lower": p_lower}}
+        return {
+            "unique_force_closure": {"ratio": unique_ratio},
+            "average_epsilon": {"ratio": epsilon_ratio, "welch_p_lower": p_lower},
+        }
+
     assert report_module.meets_goal(comparison(2.0, 1.0, None)) is True
     assert report_module.meets_goal(comparison(1.99, 1.5, 0.9)) is False
     assert report_module.meets_goal(comparison(3.0, 0.9, 0.05)) is True
@@ -219,6 +249,7 @@ def _set(field, value):
     def edit(run):
         run[field] = value
         return run
+
     return edit
 
 
@@ -226,6 +257,7 @@ def _delete(field):
     def edit(run):
         del run[field]
         return run
+
     return edit
 
 
@@ -239,27 +271,43 @@ def _run_error(report_module, capsys, directory: Path) -> str:
 
 
 RUN_LINE_ERRORS = [
-    (17, lambda run: '{"variant": "paper", oops}',
-     "runs.jsonl line 17: not JSON: Expecting property name enclosed in double quotes: line 1 column 22 (char 21)"),
+    (
+        17,
+        lambda run: '{"variant": "paper", oops}',
+        "runs.jsonl line 17: not JSON: Expecting property name enclosed in double quotes: line 1 column 22 (char 21)",
+    ),
     (4, lambda run: "[1, 2]", "runs.jsonl line 4: not a JSON object"),
     (3, _delete("unique_force_closure"), "runs.jsonl line 3: field 'unique_force_closure' missing"),
-    (3, _set("unique_force_closure", "12"),
-     "runs.jsonl line 3: field 'unique_force_closure' must be an integer, got string"),
+    (
+        3,
+        _set("unique_force_closure", "12"),
+        "runs.jsonl line 3: field 'unique_force_closure' must be an integer, got string",
+    ),
     (5, _set("points", 400.0), "runs.jsonl line 5: field 'points' must be an integer, got number"),
     (6, _set("repetition", True), "runs.jsonl line 6: field 'repetition' must be an integer, got boolean"),
     (7, _set("seconds", None), "runs.jsonl line 7: field 'seconds' must be a finite number, got null"),
-    (8, lambda run: json.dumps(run).replace('"average_epsilon": ', '"average_epsilon": NaN, "x": '),
-     "runs.jsonl line 8: field 'average_epsilon' must be a finite number, got NaN"),
-    (9, _set("unique_by_generation", [0, 1.5, 2]),
-     "runs.jsonl line 9: field 'unique_by_generation' element 1 must be an integer, got number"),
-    (10, _set("best_by_generation", "none"),
-     "runs.jsonl line 10: field 'best_by_generation' must be an array of finite numbers, got string"),
+    (
+        8,
+        lambda run: json.dumps(run).replace('"average_epsilon": ', '"average_epsilon": NaN, "x": '),
+        "runs.jsonl line 8: field 'average_epsilon' must be a finite number, got NaN",
+    ),
+    (
+        9,
+        _set("unique_by_generation", [0, 1.5, 2]),
+        "runs.jsonl line 9: field 'unique_by_generation' element 1 must be an integer, got number",
+    ),
+    (
+        10,
+        _set("best_by_generation", "none"),
+        "runs.jsonl line 10: field 'best_by_generation' must be an array of finite numbers, got string",
+    ),
     (11, _set("method", 3), "runs.jsonl line 11: field 'method' must be a string, got integer"),
 ]
 
 
-@pytest.mark.parametrize("number, edit, message", RUN_LINE_ERRORS, ids=[m.split(": ", 1)[1] for _, _, m in
-                                                                       RUN_LINE_ERRORS])
+@pytest.mark.parametrize(
+    "number, edit, message", RUN_LINE_ERRORS, ids=[m.split(": ", 1)[1] for _, _, m in RUN_LINE_ERRORS]
+)
 def test_bad_run_line(report_module, capsys, small_dir, number, edit, message):
     _edit_line(small_dir, number, edit)
     assert _run_error(report_module, capsys, small_dir) == message
@@ -272,7 +320,8 @@ def test_repeated_run(report_module, capsys, small_dir):
     run = json.loads(lines[1])
     assert _run_error(report_module, capsys, small_dir) == (
         f"runs.jsonl line {len(lines) + 2}: repeats the run on line 2 (variant '{run['variant']}', object "
-        f"'{run['object']}', points {run['points']}, method '{run['method']}', repetition {run['repetition']})")
+        f"'{run['object']}', points {run['points']}, method '{run['method']}', repetition {run['repetition']})"
+    )
 
 
 def test_missing_directory(report_module, capsys, tmp_path):
@@ -298,14 +347,20 @@ def test_empty_runs(report_module, capsys, small_dir):
 
 
 META_ERRORS = [
-    (lambda meta: {**meta, "format": "graspga.reproduce/2"},
-     "meta.json: unknown format 'graspga.reproduce/2' (expected 'graspga.reproduce/1')"),
+    (
+        lambda meta: {**meta, "format": "graspga.reproduce/2"},
+        "meta.json: unknown format 'graspga.reproduce/2' (expected 'graspga.reproduce/1')",
+    ),
     (lambda meta: {key: value for key, value in meta.items() if key != "format"}, "meta.json: field 'format' missing"),
     (lambda meta: {**meta, "repetitions": "100"}, "meta.json: field 'repetitions' must be an integer, got string"),
-    (lambda meta: {**meta, "variants": {"paper": 1}},
-     "meta.json: description of variant 'paper' must be a string, got integer"),
-    (lambda meta: "{not json", "meta.json: not JSON: Expecting property name enclosed in double quotes: "
-                               "line 1 column 2 (char 1)"),
+    (
+        lambda meta: {**meta, "variants": {"paper": 1}},
+        "meta.json: description of variant 'paper' must be a string, got integer",
+    ),
+    (
+        lambda meta: "{not json",
+        "meta.json: not JSON: Expecting property name enclosed in double quotes: " "line 1 column 2 (char 1)",
+    ),
 ]
 
 

@@ -245,7 +245,8 @@ TEST(GraspServiceTest, EveryBadGoalIsRejectedAndTheServerKeepsServing) {
   expect_rejected(goal_for(object("torus", 600, 6), small_search(6)),
                   "has 600 points, more than the server's limit of 500");
   expect_rejected(goal_for(torus, small_search(6, 1)), "population: 1 is outside [2, 1000000]");
-  expect_rejected(goal_for(torus, small_search(6, 10, 0)), "generations: 0 is outside [1, 1000000]");
+  expect_rejected(goal_for(torus, small_search(6, 10, 0)),
+                  "generations: 0 is outside [1, 1000000]");
   goal = goal_for(torus, small_search(6));
   goal.search().crossover_probability(2.0);
   expect_rejected(goal, "crossover_probability: 2 is outside [0, 1]");

@@ -2,6 +2,8 @@
 // field of the table and every field that travels is a member, of a type that holds its range.
 // Adding a member to idl/graspga.idl without a row in core/plan_parameters.cc fails here.
 
+#include "wire_fields.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -10,7 +12,6 @@
 #include <set>
 
 #include "protocol/goal_conversion.h"
-#include "wire_fields.h"
 
 namespace graspga::dds {
 namespace {

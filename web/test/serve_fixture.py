@@ -31,8 +31,10 @@ from offline_runs import offline_run  # noqa: E402
 RUNS = {
     "duck-ga": ("duck", dict(method="ga", points=300, population=20, generations=5)),
     "duck-random": ("duck", dict(method="random", points=300, population=20, generations=5)),
-    "torus-ga": ("torus", dict(method="ga", points=500, population=30, generations=12, seed=3,
-                               half_angle=15.0, cone_edges=4)),
+    "torus-ga": (
+        "torus",
+        dict(method="ga", points=500, population=30, generations=12, seed=3, half_angle=15.0, cone_edges=4),
+    ),
 }
 
 
@@ -49,8 +51,9 @@ def main() -> int:
             for name, (object_name, options) in RUNS.items():
                 record, positions, normals = offline_run(object_name, **options)
                 ids[name] = import_record(recorder, record, positions, normals, origin="offline")
-    httpd, url = make_server(args.db, port=0, web_root=args.web_root,
-                             plan_command=[sys.executable, str(PYTHON_TESTS / "fake_plan.py")])
+    httpd, url = make_server(
+        args.db, port=0, web_root=args.web_root, plan_command=[sys.executable, str(PYTHON_TESTS / "fake_plan.py")]
+    )
     thread = threading.Thread(target=httpd.serve_forever, args=(0.05,), daemon=True)
     thread.start()
     done = threading.Event()

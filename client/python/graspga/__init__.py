@@ -20,8 +20,20 @@ from .fields import schema
 from .recorder import Recorder, RecorderError
 
 __all__ = [
-    "Client", "Run", "GraspgaError", "GoalRejected", "ServerNotFound", "ServerLost",
-    "Recorder", "RecorderError", "load_object", "plan_offline", "epsilon",
-    "estimate_normals", "write_ply", "builtin_objects", "schema",
+    "Client",
+    "Run",
+    "GraspgaError",
+    "GoalRejected",
+    "ServerNotFound",
+    "ServerLost",
+    "Recorder",
+    "RecorderError",
+    "load_object",
+    "plan_offline",
+    "epsilon",
+    "estimate_normals",
+    "write_ply",
+    "builtin_objects",
+    "schema",
 ]
 __version__ = "0.1.0"

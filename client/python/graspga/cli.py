@@ -36,6 +36,7 @@ def _int_in(lo: int, hi: int):
         if not lo <= value <= hi:
             raise argparse.ArgumentTypeError(f"{value} is outside [{lo}, {hi}]")
         return value
+
     return parse
 
 
@@ -51,6 +52,7 @@ def _real_in(lo: float, hi: float, open_low: bool = False, open_high: bool = Fal
             brackets = ("(" if open_low else "[") + f"{lo:g}, {hi:g}" + (")" if open_high else "]")
             raise argparse.ArgumentTypeError(f"{text} is outside {brackets}")
         return value
+
     return parse
 
 
@@ -66,18 +68,27 @@ def _domain(text: str) -> int:
 def _add_dds(parser: argparse.ArgumentParser) -> None:
     from . import _native
 
-    parser.add_argument("--domain", type=_domain, default=None,
-                        help="DDS domain id (default: ROS_DOMAIN_ID, else 0)")
-    parser.add_argument("--action-name", default=_native.DEFAULT_ACTION_NAME,
-                        help=f"action name (default {_native.DEFAULT_ACTION_NAME})")
-    parser.add_argument("--profile", default=os.environ.get("GRASPGA_PROFILE", ""),
-                        help="Fast DDS XML transport profile (default: $GRASPGA_PROFILE)")
+    parser.add_argument("--domain", type=_domain, default=None, help="DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+    parser.add_argument(
+        "--action-name",
+        default=_native.DEFAULT_ACTION_NAME,
+        help=f"action name (default {_native.DEFAULT_ACTION_NAME})",
+    )
+    parser.add_argument(
+        "--profile",
+        default=os.environ.get("GRASPGA_PROFILE", ""),
+        help="Fast DDS XML transport profile (default: $GRASPGA_PROFILE)",
+    )
 
 
 def _add_db(parser: argparse.ArgumentParser) -> None:
     from .recorder import DEFAULT_DB
-    parser.add_argument("--db", default=os.environ.get("GRASPGA_DB", str(DEFAULT_DB)),
-                        help=f"run database (default: $GRASPGA_DB or {DEFAULT_DB})")
+
+    parser.add_argument(
+        "--db",
+        default=os.environ.get("GRASPGA_DB", str(DEFAULT_DB)),
+        help=f"run database (default: $GRASPGA_DB or {DEFAULT_DB})",
+    )
 
 
 def _add_planning(parser: argparse.ArgumentParser) -> None:
@@ -115,17 +126,33 @@ def cmd_plan(args: argparse.Namespace) -> int:
     normals = None if args.no_normals else loaded.normals
     with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
         if not client.wait_for_server(args.server_timeout):
-            return _fail(f"no graspga server for action '{args.action_name}' on domain {args.domain} "
-                         f"within {args.server_timeout:g} s (start one with graspga-server, or check "
-                         f"--domain and --action-name)", EXIT_NO_SERVER)
+            return _fail(
+                f"no graspga server for action '{args.action_name}' on domain {args.domain} "
+                f"within {args.server_timeout:g} s (start one with graspga-server, or check "
+                f"--domain and --action-name)",
+                EXIT_NO_SERVER,
+            )
         try:
-            goal = client.submit(loaded.positions, normals, name=loaded.name, source=loaded.source,
-                                 goal_id=args.goal_id or str(uuid.uuid4()), **options)
+            goal = client.submit(
+                loaded.positions,
+                normals,
+                name=loaded.name,
+                source=loaded.source,
+                goal_id=args.goal_id or str(uuid.uuid4()),
+                **options,
+            )
         except ValueError as error:
             return _fail(str(error))
-        recording = GoalRecording.start(recorder, goal_id=goal.id, origin="plan", object_name=loaded.name,
-                                        object_source=loaded.source, positions=loaded.positions, normals=normals,
-                                        parameters=goal.parameters)
+        recording = GoalRecording.start(
+            recorder,
+            goal_id=goal.id,
+            origin="plan",
+            object_name=loaded.name,
+            object_source=loaded.source,
+            positions=loaded.positions,
+            normals=normals,
+            parameters=goal.parameters,
+        )
         try:
             wait_accepted(goal, args.server_timeout, recording)
         except graspga.GoalRejected as error:
@@ -133,17 +160,23 @@ def cmd_plan(args: argparse.Namespace) -> int:
         except graspga.ServerNotFound as error:
             return _fail(str(error), EXIT_NO_SERVER)
         generations = options["generations"]
-        print(f"run {recording.run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
-              f"{options['method']} {options['population']} x {generations})", file=sys.stderr)
-        bar = tqdm(total=generations + 1, unit="gen", file=sys.stderr, disable=args.quiet, dynamic_ncols=True,
-                   leave=True)
+        print(
+            f"run {recording.run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
+            f"{options['method']} {options['population']} x {generations})",
+            file=sys.stderr,
+        )
+        bar = tqdm(
+            total=generations + 1, unit="gen", file=sys.stderr, disable=args.quiet, dynamic_ncols=True, leave=True
+        )
         start = time.monotonic()
 
         def progress(item: dict[str, Any]) -> None:
             rate = item["evaluations"] / max(time.monotonic() - start, 1e-9)
             bar.n = item["generation"] + 1
-            bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e}  unique {item['unique_force_closure']}  "
-                                f"{rate:,.0f} evals/s", refresh=False)
+            bar.set_postfix_str(
+                f"best eps {item['best_epsilon']:.3e}  unique {item['unique_force_closure']}  " f"{rate:,.0f} evals/s",
+                refresh=False,
+            )
             bar.refresh()
 
         def interrupted() -> None:
@@ -207,14 +240,19 @@ def cmd_runs(args: argparse.Namespace) -> int:
     if not runs:
         print(f"no runs in {args.db} (make one with: graspga plan duck, or graspga demo)")
         return EXIT_OK
-    header = f"{'id':>4}  {'date':19}  {'object':12}  {'method':7}  {'status':11}  {'best eps':>10}  {'unique':>6}  {'time':>8}"
+    header = (
+        f"{'id':>4}  {'date':19}  {'object':12}  {'method':7}  {'status':11}  {'best eps':>10}  "
+        f"{'unique':>6}  {'time':>8}"
+    )
     print(header)
     for run in runs:
         date = (run["created_at"] or "")[:19].replace("T", " ")
         best = f"{run['best_epsilon']:.4e}" if run["best_epsilon"] is not None else "-"
         elapsed = f"{run['elapsed_s']:.2f}s" if run["elapsed_s"] is not None else "-"
-        print(f"{run['id']:>4}  {date:19}  {run['object_name'][:12]:12}  {run['method']:7}  "
-              f"{run['status']:11}  {best:>10}  {run['unique_force_closure'] or 0:>6}  {elapsed:>8}")
+        print(
+            f"{run['id']:>4}  {date:19}  {run['object_name'][:12]:12}  {run['method']:7}  "
+            f"{run['status']:11}  {best:>10}  {run['unique_force_closure'] or 0:>6}  {elapsed:>8}"
+        )
     return EXIT_OK
 
 
@@ -227,11 +265,14 @@ def cmd_show(args: argparse.Namespace) -> int:
 
     for group in ("search", "contact_model"):
         fields = [e for e in fields.wire_fields() if fields.record_group(e) == group]
-        values = ", ".join(f"{e['name']} {record[group].get(e['name'])}{(' ' + e['unit']) if e['unit'] else ''}"
-                           for e in fields)
+        values = ", ".join(
+            f"{e['name']} {record[group].get(e['name'])}{(' ' + e['unit']) if e['unit'] else ''}" for e in fields
+        )
         print(f"{group.replace('_', ' ')}: {values}")
-    print(f"{record['evaluations']} evaluations, {record['unique_force_closure']} unique force-closure grasps, "
-          f"{len(record['generations'])} generations recorded")
+    print(
+        f"{record['evaluations']} evaluations, {record['unique_force_closure']} unique force-closure grasps, "
+        f"{len(record['generations'])} generations recorded"
+    )
     _print_grasps(record["grasps"])
     return EXIT_OK
 
@@ -245,11 +286,14 @@ def cmd_export(args: argparse.Namespace) -> int:
             out.write(json.dumps(record, indent=2) + "\n")
         else:
             writer = csv.writer(out)
-            writer.writerow(["rank", "i", "j", "k", "l", "epsilon"] +
-                            [f"{axis}{n}" for n in range(4) for axis in ("x", "y", "z")])
+            writer.writerow(
+                ["rank", "i", "j", "k", "l", "epsilon"] + [f"{axis}{n}" for n in range(4) for axis in ("x", "y", "z")]
+            )
             for rank, grasp in enumerate(record["grasps"], 1):
-                writer.writerow([rank, *grasp["indices"], repr(grasp["epsilon"])] +
-                                [repr(v) for contact in grasp["contacts"] for v in contact])
+                writer.writerow(
+                    [rank, *grasp["indices"], repr(grasp["epsilon"])]
+                    + [repr(v) for contact in grasp["contacts"] for v in contact]
+                )
     finally:
         if out is not sys.stdout:
             out.close()
@@ -280,8 +324,14 @@ def _web_root(explicit: str | None) -> Path:
 def cmd_serve(args: argparse.Namespace) -> int:
     from .server.http import serve
 
-    serve(args.db, host=args.host, port=args.port, web_root=_web_root(args.web_root), domain=args.domain,
-          action_name=args.action_name)
+    serve(
+        args.db,
+        host=args.host,
+        port=args.port,
+        web_root=_web_root(args.web_root),
+        domain=args.domain,
+        action_name=args.action_name,
+    )
     return EXIT_OK
 
 
@@ -293,8 +343,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
 
 # -- entry point --------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="graspga", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="graspga", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
 
     plan = sub.add_parser("plan", help="plan grasps on a running graspga-server, live, and record the run")
@@ -323,8 +374,10 @@ def build_parser() -> argparse.ArgumentParser:
     runs.add_argument("--limit", type=_int_in(1, 10**9))
     runs.set_defaults(func=cmd_runs)
 
-    for name, func, help_text in (("show", cmd_show, "show one recorded run"),
-                                  ("delete", cmd_delete, "delete a recorded run")):
+    for name, func, help_text in (
+        ("show", cmd_show, "show one recorded run"),
+        ("delete", cmd_delete, "delete a recorded run"),
+    ):
         p = sub.add_parser(name, help=help_text)
         p.add_argument("run", help="run id or goal id (prefix)")
         _add_db(p)
@@ -340,7 +393,9 @@ def build_parser() -> argparse.ArgumentParser:
     monitor = sub.add_parser("monitor", help="live table of every goal on the domain; --db records them all")
     _add_dds(monitor)
     monitor.add_argument("--db", help="record every goal into this database")
-    monitor.add_argument("--duration", type=_real_in(0, 1e9), default=0.0, help="stop after this many seconds (0: Ctrl-C)")
+    monitor.add_argument(
+        "--duration", type=_real_in(0, 1e9), default=0.0, help="stop after this many seconds (0: Ctrl-C)"
+    )
     monitor.set_defaults(func=cmd_monitor)
 
     serve = sub.add_parser("serve", help="serve the viewer and the read-only JSON API of a run database")
@@ -351,7 +406,9 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--web-root", help="built viewer directory (default: this build's web/dist)")
     serve.set_defaults(func=cmd_serve)
 
-    demo = sub.add_parser("demo", help="start a server, run GA and random search on the duck, record both, serve the viewer")
+    demo = sub.add_parser(
+        "demo", help="start a server, run GA and random search on the duck, record both, serve the viewer"
+    )
     _add_db(demo)
     _add_dds(demo)
     demo.add_argument("--host", default="127.0.0.1")

@@ -40,19 +40,27 @@ def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedO
     """A built-in object (duck, ellipsoid42, torus), a mesh file sampled with ``points`` points,
     or a point file; sampled exactly as ``graspga-offline --seed`` samples it."""
     loaded = _native.load_object(str(name_or_path), points, seed)
-    return LoadedObject(loaded["name"], loaded["source"], loaded["positions"], loaded["normals"],
-                        loaded["normals_origin"])
+    return LoadedObject(
+        loaded["name"], loaded["source"], loaded["positions"], loaded["normals"], loaded["normals_origin"]
+    )
 
 
-def epsilon(positions: np.ndarray, normals: np.ndarray, grasps: np.ndarray, *,
-            friction_half_angle_deg: float = 10.0, cone_edges: int = 8, metric: str = "L1",
-            evaluator: str = "fast", half_angle: float | None = None) -> np.ndarray:
+def epsilon(
+    positions: np.ndarray,
+    normals: np.ndarray,
+    grasps: np.ndarray,
+    *,
+    friction_half_angle_deg: float = 10.0,
+    cone_edges: int = 8,
+    metric: str = "L1",
+    evaluator: str = "fast",
+    half_angle: float | None = None,
+) -> np.ndarray:
     """Ferrari-Canny epsilon of each grasp (K, 4); 0 where not force closure. ``evaluator``:
     "fast" (exact) or "qhull" (the reference). ``half_angle`` is the older name of
     ``friction_half_angle_deg``."""
     angle = friction_half_angle_deg if half_angle is None else half_angle
-    return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), angle, cone_edges, metric,
-                           evaluator)
+    return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), angle, cone_edges, metric, evaluator)
 
 
 @dataclass
@@ -93,16 +101,29 @@ class Run:
         return json.dumps(self.record, indent=2)
 
 
-def plan_offline(positions: np.ndarray, normals: np.ndarray, *, name: str = "object", source: str = "python",
-                 on_generation: FeedbackCallback | None = None, **options: Any) -> Run:
+def plan_offline(
+    positions: np.ndarray,
+    normals: np.ndarray,
+    *,
+    name: str = "object",
+    source: str = "python",
+    on_generation: FeedbackCallback | None = None,
+    **options: Any,
+) -> Run:
     """Plans in this process (no server). ``options``: the request fields graspga-offline takes
     (``graspga.schema()``, by name or alias: method, seed, population, ..., threads, evaluator);
     the others take their defaults. ``on_generation`` may return False to stop.
     :raises ValueError: naming a bad or unknown option."""
     text = _native.plan_offline(positions, normals, name, source, options, on_generation)
     record = json.loads(text)
-    return Run(record, "canceled" if record.get("stopped") else "succeeded", "", None,
-               np.asarray(positions, dtype=float), np.asarray(normals, dtype=float))
+    return Run(
+        record,
+        "canceled" if record.get("stopped") else "succeeded",
+        "",
+        None,
+        np.asarray(positions, dtype=float),
+        np.asarray(normals, dtype=float),
+    )
 
 
 class Goal:
@@ -139,9 +160,15 @@ class Goal:
         if answer is None:
             return None
         record = json.loads(answer["record"]) if answer["record"] else {}
-        return Run(record, answer["status_name"], answer["message"], self.id, self._positions,
-                   self._normals if self._normals is not None else answer["estimated_normals"],
-                   answer["estimated_normals"])
+        return Run(
+            record,
+            answer["status_name"],
+            answer["message"],
+            self.id,
+            self._positions,
+            self._normals if self._normals is not None else answer["estimated_normals"],
+            answer["estimated_normals"],
+        )
 
     def cancel(self, timeout: float = 5.0) -> dict[str, Any]:
         return self._handle.cancel(timeout)
@@ -150,8 +177,7 @@ class Goal:
 class Client:
     """A DDS client of graspga-server. ``with Client() as c:`` closes its DDS entities on exit."""
 
-    def __init__(self, domain: int | None = None, action_name: str = _native.DEFAULT_ACTION_NAME,
-                 profile: str = ""):
+    def __init__(self, domain: int | None = None, action_name: str = _native.DEFAULT_ACTION_NAME, profile: str = ""):
         self.domain = _native.default_domain_id() if domain is None else int(domain)
         self.action_name = action_name
         self._native = _native.Client(self.domain, action_name, profile)
@@ -172,10 +198,19 @@ class Client:
         if not self.wait_for_server(timeout):
             raise ServerNotFound(
                 f"no graspga server for action '{self.action_name}' on domain {self.domain} within "
-                f"{timeout:g} s (is graspga-server running with the same --domain and --action-name?)")
+                f"{timeout:g} s (is graspga-server running with the same --domain and --action-name?)"
+            )
 
-    def submit(self, positions: np.ndarray, normals: np.ndarray | None = None, *, name: str = "object",
-               source: str = "python", goal_id: str | None = None, **options: Any) -> Goal:
+    def submit(
+        self,
+        positions: np.ndarray,
+        normals: np.ndarray | None = None,
+        *,
+        name: str = "object",
+        source: str = "python",
+        goal_id: str | None = None,
+        **options: Any,
+    ) -> Goal:
         """Publishes a goal (options as :meth:`plan`) and returns it without waiting."""
         positions = np.ascontiguousarray(positions, dtype=float)
         normals = None if normals is None else np.ascontiguousarray(normals, dtype=float)
@@ -186,9 +221,19 @@ class Client:
         """A goal submitted elsewhere, e.g. by another process: its result and feedback from now."""
         return Goal(self._native.attach(goal_id), None, None)
 
-    def plan(self, positions: np.ndarray, normals: np.ndarray | None = None, *, name: str = "object",
-             source: str = "python", on_feedback: FeedbackCallback | None = None, server_timeout: float = 10.0,
-             goal_id: str | None = None, recorder: Any = None, **options: Any) -> Run:
+    def plan(
+        self,
+        positions: np.ndarray,
+        normals: np.ndarray | None = None,
+        *,
+        name: str = "object",
+        source: str = "python",
+        on_feedback: FeedbackCallback | None = None,
+        server_timeout: float = 10.0,
+        goal_id: str | None = None,
+        recorder: Any = None,
+        **options: Any,
+    ) -> Run:
         """Plans on a server and waits for the result, calling ``on_feedback(dict)`` per
         generation. ``options``: the request fields a goal carries (``graspga.schema()``, by name
         or alias). With a :class:`graspga.Recorder`, the run is recorded as it goes.
@@ -199,8 +244,15 @@ class Client:
         goal = self.submit(positions, normals, name=name, source=source, goal_id=goal_id, **options)
         recording = None
         if recorder is not None:
-            recording = GoalRecording.start(recorder, goal_id=goal.id, origin="client", object_name=name,
-                                            object_source=source, positions=positions, normals=normals,
-                                            parameters=goal.parameters)
+            recording = GoalRecording.start(
+                recorder,
+                goal_id=goal.id,
+                origin="client",
+                object_name=name,
+                object_source=source,
+                positions=positions,
+                normals=normals,
+                parameters=goal.parameters,
+            )
         wait_accepted(goal, server_timeout, recording)
         return follow_goal(goal, recording=recording, on_feedback=on_feedback)

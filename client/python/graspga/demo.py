@@ -25,32 +25,48 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
     if not Path(server_bin).exists():
         print(f"graspga: graspga-server not found at '{server_bin}' (build it, or pass --server-bin)", file=sys.stderr)
         return 1
-    server = subprocess.Popen([server_bin, "--domain", str(args.domain), "--action-name", args.action_name]
-                              + (["--profile", args.profile] if args.profile else []))
+    server = subprocess.Popen(
+        [server_bin, "--domain", str(args.domain), "--action-name", args.action_name]
+        + (["--profile", args.profile] if args.profile else [])
+    )
     options = fields.with_defaults(
         {name: getattr(args, name) for name in ("population", "generations") if getattr(args, name) is not None},
-        [fields.field("population"), fields.field("generations")])
+        [fields.field("population"), fields.field("generations")],
+    )
     try:
         duck = graspga.load_object("duck", 1200, seed=1)
         with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
             client.require_server(15.0)
             for method in ("ga", "random", "explore"):
-                goal = client.submit(duck.positions, duck.normals, name="duck", source=duck.source, method=method,
-                                     seed=1, **options)
-                recording = GoalRecording.start(recorder, goal_id=goal.id, origin="demo", object_name="duck",
-                                                object_source=duck.source, positions=duck.positions,
-                                                normals=duck.normals, parameters=goal.parameters)
+                goal = client.submit(
+                    duck.positions, duck.normals, name="duck", source=duck.source, method=method, seed=1, **options
+                )
+                recording = GoalRecording.start(
+                    recorder,
+                    goal_id=goal.id,
+                    origin="demo",
+                    object_name="duck",
+                    object_source=duck.source,
+                    positions=duck.positions,
+                    normals=duck.normals,
+                    parameters=goal.parameters,
+                )
                 wait_accepted(goal, 15.0, recording)
-                with tqdm(total=options["generations"] + 1, desc=f"{method:7} on duck", unit="gen",
-                          file=sys.stderr) as bar:
+                with tqdm(
+                    total=options["generations"] + 1, desc=f"{method:7} on duck", unit="gen", file=sys.stderr
+                ) as bar:
 
                     def progress(item: dict, bar=bar) -> None:
                         bar.n = item["generation"] + 1
-                        bar.set_postfix_str(f"best eps {item['best_epsilon']:.3e} unique {item['unique_force_closure']}")
+                        bar.set_postfix_str(
+                            f"best eps {item['best_epsilon']:.3e} unique {item['unique_force_closure']}"
+                        )
 
                     run = follow_goal(goal, recording=recording, on_feedback=progress)
-                print(f"run {recording.run_id}: {method} {run.status}, {run.unique_force_closure} unique "
-                      f"force-closure grasps, best epsilon {run.best_epsilon:.6e}")
+                print(
+                    f"run {recording.run_id}: {method} {run.status}, {run.unique_force_closure} unique "
+                    f"force-closure grasps, best epsilon {run.best_epsilon:.6e}"
+                )
     finally:
         server.send_signal(signal.SIGTERM)
         server.wait(timeout=30)
@@ -59,6 +75,5 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         return 0
     from .server.http import serve
 
-    serve(args.db, host=args.host, port=args.port, web_root=web_root, domain=args.domain,
-          action_name=args.action_name)
+    serve(args.db, host=args.host, port=args.port, web_root=web_root, domain=args.domain, action_name=args.action_name)
     return 0

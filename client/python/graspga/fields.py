@@ -85,11 +85,19 @@ def add_arguments(parser: argparse.ArgumentParser, fields: Iterable[Mapping[str,
     group = parser.add_argument_group("request fields (graspga schema)")
     for entry in fields:
         flags = [entry["flag"]] + ["--" + alias.replace("_", "-") for alias in entry["aliases"]]
-        metavar = "|".join(entry["choices"]) if entry["type"] == "choice" else ("N" if entry["type"] == "integer" else "X")
+        metavar = (
+            "|".join(entry["choices"]) if entry["type"] == "choice" else ("N" if entry["type"] == "integer" else "X")
+        )
         unit = f" {entry['unit']}" if entry["unit"] else ""
         help_text = f"{entry['help']} (default {_number(entry['default'])}{unit}; {range_text(entry)})"
-        group.add_argument(*flags, dest=entry["name"], metavar=metavar, type=_parser(entry["name"]),
-                           default=None, help=help_text.replace("%", "%%"))
+        group.add_argument(
+            *flags,
+            dest=entry["name"],
+            metavar=metavar,
+            type=_parser(entry["name"]),
+            default=None,
+            help=help_text.replace("%", "%%"),
+        )
 
 
 def _parser(name: str):
@@ -106,8 +114,11 @@ def _parser(name: str):
 
 def options_from_args(args: argparse.Namespace, fields: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
     """The fields given on the command line, by name (the others take the table's defaults)."""
-    return {entry["name"]: getattr(args, entry["name"]) for entry in fields
-            if getattr(args, entry["name"], None) is not None}
+    return {
+        entry["name"]: getattr(args, entry["name"])
+        for entry in fields
+        if getattr(args, entry["name"], None) is not None
+    }
 
 
 def with_defaults(options: Mapping[str, Any], fields: Iterable[Mapping[str, Any]]) -> dict[str, Any]:
@@ -120,24 +131,37 @@ def text_table() -> str:
     rows = [("name", "type", "default", "range or choices", "wire", "help")]
     for entry in _fields():
         unit = f" {entry['unit']}" if entry["unit"] else ""
-        rows.append((entry["name"], entry["type"], f"{_number(entry['default'])}{unit}", range_text(entry),
-                     entry["wire"] or "-", entry["help"]))
+        rows.append(
+            (
+                entry["name"],
+                entry["type"],
+                f"{_number(entry['default'])}{unit}",
+                range_text(entry),
+                entry["wire"] or "-",
+                entry["help"],
+            )
+        )
     widths = [max(len(row[i]) for row in rows) for i in range(5)]
-    return "\n".join("  ".join(cell.ljust(width) for cell, width in zip(row[:5], widths)) + "  " + row[5]
-                     for row in rows)
+    return "\n".join(
+        "  ".join(cell.ljust(width) for cell, width in zip(row[:5], widths)) + "  " + row[5] for row in rows
+    )
 
 
 def markdown_table() -> str:
     """The table as docs/run-schema.md lists it ("Request fields")."""
-    lines = ["| name | wire | type | default | range or choices | unit | taken by | help |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "| name | wire | type | default | range or choices | unit | taken by | help |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for entry in _fields():
         where = [label for key, label in (("offline", "offline"), ("service", "service")) if entry[key]]
         aliases = "".join(f" (alias `{alias}`)" for alias in entry["aliases"])
         wire = f"`{entry['wire']}`" if entry["wire"] else "-"
-        lines.append(f"| `{entry['name']}`{aliases} | {wire} | "
-                     f"{entry['type']} | `{_number(entry['default'])}` | {range_text(entry)} | {entry['unit'] or '-'} | "
-                     f"{', '.join(where)} | {entry['help']} |")
+        lines.append(
+            f"| `{entry['name']}`{aliases} | {wire} | "
+            f"{entry['type']} | `{_number(entry['default'])}` | {range_text(entry)} | {entry['unit'] or '-'} | "
+            f"{', '.join(where)} | {entry['help']} |"
+        )
     return "\n".join(lines)
 
 

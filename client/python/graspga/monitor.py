@@ -28,11 +28,15 @@ class _Tracked:
 
 
 def _table(goals: dict[str, _Tracked]) -> str:
-    lines = [f"{'goal':36}  {'object':12}  {'method':6}  {'status':10}  {'generation':>11}  {'best eps':>10}  {'unique':>6}"]
+    lines = [
+        f"{'goal':36}  {'object':12}  {'method':6}  {'status':10}  {'generation':>11}  {'best eps':>10}  {'unique':>6}"
+    ]
     for t in goals.values():
         gen = f"{max(t.generation, 0)}/{t.generations}" if t.generations else "-"
-        lines.append(f"{t.goal_id:36}  {t.name[:12]:12}  {t.method:6}  {t.status:10}  {gen:>11}  "
-                     f"{t.best_epsilon:10.4e}  {t.unique:>6}")
+        lines.append(
+            f"{t.goal_id:36}  {t.name[:12]:12}  {t.method:6}  {t.status:10}  {gen:>11}  "
+            f"{t.best_epsilon:10.4e}  {t.unique:>6}"
+        )
     return "\n".join(lines)
 
 
@@ -47,8 +51,10 @@ def monitor(args: argparse.Namespace) -> int:
     deadline = time.monotonic() + args.duration if args.duration else None
     interactive = sys.stdout.isatty()
     last_draw = 0.0
-    print(f"monitoring {args.action_name} on domain {args.domain}" + (f", recording into {args.db}" if recorder else ""),
-          file=sys.stderr)
+    print(
+        f"monitoring {args.action_name} on domain {args.domain}" + (f", recording into {args.db}" if recorder else ""),
+        file=sys.stderr,
+    )
     try:
         while deadline is None or time.monotonic() < deadline:
             event = observer.next(0.2)
@@ -86,9 +92,15 @@ def _apply(event: dict[str, Any], goals: dict[str, _Tracked], recorder) -> None:
         if recorder is not None:
             try:
                 tracked.recording = GoalRecording.start(
-                    recorder, goal_id=goal_id, origin="monitor", object_name=event["name"],
-                    object_source=event["source"], positions=event["positions"], normals=event["normals"],
-                    parameters=event["parameters"])
+                    recorder,
+                    goal_id=goal_id,
+                    origin="monitor",
+                    object_name=event["name"],
+                    object_source=event["source"],
+                    positions=event["positions"],
+                    normals=event["normals"],
+                    parameters=event["parameters"],
+                )
             except sqlite3.IntegrityError:
                 tracked.recording = None  # another graspga process records this goal already
     elif kind == "feedback":

@@ -140,8 +140,7 @@ class Recorder:
         self.path = Path(path)
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None,
-                                       check_same_thread=False)
+            self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None, check_same_thread=False)
         except (OSError, sqlite3.Error) as error:
             raise RecorderError(f"cannot open run database '{self.path}': {error}") from error
         self._db.row_factory = sqlite3.Row
@@ -162,8 +161,10 @@ class Recorder:
             row = self._db.execute("SELECT version FROM schema_version").fetchone()
             version = row[0] if row else 0
             if version > len(MIGRATIONS):
-                raise RecorderError(f"'{self.path}' has schema version {version}, newer than this "
-                                    f"graspga ({len(MIGRATIONS)}); upgrade graspga")
+                raise RecorderError(
+                    f"'{self.path}' has schema version {version}, newer than this "
+                    f"graspga ({len(MIGRATIONS)}); upgrade graspga"
+                )
             for script in MIGRATIONS[version:]:
                 for statement in _statements(script):
                     self._db.execute(statement)
@@ -199,27 +200,64 @@ class Recorder:
         self.close()
 
     # -- writing -------------------------------------------------------------------------
-    def start_run(self, *, goal_id: str | None, origin: str, object_name: str, object_source: str,
-                  positions: np.ndarray, normals: np.ndarray | None, parameters: Mapping[str, Any]) -> int:
+    def start_run(
+        self,
+        *,
+        goal_id: str | None,
+        origin: str,
+        object_name: str,
+        object_source: str,
+        positions: np.ndarray,
+        normals: np.ndarray | None,
+        parameters: Mapping[str, Any],
+    ) -> int:
         """Records a run that is starting; returns its id. ``parameters`` holds the request fields
         by name (those a goal carries are stored; see :func:`graspga.fields.record_parameters`).
         Points are stored right away."""
         positions = np.ascontiguousarray(positions, dtype="<f8").reshape(-1, 3)
         names = [entry["name"] for entry in fields.wire_fields()]
-        columns = ["goal_id", "created_at", "origin", "recorder_pid", "recorder_host", "object_name",
-                   "object_source", "num_points", "status", *names]
-        values = [goal_id, _now(), origin, os.getpid(), os.uname().nodename, object_name, object_source,
-                  len(positions), "running", *(parameters.get(name) for name in names)]
+        columns = [
+            "goal_id",
+            "created_at",
+            "origin",
+            "recorder_pid",
+            "recorder_host",
+            "object_name",
+            "object_source",
+            "num_points",
+            "status",
+            *names,
+        ]
+        values = [
+            goal_id,
+            _now(),
+            origin,
+            os.getpid(),
+            os.uname().nodename,
+            object_name,
+            object_source,
+            len(positions),
+            "running",
+            *(parameters.get(name) for name in names),
+        ]
         with self._transaction():
             cursor = self._db.execute(
                 f"INSERT INTO runs ({', '.join(f'[{column}]' for column in columns)}) "
-                f"VALUES ({', '.join('?' for _ in columns)})", values)
+                f"VALUES ({', '.join('?' for _ in columns)})",
+                values,
+            )
             run_id = int(cursor.lastrowid)
             self._db.execute(
                 "INSERT INTO points (run_id, count, positions, normals) VALUES (?, ?, ?, ?)",
-                (run_id, len(positions), positions.tobytes(),
-                 None if normals is None or len(normals) == 0
-                 else np.ascontiguousarray(normals, dtype="<f8").reshape(-1, 3).tobytes()))
+                (
+                    run_id,
+                    len(positions),
+                    positions.tobytes(),
+                    None
+                    if normals is None or len(normals) == 0
+                    else np.ascontiguousarray(normals, dtype="<f8").reshape(-1, 3).tobytes(),
+                ),
+            )
         return run_id
 
     def add_generation(self, run_id: int, generation: Mapping[str, Any]) -> None:
@@ -227,17 +265,35 @@ class Recorder:
         with self._transaction():
             self._db.execute(
                 """INSERT OR REPLACE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)""",
-                (run_id, int(generation["generation"]), int(generation["evaluations"]),
-                 float(generation["best_epsilon"]), float(generation["mean_fitness"]),
-                 int(generation["unique_force_closure"]), json.dumps(list(map(int, generation["best_grasp"])))))
+                (
+                    run_id,
+                    int(generation["generation"]),
+                    int(generation["evaluations"]),
+                    float(generation["best_epsilon"]),
+                    float(generation["mean_fitness"]),
+                    int(generation["unique_force_closure"]),
+                    json.dumps(list(map(int, generation["best_grasp"]))),
+                ),
+            )
             self._db.execute(
                 """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
                        best_epsilon = MAX(COALESCE(best_epsilon, 0), ?) WHERE id = ?""",
-                (int(generation["evaluations"]), int(generation["unique_force_closure"]),
-                 float(generation["best_epsilon"]), run_id))
+                (
+                    int(generation["evaluations"]),
+                    int(generation["unique_force_closure"]),
+                    float(generation["best_epsilon"]),
+                    run_id,
+                ),
+            )
 
-    def finish_run(self, run_id: int, status: str, message: str, record: Mapping[str, Any] | None,
-                   estimated_normals: np.ndarray | None = None) -> None:
+    def finish_run(
+        self,
+        run_id: int,
+        status: str,
+        message: str,
+        record: Mapping[str, Any] | None,
+        estimated_normals: np.ndarray | None = None,
+    ) -> None:
         """Records the end of a run: its status and, with the graspga.run/1 ``record``, every
         generation feedback missed and the result grasps."""
         if status not in STATUSES:
@@ -245,17 +301,31 @@ class Recorder:
         with self._transaction():
             if record is not None:
                 for generation in record.get("generations", []):
-                    self._db.execute("INSERT OR IGNORE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)",
-                                     (run_id, generation["generation"], generation["evaluations"],
-                                      generation["best_epsilon"], generation["mean_fitness"],
-                                      generation["unique_force_closure"],
-                                      json.dumps(generation["best_grasp"])))
+                    self._db.execute(
+                        "INSERT OR IGNORE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)",
+                        (
+                            run_id,
+                            generation["generation"],
+                            generation["evaluations"],
+                            generation["best_epsilon"],
+                            generation["mean_fitness"],
+                            generation["unique_force_closure"],
+                            json.dumps(generation["best_grasp"]),
+                        ),
+                    )
                 self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
                 for rank, grasp in enumerate(record.get("grasps", [])):
-                    self._db.execute("INSERT INTO grasps VALUES (?, ?, ?, ?, ?, ?)",
-                                     (run_id, rank, json.dumps(grasp["indices"]),
-                                      json.dumps(grasp["contacts"]), json.dumps(grasp["normals"]),
-                                      grasp["epsilon"]))
+                    self._db.execute(
+                        "INSERT INTO grasps VALUES (?, ?, ?, ?, ?, ?)",
+                        (
+                            run_id,
+                            rank,
+                            json.dumps(grasp["indices"]),
+                            json.dumps(grasp["contacts"]),
+                            json.dumps(grasp["normals"]),
+                            grasp["epsilon"],
+                        ),
+                    )
                 grasps = record.get("grasps", [])
                 generations = record.get("generations", [])
                 best = grasps[0]["epsilon"] if grasps else (generations[-1]["best_epsilon"] if generations else 0.0)
@@ -264,15 +334,26 @@ class Recorder:
                     """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
                            final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
                            centroid = ?, torque_scale = ? WHERE id = ?""",
-                    (record.get("evaluations"), record.get("unique_force_closure"),
-                     record.get("final_population_force_closure"), best, record.get("elapsed_s"),
-                     json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
-                     obj.get("torque_scale"), run_id))
+                    (
+                        record.get("evaluations"),
+                        record.get("unique_force_closure"),
+                        record.get("final_population_force_closure"),
+                        best,
+                        record.get("elapsed_s"),
+                        json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
+                        obj.get("torque_scale"),
+                        run_id,
+                    ),
+                )
             if estimated_normals is not None and len(estimated_normals):
-                self._db.execute("UPDATE points SET normals = ? WHERE run_id = ? AND normals IS NULL",
-                                 (np.ascontiguousarray(estimated_normals, dtype="<f8").tobytes(), run_id))
-            self._db.execute("UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
-                             (status, message, _now(), run_id))
+                self._db.execute(
+                    "UPDATE points SET normals = ? WHERE run_id = ? AND normals IS NULL",
+                    (np.ascontiguousarray(estimated_normals, dtype="<f8").tobytes(), run_id),
+                )
+            self._db.execute(
+                "UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
+                (status, message, _now(), run_id),
+            )
 
     def delete_run(self, run_id: int) -> None:
         with self._transaction():
@@ -283,14 +364,19 @@ class Recorder:
     def _mark_interrupted(self) -> None:
         """Runs still 'running' whose recording process on this host is gone were interrupted."""
         host = os.uname().nodename
-        stale = [row["id"] for row in self._db.execute(
-            "SELECT id, recorder_pid FROM runs WHERE status = 'running' AND recorder_host = ?", (host,))
-            if not _pid_alive(row["recorder_pid"])]
+        stale = [
+            row["id"]
+            for row in self._db.execute(
+                "SELECT id, recorder_pid FROM runs WHERE status = 'running' AND recorder_host = ?", (host,)
+            )
+            if not _pid_alive(row["recorder_pid"])
+        ]
         for run_id in stale:
             self._db.execute(
                 "UPDATE runs SET status = 'interrupted', message = COALESCE(message, "
                 "'the recording process ended before the result arrived') WHERE id = ? AND status = 'running'",
-                (run_id,))
+                (run_id,),
+            )
 
     def list_runs(self, limit: int | None = None) -> list[dict[str, Any]]:
         """Every run, newest first, as plain dicts (the columns of ``runs``)."""
@@ -321,15 +407,29 @@ class Recorder:
 
     def generations(self, run_id: int) -> list[dict[str, Any]]:
         rows = self._db.execute("SELECT * FROM generations WHERE run_id = ? ORDER BY generation", (run_id,))
-        return [{"generation": r["generation"], "evaluations": r["evaluations"],
-                 "best_epsilon": r["best_epsilon"], "mean_fitness": r["mean_fitness"],
-                 "unique_force_closure": r["unique_force_closure"],
-                 "best_grasp": json.loads(r["best_grasp"])} for r in rows]
+        return [
+            {
+                "generation": r["generation"],
+                "evaluations": r["evaluations"],
+                "best_epsilon": r["best_epsilon"],
+                "mean_fitness": r["mean_fitness"],
+                "unique_force_closure": r["unique_force_closure"],
+                "best_grasp": json.loads(r["best_grasp"]),
+            }
+            for r in rows
+        ]
 
     def grasps(self, run_id: int) -> list[dict[str, Any]]:
         rows = self._db.execute("SELECT * FROM grasps WHERE run_id = ? ORDER BY rank", (run_id,))
-        return [{"indices": json.loads(r["indices"]), "contacts": json.loads(r["contacts"]),
-                 "normals": json.loads(r["normals"]), "epsilon": r["epsilon"]} for r in rows]
+        return [
+            {
+                "indices": json.loads(r["indices"]),
+                "contacts": json.loads(r["contacts"]),
+                "normals": json.loads(r["normals"]),
+                "epsilon": r["epsilon"],
+            }
+            for r in rows
+        ]
 
     def points(self, run_id: int) -> tuple[np.ndarray, np.ndarray | None]:
         """The run's positions and normals as N x 3 float64 arrays (normals None if unknown)."""
@@ -348,11 +448,19 @@ class Recorder:
             groups.setdefault(fields.record_group(entry), {})[entry["name"]] = run[entry["name"]]
         return {
             "schema": "graspga.run/1",
-            "id": run["id"], "goal_id": run["goal_id"], "status": run["status"],
-            "message": run["message"], "created_at": run["created_at"], "finished_at": run["finished_at"],
-            "object": {"name": run["object_name"], "source": run["object_source"],
-                       "num_points": run["num_points"], "centroid": run["centroid"],
-                       "torque_scale": run["torque_scale"]},
+            "id": run["id"],
+            "goal_id": run["goal_id"],
+            "status": run["status"],
+            "message": run["message"],
+            "created_at": run["created_at"],
+            "finished_at": run["finished_at"],
+            "object": {
+                "name": run["object_name"],
+                "source": run["object_source"],
+                "num_points": run["num_points"],
+                "centroid": run["centroid"],
+                "torque_scale": run["torque_scale"],
+            },
             **groups,
             "evaluations": run["evaluations"] or 0,
             "unique_force_closure": run["unique_force_closure"] or 0,
@@ -384,14 +492,25 @@ class Recorder:
         return Recorder._Transaction(self._db)
 
 
-def import_record(recorder: Recorder, record: Mapping[str, Any], positions: Iterable[Iterable[float]],
-                  normals: Iterable[Iterable[float]] | None, origin: str = "import",
-                  goal_id: str | None = None, status: str = "succeeded", message: str = "") -> int:
+def import_record(
+    recorder: Recorder,
+    record: Mapping[str, Any],
+    positions: Iterable[Iterable[float]],
+    normals: Iterable[Iterable[float]] | None,
+    origin: str = "import",
+    goal_id: str | None = None,
+    status: str = "succeeded",
+    message: str = "",
+) -> int:
     """Records a finished run from its graspga.run/1 record and points in one go."""
-    run_id = recorder.start_run(goal_id=goal_id, origin=origin, object_name=record["object"]["name"],
-                                object_source=record["object"].get("source", ""),
-                                positions=np.asarray(positions, dtype=float),
-                                normals=None if normals is None else np.asarray(normals, dtype=float),
-                                parameters=fields.record_parameters(record))
+    run_id = recorder.start_run(
+        goal_id=goal_id,
+        origin=origin,
+        object_name=record["object"]["name"],
+        object_source=record["object"].get("source", ""),
+        positions=np.asarray(positions, dtype=float),
+        normals=None if normals is None else np.asarray(normals, dtype=float),
+        parameters=fields.record_parameters(record),
+    )
     recorder.finish_run(run_id, status, message, record)
     return run_id

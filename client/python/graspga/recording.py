@@ -19,19 +19,39 @@ class GoalRecording:
         self.recorder, self.run_id = recorder, run_id
 
     @classmethod
-    def start(cls, recorder: Recorder, *, goal_id: str, origin: str, object_name: str, object_source: str,
-              positions: np.ndarray, normals: np.ndarray | None, parameters: Mapping[str, Any]) -> "GoalRecording":
+    def start(
+        cls,
+        recorder: Recorder,
+        *,
+        goal_id: str,
+        origin: str,
+        object_name: str,
+        object_source: str,
+        positions: np.ndarray,
+        normals: np.ndarray | None,
+        parameters: Mapping[str, Any],
+    ) -> "GoalRecording":
         """Records the goal as running; ``parameters`` are the request fields it carries, by name."""
-        return cls(recorder, recorder.start_run(goal_id=goal_id, origin=origin, object_name=object_name,
-                                                object_source=object_source, positions=positions,
-                                                normals=normals, parameters=parameters))
+        return cls(
+            recorder,
+            recorder.start_run(
+                goal_id=goal_id,
+                origin=origin,
+                object_name=object_name,
+                object_source=object_source,
+                positions=positions,
+                normals=normals,
+                parameters=parameters,
+            ),
+        )
 
     def feedback(self, item: Mapping[str, Any]) -> None:
         """One feedback dict as the client gives it (``best_grasp`` with its indices)."""
         self.recorder.add_generation(self.run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
 
-    def finish(self, status: str, message: str, record: Mapping[str, Any] | None,
-               estimated_normals: np.ndarray | None = None) -> None:
+    def finish(
+        self, status: str, message: str, record: Mapping[str, Any] | None, estimated_normals: np.ndarray | None = None
+    ) -> None:
         """The goal's end: its status and, with the ``graspga.run/1`` record of its result, every
         generation feedback missed and the grasps."""
         self.recorder.finish_run(self.run_id, status, message, record, estimated_normals)
@@ -50,9 +70,14 @@ def wait_accepted(goal: Any, timeout: float, recording: GoalRecording | None = N
         raise
 
 
-def follow_goal(goal: Any, *, recording: GoalRecording | None = None,
-                on_feedback: Callable[[Mapping[str, Any]], Any] | None = None,
-                on_interrupt: Callable[[], Any] | None = None, poll_s: float = 0.1) -> Any:
+def follow_goal(
+    goal: Any,
+    *,
+    recording: GoalRecording | None = None,
+    on_feedback: Callable[[Mapping[str, Any]], Any] | None = None,
+    on_interrupt: Callable[[], Any] | None = None,
+    poll_s: float = 0.1,
+) -> Any:
     """Waits for a goal's result, recording each feedback (if ``recording``) and passing it to
     ``on_feedback``, then records the result and returns the :class:`graspga.Run` (its
     ``feedback`` holds every feedback dict, in order).

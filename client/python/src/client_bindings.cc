@@ -4,15 +4,14 @@
 #include <pybind11/stl.h>
 
 #include <map>
-
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
-#include "protocol/action_topics.h"
 #include "graspga_client.h"
 #include "io/run_json.h"
 #include "numpy_eigen.h"
 #include "observer.h"
+#include "protocol/action_topics.h"
 
 namespace graspga::python {
 
@@ -31,7 +30,8 @@ std::chrono::milliseconds millis(double seconds) {
 py::dict grasp_dict(const ::graspga::msg::dds_::Grasp_& grasp) {
   const GraspRecord record = dds::from_wire_grasp(grasp);
   py::dict out;
-  out["indices"] = py::make_tuple(record.indices[0], record.indices[1], record.indices[2], record.indices[3]);
+  out["indices"] =
+      py::make_tuple(record.indices[0], record.indices[1], record.indices[2], record.indices[3]);
   out["contacts"] = to_array(std::vector<double>(grasp.contacts().begin(), grasp.contacts().end()));
   out["normals"] = to_array(std::vector<double>(grasp.normals().begin(), grasp.normals().end()));
   out["epsilon"] = record.epsilon;
@@ -69,11 +69,12 @@ py::dict result_dict(const client::ResultMessage& result, const dds::GoalSummary
   out["unique_force_closure"] = result.result().unique_force_closure();
   out["best_epsilon"] =
       result.result().grasps().empty() ? 0.0 : result.result().grasps().front().epsilon();
-  out["record"] = goal == nullptr ? py::none()
-                                  : py::object(py::str(run_to_json(dds::run_record_from_result(
+  out["record"] = goal == nullptr
+                      ? py::none()
+                      : py::object(py::str(run_to_json(dds::run_record_from_result(
                                                            *goal, result.result(),
                                                            result.status() == dds::kStatusCanceled))
-                                                           .dump()));
+                                               .dump()));
   const auto& normals = result.result().estimated_normals();
   out["estimated_normals"] = normals.empty() ? py::none() : py::object(to_array(normals));
   return out;
@@ -103,7 +104,8 @@ struct PyClient {
 client::Goal make_wire_goal(const py::object& positions, const py::object& normals,
                             const std::string& name, const std::string& source, const py::dict& o) {
   return dds::make_goal(name, source, to_matrix(positions, "positions"),
-                        to_matrix(normals, "normals"), parameters_from_options(o, kUseService, "goal"));
+                        to_matrix(normals, "normals"),
+                        parameters_from_options(o, kUseService, "goal"));
 }
 
 /// The goal's wire fields by name, as sent (unchecked).
@@ -141,8 +143,9 @@ void bind_client(py::module_& m) {
               py::gil_scoped_release release;
               a = g.handle->wait_accepted(millis(timeout));
             }
-            return a == client::Acceptance::kAccepted ? "accepted"
-                   : a == client::Acceptance::kRejected ? "rejected" : "pending";
+            return a == client::Acceptance::kAccepted   ? "accepted"
+                   : a == client::Acceptance::kRejected ? "rejected"
+                                                        : "pending";
           },
           py::arg("timeout"), "'accepted', 'rejected' or 'pending' (no answer within the timeout).")
       .def_property_readonly(
@@ -158,8 +161,10 @@ void bind_client(py::module_& m) {
             return out;
           },
           "The request fields the goal carries, by name, as sent (None for an attached goal).")
-      .def_property_readonly("rejection_reason", [](const PyGoal& g) { return g.handle->rejection_reason(); })
-      .def_property_readonly("status", [](const PyGoal& g) { return static_cast<int>(g.handle->status()); })
+      .def_property_readonly("rejection_reason",
+                             [](const PyGoal& g) { return g.handle->rejection_reason(); })
+      .def_property_readonly("status",
+                             [](const PyGoal& g) { return static_cast<int>(g.handle->status()); })
       .def(
           "next_feedback",
           [](const PyGoal& g, double timeout) -> py::object {
@@ -183,7 +188,8 @@ void bind_client(py::module_& m) {
             }
             return r ? py::object(result_dict(*r, g.goal ? &*g.goal : nullptr)) : py::none();
           },
-          py::arg("timeout"), "The result dict (status, status_name, message, record, estimated_normals) or None.")
+          py::arg("timeout"),
+          "The result dict (status, status_name, message, record, estimated_normals) or None.")
       .def(
           "cancel",
           [](const PyGoal& g, double timeout) {
@@ -195,14 +201,16 @@ void bind_client(py::module_& m) {
             }
             return cancel_dict(outcome);
           },
-          py::arg("timeout") = 5.0, "Asks the server to cancel; returns its reply (return_code -1: none).");
+          py::arg("timeout") = 5.0,
+          "Asks the server to cancel; returns its reply (return_code -1: none).");
 
   py::class_<PyClient>(m, "Client", "A DDS participant talking to graspga-server.")
       .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
              py::gil_scoped_release release;
              return PyClient{std::make_shared<Client>(domain, action_name, profile)};
            }),
-           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName, py::arg("profile") = "")
+           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
+           py::arg("profile") = "")
       .def(
           "wait_for_server",
           [](const PyClient& c, double timeout) {
@@ -259,12 +267,13 @@ alias). normals=None asks the server to estimate them.)")
           "Deletes the DDS entities now (goal handles of this client then raise).");
 
   py::class_<PyObserver>(m, "Observer", "Reads every goal event, status, feedback and result.")
-      .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
-             py::gil_scoped_release release;
-             return PyObserver{std::make_unique<client::Observer>(domain, action_name, profile), {}};
-           }),
-           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
-           py::arg("profile") = "")
+      .def(
+          py::init([](int domain, const std::string& action_name, const std::string& profile) {
+            py::gil_scoped_release release;
+            return PyObserver{std::make_unique<client::Observer>(domain, action_name, profile), {}};
+          }),
+          py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
+          py::arg("profile") = "")
       .def_property_readonly("server_available",
                              [](const PyObserver& o) { return o.observer->server_available(); })
       .def(

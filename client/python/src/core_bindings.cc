@@ -54,8 +54,9 @@ void bind_core(py::module_& m) {
         }
         return out;
       },
-      py::arg("positions"), py::arg("normals"), py::arg("grasps"), py::arg("friction_half_angle_deg") = 10.0,
-      py::arg("cone_edges") = 8, py::arg("metric") = "L1", py::arg("evaluator") = "fast",
+      py::arg("positions"), py::arg("normals"), py::arg("grasps"),
+      py::arg("friction_half_angle_deg") = 10.0, py::arg("cone_edges") = 8,
+      py::arg("metric") = "L1", py::arg("evaluator") = "fast",
       R"(Ferrari-Canny epsilon of each grasp (K, 4) of indices into the points; 0 where a grasp is
 not force closure (docs/contact-model.md). Raises ValueError for bad inputs, IndexError for an
 index outside the points.)");
@@ -74,22 +75,21 @@ index outside the points.)");
         SearchResult result;
         {
           py::gil_scoped_release release;
-          result = run_search(*evaluator, problem.points(), parameters.search, rng,
-                              [&](const GenerationReport& g) {
-                                if (on_generation.is_none()) return true;
-                                py::gil_scoped_acquire acquire;
-                                py::dict report;
-                                report["generation"] = g.generation;
-                                report["evaluations"] = g.evaluations;
-                                report["best_epsilon"] = g.best_epsilon;
-                                report["mean_fitness"] = g.mean_fitness;
-                                report["unique_force_closure"] = g.unique_force_closure;
-                                report["best_grasp"] = py::make_tuple(
-                                    g.best_grasp[0], g.best_grasp[1], g.best_grasp[2],
-                                    g.best_grasp[3]);
-                                const py::object go_on = on_generation(report);
-                                return go_on.is_none() || go_on.cast<bool>();
-                              });
+          result = run_search(
+              *evaluator, problem.points(), parameters.search, rng, [&](const GenerationReport& g) {
+                if (on_generation.is_none()) return true;
+                py::gil_scoped_acquire acquire;
+                py::dict report;
+                report["generation"] = g.generation;
+                report["evaluations"] = g.evaluations;
+                report["best_epsilon"] = g.best_epsilon;
+                report["mean_fitness"] = g.mean_fitness;
+                report["unique_force_closure"] = g.unique_force_closure;
+                report["best_grasp"] = py::make_tuple(g.best_grasp[0], g.best_grasp[1],
+                                                      g.best_grasp[2], g.best_grasp[3]);
+                const py::object go_on = on_generation(report);
+                return go_on.is_none() || go_on.cast<bool>();
+              });
         }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -13,16 +13,17 @@ py::object field_to_python(const FieldValue& value) {
 
 FieldValue field_from_python(const RequestField& field, const py::handle& value) {
   if (py::isinstance<py::bool_>(value)) {
-    throw FieldError(field.name, "expected " +
-                                     std::string(field.type == FieldType::kChoice ? "a name"
-                                                                                  : "a number") +
-                                     ", got " + std::string(py::str(py::repr(value))));
+    throw FieldError(field.name,
+                     "expected " +
+                         std::string(field.type == FieldType::kChoice ? "a name" : "a number") +
+                         ", got " + std::string(py::str(py::repr(value))));
   }
   if (py::isinstance<py::int_>(value)) {
     try {
       return value.cast<std::int64_t>();
     } catch (const py::cast_error&) {
-      throw FieldError(field.name, std::string(py::str(value)) + " is outside " + field.range_text());
+      throw FieldError(field.name,
+                       std::string(py::str(value)) + " is outside " + field.range_text());
     }
   }
   if (py::isinstance<py::float_>(value)) {
@@ -49,7 +50,8 @@ PlanParameters parameters_from_options(const py::dict& options, unsigned use, co
     if (!taken) {
       std::string names;
       for (const RequestField& f : request_fields()) {
-        if ((f.use & use) != 0 && (f.use & kUseSampling) == 0) names += (names.empty() ? "" : ", ") + f.name;
+        if ((f.use & use) != 0 && (f.use & kUseSampling) == 0)
+          names += (names.empty() ? "" : ", ") + f.name;
       }
       throw py::type_error("unknown " + std::string(what) + " option '" + key + "' (expected " +
                            names + ")");

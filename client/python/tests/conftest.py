@@ -33,8 +33,9 @@ def cli_command() -> list[str]:
 class Server:
     def __init__(self, domain: int, *extra: str):
         self.domain = domain
-        self.process = subprocess.Popen([str(SERVER_BIN), "--domain", str(domain), *extra],
-                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self.process = subprocess.Popen(
+            [str(SERVER_BIN), "--domain", str(domain), *extra], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
 
     def stop(self) -> None:
         if self.process.poll() is None:

@@ -55,15 +55,20 @@ def plan(args: argparse.Namespace) -> int:
         print("fake_plan: no grasp-planning server answered", file=sys.stderr)
         return int(os.environ["FAKE_PLAN_EXIT"])
     delay = float(os.environ.get("FAKE_PLAN_DELAY", "0.05"))
-    given = fields.with_defaults(fields.options_from_args(args, fields.service_fields()),
-                                 fields.service_fields())
+    given = fields.with_defaults(fields.options_from_args(args, fields.service_fields()), fields.service_fields())
     record, positions, normals = offline_run(
-        args.object, **{name: value for name, value in given.items() if fields.field(name)["offline"]})
+        args.object, **{name: value for name, value in given.items() if fields.field(name)["offline"]}
+    )
     with Recorder(args.db) as recorder:
-        run_id = recorder.start_run(goal_id=args.goal_id, origin="plan",
-                                    object_name=record["object"]["name"],
-                                    object_source=record["object"]["source"], positions=positions,
-                                    normals=normals, parameters=fields.record_parameters(record))
+        run_id = recorder.start_run(
+            goal_id=args.goal_id,
+            origin="plan",
+            object_name=record["object"]["name"],
+            object_source=record["object"]["source"],
+            positions=positions,
+            normals=normals,
+            parameters=fields.record_parameters(record),
+        )
         done = []
         for generation in record["generations"]:
             if canceled:

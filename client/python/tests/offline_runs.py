@@ -31,7 +31,7 @@ def read_ply(path: str | os.PathLike[str]) -> tuple[list[list[float]], list[list
     if properties != PLY_PROPERTIES:
         raise ValueError(f"{path}: expected double properties {PLY_PROPERTIES}, got {properties}")
     values = struct.unpack_from(f"<{6 * count}d", data, end)
-    rows = [values[6 * i:6 * i + 6] for i in range(count)]
+    rows = [values[6 * i : 6 * i + 6] for i in range(count)]
     return [list(r[:3]) for r in rows], [list(r[3:]) for r in rows]
 
 
@@ -52,13 +52,26 @@ def offline_args(object_name: str = "duck", **options) -> list[str]:
 def offline_run(object_name: str = "duck", **options) -> tuple[dict, list, list]:
     """Runs graspga-offline; returns (record, positions, normals)."""
     if not OFFLINE.is_file():
-        raise FileNotFoundError(f"{OFFLINE} is missing: build graspga first "
-                                "(cmake --build build) or set GRASPGA_OFFLINE")
+        raise FileNotFoundError(
+            f"{OFFLINE} is missing: build graspga first " "(cmake --build build) or set GRASPGA_OFFLINE"
+        )
     with tempfile.TemporaryDirectory(prefix="graspga-offline-") as tmp:
         record_path, ply_path = Path(tmp) / "run.json", Path(tmp) / "points.ply"
-        subprocess.run([str(OFFLINE), *offline_args(object_name, **options), "--quiet",
-                        "--json", str(record_path), "--points-out", str(ply_path)],
-                       check=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, timeout=60)
+        subprocess.run(
+            [
+                str(OFFLINE),
+                *offline_args(object_name, **options),
+                "--quiet",
+                "--json",
+                str(record_path),
+                "--points-out",
+                str(ply_path),
+            ],
+            check=True,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            timeout=60,
+        )
         record = json.loads(record_path.read_text())
         positions, normals = read_ply(ply_path)
     return record, positions, normals

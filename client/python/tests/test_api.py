@@ -44,8 +44,13 @@ def test_bad_inputs_raise_clear_errors():
 def test_offline_callback_can_stop_the_search():
     torus = graspga.load_object("torus", 200)
     seen = []
-    run = graspga.plan_offline(torus.positions, torus.normals, population=10, generations=50,
-                               on_generation=lambda g: seen.append(g["generation"]) or g["generation"] < 3)
+    run = graspga.plan_offline(
+        torus.positions,
+        torus.normals,
+        population=10,
+        generations=50,
+        on_generation=lambda g: seen.append(g["generation"]) or g["generation"] < 3,
+    )
     assert seen == [0, 1, 2, 3]
     assert run.status == "canceled" and len(run.generations) == 4
 
@@ -54,8 +59,15 @@ def test_client_plan_streams_feedback(server):
     torus = graspga.load_object("torus", 300, seed=5)
     feedback = []
     with graspga.Client(server.domain) as client:
-        run = client.plan(torus.positions, torus.normals, name="torus", seed=5, population=20, generations=40,
-                          on_feedback=feedback.append)
+        run = client.plan(
+            torus.positions,
+            torus.normals,
+            name="torus",
+            seed=5,
+            population=20,
+            generations=40,
+            on_feedback=feedback.append,
+        )
     assert run.status == "succeeded"
     assert [f["generation"] for f in feedback] == list(range(41))
     assert feedback[-1]["best_grasp"]["contacts"].shape == (4, 3)

@@ -53,23 +53,37 @@ def test_plan_records_the_run_and_export_matches_the_json(server, db, tmp_path):
 def test_plan_matches_an_offline_run_with_the_same_seed(server, db):
     run = run_cli("plan", "ellipsoid42", *SMALL, "--domain", str(server.domain), "--db", str(db), "--json", "-", "-q")
     assert run.returncode == 0, run.stderr
-    record = json.loads(run.stdout[run.stdout.index("{"):])
+    record = json.loads(run.stdout[run.stdout.index("{") :])
     duck = graspga.load_object("ellipsoid42", 300, seed=3)
-    offline = graspga.plan_offline(duck.positions, duck.normals, name="ellipsoid42", seed=3, population=20,
-                                   generations=6)
+    offline = graspga.plan_offline(
+        duck.positions, duck.normals, name="ellipsoid42", seed=3, population=20, generations=6
+    )
     assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
     assert [g["epsilon"] for g in record["grasps"]] == [g["epsilon"] for g in offline.grasps]
 
 
 def test_plan_runs_the_explore_method_as_offline(server, db):
-    run = run_cli("plan", "torus", *SMALL, "--method", "explore", "--domain", str(server.domain), "--db", str(db),
-                  "--json", "-", "-q")
+    run = run_cli(
+        "plan",
+        "torus",
+        *SMALL,
+        "--method",
+        "explore",
+        "--domain",
+        str(server.domain),
+        "--db",
+        str(db),
+        "--json",
+        "-",
+        "-q",
+    )
     assert run.returncode == 0, run.stderr
-    record = json.loads(run.stdout[run.stdout.index("{"):])
+    record = json.loads(run.stdout[run.stdout.index("{") :])
     assert record["search"]["method"] == "explore"
     torus = graspga.load_object("torus", 300, seed=3)
-    offline = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20,
-                                   generations=6, method="explore")
+    offline = graspga.plan_offline(
+        torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6, method="explore"
+    )
     assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
     ga = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
     assert offline.unique_force_closure > ga.unique_force_closure
@@ -78,9 +92,26 @@ def test_plan_runs_the_explore_method_as_offline(server, db):
 
 
 def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
-    process = subprocess.Popen([*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000",
-                                "--population", "20", "--domain", str(server.domain), "--db", str(db)],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [
+            *cli_command(),
+            "plan",
+            "torus",
+            "--points",
+            "300",
+            "--generations",
+            "100000",
+            "--population",
+            "20",
+            "--domain",
+            str(server.domain),
+            "--db",
+            str(db),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert wait_until(lambda: generations_recorded(db) >= 2)
     process.send_signal(signal.SIGINT)
     stdout, stderr = process.communicate(timeout=30)
@@ -94,9 +125,25 @@ def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
 
 
 def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, db):
-    process = subprocess.Popen([*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000",
-                                "--population", "20", "--domain", str(server.domain), "--db", str(db)],
-                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    process = subprocess.Popen(
+        [
+            *cli_command(),
+            "plan",
+            "torus",
+            "--points",
+            "300",
+            "--generations",
+            "100000",
+            "--population",
+            "20",
+            "--domain",
+            str(server.domain),
+            "--db",
+            str(db),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     assert wait_until(lambda: generations_recorded(db) >= 3)
     process.kill()
     process.wait()
@@ -108,9 +155,15 @@ def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, 
 
 
 def test_two_concurrent_plans_record_into_one_database(server, db):
-    processes = [subprocess.Popen([*cli_command(), "plan", name, *SMALL, "--domain", str(server.domain),
-                                   "--db", str(db), "-q"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-                 for name in ("torus", "ellipsoid42")]
+    processes = [
+        subprocess.Popen(
+            [*cli_command(), "plan", name, *SMALL, "--domain", str(server.domain), "--db", str(db), "-q"],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for name in ("torus", "ellipsoid42")
+    ]
     for process in processes:
         process.communicate(timeout=120)
         assert process.returncode == 0
@@ -120,20 +173,27 @@ def test_two_concurrent_plans_record_into_one_database(server, db):
         assert all(r["status"] == "succeeded" and len(recorder.generations(r["id"])) == 7 for r in runs)
 
 
-@pytest.mark.parametrize("args, code, message", [
-    (["plan", "teapot"], 1, "unknown object 'teapot'"),
-    (["plan", "/nonexistent/part.stl"], 1, "/nonexistent/part.stl"),
-    (["plan", "duck", "--population", "1"], 2, "argument --population: 1 is outside [2, 1000000]"),
-    (["plan", "duck", "--half-angle", "90"], 2, "--half-angle: 90 deg is outside (0, 90)"),
-    (["plan", "duck", "--friction-half-angle-deg", "0"], 2, "0 deg is outside (0, 90)"),
-    (["plan", "duck", "--metric", "l2"], 2, "--metric: unknown value 'l2' (expected L1 or Linf)"),
-    (["plan", "duck", "--mutation-scheme", "swap"], 2, "unknown value 'swap' (expected galib or gene)"),
-    (["plan", "duck", "--threads", "2"], 2, "unrecognized arguments: --threads"),  # offline only
-    (["plan", "duck", "--domain", "999"], 2, "--domain: domain id '999' is not an integer in [0, 232]"),
-    (["show", "42"], 1, "no run 42"),
-])
+@pytest.mark.parametrize(
+    "args, code, message",
+    [
+        (["plan", "teapot"], 1, "unknown object 'teapot'"),
+        (["plan", "/nonexistent/part.stl"], 1, "/nonexistent/part.stl"),
+        (["plan", "duck", "--population", "1"], 2, "argument --population: 1 is outside [2, 1000000]"),
+        (["plan", "duck", "--half-angle", "90"], 2, "--half-angle: 90 deg is outside (0, 90)"),
+        (["plan", "duck", "--friction-half-angle-deg", "0"], 2, "0 deg is outside (0, 90)"),
+        (["plan", "duck", "--metric", "l2"], 2, "--metric: unknown value 'l2' (expected L1 or Linf)"),
+        (["plan", "duck", "--mutation-scheme", "swap"], 2, "unknown value 'swap' (expected galib or gene)"),
+        (["plan", "duck", "--threads", "2"], 2, "unrecognized arguments: --threads"),  # offline only
+        (["plan", "duck", "--domain", "999"], 2, "--domain: domain id '999' is not an integer in [0, 232]"),
+        (["show", "42"], 1, "no run 42"),
+    ],
+)
 def test_bad_inputs_give_their_message_and_exit_code(db, args, code, message):
-    result = run_cli(*args, "--db", str(db)) if args[0] != "plan" else run_cli(*args, "--db", str(db), "--server-timeout", "1")
+    result = (
+        run_cli(*args, "--db", str(db))
+        if args[0] != "plan"
+        else run_cli(*args, "--db", str(db), "--server-timeout", "1")
+    )
     assert result.returncode == code, result.stderr
     assert message in result.stderr
 
@@ -147,8 +207,9 @@ def test_bad_point_file_names_the_problem(db, tmp_path):
 
 
 def test_no_server_is_a_clear_message_and_exit_code(domain, db):
-    result = run_cli("plan", "torus", "--points", "100", "--domain", str(domain), "--db", str(db),
-                     "--server-timeout", "1")
+    result = run_cli(
+        "plan", "torus", "--points", "100", "--domain", str(domain), "--db", str(db), "--server-timeout", "1"
+    )
     assert result.returncode == 3
     assert f"no graspga server for action 'graspga/plan_grasps' on domain {domain} within 1 s" in result.stderr
     assert run_cli("ping", "--domain", str(domain), "--server-timeout", "0.5").returncode == 3
@@ -170,8 +231,12 @@ def test_rejected_goal_is_recorded_and_exits_four(domain, db):
 
 def test_monitor_records_goals_submitted_by_others(server, tmp_path):
     monitor_db = tmp_path / "monitor.sqlite"
-    monitor = subprocess.Popen([*cli_command(), "monitor", "--domain", str(server.domain), "--db", str(monitor_db),
-                                "--duration", "20"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    monitor = subprocess.Popen(
+        [*cli_command(), "monitor", "--domain", str(server.domain), "--db", str(monitor_db), "--duration", "20"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         # The goal topic is volatile: let the monitor match before submitting.
         with graspga.Client(server.domain) as client:
@@ -187,6 +252,7 @@ def test_monitor_records_goals_submitted_by_others(server, tmp_path):
                     return any(x["status"] == "succeeded" for x in r.list_runs())
             except graspga.RecorderError:
                 return False
+
         assert wait_until(recorded, timeout=15)
         with graspga.Recorder(monitor_db) as recorder:
             row = recorder.list_runs()[0]
@@ -224,16 +290,29 @@ def test_a_planned_run_is_served_with_the_grasps_export_gives(server, db, tmp_pa
 
 
 def test_plan_records_the_mutation_scheme_it_sent(server, db):
-    run = run_cli("plan", "torus", *SMALL, "--mutation-scheme", "gene", "--domain", str(server.domain), "--db",
-                  str(db), "--json", "-", "-q")
+    run = run_cli(
+        "plan",
+        "torus",
+        *SMALL,
+        "--mutation-scheme",
+        "gene",
+        "--domain",
+        str(server.domain),
+        "--db",
+        str(db),
+        "--json",
+        "-",
+        "-q",
+    )
     assert run.returncode == 0, run.stderr
-    record = json.loads(run.stdout[run.stdout.index("{"):])
+    record = json.loads(run.stdout[run.stdout.index("{") :])
     assert record["search"]["mutation_scheme"] == "gene"
     exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
     assert exported["search"]["mutation_scheme"] == "gene"
     torus = graspga.load_object("torus", 300, seed=3)
-    offline = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20,
-                                   generations=6, mutation_scheme="gene")
+    offline = graspga.plan_offline(
+        torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6, mutation_scheme="gene"
+    )
     assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
     galib = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
     assert [g["indices"] for g in galib.grasps] != [g["indices"] for g in offline.grasps]

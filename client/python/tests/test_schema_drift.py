@@ -51,8 +51,10 @@ def test_docs_list_every_field_as_the_table_does():
     expected = {entry["name"]: line for entry, line in zip(fields.schema(), fields.markdown_table().splitlines()[2:])}
     for name, line in expected.items():
         assert name in documented, f"docs/run-schema.md does not list request field {name} (graspga schema --markdown)"
-        assert documented[name] == line, f"docs/run-schema.md's row of {name} differs from the table:\n" \
-                                         f"  docs:  {documented[name]}\n  table: {line}"
+        assert documented[name] == line, (
+            f"docs/run-schema.md's row of {name} differs from the table:\n"
+            f"  docs:  {documented[name]}\n  table: {line}"
+        )
     for name in documented:
         assert name in expected, f"docs/run-schema.md lists {name}, which the request-field table lacks"
 

@@ -36,8 +36,10 @@ def offline():
 def db(tmp_path, offline):
     path = tmp_path / "runs.sqlite"
     with Recorder(path) as recorder:
-        ids = {method: import_record(recorder, record, positions, normals)
-               for method, (record, positions, normals) in offline.items()}
+        ids = {
+            method: import_record(recorder, record, positions, normals)
+            for method, (record, positions, normals) in offline.items()
+        }
     return path, ids
 
 
@@ -189,17 +191,25 @@ def test_points_without_normals_are_null(serve, db, offline):
     assert serve().get(f"/api/runs/{run_id}/points")["normals"] is None
 
 
-@pytest.mark.parametrize("path", ["/api/runs/7", "/api/runs/7/points", "/api/runs/7/events",
-                                  "/api/runs/7/cancel"])
+@pytest.mark.parametrize("path", ["/api/runs/7", "/api/runs/7/points", "/api/runs/7/events", "/api/runs/7/cancel"])
 def test_unknown_run_is_404(serve, path):
     method = "POST" if path.endswith("cancel") else "GET"
     assert serve().json(method, path) == (404, {"error": "no run 7"})
 
 
-@pytest.mark.parametrize("method, path, status", [
-    ("GET", "/api/runs/abc", 404), ("GET", "/api/nothing", 404), ("GET", "/api", 404),
-    ("DELETE", "/api/runs", 501), ("POST", "/api/server", 405), ("GET", "/api/runs/1/cancel", 405),
-    ("POST", "/index.html", 405), ("GET", "/api/goals/00000000-0000-0000-0000-000000000000", 404)])
+@pytest.mark.parametrize(
+    "method, path, status",
+    [
+        ("GET", "/api/runs/abc", 404),
+        ("GET", "/api/nothing", 404),
+        ("GET", "/api", 404),
+        ("DELETE", "/api/runs", 501),
+        ("POST", "/api/server", 405),
+        ("GET", "/api/runs/1/cancel", 405),
+        ("POST", "/index.html", 405),
+        ("GET", "/api/goals/00000000-0000-0000-0000-000000000000", 404),
+    ],
+)
 def test_other_routes_are_refused(serve, method, path, status):
     code, _, body = serve().request(method, path)
     assert code == status
@@ -215,24 +225,47 @@ def test_foreign_host_names_are_refused(serve):
 
 
 # -- static files ------------------------------------------------------------------------------
-@pytest.mark.parametrize("path, content_type, text", [
-    ("/", "text/html", "<!doctype html>"), ("/index.html", "text/html", "<title>"),
-    ("/main.js", "text/javascript", "export"), ("/assets/style.css", "text/css", "body"),
-    ("/same.js?v=1", "text/javascript", "export"), ("/assets/", "application/json", "no file")])
+@pytest.mark.parametrize(
+    "path, content_type, text",
+    [
+        ("/", "text/html", "<!doctype html>"),
+        ("/index.html", "text/html", "<title>"),
+        ("/main.js", "text/javascript", "export"),
+        ("/assets/style.css", "text/css", "body"),
+        ("/same.js?v=1", "text/javascript", "export"),
+        ("/assets/", "application/json", "no file"),
+    ],
+)
 def test_static_files_come_from_the_web_root(serve, path, content_type, text):
     _, got_type, body = serve().request("GET", path)
     assert got_type.startswith(content_type)
     assert text in body.decode()
 
 
-@pytest.mark.parametrize("path, status", [
-    ("/../secret.txt", 403), ("/%2e%2e/secret.txt", 403), ("/%2E%2E%2Fsecret.txt", 403),
-    ("/..%2fsecret.txt", 403), ("/assets/../../secret.txt", 403), ("/assets/%2e%2e/%2e%2e/secret.txt", 403),
-    ("/%2e%2e%5csecret.txt", 403), ("/..\\secret.txt", 403), ("//etc/passwd", 404),
-    ("/%2f%2e%2e/secret.txt", 403), ("/%2fetc%2fpasswd", 403), ("/%00", 403),
-    ("/leak.txt", 403), ("/up/secret.txt", 403),
-    ("/%252e%252e/secret.txt", 404), ("/etc/passwd", 404), ("/%ff", 400),
-    ("http://127.0.0.1/../secret.txt", 403), ("secret.txt", 400)])
+@pytest.mark.parametrize(
+    "path, status",
+    [
+        ("/../secret.txt", 403),
+        ("/%2e%2e/secret.txt", 403),
+        ("/%2E%2E%2Fsecret.txt", 403),
+        ("/..%2fsecret.txt", 403),
+        ("/assets/../../secret.txt", 403),
+        ("/assets/%2e%2e/%2e%2e/secret.txt", 403),
+        ("/%2e%2e%5csecret.txt", 403),
+        ("/..\\secret.txt", 403),
+        ("//etc/passwd", 404),
+        ("/%2f%2e%2e/secret.txt", 403),
+        ("/%2fetc%2fpasswd", 403),
+        ("/%00", 403),
+        ("/leak.txt", 403),
+        ("/up/secret.txt", 403),
+        ("/%252e%252e/secret.txt", 404),
+        ("/etc/passwd", 404),
+        ("/%ff", 400),
+        ("http://127.0.0.1/../secret.txt", 403),
+        ("secret.txt", 400),
+    ],
+)
 def test_paths_outside_the_web_root_are_refused(serve, path, status):
     code, content_type, body = serve().request("GET", path)
     assert code == status, body
@@ -256,9 +289,15 @@ def test_unbuilt_viewer_says_how_to_build_it(db, tmp_path):
 def test_events_stream_a_run_being_written_and_end_with_it(serve, db, offline):
     record, positions, normals = offline["ga"]
     with Recorder(db[0]) as recorder:
-        run_id = recorder.start_run(goal_id="live", origin="plan", object_name="duck",
-                                    object_source="builtin:duck", positions=positions,
-                                    normals=normals, parameters=fields.record_parameters(record))
+        run_id = recorder.start_run(
+            goal_id="live",
+            origin="plan",
+            object_name="duck",
+            object_source="builtin:duck",
+            positions=positions,
+            normals=normals,
+            parameters=fields.record_parameters(record),
+        )
     writing = threading.Event()
 
     def write():
@@ -305,22 +344,44 @@ def test_events_resume_after_last_event_id(serve, db):
 
 
 # -- starting and canceling runs -----------------------------------------------------------------
-GOOD = {"object": "duck", "method": "ga", "points": 300, "population": 20, "generations": 5,
-        "seed": 1, "friction_half_angle_deg": 10.0, "cone_edges": 8, "metric": "L1"}
+GOOD = {
+    "object": "duck",
+    "method": "ga",
+    "points": 300,
+    "population": 20,
+    "generations": 5,
+    "seed": 1,
+    "friction_half_angle_deg": 10.0,
+    "cone_edges": 8,
+    "metric": "L1",
+}
 
 
-@pytest.mark.parametrize("change, field", [
-    ({"object": "cube"}, "object"), ({"object": None}, "object"), ({"method": "annealing"}, "method"),
-    ({"points": "many"}, "points"), ({"points": 3}, "points"), ({"points": True}, "points"),
-    ({"population": 1}, "population"), ({"generations": 0}, "generations"),
-    ({"generations": 2.5}, "generations"), ({"seed": -1}, "seed"),
-    ({"friction_half_angle_deg": 90}, "friction_half_angle_deg"),
-    ({"friction_half_angle_deg": 0}, "friction_half_angle_deg"),
-    ({"friction_half_angle_deg": "10"}, "friction_half_angle_deg"),
-    ({"half_angle": 10.0}, "friction_half_angle_deg"),  # the alias, given twice
-    ({"mutation_scheme": "swap"}, "mutation_scheme"), ({"time_limit_s": -1}, "time_limit_s"),
-    ({"cone_edges": 2}, "cone_edges"), ({"cone_edges": 65}, "cone_edges"),
-    ({"metric": "l2"}, "metric"), ({"colour": "red"}, "colour")])
+@pytest.mark.parametrize(
+    "change, field",
+    [
+        ({"object": "cube"}, "object"),
+        ({"object": None}, "object"),
+        ({"method": "annealing"}, "method"),
+        ({"points": "many"}, "points"),
+        ({"points": 3}, "points"),
+        ({"points": True}, "points"),
+        ({"population": 1}, "population"),
+        ({"generations": 0}, "generations"),
+        ({"generations": 2.5}, "generations"),
+        ({"seed": -1}, "seed"),
+        ({"friction_half_angle_deg": 90}, "friction_half_angle_deg"),
+        ({"friction_half_angle_deg": 0}, "friction_half_angle_deg"),
+        ({"friction_half_angle_deg": "10"}, "friction_half_angle_deg"),
+        ({"half_angle": 10.0}, "friction_half_angle_deg"),  # the alias, given twice
+        ({"mutation_scheme": "swap"}, "mutation_scheme"),
+        ({"time_limit_s": -1}, "time_limit_s"),
+        ({"cone_edges": 2}, "cone_edges"),
+        ({"cone_edges": 65}, "cone_edges"),
+        ({"metric": "l2"}, "metric"),
+        ({"colour": "red"}, "colour"),
+    ],
+)
 def test_start_validates_every_field(serve, change, field, tmp_path):
     body = {**GOOD, **change}
     if change.get("object", "") is None:
@@ -331,11 +392,15 @@ def test_start_validates_every_field(serve, change, field, tmp_path):
     assert argv_log(tmp_path) == []  # nothing was started
 
 
-@pytest.mark.parametrize("body, headers, status", [
-    ("[1, 2]", {"Content-Type": "application/json"}, 400),
-    ("{not json", {"Content-Type": "application/json"}, 400),
-    (json.dumps(GOOD), {"Content-Type": "text/plain"}, 415),
-    (json.dumps(GOOD), {"Content-Type": "application/json", "Origin": "http://evil.example"}, 403)])
+@pytest.mark.parametrize(
+    "body, headers, status",
+    [
+        ("[1, 2]", {"Content-Type": "application/json"}, 400),
+        ("{not json", {"Content-Type": "application/json"}, 400),
+        (json.dumps(GOOD), {"Content-Type": "text/plain"}, 415),
+        (json.dumps(GOOD), {"Content-Type": "application/json", "Origin": "http://evil.example"}, 403),
+    ],
+)
 def test_start_refuses_bad_requests(serve, body, headers, status, tmp_path):
     assert serve().json("POST", "/api/runs", body, headers)[0] == status
     assert argv_log(tmp_path) == []
@@ -352,9 +417,19 @@ def test_schema_lists_every_field_a_run_takes(serve):
 
 
 def test_start_takes_aliases_and_canonical_choices(serve, tmp_path):
-    status, _ = serve().json("POST", "/api/runs", {"object": "DUCK", "half_angle": 12.5, "metric": "linf",
-                                                  "mutation_scheme": "gene", "points": 300,
-                                                  "generations": 2, "population": 10})
+    status, _ = serve().json(
+        "POST",
+        "/api/runs",
+        {
+            "object": "DUCK",
+            "half_angle": 12.5,
+            "metric": "linf",
+            "mutation_scheme": "gene",
+            "points": 300,
+            "generations": 2,
+            "population": 10,
+        },
+    )
     assert status == 202
     argv = wait_for(lambda: argv_log(tmp_path), "the plan command")[0]
     assert argv[1] == "duck"
@@ -365,22 +440,41 @@ def test_start_takes_aliases_and_canonical_choices(serve, tmp_path):
 
 def test_start_runs_the_plan_command_and_the_run_completes(serve, db, offline, tmp_path):
     api = serve(domain=7, action_name="test/plan")
-    status, answer = api.json("POST", "/api/runs", {"object": "duck", "method": "random",
-                                                    "points": 300, "population": 20,
-                                                    "generations": 5})
+    status, answer = api.json(
+        "POST", "/api/runs", {"object": "duck", "method": "random", "points": 300, "population": 20, "generations": 5}
+    )
     assert status == 202
     goal_id = answer["goal_id"]
-    row = wait_for(lambda: (r := run_with_goal(api, goal_id)) and r["status"] != "running" and r,
-                   "the started run to finish")
+    row = wait_for(
+        lambda: (r := run_with_goal(api, goal_id)) and r["status"] != "running" and r, "the started run to finish"
+    )
     assert row["status"] == "succeeded" and row["origin"] == "plan"
     record = api.get(f"/api/runs/{row['id']}")
     assert record["grasps"] == offline["random"][0]["grasps"]  # same parameters, same seed
-    assert argv_log(tmp_path) == [[
-        "plan", "duck", "--db", str(db[0].resolve()), "--goal-id", goal_id, "--method", "random",
-        "--points", "300", "--population", "20", "--generations", "5", "--domain", "7",
-        "--action-name", "test/plan", "--quiet"]]  # the other fields: the table's defaults
-    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
-                    "the planner to exit")
+    assert argv_log(tmp_path) == [
+        [
+            "plan",
+            "duck",
+            "--db",
+            str(db[0].resolve()),
+            "--goal-id",
+            goal_id,
+            "--method",
+            "random",
+            "--points",
+            "300",
+            "--population",
+            "20",
+            "--generations",
+            "5",
+            "--domain",
+            "7",
+            "--action-name",
+            "test/plan",
+            "--quiet",
+        ]
+    ]  # the other fields: the table's defaults
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g, "the planner to exit")
     assert (goal["returncode"], goal["run_id"]) == (0, row["id"])
 
 
@@ -390,10 +484,12 @@ def test_cancel_interrupts_the_run_started_here(serve, monkeypatch):
     goal_id = api.json("POST", "/api/runs", {**GOOD, "generations": 30})[1]["goal_id"]
     row = wait_for(lambda: run_with_goal(api, goal_id), "the run row")
     wait_for(lambda: api.get(f"/api/runs/{row['id']}")["generations"], "a generation")
-    assert api.json("POST", f"/api/runs/{row['id']}/cancel") == (
-        202, {"run_id": row["id"], "goal_id": goal_id})
-    final = wait_for(lambda: (r := api.get(f"/api/runs/{row['id']}"))["status"] != "running" and r,
-                     "the cancel to be recorded", timeout=5)
+    assert api.json("POST", f"/api/runs/{row['id']}/cancel") == (202, {"run_id": row["id"], "goal_id": goal_id})
+    final = wait_for(
+        lambda: (r := api.get(f"/api/runs/{row['id']}"))["status"] != "running" and r,
+        "the cancel to be recorded",
+        timeout=5,
+    )
     assert final["status"] == "canceled" and final["stopped"]
     assert 0 < len(final["generations"]) < 31
     status, answer = api.json("POST", f"/api/runs/{row['id']}/cancel")
@@ -403,9 +499,15 @@ def test_cancel_interrupts_the_run_started_here(serve, monkeypatch):
 def test_cancel_of_a_run_not_started_here_is_409(serve, db, offline):
     record, positions, normals = offline["ga"]
     with Recorder(db[0]) as recorder:  # running, recorded by this (live) process
-        run_id = recorder.start_run(goal_id="elsewhere", origin="plan", object_name="duck",
-                                    object_source="", positions=positions, normals=normals,
-                                    parameters=fields.record_parameters(record))
+        run_id = recorder.start_run(
+            goal_id="elsewhere",
+            origin="plan",
+            object_name="duck",
+            object_source="",
+            positions=positions,
+            normals=normals,
+            parameters=fields.record_parameters(record),
+        )
     api = serve()
     status, answer = api.json("POST", f"/api/runs/{run_id}/cancel")
     assert status == 409 and "not started by this server" in answer["error"]
@@ -432,8 +534,7 @@ def test_a_planner_that_fails_reports_it(serve, monkeypatch):
     monkeypatch.setenv("FAKE_PLAN_EXIT", "3")
     api = serve()
     goal_id = api.json("POST", "/api/runs", GOOD)[1]["goal_id"]
-    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
-                    "the planner to exit")
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g, "the planner to exit")
     assert goal["returncode"] == 3 and goal["run_id"] is None
     assert "no grasp-planning server" in goal["stderr"]
 
@@ -448,8 +549,7 @@ def test_server_availability_comes_from_ping(serve, monkeypatch, tmp_path, exit_
     assert (answer["domain"], answer["action_name"]) == (12, "test/plan")
     assert bool(answer["message"]) is not available
     api.get("/api/server")  # cached: no second ping
-    assert argv_log(tmp_path) == [["ping", "--domain", "12", "--action-name", "test/plan",
-                                   "--server-timeout", "1"]]
+    assert argv_log(tmp_path) == [["ping", "--domain", "12", "--action-name", "test/plan", "--server-timeout", "1"]]
 
 
 def test_real_cli_ping_without_a_service_says_unavailable(serve, domain):
@@ -471,10 +571,10 @@ def test_real_cli_plans_on_a_real_service(serve, server, offline):
     api = serve(plan_command=None, domain=server.domain)
     assert wait_for(lambda: api.get("/api/server")["available"], "graspga ping to find it")
     goal_id = api.json("POST", "/api/runs", {**GOOD, "method": "random"})[1]["goal_id"]
-    goal = wait_for(lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g,
-                    "graspga plan to finish")
+    goal = wait_for(
+        lambda: (g := api.get(f"/api/goals/{goal_id}")) and not g["running"] and g, "graspga plan to finish"
+    )
     assert goal["returncode"] == 0, goal["stderr"]
     record = api.get(f"/api/runs/{goal['run_id']}")
     assert record["status"] == "succeeded"
-    assert [g["indices"] for g in record["grasps"]] == [
-        g["indices"] for g in offline["random"][0]["grasps"]]
+    assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline["random"][0]["grasps"]]

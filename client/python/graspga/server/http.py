@@ -25,7 +25,6 @@ from __future__ import annotations
 import collections
 import ipaddress
 import json
-import math
 import mimetypes
 import os
 import re
@@ -43,7 +42,6 @@ from urllib.parse import unquote, urlsplit
 
 from .. import _native, fields
 from ..recorder import Recorder, RecorderError
-
 
 
 def _package_parent() -> Path:
@@ -69,13 +67,13 @@ DEFAULT_WEB_ROOT = Path(os.environ.get("GRASPGA_WEB_ROOT") or _source_web_root()
 
 DEFAULT_ACTION_NAME = _native.DEFAULT_ACTION_NAME
 OBJECTS = tuple(_native.builtin_objects())
-POLL_INTERVAL_S = 0.2        # how often an event stream looks at the database
-KEEPALIVE_S = 15.0           # comment lines on a quiet event stream, to notice gone clients
-PING_CACHE_S = 2.0           # /api/server runs `graspga ping` at most this often
+POLL_INTERVAL_S = 0.2  # how often an event stream looks at the database
+KEEPALIVE_S = 15.0  # comment lines on a quiet event stream, to notice gone clients
+PING_CACHE_S = 2.0  # /api/server runs `graspga ping` at most this often
 PING_TIMEOUT_S = 15.0
-MAX_RUNNING_LAUNCHES = 4     # concurrent `graspga plan` children (the machine has few cores)
+MAX_RUNNING_LAUNCHES = 4  # concurrent `graspga plan` children (the machine has few cores)
 MAX_BODY_BYTES = 64 * 1024
-CANCEL_GRACE_S = 5.0         # on shutdown: SIGINT to children, then SIGKILL after this
+CANCEL_GRACE_S = 5.0  # on shutdown: SIGINT to children, then SIGKILL after this
 
 mimetypes.add_type("text/javascript", ".js")
 mimetypes.add_type("text/javascript", ".mjs")
@@ -106,8 +104,11 @@ def validate_plan_request(body: Any) -> dict[str, Any]:
     if "object" not in body:
         raise RequestError(HTTPStatus.BAD_REQUEST, "object: required", field="object")
     if not isinstance(body["object"], str) or body["object"].lower() not in OBJECTS:
-        raise RequestError(HTTPStatus.BAD_REQUEST, f"object: expected one of {', '.join(OBJECTS)}, got "
-                           f"{json.dumps(body['object'])}", field="object")
+        raise RequestError(
+            HTTPStatus.BAD_REQUEST,
+            f"object: expected one of {', '.join(OBJECTS)}, got " f"{json.dumps(body['object'])}",
+            field="object",
+        )
     params: dict[str, Any] = {"object": body["object"].lower()}
     names = [entry["name"] for entry in fields.service_fields()]
     for key, value in body.items():
@@ -118,11 +119,13 @@ def validate_plan_request(body: Any) -> dict[str, Any]:
         except KeyError:
             entry = None
         if entry is None or entry["name"] not in names:
-            raise RequestError(HTTPStatus.BAD_REQUEST, f"{key}: unknown field (expected object, "
-                               f"{', '.join(names)})", field=key)
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST, f"{key}: unknown field (expected object, " f"{', '.join(names)})", field=key
+            )
         if entry["name"] in params:
-            raise RequestError(HTTPStatus.BAD_REQUEST, f"{entry['name']}: given twice (also as {key})",
-                               field=entry["name"])
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST, f"{entry['name']}: given twice (also as {key})", field=entry["name"]
+            )
         try:
             params[entry["name"]] = fields.check(entry["name"], value)
         except ValueError as error:
@@ -188,8 +191,7 @@ class _Launcher:
         self._lock = threading.Lock()
 
     def command(self, goal_id: str, params: Mapping[str, Any]) -> list[str]:
-        command = [*self.plan_command, "plan", params["object"], "--db", str(self.db_path),
-                   "--goal-id", goal_id]
+        command = [*self.plan_command, "plan", params["object"], "--db", str(self.db_path), "--goal-id", goal_id]
         for name, value in params.items():
             if name != "object":
                 command += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
@@ -201,17 +203,23 @@ class _Launcher:
         with self._lock:
             running = sum(launch.running for launch in self._launches.values())
             if running >= MAX_RUNNING_LAUNCHES:
-                raise RequestError(HTTPStatus.TOO_MANY_REQUESTS,
-                                   f"{running} runs started here are still running; wait for one "
-                                   "to finish or cancel it")
+                raise RequestError(
+                    HTTPStatus.TOO_MANY_REQUESTS,
+                    f"{running} runs started here are still running; wait for one " "to finish or cancel it",
+                )
             try:
                 process = subprocess.Popen(
-                    command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                    stderr=subprocess.PIPE, text=True, errors="replace", env=_child_env(),
-                    start_new_session=True)  # a Ctrl-C meant for the server is not theirs
+                    command,
+                    stdin=subprocess.DEVNULL,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.PIPE,
+                    text=True,
+                    errors="replace",
+                    env=_child_env(),
+                    start_new_session=True,
+                )  # a Ctrl-C meant for the server is not theirs
             except OSError as error:
-                raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR,
-                                   f"cannot start '{command[0]}': {error}") from None
+                raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR, f"cannot start '{command[0]}': {error}") from None
             self._launches[goal_id] = _Launch(goal_id, command, process)
         return goal_id
 
@@ -266,20 +274,31 @@ class _Availability:
     def _ping(self) -> dict[str, Any]:
         answer = {"available": False, "domain": self.domain, "action_name": self.action_name}
         try:
-            done = subprocess.run(self.command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.PIPE, text=True, errors="replace",
-                                  env=_child_env(), timeout=PING_TIMEOUT_S)
+            done = subprocess.run(
+                self.command,
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+                text=True,
+                errors="replace",
+                env=_child_env(),
+                timeout=PING_TIMEOUT_S,
+            )
         except (OSError, subprocess.TimeoutExpired) as error:
             return dict(answer, message=f"cannot ask for a planning service: {error}")
         if done.returncode == 0:
             return dict(answer, available=True, message="")
         if done.returncode == 3:
-            return dict(answer, message=f"no grasp-planning server answers on DDS domain "
-                        f"{self.domain} ({self.action_name}); start one with "
-                        f"`graspga-server --domain {self.domain}`")
+            return dict(
+                answer,
+                message=f"no grasp-planning server answers on DDS domain "
+                f"{self.domain} ({self.action_name}); start one with "
+                f"`graspga-server --domain {self.domain}`",
+            )
         last = (done.stderr.strip().splitlines() or [""])[-1]
-        return dict(answer, message=f"`{' '.join(self.command)}` failed with status "
-                    f"{done.returncode}: {last}".rstrip(": "))
+        return dict(
+            answer, message=f"`{' '.join(self.command)}` failed with status " f"{done.returncode}: {last}".rstrip(": ")
+        )
 
 
 # -- HTTP -------------------------------------------------------------------------------------
@@ -288,8 +307,15 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
 
     daemon_threads = True
 
-    def __init__(self, address: tuple[str, int], db_path: Path, web_root: Path, domain: int,
-                 action_name: str, plan_command: list[str]):
+    def __init__(
+        self,
+        address: tuple[str, int],
+        db_path: Path,
+        web_root: Path,
+        domain: int,
+        action_name: str,
+        plan_command: list[str],
+    ):
         self.store = _Store(db_path)
         try:
             super().__init__(address, _Handler)
@@ -299,8 +325,10 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         self.web_root = web_root.resolve()
         self.launcher = _Launcher(plan_command, db_path, domain, action_name)
         self.availability = _Availability(
-            [*plan_command, "ping", "--domain", str(domain), "--action-name", action_name,
-             "--server-timeout", "1"], domain, action_name)
+            [*plan_command, "ping", "--domain", str(domain), "--action-name", action_name, "--server-timeout", "1"],
+            domain,
+            action_name,
+        )
         self.closing = threading.Event()
         self.loopback = _is_loopback(address[0])
 
@@ -355,8 +383,9 @@ class _Handler(BaseHTTPRequestHandler):
             elif method == "GET":
                 self._static(target.path)
             else:
-                raise RequestError(HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {target.path}: only "
-                                   "GET is allowed outside /api")
+                raise RequestError(
+                    HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {target.path}: only " "GET is allowed outside /api"
+                )
         except RequestError as error:
             self._send_json({"error": error.message, **error.extra}, error.status)
         except (BrokenPipeError, ConnectionResetError):
@@ -370,8 +399,9 @@ class _Handler(BaseHTTPRequestHandler):
         host = (self.headers.get("Host") or "").strip()
         name = urlsplit("//" + host).hostname or ""
         if name != "localhost" and not _is_loopback(name):
-            raise RequestError(HTTPStatus.FORBIDDEN, f"unexpected Host '{host}': this server "
-                               "answers on loopback names only")
+            raise RequestError(
+                HTTPStatus.FORBIDDEN, f"unexpected Host '{host}': this server " "answers on loopback names only"
+            )
 
     def _api(self, method: str, path: str) -> None:
         allowed = []
@@ -383,8 +413,7 @@ class _Handler(BaseHTTPRequestHandler):
                     return
                 allowed.append(route_method)
         if allowed:
-            raise RequestError(HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {path}: use "
-                               f"{' or '.join(allowed)}")
+            raise RequestError(HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {path}: use " f"{' or '.join(allowed)}")
         raise RequestError(HTTPStatus.NOT_FOUND, f"no API endpoint {method} {path}")
 
     # -- reading runs -------------------------------------------------------------------
@@ -406,8 +435,13 @@ class _Handler(BaseHTTPRequestHandler):
         run_id = self._run_id(run)
         self.server.store.run(run_id)
         positions, normals = self.server.store.read(lambda r: r.points(run_id))
-        self._send_json({"count": len(positions), "positions": positions.ravel().tolist(),
-                         "normals": None if normals is None else normals.ravel().tolist()})
+        self._send_json(
+            {
+                "count": len(positions),
+                "positions": positions.ravel().tolist(),
+                "normals": None if normals is None else normals.ravel().tolist(),
+            }
+        )
 
     def _run_events(self, run: str) -> None:
         """Server-sent events: every generation (id = its number, so a reconnecting EventSource
@@ -467,14 +501,12 @@ class _Handler(BaseHTTPRequestHandler):
         self._check_origin()
         content_type = self.headers.get("Content-Type", "").split(";")[0].strip().lower()
         if content_type != "application/json":
-            raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE,
-                               "POST /api/runs takes Content-Type: application/json")
+            raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE, "POST /api/runs takes Content-Type: application/json")
         length = self.headers.get("Content-Length", "")
         if not length.isdigit():
             raise RequestError(HTTPStatus.LENGTH_REQUIRED, "Content-Length is required")
         if int(length) > MAX_BODY_BYTES:
-            raise RequestError(HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
-                               f"the request body is over {MAX_BODY_BYTES} bytes")
+            raise RequestError(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the request body is over {MAX_BODY_BYTES} bytes")
         try:
             body = json.loads(self.rfile.read(int(length)) or b"null")
         except (ValueError, UnicodeDecodeError) as error:
@@ -490,8 +522,9 @@ class _Handler(BaseHTTPRequestHandler):
             raise RequestError(HTTPStatus.CONFLICT, f"run {run_id} is not running ({row['status']})")
         launch = self.server.launcher.get(row["goal_id"])
         if launch is None:
-            raise RequestError(HTTPStatus.CONFLICT, f"run {run_id} was not started by this server; "
-                               "cancel it where it was started")
+            raise RequestError(
+                HTTPStatus.CONFLICT, f"run {run_id} was not started by this server; " "cancel it where it was started"
+            )
         if not launch.running:
             raise RequestError(HTTPStatus.CONFLICT, f"run {run_id}'s planner has already exited")
         _interrupt(launch.process)
@@ -505,9 +538,15 @@ class _Handler(BaseHTTPRequestHandler):
             run_id = self.server.store.read(lambda r: r.find_run(goal_id))
         except RecorderError:
             run_id = None
-        self._send_json({"goal_id": goal_id, "running": launch.running,
-                         "returncode": launch.process.returncode, "stderr": "\n".join(launch.stderr),
-                         "run_id": run_id})
+        self._send_json(
+            {
+                "goal_id": goal_id,
+                "running": launch.running,
+                "returncode": launch.process.returncode,
+                "stderr": "\n".join(launch.stderr),
+                "run_id": run_id,
+            }
+        )
 
     def _check_origin(self) -> None:
         """Browsers send Origin on cross-site POSTs: only this server's own page may start runs."""
@@ -526,7 +565,7 @@ class _Handler(BaseHTTPRequestHandler):
         except UnicodeDecodeError:
             raise RequestError(HTTPStatus.BAD_REQUEST, "the path is not UTF-8") from None
         segments = path.split("/")
-        if ("\x00" in path or "\\" in path or ".." in segments or path.startswith("//")):
+        if "\x00" in path or "\\" in path or ".." in segments or path.startswith("//"):
             raise RequestError(HTTPStatus.FORBIDDEN, "path outside the viewer refused")
         candidate = root.joinpath(*[s for s in segments if s])
         try:
@@ -539,8 +578,9 @@ class _Handler(BaseHTTPRequestHandler):
             resolved = resolved / "index.html"
         if not resolved.is_file():
             if resolved == root / "index.html":
-                raise RequestError(HTTPStatus.NOT_FOUND, f"the viewer is not built in '{root}': "
-                                   "cd web && npm ci && npm run build")
+                raise RequestError(
+                    HTTPStatus.NOT_FOUND, f"the viewer is not built in '{root}': " "cd web && npm ci && npm run build"
+                )
             raise RequestError(HTTPStatus.NOT_FOUND, f"no file {path}")
         try:
             body = resolved.read_bytes()
@@ -577,10 +617,15 @@ def _dumps(data: Any) -> str:
     return json.dumps(data, separators=(",", ":"), allow_nan=False)
 
 
-def make_server(db_path: str | os.PathLike[str], host: str = "127.0.0.1", port: int = 8000,
-                web_root: str | os.PathLike[str] | None = None, domain: int = 0,
-                action_name: str = DEFAULT_ACTION_NAME,
-                plan_command: list[str] | None = None) -> tuple[GraspgaHTTPServer, str]:
+def make_server(
+    db_path: str | os.PathLike[str],
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    web_root: str | os.PathLike[str] | None = None,
+    domain: int = 0,
+    action_name: str = DEFAULT_ACTION_NAME,
+    plan_command: list[str] | None = None,
+) -> tuple[GraspgaHTTPServer, str]:
     """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
 
     ``plan_command`` is the `graspga` command line the server runs as ``plan_command + ["plan",
@@ -598,14 +643,23 @@ def make_server(db_path: str | os.PathLike[str], host: str = "127.0.0.1", port: 
     return httpd, f"http://{shown}:{bound_port}/"
 
 
-def serve(db_path: str | os.PathLike[str], host: str = "127.0.0.1", port: int = 8000,
-          web_root: str | os.PathLike[str] | None = None, domain: int = 0,
-          action_name: str = DEFAULT_ACTION_NAME, plan_command: list[str] | None = None) -> None:
+def serve(
+    db_path: str | os.PathLike[str],
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    web_root: str | os.PathLike[str] | None = None,
+    domain: int = 0,
+    action_name: str = DEFAULT_ACTION_NAME,
+    plan_command: list[str] | None = None,
+) -> None:
     """Serves until Ctrl-C (or SIGTERM); then cancels the runs it started and returns."""
     httpd, url = make_server(db_path, host, port, web_root, domain, action_name, plan_command)
     if not (httpd.web_root / "index.html").is_file():
-        print(f"graspga serve: the viewer is not built in '{httpd.web_root}' (cd web && npm ci && "
-              "npm run build); serving the API only", file=sys.stderr)
+        print(
+            f"graspga serve: the viewer is not built in '{httpd.web_root}' (cd web && npm ci && "
+            "npm run build); serving the API only",
+            file=sys.stderr,
+        )
     print(f"graspga serve: {url} (database {Path(db_path).resolve()}); Ctrl-C stops", flush=True)
 
     def on_sigterm(*_: object) -> None:
