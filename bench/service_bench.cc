@@ -1,8 +1,10 @@
 // graspga-service-bench: figures of the DDS service on loopback, against a real graspga-server
 // process: submit-to-accepted time by object size, feedback latency, goals per second for small
-// goals, and the server's peak memory for a 10^6-point goal. Prints a table; asserts nothing.
+// goals, the server's peak memory for a 10^6-point goal, and, for several servers on one domain,
+// goals per second with 1, 2 and 3 servers and the failover time. Prints a table; asserts
+// nothing.
 //
-//   build/bin/graspga-service-bench [--domain N]
+//   build/bin/graspga-service-bench [--domain N] [--no-fleet]
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,7 +14,9 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "graspga_client.h"
@@ -137,6 +141,87 @@ void goals_per_second(int domain) {
               count, count / seconds);
 }
 
+/// Goals per second for CPU-bound goals (400 points, 100 x 300: about 0.3 s each) on `servers`
+/// servers of one worker each, one client naming the server with the most free capacity.
+double fleet_goals_per_second(int domain, int servers) {
+  std::vector<std::unique_ptr<graspga::testing::ServerProcess>> fleet;
+  for (int i = 0; i < servers; ++i) {
+    fleet.push_back(std::make_unique<graspga::testing::ServerProcess>(
+        domain, std::vector<std::string>{"--workers", "1", "--max-queued", "1000"},
+        GRASPGA_SERVER_BIN));
+  }
+  Client client(domain);
+  const auto deadline = Clock::now() + 20s;
+  while (client.servers().size() < static_cast<std::size_t>(servers) && Clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+  graspga::Random rng(3);
+  const auto object = graspga::load_object("torus", 400, rng);
+  const int count = 12 * servers;
+  std::vector<std::shared_ptr<graspga::client::GoalHandle>> handles;
+  const auto start = Clock::now();
+  for (int i = 0; i < count; ++i) {
+    handles.push_back(client.submit(goal_for(object, 100, 300)));
+    handles.back()->wait_accepted(10s);  // so the next goal counts this one's server as busier
+  }
+  for (auto& h : handles) h->wait_result(300s);
+  const double rate = count / (ms_since(start) / 1000.0);
+  std::printf(
+      "| CPU-bound goals (400 points, 100 x 300), %d servers x 1 worker, %2d goals | %8.2f goals/s "
+      "| | | |\n",
+      servers, count, rate);
+  return rate;
+}
+
+/// Kill to running again: a server running a goal is SIGKILLed; the time until the goal's first
+/// feedback from the server it moved to. Median and p95 over `repeats` kills.
+void failover_time(int domain, int repeats) {
+  std::vector<std::unique_ptr<graspga::testing::ServerProcess>> fleet;
+  auto start_server = [&] {
+    fleet.push_back(std::make_unique<graspga::testing::ServerProcess>(
+        domain, std::vector<std::string>{"--workers", "1"}, GRASPGA_SERVER_BIN));
+  };
+  start_server();
+  start_server();
+  Client client(domain);
+  graspga::Random rng(4);
+  const auto object = graspga::load_object("torus", 400, rng);
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    const auto deadline = Clock::now() + 20s;
+    while (client.servers().size() < 2 && Clock::now() < deadline)
+      std::this_thread::sleep_for(10ms);
+    const auto handle = client.submit(goal_for(object, 100, 100000));
+    if (handle->wait_accepted(10s) != graspga::client::Acceptance::kAccepted)
+      throw std::runtime_error("goal not accepted");
+    if (!handle->next_feedback(10s)) throw std::runtime_error("no feedback");
+    const auto server = handle->server_id();
+    for (auto& process : fleet) {
+      if (process && process->log().find("as server " + graspga::dds::to_string(server)) !=
+                         std::string::npos) {
+        process->signal(SIGKILL);
+        process->wait(5s);
+        process.reset();
+      }
+    }
+    const auto killed = Clock::now();
+    while (handle->next_feedback(0ms)) {
+    }
+    while (handle->failovers().empty() && ms_since(killed) < 30000) handle->next_feedback(10ms);
+    while (!handle->next_feedback(100ms) && ms_since(killed) < 30000) {
+    }
+    times.push_back(ms_since(killed));
+    handle->cancel(5s);
+    handle->wait_result(10s);
+    start_server();
+  }
+  const Stats s = stats(times);
+  std::printf(
+      "| failover: SIGKILL to the goal running again (%d kills)  | %8.0f ms | %8.0f ms | %8.0f ms "
+      "| DDS lease 3 s |\n",
+      repeats, s.median, s.p95, s.max);
+}
+
 }  // namespace
 
 /// Runs one measurement in a child process: each gets a fresh DDS factory (profiles loaded into
@@ -160,7 +245,18 @@ void isolated(const std::function<void()>& measure) {
 
 int main(int argc, char** argv) {
   int domain = 150;
-  if (argc == 3 && std::string(argv[1]) == "--domain") domain = std::atoi(argv[2]);
+  bool fleet = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--domain" && i + 1 < argc) {
+      domain = std::atoi(argv[++i]);
+    } else if (arg == "--no-fleet") {
+      fleet = false;
+    } else {
+      std::fprintf(stderr, "usage: graspga-service-bench [--domain N] [--no-fleet]\n");
+      return 2;
+    }
+  }
   const std::string large = GRASPGA_PROFILES_DIR "/large_samples.xml";
   const std::string udp = GRASPGA_PROFILES_DIR "/udp_only.xml";
   std::printf("| measure | median | p95 | max | |\n|---|---|---|---|---|\n");
@@ -171,5 +267,16 @@ int main(int argc, char** argv) {
   isolated([&] { submit_to_accepted(domain + 4, 1000000, large, 3); });
   isolated([&] { feedback_latency(domain + 5); });
   isolated([&] { goals_per_second(domain + 6); });
+  if (fleet) {
+    isolated([&] {
+      const double one = fleet_goals_per_second(domain + 7, 1);
+      const double two = fleet_goals_per_second(domain + 8, 2);
+      const double three = fleet_goals_per_second(domain + 9, 3);
+      std::printf(
+          "| fleet speed-up over 1 server: 2 servers %.2fx, 3 servers %.2fx (%u cores) | | | | |\n",
+          two / one, three / one, std::thread::hardware_concurrency());
+    });
+    isolated([&] { failover_time(domain + 10, 8); });
+  }
   return 0;
 }

@@ -13,6 +13,7 @@ add_custom_command(
 
 add_library(graspga_protocol
   action_topics.cc
+  fleet.cc
   goal_conversion.cc
   participant.cc
   status.cc

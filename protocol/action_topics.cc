@@ -23,7 +23,7 @@ ActionTopics action_topics(const std::string& action_name) {
   const std::string base = "rt/" + action_name;
   return {base + "/goal",       base + "/cancel",           base + "/cancel_reply",
           base + "/goal_event", base + "/_action/feedback", base + "/_action/status",
-          base + "/result"};
+          base + "/result",     base + "/servers"};
 }
 
 namespace {
@@ -70,7 +70,11 @@ Qos make_qos(TopicKind kind) {
 
 }  // namespace
 
-fdds::DataWriterQos writer_qos(TopicKind kind) { return make_qos<fdds::DataWriterQos>(kind); }
+fdds::DataWriterQos writer_qos(TopicKind kind) {
+  fdds::DataWriterQos qos = make_qos<fdds::DataWriterQos>(kind);
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  return qos;
+}
 
 fdds::DataReaderQos reader_qos(TopicKind kind) { return make_qos<fdds::DataReaderQos>(kind); }
 

@@ -22,6 +22,7 @@ struct ActionTopics {
   std::string feedback;      ///< rt/<action>/_action/feedback: PlanGrasps_FeedbackMessage_
   std::string status;        ///< rt/<action>/_action/status: action_msgs GoalStatusArray_
   std::string result;        ///< rt/<action>/result: PlanGrasps_ResultMessage_ (keyed by goal id)
+  std::string servers;       ///< rt/<action>/servers: ServerState_ (keyed by server id)
 };
 
 /// Topic names for an action name such as "graspga/plan_grasps".
@@ -32,13 +33,17 @@ ActionTopics action_topics(const std::string& action_name);
 /// The kinds of topic, each with its own QoS.
 enum class TopicKind {
   kRequest,   ///< goal, cancel: reliable, volatile, keep all.
-  kEvent,     ///< goal_event, cancel_reply: reliable, transient local, keep last 1 per goal.
+  kEvent,     ///< goal_event, cancel_reply, servers: reliable, transient local, keep last 1 per
+              ///< instance.
   kFeedback,  ///< reliable, volatile, keep last 10 (ROS 2 action feedback).
   kStatus,    ///< reliable, transient local, keep last 1 (ROS 2 action status).
   kResult,    ///< reliable, transient local, keep last 1 per goal, kept until expiry.
 };
 
-/// Writer QoS of a topic kind; matches reader_qos() of the same kind.
+/// Writer QoS of a topic kind; matches reader_qos() of the same kind. Reliable writers
+/// heartbeat every 100 ms while readers have not acknowledged everything: a reader that missed
+/// the first heartbeat (Cyclone DDS drops it before it has discovered the writer) waits at most
+/// that long, not Fast DDS's default 3 s.
 eprosima::fastdds::dds::DataWriterQos writer_qos(TopicKind kind);
 /// Reader QoS of a topic kind.
 eprosima::fastdds::dds::DataReaderQos reader_qos(TopicKind kind);

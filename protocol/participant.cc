@@ -51,10 +51,11 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, const std::s
 }  // namespace
 
 Participant::Participant(int domain, const std::string& name, const std::string& profile_file,
-                         double lease_s) {
+                         double lease_s, fdds::DomainParticipantListener* listener) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain),
-                                             participant_qos(name, profile_file, lease_s));
+                                             participant_qos(name, profile_file, lease_s), listener,
+                                             fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   }
@@ -80,6 +81,7 @@ std::array<std::uint8_t, 12> Participant::guid_prefix() const {
 }
 
 void Participant::detach_listeners() {
+  participant_->set_listener(nullptr);
   for (auto* reader : readers_) reader->set_listener(nullptr);
   for (auto* writer : writers_) writer->set_listener(nullptr);
 }

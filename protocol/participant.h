@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -31,9 +32,11 @@ class Participant {
   /// file whose participant profile named kParticipantProfile is used) or, when empty, from Fast
   /// DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory + UDPv4). The lease
   /// duration is set to `lease_s` seconds so that a peer that dies is noticed within that bound.
+  /// `listener`, if given, hears of remote participants found and lost (no entity statuses).
   /// @throws std::runtime_error if the profile cannot be loaded or an entity cannot be created.
   Participant(int domain, const std::string& name, const std::string& profile_file,
-              double lease_s = 3.0);
+              double lease_s = 3.0,
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

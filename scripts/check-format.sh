@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Fails on any C++ file that differs from .clang-format and on Python that black would reformat
 # or flake8 flags (settings: pyproject.toml, .flake8). Run by scripts/test.sh, so CI fails too.
-# Fix with: git ls-files '*.cc' '*.h' | xargs clang-format -i; black $(git ls-files '*.py')
+# Fix with: git ls-files '*.cc' '*.h' '*.c' | xargs clang-format -i; black $(git ls-files '*.py')
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-mapfile -t cpp < <(git ls-files '*.cc' '*.h' '*.cpp' '*.hpp')
+mapfile -t cpp < <(git ls-files '*.cc' '*.h' '*.cpp' '*.hpp' '*.c')
 mapfile -t python < <(git ls-files '*.py')
 status=0
 if ! clang-format --dry-run --Werror "${cpp[@]}"; then

@@ -22,12 +22,14 @@ dev_packages=(
   "${build_packages[@]}"
   python3-pytest python3-matplotlib python3-scipy
   clang-format black flake8
+  cyclonedds-dev cyclonedds-tools
   chromium
   podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl
 )
 runtime_packages=(
   libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1 libgmp10 libmpfr6
   python3 python3-venv python3-numpy python3-tqdm ca-certificates
+  fastdds-tools
 )
 
 case "$profile" in

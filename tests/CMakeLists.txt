@@ -12,6 +12,7 @@ add_subdirectory(io)
 add_subdirectory(app)
 add_subdirectory(protocol)
 add_subdirectory(dds)
+add_subdirectory(interop)
 
 # The reproduction report (bench/reproduce_report.py) on synthetic data.
 add_test(NAME bench_report_tests

@@ -1,15 +1,18 @@
 #include "graspga_client.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <deque>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "action_msgsPubSubTypes.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
+#include "protocol/fleet.h"
 #include "protocol/participant.h"
 #include "protocol/take_listener.h"
 
@@ -30,6 +33,13 @@ struct GoalHandle::State {
   std::function<void(const Feedback&)> callback;
   std::optional<ResultMessage> result;
   std::int8_t status = dds::kStatusUnknown;
+  std::optional<wire_action::PlanGrasps_SendGoal_Request_> request;  ///< Kept for failover.
+  Uuid server{};         ///< Named in the request, then the one that accepted.
+  bool unnamed = false;  ///< Sent naming no server: the servers, not this client, move it.
+  std::optional<Uuid> taken_over_by;  ///< Unnamed: another server accepted it; not yet told.
+  bool stranded = false;  ///< Its server was lost and no other one was there to take it.
+  std::vector<Failover> failovers;
+  Clock::time_point submitted = Clock::now();
 };
 
 namespace {
@@ -69,7 +79,8 @@ class Client::Impl {
         cancel_reply_listener_([this](wire::CancelReply_&& r) { on_cancel_reply(std::move(r)); },
                                matched(kCancelReply)),
         goal_writer_listener_(matched(kGoalWriter)),
-        cancel_writer_listener_(matched(kCancelWriter)) {
+        cancel_writer_listener_(matched(kCancelWriter)),
+        directory_([this](const dds::ServerDirectory::Change& change) { on_server(change); }) {
     using namespace wire_action;
     using namespace wire;
     goal_writer_ = participant_->writer(
@@ -90,6 +101,8 @@ class Client::Impl {
                          dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
     participant_->reader(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
                          dds::reader_qos(dds::TopicKind::kEvent), &cancel_reply_listener_);
+    participant_->reader(participant_->topic<ServerState_PubSubType>(topics_.servers),
+                         dds::reader_qos(dds::TopicKind::kEvent), &directory_);
     dispatcher_ = std::thread([this] { dispatch(); });
   }
 
@@ -107,7 +120,34 @@ class Client::Impl {
 
   bool wait_for_server(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [this] { return all_matched_locked(); });
+    // Every server has one status writer: wait until each of those has advertised itself, so
+    // that the first goal already chooses among all of them.
+    return changed_.wait_for(lock, timeout, [this] {
+      const auto known = directory_.servers().size();
+      return all_matched_locked() && known > 0 &&
+             known >= static_cast<std::size_t>(matched_[kStatus]);
+    });
+  }
+
+  std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
+
+  /// Names the server for a goal (unless it names one already), remembers the request for a
+  /// failover, and publishes it.
+  void submit(const std::shared_ptr<GoalHandle::State>& state,
+              wire_action::PlanGrasps_SendGoal_Request_& request, bool name_server) {
+    if (name_server && dds::is_zero(request.goal().server_id().uuid())) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (auto server = pick_locked(request.goal_id().uuid())) {
+        request.goal().server_id().uuid(*server);
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(state->mutex);
+      state->server = request.goal().server_id().uuid();
+      state->unnamed = dds::is_zero(state->server);
+      state->request = request;
+    }
+    publish_goal(request);
   }
 
   bool server_available() const {
@@ -126,9 +166,12 @@ class Client::Impl {
       orphan_events_.erase(event);
     }
     if (auto result = orphan_results_.find(id); result != orphan_results_.end()) {
-      std::lock_guard<std::mutex> goal_lock(state->mutex);
-      state->result = std::move(result->second);
-      state->acceptance = Acceptance::kAccepted;
+      // A result here before this client submitted the goal is another goal's (a duplicate id).
+      if (!submitter) {
+        std::lock_guard<std::mutex> goal_lock(state->mutex);
+        state->result = std::move(result->second);
+        state->acceptance = Acceptance::kAccepted;
+      }
       orphan_results_.erase(result);
     }
     return state;
@@ -140,34 +183,63 @@ class Client::Impl {
     }
   }
 
-  CancelOutcome cancel(const Uuid& goal_id, const Uuid& client_id,
-                       std::chrono::milliseconds timeout) {
+  /// Sends a cancel to `server` (zero: every server) and waits for a reply from each of
+  /// `repliers` (at least one reply if empty), merging them.
+  CancelOutcome cancel(const Uuid& goal_id, const Uuid& client_id, const Uuid& server,
+                       std::set<Uuid> repliers, std::chrono::milliseconds timeout) {
     wire::CancelRequest_ request;
     const Uuid request_id = dds::make_uuid();
     request.request_id().uuid(request_id);
     request.goal_id().uuid(goal_id);
     request.client_id().uuid(client_id);
+    request.server_id().uuid(server);
     std::unique_lock<std::mutex> lock(mutex_);
-    pending_cancels_[request_id] = std::nullopt;
+    pending_cancels_[request_id] = {};
     lock.unlock();
     cancel_writer_->write(&request);
     lock.lock();
-    changed_.wait_for(lock, timeout, [&] { return pending_cancels_[request_id].has_value(); });
+    auto answered = [&] {
+      const auto& replies = pending_cancels_[request_id];
+      if (repliers.empty()) return !replies.empty();
+      for (const Uuid& replier : repliers)
+        if (!replies.count(replier)) return false;
+      return true;
+    };
+    changed_.wait_for(lock, timeout, answered);
     CancelOutcome outcome;
-    if (auto& reply = pending_cancels_[request_id]) outcome = *reply;
+    for (const auto& [replier, reply] : pending_cancels_[request_id]) {
+      // Any server that cancels something makes it a success; else the first code stands.
+      if (outcome.return_code == -1 || reply.return_code == dds::kCancelErrorNone)
+        outcome.return_code = reply.return_code;
+      outcome.goals_canceling.insert(outcome.goals_canceling.end(), reply.goals_canceling.begin(),
+                                     reply.goals_canceling.end());
+    }
     pending_cancels_.erase(request_id);
     return outcome;
   }
 
-  /// Throws ServerLost if a server had been matched and no longer is. Call with mutex_ held.
-  void check_server_locked() const {
-    if (ever_matched_ && matched_[kStatus] == 0) {
+  /// Throws ServerLost if a server had been matched and none is any more. Lock-free, so that
+  /// waits holding a goal's lock may call it.
+  void check_server() const {
+    if (server_lost_) {
       throw ServerLost("lost the graspga server (action " + action_name_ + ", domain " +
                        std::to_string(domain_) + "): it stopped or is unreachable");
     }
   }
 
   std::array<std::uint8_t, 12> guid_prefix() const { return participant_->guid_prefix(); }
+
+  /// The servers that hold this client's unfinished goals (who answers a cancel of them all).
+  std::set<Uuid> servers_holding_goals() {
+    std::set<Uuid> servers;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [id, state] : states_) {
+      std::lock_guard<std::mutex> goal_lock(state->mutex);
+      if (state->submitter && !state->result && !dds::is_zero(state->server))
+        servers.insert(state->server);
+    }
+    return servers;
+  }
 
   std::mutex& mutex() { return mutex_; }
   std::condition_variable& changed() { return changed_; }
@@ -192,12 +264,82 @@ class Client::Impl {
     kEndpoints
   };
 
+  /// The server to name for a goal: most free capacity, counting this client's goals sent to a
+  /// server and not yet answered. Call with mutex_ held.
+  std::optional<Uuid> pick_locked(const Uuid& goal_id) {
+    std::map<Uuid, int> pending;
+    for (auto& [id, state] : states_) {
+      std::lock_guard<std::mutex> goal_lock(state->mutex);
+      if (state->submitter && state->acceptance == Acceptance::kPending) ++pending[state->server];
+    }
+    return dds::pick_server(directory_.servers(), pending, goal_id);
+  }
+
+  void on_server(const dds::ServerDirectory::Change& change) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      server_changes_.push_back(change);
+    }
+    changed_.notify_all();
+  }
+
+  /// Moves the unfinished goals of a lost server to others, and stranded goals to a server
+  /// that appeared. Runs on the dispatcher thread.
+  void handle_server_change(const dds::ServerDirectory::Change& change) {
+    const Uuid server = change.state.server_id().uuid();
+    std::vector<std::shared_ptr<GoalHandle::State>> moving;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (auto& [id, state] : states_) {
+        std::lock_guard<std::mutex> goal_lock(state->mutex);
+        if (!change.alive && state->unnamed && state->server == server && state->taken_over_by) {
+          record_failover(*state, *state->taken_over_by);
+        }
+        if (!state->submitter || state->result || !state->request || state->unnamed ||
+            state->acceptance == Acceptance::kRejected)
+          continue;
+        if (change.alive ? state->stranded : state->server == server) moving.push_back(state);
+      }
+    }
+    for (auto& state : moving) {
+      std::optional<Uuid> target;
+      wire_action::PlanGrasps_SendGoal_Request_ request;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::lock_guard<std::mutex> goal_lock(state->mutex);
+        request = *state->request;
+        // Pending count without this goal: it no longer waits on the lost server.
+        const Uuid from = state->server;
+        state->server = Uuid{};
+        target = dds::pick_server(directory_.servers(), {}, request.goal_id().uuid());
+        if (!target) {
+          state->stranded = true;
+          state->server = from;
+          continue;
+        }
+        state->stranded = false;
+        state->server = *target;
+        Failover failover;
+        failover.from = from;
+        failover.to = *target;
+        failover.lost_after_s =
+            std::chrono::duration<double>(Clock::now() - state->submitted).count();
+        state->failovers.push_back(failover);
+        request.goal().server_id().uuid(*target);
+        state->request = request;
+      }
+      publish_goal(request);
+      state->changed.notify_all();
+    }
+  }
+
   std::function<void(int)> matched(Endpoint endpoint) {
     return [this, endpoint](int count) {
       {
         std::lock_guard<std::mutex> lock(mutex_);
         matched_[endpoint] = count;
         if (all_matched_locked()) ever_matched_ = true;
+        server_lost_ = ever_matched_ && matched_[kStatus] == 0;
       }
       changed_.notify_all();
       notify_all_goals();
@@ -228,13 +370,48 @@ class Client::Impl {
     return found == states_.end() ? nullptr : found->second;
   }
 
-  static void apply_event(GoalHandle::State& state, const wire::GoalEvent_& event) {
+  void apply_event(GoalHandle::State& state, const wire::GoalEvent_& event) {
     std::lock_guard<std::mutex> lock(state.mutex);
     // Another client's goal with the same id (its acceptance, or the rejection of a duplicate).
     if (state.submitter && *state.submitter != event.client_id().uuid()) return;
+    const Uuid server = event.server_id().uuid();
+    if (state.acceptance == Acceptance::kAccepted) {
+      if (state.result) return;
+      if (event.accepted() && state.unnamed && !dds::is_zero(state.server) &&
+          server != state.server) {
+        // The servers moved a goal that names none off a lost server (which this client may
+        // not have noticed yet: then the move is told when it does).
+        if (directory_.find(state.server)) {
+          state.taken_over_by = server;
+        } else {
+          record_failover(state, server);
+        }
+      } else if (!event.accepted() && !state.failovers.empty() && server == state.server) {
+        // The server this client moved the goal to would not take it.
+        ResultMessage result;
+        result.goal_id(event.goal_id());
+        result.status(dds::kStatusAborted);
+        result.result().message("its server was lost, and server " + dds::to_string(server) +
+                                " rejected it on failover: " + event.reason());
+        state.result = std::move(result);
+        state.status = dds::kStatusAborted;
+      }
+      return;
+    }
     if (state.acceptance != Acceptance::kPending) return;
+    if (event.accepted()) state.server = server;
     state.acceptance = event.accepted() ? Acceptance::kAccepted : Acceptance::kRejected;
     state.reason = event.reason();
+  }
+
+  static void record_failover(GoalHandle::State& state, const Uuid& to) {
+    Failover failover;
+    failover.from = state.server;
+    failover.to = to;
+    failover.lost_after_s = std::chrono::duration<double>(Clock::now() - state.submitted).count();
+    state.failovers.push_back(failover);
+    state.server = to;
+    state.taken_over_by.reset();
   }
 
   void on_event(wire::GoalEvent_&& event) {
@@ -284,6 +461,10 @@ class Client::Impl {
     }
     {
       std::lock_guard<std::mutex> lock(state->mutex);
+      // Another client's goal with the same id.
+      if (state->submitter && !dds::is_zero(result.client_id().uuid()) &&
+          result.client_id().uuid() != *state->submitter)
+        return;
       state->status = result.status();
       state->result = std::move(result);
       if (!state->submitter && state->acceptance == Acceptance::kPending) {
@@ -302,7 +483,7 @@ class Client::Impl {
       outcome.return_code = reply.return_code();
       for (const auto& info : reply.goals_canceling())
         outcome.goals_canceling.push_back(info.goal_id().uuid());
-      pending->second = outcome;
+      pending->second[reply.server_id().uuid()] = outcome;
     }
     changed_.notify_all();
   }
@@ -310,8 +491,19 @@ class Client::Impl {
   void dispatch() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (true) {
-      changed_.wait(lock, [this] { return closing_ || !callback_queue_.empty(); });
+      changed_.wait(lock, [this] {
+        return closing_ || !callback_queue_.empty() || !server_changes_.empty();
+      });
       if (closing_) return;
+      if (!server_changes_.empty()) {
+        const auto change = std::move(server_changes_.front());
+        server_changes_.pop_front();
+        lock.unlock();
+        handle_server_change(change);
+        notify_all_goals();
+        lock.lock();
+        continue;
+      }
       auto state = callback_queue_.front();
       callback_queue_.pop_front();
       lock.unlock();
@@ -339,6 +531,7 @@ class Client::Impl {
   dds::TakeListener<wire::CancelReply_> cancel_reply_listener_;
   WriterMatchListener goal_writer_listener_;
   WriterMatchListener cancel_writer_listener_;
+  dds::ServerDirectory directory_;
   fdds::DataWriter* goal_writer_ = nullptr;
   fdds::DataWriter* cancel_writer_ = nullptr;
 
@@ -346,11 +539,13 @@ class Client::Impl {
   std::condition_variable changed_;
   int matched_[kEndpoints] = {};
   bool ever_matched_ = false;
+  std::atomic<bool> server_lost_{false};
   bool closing_ = false;
   std::map<Uuid, std::shared_ptr<GoalHandle::State>> states_;
   std::map<Uuid, wire::GoalEvent_> orphan_events_;
   std::map<Uuid, wire_action::PlanGrasps_ResultMessage_> orphan_results_;
-  std::map<Uuid, std::optional<CancelOutcome>> pending_cancels_;
+  std::map<Uuid, std::map<Uuid, CancelOutcome>> pending_cancels_;  ///< Replies by server.
+  std::deque<dds::ServerDirectory::Change> server_changes_;
   std::deque<std::shared_ptr<GoalHandle::State>> callback_queue_;
   std::thread dispatcher_;
 };
@@ -371,14 +566,17 @@ bool Client::wait_for_server(std::chrono::milliseconds timeout) {
 
 bool Client::server_available() const { return impl_->server_available(); }
 
-std::shared_ptr<GoalHandle> Client::submit(Goal goal, std::optional<Uuid> goal_id) {
+std::vector<wire::ServerState_> Client::servers() const { return impl_->servers(); }
+
+std::shared_ptr<GoalHandle> Client::submit(Goal goal, std::optional<Uuid> goal_id,
+                                           bool name_server) {
   const Uuid id = goal_id.value_or(dds::make_uuid());
   auto state = impl_->track(id, client_id_);
   wire_action::PlanGrasps_SendGoal_Request_ request;
   request.goal_id().uuid(id);
   goal.client_id().uuid(client_id_);
   request.goal(std::move(goal));
-  impl_->publish_goal(request);
+  impl_->submit(state, request, name_server);
   return std::shared_ptr<GoalHandle>(new GoalHandle(*this, id, state));
 }
 
@@ -388,7 +586,7 @@ std::shared_ptr<GoalHandle> Client::attach(const Uuid& goal_id) {
 }
 
 CancelOutcome Client::cancel_all(std::chrono::milliseconds timeout) {
-  return impl_->cancel(Uuid{}, client_id_, timeout);
+  return impl_->cancel(Uuid{}, client_id_, Uuid{}, impl_->servers_holding_goals(), timeout);
 }
 
 // --- GoalHandle ----------------------------------------------------------------------------
@@ -402,10 +600,7 @@ bool wait_on(Client::Impl& client, GoalHandle::State& state, std::unique_lock<st
              std::chrono::milliseconds timeout, Ready ready) {
   const auto deadline = Clock::now() + timeout;
   while (!ready()) {
-    {
-      std::lock_guard<std::mutex> client_lock(client.mutex());
-      client.check_server_locked();
-    }
+    { client.check_server(); }
     const auto now = Clock::now();
     if (now >= deadline) return false;
     state.changed.wait_for(
@@ -467,6 +662,16 @@ std::int8_t GoalHandle::status() const {
   return state_->status;
 }
 
+Uuid GoalHandle::server_id() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->acceptance == Acceptance::kAccepted ? state_->server : Uuid{};
+}
+
+std::vector<Failover> GoalHandle::failovers() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  return state_->failovers;
+}
+
 CancelOutcome GoalHandle::cancel(std::chrono::milliseconds timeout) {
   // The goal and the cancel travel on different topics and may arrive in either order: a cancel
   // asked for before the acceptance is sent once the server has answered the goal.
@@ -478,7 +683,11 @@ CancelOutcome GoalHandle::cancel(std::chrono::milliseconds timeout) {
   }
   const auto left =
       std::chrono::duration_cast<std::chrono::milliseconds>(timeout - (Clock::now() - start));
-  return client_.impl_->cancel(id_, Uuid{}, std::max(left, std::chrono::milliseconds(0)));
+  const Uuid server = server_id();
+  std::set<Uuid> repliers;
+  if (!dds::is_zero(server)) repliers.insert(server);
+  return client_.impl_->cancel(id_, Uuid{}, server, repliers,
+                               std::max(left, std::chrono::milliseconds(0)));
 }
 
 }  // namespace graspga::client

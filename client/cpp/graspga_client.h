@@ -31,6 +31,14 @@ class ServerLost : public std::runtime_error {
 /// Where a goal stands, from the client's point of view.
 enum class Acceptance { kPending, kAccepted, kRejected };
 
+/// A goal moved from a lost server to another (the goal runs again there from the start, with
+/// the same seed, so to the same grasps).
+struct Failover {
+  Uuid from{};                ///< The server that was lost (or left).
+  Uuid to{};                  ///< The server the goal was sent to.
+  double lost_after_s = 0.0;  ///< Seconds from submission until the loss was noticed.
+};
+
 /// Outcome of a cancel request (ROS 2 action_msgs/CancelGoal return codes).
 struct CancelOutcome {
   std::int8_t return_code = -1;  ///< -1: no reply within the timeout.
@@ -67,6 +75,12 @@ class GoalHandle {
   /// The last status code seen on the status topic for this goal (ROS 2 codes; 0 unknown).
   std::int8_t status() const;
 
+  /// The server that accepted the goal (zero until it is accepted).
+  Uuid server_id() const;
+
+  /// Every time the goal moved to another server because its server was lost or left, in order.
+  std::vector<Failover> failovers() const;
+
   /// Asks the server to cancel this goal and waits for its reply. A cancel asked for before the
   /// acceptance is known is sent once it is (waiting up to half the timeout for it); a rejected
   /// goal gives ERROR_REJECTED without asking; an unknown one ERROR_UNKNOWN_GOAL_ID.
@@ -83,7 +97,7 @@ class GoalHandle {
   std::shared_ptr<State> state_;
 };
 
-/// A DDS participant talking to graspga-server on one domain and action name.
+/// A DDS participant talking to the graspga servers on one domain and action name.
 class Client {
  public:
   /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
@@ -100,8 +114,16 @@ class Client {
   /// True while a server is matched.
   bool server_available() const;
 
-  /// Publishes the goal with a fresh goal id (or `goal_id` if given).
-  std::shared_ptr<GoalHandle> submit(Goal goal, std::optional<Uuid> goal_id = std::nullopt);
+  /// Every live server's latest advertised state (id, host, workers, queue, running goals).
+  std::vector<::graspga::msg::dds_::ServerState_> servers() const;
+
+  /// Publishes the goal with a fresh goal id (or `goal_id` if given), naming the server with
+  /// the most free capacity (or, if the goal names a server already, that one). If that server
+  /// is lost or leaves before the result, the goal is sent again, with the same id, to another.
+  /// `name_server` false sends it naming no server, as a client that knows of no fleet does:
+  /// the servers then agree on one of them (docs/dds-contract.md, "Many servers").
+  std::shared_ptr<GoalHandle> submit(Goal goal, std::optional<Uuid> goal_id = std::nullopt,
+                                     bool name_server = true);
 
   /// A handle on a goal submitted elsewhere (e.g. by an earlier process): its result, status and
   /// further feedback are tracked from now on.

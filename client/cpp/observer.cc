@@ -31,7 +31,10 @@ class Observer::Impl {
         feedback_listener_(
             [this](wire_action::PlanGrasps_FeedbackMessage_&& m) { push(std::move(m)); }),
         result_listener_(
-            [this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }) {
+            [this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }),
+        directory_([this](const dds::ServerDirectory::Change& change) { push(change); }) {
+    participant_->reader(participant_->topic<wire::ServerState_PubSubType>(topics_.servers),
+                         dds::reader_qos(dds::TopicKind::kEvent), &directory_);
     participant_->reader(
         participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
         dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
@@ -54,7 +57,7 @@ class Observer::Impl {
   void push(Message&& message) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      events_.push_back(ObservedEvent{std::forward<Message>(message)});
+      events_.push_back(ObservedEvent{std::decay_t<Message>(std::forward<Message>(message))});
     }
     changed_.notify_all();
   }
@@ -72,6 +75,8 @@ class Observer::Impl {
     return status_writers_ > 0;
   }
 
+  std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
+
  private:
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
@@ -80,6 +85,7 @@ class Observer::Impl {
   dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
   dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
   dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> result_listener_;
+  dds::ServerDirectory directory_;
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<ObservedEvent> events_;
@@ -93,5 +99,6 @@ std::optional<ObservedEvent> Observer::next(std::chrono::milliseconds timeout) {
   return impl_->next(timeout);
 }
 bool Observer::server_available() const { return impl_->server_available(); }
+std::vector<wire::ServerState_> Observer::servers() const { return impl_->servers(); }
 
 }  // namespace graspga::client

@@ -11,6 +11,7 @@
 
 #include "action_msgsPubSubTypes.h"
 #include "graspga_client.h"
+#include "protocol/fleet.h"
 
 namespace graspga::client {
 
@@ -20,7 +21,9 @@ struct ObservedEvent {
   using Event = ::graspga::msg::dds_::GoalEvent_;
   using FeedbackMessage = ::graspga::action::dds_::PlanGrasps_FeedbackMessage_;
   using GoalRequest = ::graspga::action::dds_::PlanGrasps_SendGoal_Request_;
-  std::variant<GoalRequest, Event, Status, FeedbackMessage, ResultMessage> message;
+  /// A server's advertised state, or its departure.
+  using ServerChange = dds::ServerDirectory::Change;
+  std::variant<GoalRequest, Event, Status, FeedbackMessage, ResultMessage, ServerChange> message;
 };
 
 /// A participant that only reads: goals submitted from now on (the goal topic is volatile), and
@@ -40,6 +43,9 @@ class Observer {
 
   /// True while a server's status writer is matched.
   bool server_available() const;
+
+  /// Every live server's latest advertised state.
+  std::vector<::graspga::msg::dds_::ServerState_> servers() const;
 
  private:
   class Impl;

@@ -1,5 +1,7 @@
 #include "dds/grasp_server.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -8,8 +10,11 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
+#include <sstream>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "action_msgsPubSubTypes.h"
@@ -18,6 +23,7 @@
 #include "graspgaPubSubTypes.h"
 #include "io/normal_estimation.h"
 #include "protocol/action_topics.h"
+#include "protocol/fleet.h"
 #include "protocol/participant.h"
 #include "protocol/status.h"
 #include "protocol/take_listener.h"
@@ -42,6 +48,9 @@ struct Goal {
   std::string cancel_reason;  ///< Why it was canceled (set under the server mutex before the flag).
   std::int8_t status = kStatusAccepted;
   bool terminal = false;
+  bool unnamed = false;    ///< The goal named no server: this one took it by rendezvous.
+  bool withdrawn = false;  ///< Given up without a result: another server runs it.
+  std::optional<Clock::time_point> orphan_deadline;  ///< Its client is gone: cancel then.
   Clock::time_point finished;
 };
 
@@ -93,16 +102,29 @@ class GraspServer::Impl {
   explicit Impl(ServerOptions options)
       : options_(std::move(options)),
         topics_(action_topics(options_.action_name)),
+        participants_([this](const Uuid& id) { enqueue_incoming(ParticipantLost{id}); }),
         participant_(std::make_unique<Participant>(options_.domain, "graspga_server",
-                                                   options_.profile_file, options_.lease_s)),
-        goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& goal) {
-          enqueue_incoming(Incoming{std::move(goal), {}, true});
-        }),
-        cancel_listener_([this](wire::CancelRequest_&& cancel) {
-          enqueue_incoming(Incoming{{}, std::move(cancel), false});
+                                                   options_.profile_file, options_.lease_s,
+                                                   &participants_)),
+        id_(participant_id(participant_->guid_prefix())),
+        goal_listener_(
+            [this](wire_action::PlanGrasps_SendGoal_Request_&& goal, const fdds::SampleInfo& info) {
+              Stamp written;
+              written.sec(info.source_timestamp.seconds());
+              written.nanosec(info.source_timestamp.nanosec());
+              enqueue_incoming(IncomingGoal{std::move(goal), written});
+            }),
+        cancel_listener_(
+            [this](wire::CancelRequest_&& cancel) { enqueue_incoming(std::move(cancel)); }),
+        directory_([this](const ServerDirectory::Change& change) {
+          if (change.state.server_id().uuid() != id_) enqueue_incoming(change);
         }) {
     using namespace graspga::action::dds_;
     using namespace graspga::msg::dds_;
+    unnamed_since_ = stamp_from_seconds(seconds_of(now_stamp()) + options_.unnamed_settle_s);
+    char host[256] = {};
+    ::gethostname(host, sizeof host - 1);
+    host_ = host;
     goal_event_writer_ =
         participant_->writer(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
                              writer_qos(TopicKind::kEvent));
@@ -118,11 +140,18 @@ class GraspServer::Impl {
     result_writer_ = participant_->writer(
         participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
         writer_qos(TopicKind::kResult));
+    state_writer_ =
+        participant_->writer(participant_->topic<ServerState_PubSubType>(topics_.servers),
+                             writer_qos(TopicKind::kEvent));
+    participant_->reader(participant_->topic<ServerState_PubSubType>(topics_.servers),
+                         reader_qos(TopicKind::kEvent), &directory_);
     participant_->reader(participant_->topic<PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
                          reader_qos(TopicKind::kRequest), &goal_listener_);
     participant_->reader(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
                          reader_qos(TopicKind::kRequest), &cancel_listener_);
+    std::lock_guard<std::mutex> lock(mutex_);
     publish_status_locked();
+    publish_state_locked();
   }
 
   ~Impl() {
@@ -135,7 +164,7 @@ class GraspServer::Impl {
 
   void stop() {
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
       stop_requested_ = true;
     }
     inbox_changed_.notify_all();
@@ -145,39 +174,100 @@ class GraspServer::Impl {
     const int count = std::max(1, options_.workers);
     for (int i = 0; i < count; ++i) workers_.emplace_back([this] { work(); });
     log("serving " + options_.action_name + " on domain " + std::to_string(options_.domain) +
-        " with " + std::to_string(count) + " workers");
-    std::unique_lock<std::mutex> lock(mutex_);
-    while (!stop_requested_) {
-      inbox_changed_.wait_for(lock, std::chrono::milliseconds(200),
-                              [this] { return stop_requested_ || !inbox_.empty(); });
-      while (!inbox_.empty()) {
-        Incoming incoming = std::move(inbox_.front());
-        inbox_.pop_front();
-        if (incoming.is_goal) {
-          handle_goal_locked(incoming.goal);
-        } else {
-          handle_cancel_locked(incoming.cancel);
-        }
+        " with " + std::to_string(count) + " workers as server " + to_string(id_) + " on " + host_);
+    auto next_state = Clock::now();
+    std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
+    while (true) {
+      std::deque<Incoming> arrived;
+      {
+        std::unique_lock<std::mutex> inbox_lock(inbox_mutex_);
+        inbox_changed_.wait_for(inbox_lock, std::chrono::milliseconds(200),
+                                [this] { return stop_requested_ || !inbox_.empty(); });
+        if (stop_requested_) break;
+        arrived.swap(inbox_);
+      }
+      lock.lock();
+      for (Incoming& incoming : arrived) handle_locked(incoming);
+      if (!deferred_.empty() && stamp_before_or_at(unnamed_since_, now_stamp())) {
+        std::vector<IncomingGoal> due;
+        due.swap(deferred_);
+        for (IncomingGoal& goal : due) handle_goal_locked(goal);
       }
       expire_results_locked();
+      cancel_orphans_locked();
+      if (Clock::now() >= next_state) {
+        publish_state_locked();  // a heartbeat for monitors, besides every change
+        next_state = Clock::now() + std::chrono::seconds(1);
+      }
+      lock.unlock();
       touch_health_file();
     }
+    lock.lock();
     shutdown_locked(lock);
   }
 
  private:
-  struct Incoming {
-    wire_action::PlanGrasps_SendGoal_Request_ goal;
-    wire::CancelRequest_ cancel;
-    bool is_goal;
+  /// A goal sample and when its writer wrote it (the same for every server that receives it).
+  struct IncomingGoal {
+    wire_action::PlanGrasps_SendGoal_Request_ request;
+    Stamp written;
+  };
+  struct ParticipantLost {
+    Uuid id;
+  };
+  using Incoming =
+      std::variant<IncomingGoal, wire::CancelRequest_, ServerDirectory::Change, ParticipantLost>;
+
+  /// A goal that names no server and that another server took: kept, so that if that server
+  /// is lost the goal runs here or on another survivor.
+  struct Shadow {
+    IncomingGoal goal;
+    Uuid owner{};
+    bool listed = false;  ///< The owner's state has listed it (so unlisting means finished).
+    Clock::time_point seen;
   };
 
+  /// Tells the control loop of remote participants that are lost, by id.
+  class ParticipantWatch final : public fdds::DomainParticipantListener {
+   public:
+    explicit ParticipantWatch(std::function<void(const Uuid&)> on_lost)
+        : on_lost_(std::move(on_lost)) {}
+    void on_participant_discovery(
+        fdds::DomainParticipant*,
+        eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+      using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+      if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
+        return;
+      std::array<std::uint8_t, 12> prefix{};
+      std::copy_n(info.info.m_guid.guidPrefix.value, prefix.size(), prefix.begin());
+      on_lost_(participant_id(prefix));
+    }
+
+   private:
+    std::function<void(const Uuid&)> on_lost_;
+  };
+
+  /// Called by DDS listeners, which may hold a reader's lock: takes only the inbox's own mutex,
+  /// never mutex_ (the control thread writes, reaching this participant's own readers, while
+  /// holding mutex_).
   void enqueue_incoming(Incoming&& incoming) {
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<std::mutex> lock(inbox_mutex_);
       inbox_.push_back(std::move(incoming));
     }
     inbox_changed_.notify_all();
+  }
+
+  void handle_locked(Incoming& incoming) {
+    if (auto* goal = std::get_if<IncomingGoal>(&incoming)) {
+      handle_goal_locked(*goal);
+    } else if (auto* cancel = std::get_if<wire::CancelRequest_>(&incoming)) {
+      handle_cancel_locked(*cancel);
+    } else if (auto* change = std::get_if<ServerDirectory::Change>(&incoming)) {
+      handle_peer_locked(*change);
+    } else if (auto* lost = std::get_if<ParticipantLost>(&incoming)) {
+      handle_participant_lost_locked(lost->id);
+    }
   }
 
   /// Rewrites the health file: its modification time says the control loop is alive.
@@ -190,6 +280,150 @@ class GraspServer::Impl {
     if (options_.log) options_.log(line);
   }
 
+  // --- the fleet ---------------------------------------------------------------------------
+
+  wire::ServerState_ own_state_locked() const {
+    wire::ServerState_ state;
+    state.server_id().uuid(id_);
+    state.host(host_);
+    state.pid(static_cast<std::int32_t>(::getpid()));
+    state.workers(std::max(1, options_.workers));
+    state.max_queued(static_cast<std::int32_t>(options_.max_queued));
+    state.accepting(!shutting_down_);
+    state.unnamed_since(unnamed_since_);
+    for (const auto& [id, goal] : goals_) {
+      if (goal->terminal) continue;
+      unique_identifier_msgs::msg::dds_::UUID_ uuid;
+      uuid.uuid(id);
+      const bool waiting = std::find(queued_.begin(), queued_.end(), goal) != queued_.end();
+      (waiting ? state.queued() : state.running()).push_back(uuid);
+    }
+    state.stamp(now_stamp());
+    return state;
+  }
+
+  void publish_state_locked() {
+    wire::ServerState_ state = own_state_locked();
+    state_writer_->write(&state);
+  }
+
+  /// Every live server as this one sees it: the peers' advertised states and its own.
+  std::vector<wire::ServerState_> fleet_locked() const {
+    std::vector<wire::ServerState_> fleet;
+    for (auto& peer : directory_.servers())
+      if (peer.server_id().uuid() != id_) fleet.push_back(peer);
+    fleet.push_back(own_state_locked());
+    return fleet;
+  }
+
+  void handle_peer_locked(const ServerDirectory::Change& change) {
+    const Uuid peer = change.state.server_id().uuid();
+    if (!change.alive) {
+      peers_.erase(peer);
+      log("server " + to_string(peer) + " on " + change.state.host() + " is gone");
+      reassign_shadows_locked(peer);
+      return;
+    }
+    if (peers_.insert(peer).second) {
+      log("server " + to_string(peer) + " on " + change.state.host() + " joined (" +
+          std::to_string(peers_.size() + 1) + " servers)");
+    }
+    std::set<Uuid> listed;
+    for (const auto& list : {change.state.running(), change.state.queued()})
+      for (const auto& uuid : list) listed.insert(uuid.uuid());
+    for (const Uuid& id : listed) {
+      // Two servers run the same unnamed goal only if they disagreed on who takes it (a
+      // discovery race); the one with the lower rendezvous score gives it up.
+      const auto found = goals_.find(id);
+      if (found != goals_.end() && found->second->unnamed && !found->second->terminal &&
+          rendezvous_score(id, peer) > rendezvous_score(id, id_)) {
+        withdraw_locked(found->second, "server " + to_string(peer) + " runs it too");
+      }
+      if (auto shadow = shadows_.find(id); shadow != shadows_.end()) {
+        shadow->second.owner = peer;
+        shadow->second.listed = true;
+      }
+    }
+    for (auto it = shadows_.begin(); it != shadows_.end();) {
+      const bool finished =
+          it->second.owner == peer && it->second.listed && !listed.count(it->first);
+      it = finished ? shadows_.erase(it) : std::next(it);
+    }
+  }
+
+  /// The goals that name no server and that `lost` had taken go to the highest-scoring
+  /// survivor; this server runs those that fall to it.
+  void reassign_shadows_locked(const Uuid& lost) {
+    std::vector<IncomingGoal> mine;
+    const auto fleet = fleet_locked();
+    for (auto it = shadows_.begin(); it != shadows_.end();) {
+      if (it->second.owner != lost) {
+        ++it;
+        continue;
+      }
+      const auto owner = unnamed_goal_owner(fleet, it->first, it->second.goal.written);
+      if (owner && *owner == id_) {
+        mine.push_back(std::move(it->second.goal));
+        it = shadows_.erase(it);
+      } else {
+        if (owner) it->second.owner = *owner;
+        it->second.listed = false;
+        ++it;
+      }
+    }
+    for (auto& goal : mine) {
+      log("goal " + to_string(goal.request.goal_id().uuid()) + " taken over from lost server " +
+          to_string(lost));
+      accept_locked(goal);
+    }
+  }
+
+  void handle_participant_lost_locked(const Uuid& participant) {
+    if (options_.orphan_grace_s <= 0.0) return;
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(options_.orphan_grace_s));
+    for (auto& [id, goal] : goals_) {
+      if (goal->terminal || goal->client_id != participant || goal->orphan_deadline) continue;
+      goal->orphan_deadline = deadline;
+      log("goal " + to_string(id) + ": its client " + to_string(participant) +
+          " is gone; canceling it in " + format_seconds(options_.orphan_grace_s) +
+          " s (--orphan-grace)");
+    }
+  }
+
+  void cancel_orphans_locked() {
+    const auto now = Clock::now();
+    std::vector<std::shared_ptr<Goal>> due;
+    for (auto& [id, goal] : goals_)
+      if (!goal->terminal && goal->orphan_deadline && now >= *goal->orphan_deadline)
+        due.push_back(goal);
+    for (auto& goal : due) {
+      goal->orphan_deadline.reset();
+      cancel_goal_locked(goal, "canceled: its client was gone for " +
+                                   format_seconds(options_.orphan_grace_s) + " s (--orphan-grace)");
+    }
+  }
+
+  static std::string format_seconds(double seconds) {
+    std::ostringstream text;
+    text << seconds;
+    return text.str();
+  }
+
+  /// Drops a goal without a result: another server runs it (a duplicate, or a hand-over).
+  void withdraw_locked(const std::shared_ptr<Goal>& goal, const std::string& why) {
+    const auto queued = std::find(queued_.begin(), queued_.end(), goal);
+    if (queued != queued_.end()) queued_.erase(queued);
+    goal->withdrawn = true;
+    goal->cancel_requested = true;
+    goal->terminal = true;
+    goals_.erase(goal->id);
+    log("goal " + to_string(goal->id) + " withdrawn: " + why);
+    publish_status_locked();
+    publish_state_locked();
+  }
+
   // --- goals -------------------------------------------------------------------------------
 
   void publish_goal_event(const Uuid& id, const Uuid& client_id, bool accepted,
@@ -197,13 +431,35 @@ class GraspServer::Impl {
     wire::GoalEvent_ event;
     event.goal_id().uuid(id);
     event.client_id().uuid(client_id);
+    event.server_id().uuid(id_);
     event.accepted(accepted);
     event.reason(reason);
     event.stamp(now_stamp());
     goal_event_writer_->write(&event);
   }
 
-  void handle_goal_locked(const wire_action::PlanGrasps_SendGoal_Request_& message) {
+  void handle_goal_locked(IncomingGoal& incoming) {
+    const auto& message = incoming.request;
+    const Uuid named = message.goal().server_id().uuid();
+    if (!is_zero(named) && named != id_) return;  // another server's goal
+    const Uuid id = message.goal_id().uuid();
+    if (is_zero(named) && !is_zero(id) && goals_.count(id) == 0) {
+      if (!stamp_before_or_at(unnamed_since_, now_stamp())) {
+        // Discovery of the other servers may be under way: decide once it has had its time.
+        deferred_.push_back(std::move(incoming));
+        return;
+      }
+      const auto owner = unnamed_goal_owner(fleet_locked(), id, incoming.written);
+      if (owner && *owner != id_) {
+        shadows_[id] = Shadow{incoming, *owner, false, Clock::now()};
+        return;
+      }
+    }
+    accept_locked(incoming);
+  }
+
+  void accept_locked(const IncomingGoal& incoming) {
+    const auto& message = incoming.request;
     const Uuid id = message.goal_id().uuid();
     const Uuid client_id = message.goal().client_id().uuid();
     const std::string name = to_string(id);
@@ -227,27 +483,43 @@ class GraspServer::Impl {
     }
     goal->id = id;
     goal->client_id = client_id;
+    goal->unnamed = is_zero(message.goal().server_id().uuid());
     goal->stamp = now_stamp();
     goals_[id] = goal;
     queued_.push_back(goal);
     publish_goal_event(id, client_id, true, "");
     publish_status_locked();
+    publish_state_locked();
     log("goal " + name + " accepted: " + describe(goal->request));
     work_available_.notify_one();
   }
 
+  /// The one server that answers a cancel naming no server when no server holds its goals: the
+  /// lowest id among the live servers.
+  bool default_replier_locked() const {
+    for (const auto& server : fleet_locked())
+      if (server.server_id().uuid() < id_) return false;
+    return true;
+  }
+
   void handle_cancel_locked(const wire::CancelRequest_& request) {
+    const Uuid named = request.server_id().uuid();
+    if (!is_zero(named) && named != id_) return;  // for another server
     wire::CancelReply_ reply;
     reply.request_id(request.request_id());
+    reply.server_id().uuid(id_);
     const Uuid goal_id = request.goal_id().uuid();
     const Uuid client_id = request.client_id().uuid();
     std::vector<std::shared_ptr<Goal>> targets;
     reply.return_code(kCancelErrorNone);
+    bool known = false;
     if (!is_zero(goal_id)) {
+      shadows_.erase(goal_id);  // its owner cancels it
       const auto found = goals_.find(goal_id);
       if (found == goals_.end()) {
         reply.return_code(kCancelErrorUnknownGoal);
       } else if (found->second->terminal) {
+        known = true;
         reply.return_code(kCancelErrorGoalTerminated);
       } else {
         targets.push_back(found->second);
@@ -260,6 +532,9 @@ class GraspServer::Impl {
       }
       if (targets.empty()) reply.return_code(kCancelErrorRejected);  // as rclcpp: nothing to cancel
     }
+    // Servers that hold none of the goals stay silent, but for one, so that a cancel of
+    // nothing still gets its answer.
+    if (targets.empty() && !known && is_zero(named) && !default_replier_locked()) return;
     for (const auto& goal : targets) {
       GoalInfo_ info;
       info.goal_id().uuid(goal->id);
@@ -293,12 +568,15 @@ class GraspServer::Impl {
   }
 
   void finish_locked(const std::shared_ptr<Goal>& goal,
-                     const wire_action::PlanGrasps_ResultMessage_& result) {
-    result_writer_->write(const_cast<wire_action::PlanGrasps_ResultMessage_*>(&result));
+                     wire_action::PlanGrasps_ResultMessage_& result) {
+    result.client_id().uuid(goal->client_id);
+    result.server_id().uuid(id_);
+    result_writer_->write(&result);
     goal->status = result.status();
     goal->terminal = true;
     goal->finished = Clock::now();
     publish_status_locked();
+    publish_state_locked();
     log("goal " + to_string(goal->id) + " " + status_name(goal->status) + ": " +
         result.result().message());
   }
@@ -337,31 +615,60 @@ class GraspServer::Impl {
         ++it;
       }
     }
+    // Shadows whose owner never listed them (it rejected them) are forgotten after the expiry.
+    for (auto it = shadows_.begin(); it != shadows_.end();) {
+      it = now - it->second.seen >= expiry ? shadows_.erase(it) : std::next(it);
+    }
     if (changed) publish_status_locked();
   }
 
   void shutdown_locked(std::unique_lock<std::mutex>& lock) {
     shutting_down_ = true;
-    log("shutting down: canceling every queued and running goal");
-    while (!queued_.empty()) cancel_goal_locked(queued_.front(), "server shut down");
-    for (auto& [id, goal] : goals_) {
-      if (!goal->terminal) cancel_goal_locked(goal, "server shut down");
+    publish_state_locked();  // accepting: false
+    std::vector<std::string> peers;
+    for (const auto& server : fleet_locked())
+      if (server.server_id().uuid() != id_ && server.accepting())
+        peers.push_back(to_string(server.server_id().uuid()));
+    std::vector<std::shared_ptr<Goal>> open;
+    for (auto& [id, goal] : goals_)
+      if (!goal->terminal) open.push_back(goal);
+    if (!peers.empty()) {
+      log("shutting down: handing " + std::to_string(open.size()) + " goals over to " +
+          std::to_string(peers.size()) + " other servers");
+      for (auto& goal : open) withdraw_locked(goal, "handed over (this server is shutting down)");
+    } else {
+      log("shutting down: no other server to hand goals over to; canceling every queued and "
+          "running goal");
+      for (auto& goal : open)
+        cancel_goal_locked(goal, "server shut down with no other server to hand it over to");
     }
     workers_exit_ = true;
     work_available_.notify_all();
     lock.unlock();
     for (auto& worker : workers_) worker.join();
     workers_.clear();
-    lock.lock();
-    for (auto& incoming : inbox_) {
-      if (incoming.is_goal) handle_goal_locked(incoming.goal);  // rejected: shutting down
+    std::deque<Incoming> arrived;
+    {
+      std::lock_guard<std::mutex> inbox_lock(inbox_mutex_);
+      arrived.swap(inbox_);
     }
-    inbox_.clear();
+    lock.lock();
+    for (auto& incoming : arrived) {
+      if (auto* goal = std::get_if<IncomingGoal>(&incoming)) {
+        if (is_zero(goal->request.goal().server_id().uuid()) && !peers.empty()) continue;
+        accept_locked(*goal);  // rejected: shutting down
+      }
+    }
+    // Leaving: clients and peers see the instance disposed and move this server's goals.
+    wire::ServerState_ key;
+    key.server_id().uuid(id_);
+    state_writer_->dispose(&key, fdds::HANDLE_NIL);
     lock.unlock();
     const eprosima::fastrtps::Duration_t bound(2, 0);
     result_writer_->wait_for_acknowledgments(bound);
     status_writer_->wait_for_acknowledgments(bound);
     goal_event_writer_->wait_for_acknowledgments(bound);
+    state_writer_->wait_for_acknowledgments(bound);
     log("stopped");
     lock.lock();
   }
@@ -379,18 +686,19 @@ class GraspServer::Impl {
         queued_.pop_front();
       }
       // graspga clients send their participant's GUID prefix as client id; others get no wait.
-      FeedbackReaders::Prefix prefix{};
-      std::copy_n(goal->client_id.begin(), prefix.size(), prefix.begin());
+      FeedbackReaders::Prefix prefix = guid_prefix_of(goal->client_id);
       if (!is_zero(goal->client_id)) feedback_readers_.wait_for(prefix, std::chrono::seconds(2));
       {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (goal->terminal) continue;  // canceled while waiting
+        if (goal->terminal) continue;  // canceled or withdrawn while waiting
         goal->status = kStatusExecuting;
         publish_status_locked();
+        publish_state_locked();
         log("goal " + to_string(goal->id) + " executing");
       }
       wire_action::PlanGrasps_ResultMessage_ result = execute(*goal);
       std::lock_guard<std::mutex> lock(mutex_);
+      if (goal->withdrawn) continue;  // another server runs it
       finish_locked(goal, result);
     }
   }
@@ -485,21 +793,32 @@ class GraspServer::Impl {
 
   ServerOptions options_;
   ActionTopics topics_;
+  ParticipantWatch participants_;
   std::unique_ptr<Participant> participant_;
+  Uuid id_{};
+  std::string host_;
+  Stamp unnamed_since_;
   TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   TakeListener<wire::CancelRequest_> cancel_listener_;
+  ServerDirectory directory_;
   FeedbackReaders feedback_readers_;
   fdds::DataWriter* goal_event_writer_ = nullptr;
   fdds::DataWriter* cancel_reply_writer_ = nullptr;
   fdds::DataWriter* feedback_writer_ = nullptr;
   fdds::DataWriter* status_writer_ = nullptr;
   fdds::DataWriter* result_writer_ = nullptr;
+  fdds::DataWriter* state_writer_ = nullptr;
 
-  std::mutex mutex_;
+  std::mutex mutex_;        ///< Everything below but the inbox.
+  std::mutex inbox_mutex_;  ///< The inbox and stop_requested_ only.
   std::condition_variable inbox_changed_;
   std::condition_variable work_available_;
   std::deque<Incoming> inbox_;
   std::map<Uuid, std::shared_ptr<Goal>> goals_;
+  std::map<Uuid, Shadow> shadows_;
+  std::vector<IncomingGoal> deferred_;
+  std::set<Uuid> peers_;  ///< The other servers this one knows of (for its log).  ///< Unnamed
+                          ///< goals that came before unnamed_since_.
   std::deque<std::shared_ptr<Goal>> queued_;
   std::vector<std::thread> workers_;
   bool stop_requested_ = false;

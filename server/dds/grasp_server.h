@@ -3,7 +3,10 @@
 /// graspga-server: the grasp engine behind the DDS action graspga/plan_grasps. Goals arrive on
 /// the goal topic, are validated and accepted or rejected, run on worker threads (never in a
 /// DDS callback), stream feedback each generation, and end with a keyed result that outlives the
-/// goal for a configurable expiry. Status follows ROS 2's action_msgs/GoalStatusArray.
+/// goal for a configurable expiry. Status follows ROS 2's action_msgs/GoalStatusArray. Several
+/// servers share an action: each advertises its capacity on the servers topic, runs the goals
+/// that name it plus its share of those that name none, and takes over a lost peer's unnamed
+/// goals.
 
 #include <functional>
 #include <memory>
@@ -25,6 +28,11 @@ struct ServerOptions {
   GoalLimits limits;
   double result_expiry_s = 600.0;  ///< Results stay readable this long after completion.
   double lease_s = 3.0;            ///< DDS lease: clients notice a dead server within this.
+  /// A goal whose client participant is lost is canceled this long after; 0: it runs on.
+  double orphan_grace_s = 60.0;
+  /// A new server takes goals that name no server from this long after it starts, so that the
+  /// servers already there have discovered it (docs/dds-contract.md, "Many servers").
+  double unnamed_settle_s = 1.0;
   std::function<void(const std::string&)> log;     ///< One line per goal event; empty: silent.
   EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< qhull: the reference, for checks.
   std::string health_file;  ///< If set, touched every 200 ms while serving (container health).
@@ -41,8 +49,10 @@ class GraspServer {
   GraspServer(const GraspServer&) = delete;
   GraspServer& operator=(const GraspServer&) = delete;
 
-  /// Serves until stop(): then rejects new goals, cancels the running and queued ones, publishes
-  /// their results, waits (bounded) for readers to acknowledge them, and returns.
+  /// Serves until stop(): then rejects new goals and hands the running and queued ones over to
+  /// the other servers (withdrawing its advertisement, so their clients resubmit them); with no
+  /// other server, cancels them and publishes their results. Waits (bounded) for readers to
+  /// acknowledge, and returns.
   void run();
 
   /// Asks run() to finish. Thread-safe; may be called before run().

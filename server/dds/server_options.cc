@@ -34,6 +34,12 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               [o](const std::string& v) {
                 o->result_expiry_s = parse_int_in("--result-expiry", v, 0, 86400 * 365);
               })
+      .option("--orphan-grace", "S",
+              "seconds a goal runs on after its client's participant is lost, then it is "
+              "canceled; 0: run on, as ROS 2 does (default 60)",
+              [o](const std::string& v) {
+                o->orphan_grace_s = parse_real_in("--orphan-grace", v, 0.0, 86400.0 * 365);
+              })
       .option("--evaluator", "KIND",
               "fast (default) or qhull (the reference evaluator, for checks)",
               [o](const std::string& v) { o->evaluator = parse_evaluator_kind(v); })
@@ -58,8 +64,10 @@ ServerOptions parse_server_options(const std::vector<std::string>& arguments, bo
 std::string server_usage() {
   return "Usage: graspga-server [options]\n\n"
          "Serves grasp planning as the DDS action graspga/plan_grasps (ROS 2 naming) until "
-         "SIGINT/SIGTERM,\nwhich stop accepting goals, cancel the running ones, publish their "
-         "results and exit 0.\n\n" +
+         "SIGINT/SIGTERM.\nSeveral servers may share a domain and action: each goal runs on one "
+         "of them, and a lost\nserver's goals run again on another. SIGINT/SIGTERM stop accepting "
+         "goals and hand the queued\nand running ones over to the other servers (or, with none, "
+         "cancel them and publish their\nresults), then exit 0.\n\n" +
          server_command_line(nullptr, nullptr).own_options_help();
 }
 

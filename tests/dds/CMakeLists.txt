@@ -1,5 +1,6 @@
 graspga_test_binary(dds_tests
   SOURCES
+    fleet_test.cc
     grasp_service_test.cc
     graspga_request_test.cc
     server_options_test.cc

@@ -345,7 +345,8 @@ TEST(GraspServiceTest, SigtermCancelsRunningGoalsPublishesTheirResultsAndExitsZe
   const auto result = handle->wait_result(10s);
   ASSERT_TRUE(result.has_value());
   EXPECT_EQ(result->status(), dds::kStatusCanceled);
-  EXPECT_THAT(result->result().message(), HasSubstr("server shut down after"));
+  EXPECT_THAT(result->result().message(),
+              HasSubstr("server shut down with no other server to hand it over to after"));
   EXPECT_GT(result->result().evaluations(), 0);
   EXPECT_EQ(server.wait(10s), 0) << server.log();
   EXPECT_THAT(server.log(), HasSubstr("received SIGTERM"));

@@ -27,8 +27,9 @@ class ServerProcess {
   ServerProcess(int domain, std::vector<std::string> extra_args = {},
                 const std::string& binary = GRASPGA_SERVER_BIN,
                 const std::string& log_dir = "/tmp") {
+    static int started = 0;  // several servers may share a domain
     log_path_ = log_dir + "/graspga_server_" + std::to_string(domain) + "_" +
-                std::to_string(::getpid()) + ".log";
+                std::to_string(::getpid()) + "_" + std::to_string(started++) + ".log";
     std::vector<std::string> args{binary, "--domain", std::to_string(domain)};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     std::vector<char*> argv;

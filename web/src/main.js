@@ -48,7 +48,7 @@ const state = {
 const debug = {
   webgl: false, rendered: false, frames: 0, runId: null, status: null, live: false,
   pointCount: 0, contactCount: 0, generation: null, view: null, grasp: null,
-  chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null,
+  chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null, servers: 0,
   formFields: null, // names of the start form's controls once built from /api/schema
 };
 window.__graspga = debug;
@@ -632,14 +632,36 @@ async function refreshServer() {
   }
   const { available, domain, action_name: action, message } = state.server;
   const badge = $('#server-status');
-  badge.textContent = available ? `planning service: domain ${domain}` : 'no planning service';
+  const count = state.server.servers?.length ?? 0;
+  badge.textContent = available
+    ? `planning service: domain ${domain}${count > 1 ? `, ${count} servers` : ''}` : 'no planning service';
   badge.className = `badge ${available ? 'ok' : 'off'}`;
   badge.title = available ? `${action} on DDS domain ${domain}` : message;
   $('#service-message').textContent = available ? ''
     : `Starting runs needs a grasp-planning service: ${message}`;
   debug.serverAvailable = available;
+  renderServers(available ? state.server.servers ?? [] : []);
   updateControls();
   loadSchema(); // again, if it failed before
+}
+
+/** The servers on the domain, as they advertise themselves: id, host, workers, running, queue. */
+function renderServers(servers) {
+  $('#servers-panel').hidden = servers.length === 0;
+  $('#server-count').textContent = servers.length ? `(${servers.length})` : '';
+  const body = $('#server-list tbody');
+  body.replaceChildren(...servers.map((s) => {
+    const row = document.createElement('tr');
+    const cells = [s.id.slice(0, 13), s.host, s.workers, s.running.length, `${s.queued.length}/${s.max_queued}`];
+    for (const value of cells) {
+      const cell = document.createElement('td');
+      cell.textContent = String(value);
+      row.append(cell);
+    }
+    row.title = `server ${s.id} (pid ${s.pid})${s.accepting ? '' : ', shutting down'}`;
+    return row;
+  }));
+  debug.servers = servers.length;
 }
 
 function updateControls() {

@@ -133,6 +133,10 @@ test('the page loads without console errors and lists the recorded runs', async 
   assert.equal((await state(page)).runCount, 3);
   assert.equal(await page.locator('#empty-hint').isHidden(), true);
   await waitState(page, () => window.__graspga.serverAvailable === true);
+  await waitState(page, () => window.__graspga.servers === 1);
+  const server = await page.locator('#server-list tbody tr').allTextContents();
+  assert.equal(server.length, 1);
+  assert.match(server[0], /^[0-9a-f]{8}-[0-9a-f]{4}/);
   await formReady(page);
   assert.equal(await page.locator('#start-button').isEnabled(), true);
   await screenshot(page, '01-loaded');

@@ -15,7 +15,7 @@ import sys
 import time
 import uuid
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_SERVER, EXIT_REJECTED, EXIT_CANCELED, EXIT_ABORTED = range(7)
 STATUS_EXIT = {"succeeded": EXIT_OK, "canceled": EXIT_CANCELED, "aborted": EXIT_ABORTED}
@@ -115,7 +115,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     from . import fields
     from .recorder import Recorder
-    from .recording import GoalRecording, follow_goal, wait_accepted
+    from .recording import GoalRecording, failover_note, follow_goal, wait_accepted
 
     options = fields.with_defaults(fields.options_from_args(args, fields.service_fields()), fields.service_fields())
     points = options.pop("points")
@@ -182,8 +182,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         def interrupted() -> None:
             bar.write("interrupted: canceling the goal (Ctrl-C again to stop waiting)", file=sys.stderr)
 
+        def failed_over(failover: dict[str, Any]) -> None:
+            bar.write(failover_note(failover), file=sys.stderr)
+
         try:
-            run = follow_goal(goal, recording=recording, on_feedback=progress, on_interrupt=interrupted)
+            run = follow_goal(
+                goal, recording=recording, on_feedback=progress, on_interrupt=interrupted, on_failover=failed_over
+            )
         except graspga.ServerLost as error:
             return _fail(str(error), EXIT_NO_SERVER)
         except KeyboardInterrupt:
@@ -219,12 +224,54 @@ def cmd_schema(args: argparse.Namespace) -> int:
 def cmd_ping(args: argparse.Namespace) -> int:
     import graspga
 
+    from .monitor import server_table
+
     with graspga.Client(args.domain, args.action_name, args.profile) as client:
-        if client.wait_for_server(args.server_timeout):
-            print(f"graspga server on domain {args.domain} ({args.action_name}): available")
-            return EXIT_OK
+        found = client.wait_for_server(args.server_timeout)
+        servers = client.servers if found else []
+    if args.json:
+        print(json.dumps({"available": found, "servers": servers}))
+    elif found:
+        print(f"graspga servers on domain {args.domain} ({args.action_name}): {len(servers)}")
+        print(server_table({s["id"]: s for s in servers}))
+    if found:
+        return EXIT_OK
     print(f"graspga server on domain {args.domain} ({args.action_name}): not found", file=sys.stderr)
     return EXIT_NO_SERVER
+
+
+def resume_runs(recorder: Any, client: Any, timeout: float, log: Callable[[str], None]) -> int:
+    """Attaches to the goal of every ``interrupted`` run whose result a server still holds and
+    records it complete; a goal still running is followed to its end. Returns how many runs were
+    completed; the others stay ``interrupted`` (no server holds their goal any more)."""
+    import graspga
+
+    from .recording import GoalRecording, follow_goal
+
+    completed = 0
+    for row in recorder.interrupted_runs():
+        goal = client.attach(row["goal_id"])
+        recording = GoalRecording(recorder, row["id"])
+        # A held result arrives at once (transient local); a running goal's status within a second.
+        deadline = time.monotonic() + timeout
+        run = goal.result(0.0)
+        while run is None and time.monotonic() < deadline and goal.status == 0:
+            run = goal.result(0.05)
+        if run is None and goal.status == 0:
+            log(f"run {row['id']} (goal {row['goal_id']}): no server holds its goal any more; left interrupted")
+            continue
+        try:
+            if run is None:
+                log(f"run {row['id']} (goal {row['goal_id']}): still running on a server; following it")
+                run = follow_goal(goal)
+        except (graspga.ServerLost, graspga.GraspgaError) as error:
+            log(f"run {row['id']}: {error}; left interrupted")
+            continue
+        recording.note("resumed: the result was read from the server after the recording process had ended")
+        recording.finish(run.status, run.message, run.record, run.estimated_normals)
+        completed += 1
+        log(f"run {row['id']} (goal {row['goal_id']}): recorded {run.status}")
+    return completed
 
 
 # -- recorded runs ------------------------------------------------------------------------------
@@ -235,6 +282,21 @@ def _open_recorder(args: argparse.Namespace):
 
 
 def cmd_runs(args: argparse.Namespace) -> int:
+    if args.resume:
+        import graspga
+
+        with graspga.Client(args.domain, args.action_name, args.profile) as client, _open_recorder(args) as recorder:
+            if not recorder.interrupted_runs():
+                print("no interrupted runs to resume", file=sys.stderr)
+            elif not client.wait_for_server(args.server_timeout):
+                return _fail(
+                    f"no graspga server for action '{args.action_name}' on domain {args.domain} "
+                    f"within {args.server_timeout:g} s: cannot resume",
+                    EXIT_NO_SERVER,
+                )
+            else:
+                done = resume_runs(recorder, client, args.server_timeout, lambda line: print(line, file=sys.stderr))
+                print(f"resumed {done} interrupted runs", file=sys.stderr)
     with _open_recorder(args) as recorder:
         runs = recorder.list_runs(args.limit)
     if not runs:
@@ -367,11 +429,20 @@ def build_parser() -> argparse.ArgumentParser:
     ping = sub.add_parser("ping", help="exit 0 if a graspga server answers, 3 if not")
     _add_dds(ping)
     ping.add_argument("--server-timeout", type=_real_in(0, 3600), default=2.0)
+    ping.add_argument("--json", action="store_true", help='print {"available", "servers": [...]} as JSON')
     ping.set_defaults(func=cmd_ping)
 
     runs = sub.add_parser("runs", help="list recorded runs, newest first")
     _add_db(runs)
     runs.add_argument("--limit", type=_int_in(1, 10**9))
+    runs.add_argument(
+        "--resume",
+        action="store_true",
+        help="first attach to the goal of every interrupted run whose result a server still holds, "
+        "and record it complete",
+    )
+    _add_dds(runs)
+    runs.add_argument("--server-timeout", type=_real_in(0, 3600), default=3.0)
     runs.set_defaults(func=cmd_runs)
 
     for name, func, help_text in (

@@ -143,6 +143,22 @@ class Goal:
         """The request fields the goal carries, by name, as sent (None for an attached goal)."""
         return self._handle.parameters
 
+    @property
+    def status(self) -> int:
+        """The last ROS 2 status code seen for the goal (0: none seen yet)."""
+        return self._handle.status
+
+    @property
+    def server_id(self) -> str:
+        """The id of the server that accepted the goal (zeros until then)."""
+        return self._handle.server_id
+
+    @property
+    def failovers(self) -> list[dict[str, Any]]:
+        """Each move of the goal to another server after its server was lost or left:
+        ``{"from", "to", "lost_after_s"}``, oldest first."""
+        return self._handle.failovers
+
     def wait_accepted(self, timeout: float = 10.0) -> None:
         """:raises GoalRejected: with the server's reason. :raises ServerNotFound: no answer."""
         answer = self._handle.wait_accepted(timeout)
@@ -193,6 +209,12 @@ class Client:
 
     def wait_for_server(self, timeout: float = 10.0) -> bool:
         return self._native.wait_for_server(timeout)
+
+    @property
+    def servers(self) -> list[dict[str, Any]]:
+        """Every live server's advertised state: id, host, pid, workers, max_queued, accepting,
+        running and queued goal ids."""
+        return self._native.servers
 
     def require_server(self, timeout: float = 10.0) -> None:
         if not self.wait_for_server(timeout):

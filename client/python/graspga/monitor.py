@@ -1,5 +1,6 @@
-"""``graspga monitor``: a live table of every goal on a domain, whoever submitted it (like
-``ros2 topic echo`` on the action's topics), optionally recording all of them (like ``rosbag``)."""
+"""``graspga monitor``: a live table of the servers on a domain (id, host, workers, queue, running
+goals) and of every goal, whoever submitted it (like ``ros2 topic echo`` on the action's topics),
+optionally recording all of them (like ``rosbag``)."""
 
 from __future__ import annotations
 
@@ -24,18 +25,35 @@ class _Tracked:
         self.best_epsilon = 0.0
         self.unique = 0
         self.status = "unknown"
+        self.server = ""
         self.recording: GoalRecording | None = None
 
 
-def _table(goals: dict[str, _Tracked]) -> str:
-    lines = [
+def server_table(servers: dict[str, dict[str, Any]]) -> str:
+    """One line per live server: id, host, pid, workers, running, queued (of max), accepting."""
+    lines = [f"{'server':36}  {'host':16}  {'pid':>7}  {'workers':>7}  {'running':>7}  {'queued':>9}  accepting"]
+    for s in sorted(servers.values(), key=lambda s: s["id"]):
+        queued = f"{len(s['queued'])}/{s['max_queued']}"
+        lines.append(
+            f"{s['id']:36}  {s['host'][:16]:16}  {s['pid']:>7}  {s['workers']:>7}  {len(s['running']):>7}  "
+            f"{queued:>9}  {'yes' if s['accepting'] else 'no'}"
+        )
+    return "\n".join(lines)
+
+
+def _table(goals: dict[str, _Tracked], servers: dict[str, dict[str, Any]] | None = None) -> str:
+    lines = []
+    if servers:
+        lines += [server_table(servers), ""]
+    lines.append(
         f"{'goal':36}  {'object':12}  {'method':6}  {'status':10}  {'generation':>11}  {'best eps':>10}  {'unique':>6}"
-    ]
+        "  server"
+    )
     for t in goals.values():
         gen = f"{max(t.generation, 0)}/{t.generations}" if t.generations else "-"
         lines.append(
             f"{t.goal_id:36}  {t.name[:12]:12}  {t.method:6}  {t.status:10}  {gen:>11}  "
-            f"{t.best_epsilon:10.4e}  {t.unique:>6}"
+            f"{t.best_epsilon:10.4e}  {t.unique:>6}  {t.server[:13]}"
         )
     return "\n".join(lines)
 
@@ -48,6 +66,7 @@ def monitor(args: argparse.Namespace) -> int:
         recorder = Recorder(args.db)
     observer = _native.Observer(args.domain, args.action_name, args.profile)
     goals: dict[str, _Tracked] = {}
+    servers: dict[str, dict[str, Any]] = {}
     deadline = time.monotonic() + args.duration if args.duration else None
     interactive = sys.stdout.isatty()
     last_draw = 0.0
@@ -58,14 +77,15 @@ def monitor(args: argparse.Namespace) -> int:
     try:
         while deadline is None or time.monotonic() < deadline:
             event = observer.next(0.2)
+            joined_or_left = event is not None and event["kind"] == "server" and _membership(event, servers)
             if event is not None:
-                _apply(event, goals, recorder)
+                _apply(event, goals, servers, recorder)
             now = time.monotonic()
-            if goals and (event is None or now - last_draw > 0.5):
+            if (goals or servers) and (event is None or now - last_draw > 0.5):
                 if interactive:
-                    sys.stdout.write("\x1b[H\x1b[J" + _table(goals) + "\n")
-                elif event is not None and event["kind"] in ("result", "goal"):
-                    print(_table(goals))
+                    sys.stdout.write("\x1b[H\x1b[J" + _table(goals, servers) + "\n")
+                elif event is not None and (event["kind"] in ("result", "goal") or joined_or_left):
+                    print(_table(goals, servers))
                 sys.stdout.flush()
                 last_draw = now
     except KeyboardInterrupt:
@@ -73,19 +93,34 @@ def monitor(args: argparse.Namespace) -> int:
     finally:
         if recorder is not None:
             recorder.close()
-    print(_table(goals))
+    print(_table(goals, servers))
     return 0
 
 
-def _apply(event: dict[str, Any], goals: dict[str, _Tracked], recorder) -> None:
+def _membership(event: dict[str, Any], servers: dict[str, dict[str, Any]]) -> bool:
+    """True if a server event (not yet applied) changes which servers there are."""
+    return event["alive"] != (event["server"]["id"] in servers)
+
+
+def _apply(event: dict[str, Any], goals: dict[str, _Tracked], servers: dict[str, dict[str, Any]], recorder) -> None:
     kind = event["kind"]
+    if kind == "server":
+        server = event["server"]
+        if event["alive"]:
+            servers[server["id"]] = server
+        else:
+            servers.pop(server["id"], None)
+        return
     if kind == "status":
         for goal_id, status in event["statuses"]:
             goals.setdefault(goal_id, _Tracked(goal_id)).status = status
         return
     goal_id = event.get("goal_id") or event["result"]["goal_id"]
     tracked = goals.setdefault(goal_id, _Tracked(goal_id))
-    if kind == "goal":
+    if kind == "goal_event":
+        if event["accepted"]:
+            tracked.server = event["server_id"]
+    elif kind == "goal":
         tracked.name = event["name"]
         tracked.method = event["parameters"]["method"] or "ga"
         tracked.generations = event["parameters"]["generations"]

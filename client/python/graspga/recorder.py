@@ -94,6 +94,11 @@ MIGRATIONS: list[str] = [
     ALTER TABLE runs ADD COLUMN mutation_scheme TEXT;
     UPDATE runs SET mutation_scheme = 'galib' WHERE origin != 'import';
     """,
+    # 3: several servers: which one ran the goal, and notes such as a failover to another.
+    """
+    ALTER TABLE runs ADD COLUMN server_id TEXT;
+    ALTER TABLE runs ADD COLUMN notes TEXT;
+    """,
 ]
 
 #: SQL column types of the request fields' types.
@@ -354,6 +359,29 @@ class Recorder:
                 "UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
                 (status, message, _now(), run_id),
             )
+
+    def add_note(self, run_id: int, note: str) -> None:
+        """Appends a line to the run's notes (a failover, a resumed recording...)."""
+        with self._transaction():
+            self._db.execute(
+                "UPDATE runs SET notes = CASE WHEN notes IS NULL OR notes = '' THEN ? ELSE notes || char(10) || ? END "
+                "WHERE id = ?",
+                (note, note, run_id),
+            )
+
+    def set_server(self, run_id: int, server_id: str) -> None:
+        """The server that runs (or ran) the goal."""
+        with self._transaction():
+            self._db.execute("UPDATE runs SET server_id = ? WHERE id = ?", (server_id, run_id))
+
+    def interrupted_runs(self) -> list[dict[str, Any]]:
+        """Runs recorded ``interrupted`` that name a goal: those ``graspga runs --resume`` asks
+        the servers about, oldest first."""
+        self._mark_interrupted()
+        rows = self._db.execute(
+            "SELECT * FROM runs WHERE status = 'interrupted' AND goal_id IS NOT NULL ORDER BY id"
+        ).fetchall()
+        return [self._run_row(row) for row in rows]
 
     def delete_run(self, run_id: int) -> None:
         with self._transaction():

@@ -49,6 +49,14 @@ class GoalRecording:
         """One feedback dict as the client gives it (``best_grasp`` with its indices)."""
         self.recorder.add_generation(self.run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
 
+    def note(self, text: str) -> None:
+        """A line in the run's notes (a failover, a resumed recording)."""
+        self.recorder.add_note(self.run_id, text)
+
+    def server(self, server_id: str) -> None:
+        """The server that runs the goal."""
+        self.recorder.set_server(self.run_id, server_id)
+
     def finish(
         self, status: str, message: str, record: Mapping[str, Any] | None, estimated_normals: np.ndarray | None = None
     ) -> None:
@@ -70,17 +78,30 @@ def wait_accepted(goal: Any, timeout: float, recording: GoalRecording | None = N
         raise
 
 
+def failover_note(failover: Mapping[str, Any]) -> str:
+    """How a run's notes and the CLI tell a failover."""
+    return (
+        f"failover: server {failover['from']} was lost {failover['lost_after_s']:.1f} s after submission; "
+        f"the goal runs again from the start on server {failover['to']} (same seed, same grasps)"
+    )
+
+
 def follow_goal(
     goal: Any,
     *,
     recording: GoalRecording | None = None,
     on_feedback: Callable[[Mapping[str, Any]], Any] | None = None,
     on_interrupt: Callable[[], Any] | None = None,
+    on_failover: Callable[[Mapping[str, Any]], Any] | None = None,
     poll_s: float = 0.1,
 ) -> Any:
     """Waits for a goal's result, recording each feedback (if ``recording``) and passing it to
     ``on_feedback``, then records the result and returns the :class:`graspga.Run` (its
     ``feedback`` holds every feedback dict, in order).
+
+    Each move of the goal to another server (its server was lost) is noted in the recording and
+    passed to ``on_failover``; the run restarts there, so generations are recorded again (the
+    same values, as the seed is the same).
 
     With ``on_interrupt``, a first Ctrl-C cancels the goal, calls it, and goes on waiting for the
     canceled result; a second one raises KeyboardInterrupt. If the server is lost or the wait is
@@ -98,12 +119,28 @@ def follow_goal(
                 on_feedback(item)
             item = goal.next_feedback(0.0)
 
+    failovers_seen = 0
+
+    def check_failovers() -> None:
+        nonlocal failovers_seen
+        failovers = goal.failovers if hasattr(goal, "failovers") else []
+        for failover in failovers[failovers_seen:]:
+            if recording is not None:
+                recording.note(failover_note(failover))
+                recording.server(failover["to"])
+            if on_failover is not None:
+                on_failover(failover)
+        failovers_seen = len(failovers)
+
+    if recording is not None and hasattr(goal, "server_id"):
+        recording.server(goal.server_id)
     canceled = False
     run = None
     try:
         while run is None:
             try:
                 drain(poll_s)
+                check_failovers()
                 run = goal.result(0.0)
             except KeyboardInterrupt:
                 if on_interrupt is None or canceled:
@@ -112,6 +149,7 @@ def follow_goal(
                 goal.cancel(5.0)
                 on_interrupt()
         drain(0.0)  # feedback that arrived with the result
+        check_failovers()
     except BaseException as error:
         if recording is not None:
             reason = "stopped waiting for the canceled goal" if isinstance(error, KeyboardInterrupt) else str(error)

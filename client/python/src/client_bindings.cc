@@ -59,22 +59,50 @@ py::dict cancel_dict(const client::CancelOutcome& outcome) {
   return out;
 }
 
-/// The result as a dict; `record` is the graspga.run/1 JSON text when the goal is known.
+/// A server's advertised state: id, host, pid, workers, max_queued, accepting, running and
+/// queued goal ids.
+py::dict server_dict(const ::graspga::msg::dds_::ServerState_& state) {
+  py::dict out;
+  out["id"] = dds::to_string(state.server_id().uuid());
+  out["host"] = state.host();
+  out["pid"] = state.pid();
+  out["workers"] = state.workers();
+  out["max_queued"] = state.max_queued();
+  out["accepting"] = state.accepting();
+  py::list running, queued;
+  for (const auto& id : state.running()) running.append(dds::to_string(id.uuid()));
+  for (const auto& id : state.queued()) queued.append(dds::to_string(id.uuid()));
+  out["running"] = running;
+  out["queued"] = queued;
+  return out;
+}
+
+py::list server_list(const std::vector<::graspga::msg::dds_::ServerState_>& states) {
+  py::list out;
+  for (const auto& state : states) out.append(server_dict(state));
+  return out;
+}
+
+/// The result as a dict; `record` is the graspga.run/1 JSON text (complete when the goal is
+/// known).
 py::dict result_dict(const client::ResultMessage& result, const dds::GoalSummary* goal) {
   py::dict out;
   out["goal_id"] = dds::to_string(result.goal_id().uuid());
   out["status"] = static_cast<int>(result.status());
   out["status_name"] = status_name(result.status());
+  out["server_id"] = dds::to_string(result.server_id().uuid());
   out["message"] = result.result().message();
   out["unique_force_closure"] = result.result().unique_force_closure();
   out["best_epsilon"] =
       result.result().grasps().empty() ? 0.0 : result.result().grasps().front().epsilon();
-  out["record"] = goal == nullptr
-                      ? py::none()
-                      : py::object(py::str(run_to_json(dds::run_record_from_result(
-                                                           *goal, result.result(),
-                                                           result.status() == dds::kStatusCanceled))
-                                               .dump()));
+  // An attached goal's record carries what the result holds; its object and request fields are
+  // not known to this client (empty name, no points, default fields): record_complete says so.
+  const dds::GoalSummary unknown;
+  out["record"] = py::str(
+      run_to_json(dds::run_record_from_result(goal == nullptr ? unknown : *goal, result.result(),
+                                              result.status() == dds::kStatusCanceled))
+          .dump());
+  out["record_complete"] = goal != nullptr;
   const auto& normals = result.result().estimated_normals();
   out["estimated_normals"] = normals.empty() ? py::none() : py::object(to_array(normals));
   return out;
@@ -165,6 +193,24 @@ void bind_client(py::module_& m) {
                              [](const PyGoal& g) { return g.handle->rejection_reason(); })
       .def_property_readonly("status",
                              [](const PyGoal& g) { return static_cast<int>(g.handle->status()); })
+      .def_property_readonly(
+          "server_id", [](const PyGoal& g) { return dds::to_string(g.handle->server_id()); },
+          "The id of the server that accepted the goal (zeros until then).")
+      .def_property_readonly(
+          "failovers",
+          [](const PyGoal& g) {
+            py::list out;
+            for (const auto& f : g.handle->failovers()) {
+              py::dict item;
+              item["from"] = dds::to_string(f.from);
+              item["to"] = dds::to_string(f.to);
+              item["lost_after_s"] = f.lost_after_s;
+              out.append(item);
+            }
+            return out;
+          },
+          "Each move of the goal to another server after its server was lost: from, to, "
+          "lost_after_s.")
       .def(
           "next_feedback",
           [](const PyGoal& g, double timeout) -> py::object {
@@ -219,6 +265,9 @@ void bind_client(py::module_& m) {
             return client.wait_for_server(millis(timeout));
           },
           py::arg("timeout"))
+      .def_property_readonly(
+          "servers", [](const PyClient& c) { return server_list(c.get().servers()); },
+          "Every live server's advertised state.")
       .def(
           "submit",
           [](const PyClient& c, const py::object& positions, const py::object& normals,
@@ -276,6 +325,9 @@ alias). normals=None asks the server to estimate them.)")
           py::arg("profile") = "")
       .def_property_readonly("server_available",
                              [](const PyObserver& o) { return o.observer->server_available(); })
+      .def_property_readonly(
+          "servers", [](const PyObserver& o) { return server_list(o.observer->servers()); },
+          "Every live server's advertised state.")
       .def(
           "next",
           [](PyObserver& self, double timeout) -> py::object {
@@ -310,6 +362,7 @@ alias). normals=None asks the server to estimate them.)")
                     out["goal_id"] = dds::to_string(message.goal_id().uuid());
                     out["accepted"] = message.accepted();
                     out["reason"] = message.reason();
+                    out["server_id"] = dds::to_string(message.server_id().uuid());
                   } else if constexpr (std::is_same_v<T, client::ObservedEvent::Status>) {
                     out["kind"] = "status";
                     py::list statuses;
@@ -322,6 +375,10 @@ alias). normals=None asks the server to estimate them.)")
                     out["kind"] = "feedback";
                     out["goal_id"] = dds::to_string(message.goal_id().uuid());
                     out["feedback"] = feedback_dict(message.feedback());
+                  } else if constexpr (std::is_same_v<T, client::ObservedEvent::ServerChange>) {
+                    out["kind"] = "server";
+                    out["alive"] = message.alive;
+                    out["server"] = server_dict(message.state);
                   } else {
                     out["kind"] = "result";
                     const auto summary = self.goals.find(message.goal_id().uuid());
@@ -334,7 +391,8 @@ alias). normals=None asks the server to estimate them.)")
             return out;
           },
           py::arg("timeout"),
-          "The next event dict (kind: goal, goal_event, status, feedback, result) or None. A "
+          "The next event dict (kind: goal, goal_event, status, feedback, result, server) or None. "
+          "A "
           "result's record is there when the goal was seen submitted.");
 }
 

@@ -7,7 +7,8 @@ FAKE_PLAN_DELAY seconds (default 0.05), then the result. SIGINT cancels: the run
 canceled with the generations so far, exit status 5.
 
 Environment knobs: FAKE_PLAN_DELAY; FAKE_PLAN_EXIT=N makes `plan` fail at once with status N;
-FAKE_PING_EXIT=N is `ping`'s exit status (default 0, available); FAKE_PLAN_ARGV_LOG=FILE appends
+FAKE_PING_EXIT=N is `ping`'s exit status (default 0, available; `ping --json` then lists one
+server); `runs --resume` does nothing; FAKE_PLAN_ARGV_LOG=FILE appends
 each command line as a JSON line.
 """
 
@@ -40,7 +41,27 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ping.add_argument("--domain", type=int, default=0)
     ping.add_argument("--action-name", default="graspga/plan_grasps")
     ping.add_argument("--server-timeout", type=float, default=1.0)
+    ping.add_argument("--json", action="store_true")
+    runs = commands.add_parser("runs")  # `graspga serve` resumes interrupted runs at start
+    runs.add_argument("--resume", action="store_true")
+    runs.add_argument("--limit", type=int)
+    runs.add_argument("--db", required=True)
+    runs.add_argument("--domain", type=int, default=0)
+    runs.add_argument("--action-name", default="graspga/plan_grasps")
     return parser.parse_args(argv)
+
+
+#: The one server `ping --json` reports.
+FAKE_SERVER = {
+    "id": "01020304-0506-0708-090a-0b0c00000000",
+    "host": "fake",
+    "pid": 1,
+    "workers": 2,
+    "max_queued": 16,
+    "accepting": True,
+    "running": [],
+    "queued": [],
+}
 
 
 def plan(args: argparse.Namespace) -> int:
@@ -91,7 +112,12 @@ def main(argv: list[str]) -> int:
         with open(log, "a") as out:
             out.write(json.dumps(argv) + "\n")
     if args.command == "ping":
-        return int(os.environ.get("FAKE_PING_EXIT", "0"))
+        code = int(os.environ.get("FAKE_PING_EXIT", "0"))
+        if args.json:
+            print(json.dumps({"available": code == 0, "servers": [FAKE_SERVER] if code == 0 else []}))
+        return code
+    if args.command == "runs":
+        return 0
     return plan(args)
 
 

@@ -154,6 +154,66 @@ def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, 
         assert len(recorder.generations(1)) >= 3
 
 
+def test_runs_resume_records_the_result_a_server_still_holds(server, db):
+    process = subprocess.Popen(
+        [
+            *cli_command(),
+            "plan",
+            "torus",
+            "--points",
+            "300",
+            "--generations",
+            "20000",
+            "--population",
+            "20",
+            "--seed",
+            "8",
+            "--domain",
+            str(server.domain),
+            "--db",
+            str(db),
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    assert wait_until(lambda: generations_recorded(db) >= 3)
+    process.kill()
+    process.wait()
+    # (--server-timeout: over shared memory the server answers new clients only once the killed
+    # client's lease has run out, about 3 s.)
+    done = run_cli(
+        "runs", "--resume", "--db", str(db), "--domain", str(server.domain), "--server-timeout", "15", timeout=180
+    )
+    assert done.returncode == 0, done.stderr
+    assert "resumed 1 interrupted runs" in done.stderr
+    with graspga.Recorder(db) as recorder:
+        row = recorder.get_run(1)
+        assert row["status"] == "succeeded"
+        assert "resumed" in row["notes"]
+        assert len(recorder.generations(1)) == 20001
+        offline = graspga.plan_offline(
+            *_torus_points(8), name="torus", seed=8, population=20, generations=20000, threads=1
+        )
+        assert [g["indices"] for g in recorder.grasps(1)] == [list(g["indices"]) for g in offline.grasps]
+    again = run_cli("runs", "--resume", "--db", str(db), "--domain", str(server.domain))
+    assert "no interrupted runs to resume" in again.stderr
+
+
+def _torus_points(seed: int):
+    torus = graspga.load_object("torus", 300, seed=seed)
+    return torus.positions, torus.normals
+
+
+def test_ping_lists_the_servers_as_json(server, domain):
+    done = run_cli("ping", "--json", "--domain", str(domain), "--server-timeout", "10")
+    assert done.returncode == 0, done.stderr
+    answer = json.loads(done.stdout)
+    assert answer["available"] is True
+    (only,) = answer["servers"]
+    assert only["workers"] >= 1 and only["accepting"] is True and only["running"] == []
+    assert only["max_queued"] == 16 and only["pid"] == server.process.pid
+
+
 def test_two_concurrent_plans_record_into_one_database(server, db):
     processes = [
         subprocess.Popen(
@@ -261,7 +321,9 @@ def test_monitor_records_goals_submitted_by_others(server, tmp_path):
             assert len(recorder.generations(row["id"])) == 6
     finally:
         monitor.send_signal(signal.SIGINT)
-        monitor.communicate(timeout=15)
+        output, _ = monitor.communicate(timeout=15)
+    # The servers on the domain come first: one, with its worker count.
+    assert "server" in output and "workers" in output and "accepting" in output
 
 
 def test_a_planned_run_is_served_with_the_grasps_export_gives(server, db, tmp_path):

@@ -548,8 +548,18 @@ def test_server_availability_comes_from_ping(serve, monkeypatch, tmp_path, exit_
     assert answer["available"] is available
     assert (answer["domain"], answer["action_name"]) == (12, "test/plan")
     assert bool(answer["message"]) is not available
+    assert [s["host"] for s in answer["servers"]] == (["fake"] if available else [])
     api.get("/api/server")  # cached: no second ping
-    assert argv_log(tmp_path) == [["ping", "--domain", "12", "--action-name", "test/plan", "--server-timeout", "1"]]
+    pings = [argv for argv in argv_log(tmp_path) if argv[0] == "ping"]
+    assert pings == [["ping", "--json", "--domain", "12", "--action-name", "test/plan", "--server-timeout", "1"]]
+
+
+def test_serve_resumes_interrupted_runs_at_start(serve, tmp_path):
+    serve(domain=12, action_name="test/plan")
+    assert wait_for(
+        lambda: any(argv[:2] == ["runs", "--resume"] and "12" in argv for argv in argv_log(tmp_path)),
+        "graspga runs --resume",
+    )
 
 
 def test_real_cli_ping_without_a_service_says_unavailable(serve, domain):

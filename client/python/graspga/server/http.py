@@ -12,7 +12,8 @@ API (JSON; errors are {"error": message} with a 4xx status)::
     GET  /api/runs/<id>/points        {"count", "positions": [x, y, z, ...], "normals": [...] | null}
     GET  /api/runs/<id>/events        text/event-stream: `generation` and `status` events, ends
                                       once the run is no longer running
-    GET  /api/server                  {"available", "domain", "action_name", "message"}
+    GET  /api/server                  {"available", "domain", "action_name", "servers", "message"}:
+                                      servers as `graspga ping --json` lists them
     GET  /api/schema                  {"objects", "fields"}: what POST /api/runs takes (graspga.schema)
     GET  /api/goals/<goal_id>         a run started here: {"goal_id", "running", "returncode",
                                       "stderr", "run_id"} (run_id null until it is recorded)
@@ -272,12 +273,12 @@ class _Availability:
             return self._answer
 
     def _ping(self) -> dict[str, Any]:
-        answer = {"available": False, "domain": self.domain, "action_name": self.action_name}
+        answer = {"available": False, "domain": self.domain, "action_name": self.action_name, "servers": []}
         try:
             done = subprocess.run(
                 self.command,
                 stdin=subprocess.DEVNULL,
-                stdout=subprocess.DEVNULL,
+                stdout=subprocess.PIPE,
                 stderr=subprocess.PIPE,
                 text=True,
                 errors="replace",
@@ -287,7 +288,11 @@ class _Availability:
         except (OSError, subprocess.TimeoutExpired) as error:
             return dict(answer, message=f"cannot ask for a planning service: {error}")
         if done.returncode == 0:
-            return dict(answer, available=True, message="")
+            try:
+                servers = json.loads(done.stdout)["servers"]
+            except (ValueError, KeyError, TypeError):
+                servers = []
+            return dict(answer, available=True, servers=servers, message="")
         if done.returncode == 3:
             return dict(
                 answer,
@@ -325,7 +330,17 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         self.web_root = web_root.resolve()
         self.launcher = _Launcher(plan_command, db_path, domain, action_name)
         self.availability = _Availability(
-            [*plan_command, "ping", "--domain", str(domain), "--action-name", action_name, "--server-timeout", "1"],
+            [
+                *plan_command,
+                "ping",
+                "--json",
+                "--domain",
+                str(domain),
+                "--action-name",
+                action_name,
+                "--server-timeout",
+                "1",
+            ],
             domain,
             action_name,
         )
@@ -629,7 +644,9 @@ def make_server(
     """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
 
     ``plan_command`` is the `graspga` command line the server runs as ``plan_command + ["plan",
-    ...]`` and ``+ ["ping", ...]`` (default: this interpreter's ``-m graspga``).
+    ...]`` and ``+ ["ping", ...]`` (default: this interpreter's ``-m graspga``); at once, it also
+    runs ``+ ["runs", "--resume", ...]`` in the background, so runs left ``interrupted`` whose
+    results a server still holds are recorded complete.
 
     :raises RecorderError: if the database cannot be opened.
     :raises OSError: if the address cannot be bound.
@@ -638,9 +655,24 @@ def make_server(
     root = Path(web_root if web_root is not None else DEFAULT_WEB_ROOT)
     command = list(plan_command) if plan_command is not None else [sys.executable, "-m", "graspga"]
     httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command)
+    _resume_in_background(httpd, db, domain, action_name)
     bound_host, bound_port = httpd.server_address[:2]
     shown = f"[{bound_host}]" if ":" in str(bound_host) else bound_host
     return httpd, f"http://{shown}:{bound_port}/"
+
+
+def _resume_in_background(httpd: "GraspgaHTTPServer", db_path: Any, domain: int, action_name: str) -> None:
+    """Runs left `interrupted` whose results a server still holds are recorded complete, as
+    `graspga runs --resume` does, by a child process (this one keeps no DDS entities)."""
+    command = [*httpd.launcher.plan_command, "runs", "--resume", "--limit", "1", "--db", str(db_path)]
+    command += ["--domain", str(domain), "--action-name", action_name]
+    try:
+        child = subprocess.Popen(
+            command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=_child_env()
+        )
+        threading.Thread(target=child.wait, daemon=True).start()  # reaped when it ends
+    except OSError as error:
+        print(f"graspga serve: cannot resume interrupted runs: {error}", file=sys.stderr)
 
 
 def serve(
