@@ -4,7 +4,7 @@
 // goals per second with 1, 2 and 3 servers and the failover time. Prints a table; asserts
 // nothing.
 //
-//   build/bin/graspga-service-bench [--domain N] [--no-fleet]
+//   build/bin/graspga-service-bench [--domain N] [--no-fleet | --fleet-only]
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -141,7 +141,7 @@ void goals_per_second(int domain) {
               count, count / seconds);
 }
 
-/// Goals per second for CPU-bound goals (400 points, 100 x 300: about 0.3 s each) on `servers`
+/// Goals per second for CPU-bound goals (400 points, 100 x 2000: about 0.5 s each) on `servers`
 /// servers of one worker each, one client naming the server with the most free capacity.
 double fleet_goals_per_second(int domain, int servers) {
   std::vector<std::unique_ptr<graspga::testing::ServerProcess>> fleet;
@@ -157,17 +157,18 @@ double fleet_goals_per_second(int domain, int servers) {
   if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
   graspga::Random rng(3);
   const auto object = graspga::load_object("torus", 400, rng);
-  const int count = 12 * servers;
+  const int count = 6 * servers;
   std::vector<std::shared_ptr<graspga::client::GoalHandle>> handles;
   const auto start = Clock::now();
   for (int i = 0; i < count; ++i) {
-    handles.push_back(client.submit(goal_for(object, 100, 300)));
+    handles.push_back(client.submit(goal_for(object, 100, 2000)));
     handles.back()->wait_accepted(10s);  // so the next goal counts this one's server as busier
   }
   for (auto& h : handles) h->wait_result(300s);
   const double rate = count / (ms_since(start) / 1000.0);
   std::printf(
-      "| CPU-bound goals (400 points, 100 x 300), %d servers x 1 worker, %2d goals | %8.2f goals/s "
+      "| CPU-bound goals (400 points, 100 x 2000), %d servers x 1 worker, %2d goals | %8.2f "
+      "goals/s "
       "| | | |\n",
       servers, count, rate);
   return rate;
@@ -246,27 +247,33 @@ void isolated(const std::function<void()>& measure) {
 int main(int argc, char** argv) {
   int domain = 150;
   bool fleet = true;
+  bool single = true;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--domain" && i + 1 < argc) {
       domain = std::atoi(argv[++i]);
     } else if (arg == "--no-fleet") {
       fleet = false;
+    } else if (arg == "--fleet-only") {
+      single = false;
     } else {
-      std::fprintf(stderr, "usage: graspga-service-bench [--domain N] [--no-fleet]\n");
+      std::fprintf(stderr,
+                   "usage: graspga-service-bench [--domain N] [--no-fleet | --fleet-only]\n");
       return 2;
     }
   }
   const std::string large = GRASPGA_PROFILES_DIR "/large_samples.xml";
   const std::string udp = GRASPGA_PROFILES_DIR "/udp_only.xml";
   std::printf("| measure | median | p95 | max | |\n|---|---|---|---|---|\n");
-  isolated([&] { submit_to_accepted(domain, 1200, "", 20); });
-  isolated([&] { submit_to_accepted(domain + 1, 100000, "", 10); });
-  isolated([&] { submit_to_accepted(domain + 2, 100000, large, 10); });
-  isolated([&] { submit_to_accepted(domain + 3, 100000, udp, 10); });
-  isolated([&] { submit_to_accepted(domain + 4, 1000000, large, 3); });
-  isolated([&] { feedback_latency(domain + 5); });
-  isolated([&] { goals_per_second(domain + 6); });
+  if (single) {
+    isolated([&] { submit_to_accepted(domain, 1200, "", 20); });
+    isolated([&] { submit_to_accepted(domain + 1, 100000, "", 10); });
+    isolated([&] { submit_to_accepted(domain + 2, 100000, large, 10); });
+    isolated([&] { submit_to_accepted(domain + 3, 100000, udp, 10); });
+    isolated([&] { submit_to_accepted(domain + 4, 1000000, large, 3); });
+    isolated([&] { feedback_latency(domain + 5); });
+    isolated([&] { goals_per_second(domain + 6); });
+  }
   if (fleet) {
     isolated([&] {
       const double one = fleet_goals_per_second(domain + 7, 1);
