@@ -120,13 +120,18 @@ class Client::Impl {
 
   bool wait_for_server(std::chrono::milliseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
-    // Every server has one status writer: wait until each of those has advertised itself, so
-    // that the first goal already chooses among all of them.
-    return changed_.wait_for(lock, timeout, [this] {
-      const auto known = directory_.servers().size();
-      return all_matched_locked() && known > 0 &&
-             known >= static_cast<std::size_t>(matched_[kStatus]);
+    // Every server has one status writer: wait (a little) until each of those has advertised
+    // itself, so that the first goal already chooses among all of them. A server slow to send
+    // its state (e.g. stalled by a dead peer's shared-memory port) is still available: a goal
+    // sent before its state arrives names no server, and the servers agree on one.
+    const auto start = Clock::now();
+    if (!changed_.wait_for(lock, timeout, [this] { return all_matched_locked(); })) return false;
+    const auto left =
+        timeout - std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+    changed_.wait_for(lock, std::min<Clock::duration>(left, std::chrono::seconds(1)), [this] {
+      return directory_.servers().size() >= static_cast<std::size_t>(matched_[kStatus]);
     });
+    return true;
   }
 
   std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
