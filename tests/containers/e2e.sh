@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Containerized end-to-end test: graspga-server and graspga clients in separate containers,
-# talking DDS (UDPv4) over a private podman network; the viewer API reached from the host.
+# talking DDS (UDPv4) over a private podman network; the viewer API reached from the host. Then a
+# fleet: three servers and a client that discover each other only through a Fast DDS Discovery
+# Server on a network where multicast is dropped, one server SIGKILLed in the middle of a burst.
 #
 #   tests/containers/e2e.sh [BUILD_DIR]      (BUILD_DIR holds bin/graspga-offline for the check)
 #
@@ -17,6 +19,8 @@ tag="e2e-$$"
 net="graspga-e2e-$$"
 volume="graspga-e2e-runs-$$"
 domain=$((40 + $$ % 50))
+fleet_net="graspga-e2e-fleet-$$"
+mc_rule=()  # the ebtables rule that drops the fleet network's multicast, once added
 work=$(mktemp -d)
 step() { echo "e2e: $(date +%H:%M:%S) $*"; }
 
@@ -35,7 +39,8 @@ cleanup() {
   local status=$?
   set +e
   for c in "${containers[@]}"; do podman rm -f "$c" > /dev/null 2>&1; done
-  podman network rm -f "$net" > /dev/null 2>&1
+  ((${#mc_rule[@]} == 0)) || ebtables -D FORWARD "${mc_rule[@]}" > /dev/null 2>&1
+  podman network rm -f "$net" "$fleet_net" > /dev/null 2>&1
   podman volume rm -f "$volume" > /dev/null 2>&1
   podman rmi -f "graspga-server:$tag" "graspga-client:$tag" > /dev/null 2>&1
   rm -rf "$work"
@@ -151,9 +156,201 @@ code=$?
 set -e
 cat "$work/long.out"
 [[ $code -eq 5 ]] || { cat "$work/long.err"; echo "e2e: expected exit 5 (canceled), got $code"; exit 1; }
-grep -q "canceled: server shut down after" "$work/long.out" \
+grep -q "canceled: server shut down with no other server to hand it over to after" "$work/long.out" \
   || { echo "e2e: the client did not say the server shut down and canceled the goal"; exit 1; }
 server_exit=$(podman wait "graspga-server-$tag")
 [[ $server_exit -eq 0 ]] || { podman logs "graspga-server-$tag"; echo "e2e: the server exited $server_exit"; exit 1; }
+
+# 4. A fleet without multicast: a Discovery Server (fastdds-tools), three servers and the clients
+# all on ROS_DISCOVERY_SERVER, on a network whose multicast the host's bridge drops (ebtables,
+# when the host has it). One server is SIGKILLed while it runs a goal of a burst of 9: every goal
+# must succeed, exactly once, with the offline run's grasps.
+podman network create "$fleet_net" > /dev/null
+subnet=$(podman network inspect "$fleet_net" --format '{{range .Subnets}}{{.Subnet}}{{end}}')
+if command -v ebtables > /dev/null \
+  && ebtables -A FORWARD -p IPv4 --ip-src "$subnet" --ip-dst 224.0.0.0/4 -j DROP 2> /dev/null; then
+  mc_rule=(-p IPv4 --ip-src "$subnet" --ip-dst 224.0.0.0/4 -j DROP)
+  step "fleet network $subnet: the bridge drops its IPv4 multicast"
+else
+  step "fleet network $subnet: no ebtables here, multicast is not dropped (discovery is still checked)"
+fi
+fleet_domain=$((domain + 50))
+step "starting a Discovery Server and three servers (domain $fleet_domain)"
+ds="graspga-discovery-$tag"
+containers+=("$ds")
+podman run -d --name "$ds" --network "$fleet_net" --no-healthcheck --entrypoint fast-discovery-server \
+  "graspga-server:$tag" -i 0 -l 0.0.0.0 -p 11811 > /dev/null 2> "$work/run-ds.err" || { cat "$work/run-ds.err"; exit 1; }
+ds_ip=$(podman inspect "$ds" --format "{{(index .NetworkSettings.Networks \"$fleet_net\").IPAddress}}")
+[[ -n $ds_ip ]] || { echo "e2e: no address for the Discovery Server"; exit 1; }
+# No DNS on these podman networks: give the containers the compose file's name for the server.
+fleet_env=(--add-host "discovery:$ds_ip" -e "ROS_DOMAIN_ID=$fleet_domain" -e ROS_DISCOVERY_SERVER=discovery:11811)
+fleet=()
+for i in 1 2 3; do
+  name="graspga-fleet$i-$tag"
+  containers+=("$name")
+  fleet+=("$name")
+  podman run -d --name "$name" --network "$fleet_net" "${fleet_env[@]}" "graspga-server:$tag" --workers 1 \
+    > /dev/null 2> "$work/run-fleet.err" || { cat "$work/run-fleet.err"; exit 1; }
+done
+joined=0
+for _ in $(seq 1 60); do
+  joined=0
+  for name in "${fleet[@]}"; do
+    [[ $(podman logs "$name" 2>&1) == *"joined (3 servers)"* ]] && joined=$((joined + 1))
+  done
+  ((joined == 3)) && break
+  sleep 0.5
+done
+if ((joined < 3)); then
+  for name in "$ds" "${fleet[@]}"; do podman logs "$name"; done
+  echo "e2e: the servers did not see each other"
+  exit 1
+fi
+[[ $(podman logs "$ds" 2>&1) == *"Server is running"* ]] || { podman logs "$ds"; echo "e2e: no Discovery Server"; exit 1; }
+
+fleet_client() {  # fleet_client NAME ARGS...: a client container of the Discovery Server
+  local name=$1; shift
+  containers+=("$name")
+  podman run --name "$name" --network "$fleet_net" "${fleet_env[@]}" "graspga-client:$tag" "$@"
+}
+fleet_client "graspga-ping-$tag" ping --json --server-timeout 10 > "$work/ping.json" \
+  || { cat "$work/ping.json"; echo "e2e: a client on the Discovery Server found no server"; exit 1; }
+/usr/bin/python3 -c "import json,sys; s=json.load(open(sys.argv[1]))['servers']; assert len(s)==3, s
+print('e2e: a client of the Discovery Server sees', len(s), 'servers')" "$work/ping.json"
+
+step "without ROS_DISCOVERY_SERVER a client finds no server"
+# With multicast dropped, a plain (multicast-discovering) server beside the fleet must be unseen too.
+if ((${#mc_rule[@]})); then
+  containers+=("graspga-plain-$tag")
+  podman run -d --name "graspga-plain-$tag" --network "$fleet_net" -e ROS_DOMAIN_ID=$fleet_domain \
+    "graspga-server:$tag" > /dev/null 2> "$work/run-plain.err" || { cat "$work/run-plain.err"; exit 1; }
+  for _ in $(seq 1 40); do podman healthcheck run "graspga-plain-$tag" > /dev/null 2>&1 && break; sleep 0.5; done
+fi
+containers+=("graspga-nods-$tag")
+set +e
+podman run --name "graspga-nods-$tag" --network "$fleet_net" -e ROS_DOMAIN_ID=$fleet_domain "graspga-client:$tag" \
+  ping --server-timeout 5 > "$work/nods.out" 2>&1
+code=$?
+set -e
+if [[ $code -ne 3 ]]; then
+  cat "$work/nods.out"
+  echo "e2e: a client without the Discovery Server got exit $code, expected 3 (no server; is multicast dropped?)"
+  exit 1
+fi
+if ((${#mc_rule[@]})); then
+  podman rm -f "graspga-plain-$tag" > /dev/null 2>&1
+  echo "e2e: no server seen without the Discovery Server, not even a plain one: multicast is dropped"
+else
+  echo "e2e: no server seen without the Discovery Server"
+fi
+
+step "a burst of 9 goals; one server SIGKILLed while it runs one"
+goals=9
+burst_args=(--points 400 --population 100 --generations 10000)  # ~1.3 s of work alone
+mkdir -m 777 "$work/fleet"
+mapfile -t goal_ids < <(/usr/bin/python3 -c "import uuid; [print(uuid.uuid4()) for _ in range($goals)]")
+containers+=("graspga-burst-$tag")
+# One client container, one `graspga plan` process (DDS participant) per goal.
+podman run --name "graspga-burst-$tag" --network "$fleet_net" "${fleet_env[@]}" -v "$work/fleet:/out" \
+  --entrypoint /bin/sh "graspga-client:$tag" -c '
+    i=0; pids=""
+    for id in "$@"; do
+      i=$((i + 1))
+      graspga plan torus '"${burst_args[*]}"' --feedback-every 50 --seed $i --goal-id $id --server-timeout 30 -q \
+        --db /tmp/runs-$i.sqlite --json /out/goal$i.json > /out/goal$i.log 2>&1 & pids="$pids $!"
+    done
+    i=0
+    for p in $pids; do i=$((i + 1)); wait $p; echo "goal $i exit $?"; done' burst "${goal_ids[@]}" \
+  > "$work/burst.out" 2>&1 & burst=$!
+start=$(date +%s%3N)
+# The victim: once every goal is accepted somewhere (or after ~30 s), the server running a goal
+# with the most goals unfinished.
+victim=""
+for _ in $(seq 1 100); do
+  total=0 most=0 victim=""
+  for name in "${fleet[@]}"; do
+    log=$(podman logs "$name" 2>&1)
+    accepted=$(grep -c " accepted: " <<< "$log" || true)
+    started=$(grep -c " executing$" <<< "$log" || true)
+    ended=$(grep -c -E " (succeeded|canceled|aborted)" <<< "$log" || true)
+    total=$((total + accepted))
+    if ((started > ended && accepted - ended > most)); then most=$((accepted - ended)) victim=$name; fi
+  done
+  [[ -n $victim ]] && ((total >= goals)) && break
+  sleep 0.2
+done
+[[ -n $victim ]] || { cat "$work/burst.out"; echo "e2e: no server was running a goal"; exit 1; }
+killed=$(date -u +%Y-%m-%dT%H:%M:%S.%3NZ)
+podman kill -s KILL "$victim" > /dev/null 2>&1 || { echo "e2e: podman kill failed"; exit 1; }
+echo "e2e: SIGKILLed $victim $(($(date +%s%3N) - start)) ms into the burst"
+for _ in $(seq 1 2400); do kill -0 $burst 2> /dev/null || break; sleep 0.1; done
+kill -0 $burst 2> /dev/null && { echo "e2e: the burst is still running after 4 min"; podman kill "graspga-burst-$tag" > /dev/null; }
+set +e
+wait $burst
+code=$?
+set -e
+cat "$work/burst.out"
+((code == 0)) || { tail -5 "$work"/fleet/goal*.log; echo "e2e: the burst's client container exited $code"; exit 1; }
+for i in $(seq 1 $goals); do
+  "$build_dir/bin/graspga-offline" --object torus "${burst_args[@]}" --seed "$i" --top-k 20 -q \
+    --json "$work/fleet/offline$i.json" > "$work/offline.out" 2>&1 || { cat "$work/offline.out"; exit 1; }
+done
+for name in "${fleet[@]}"; do podman logs "$name" > "$work/fleet/$name.log" 2>&1; done
+/usr/bin/python3 - "$work" "$killed" "$victim" "${fleet[@]}" -- "${goal_ids[@]}" <<'PY'
+import datetime, json, re, sys
+
+work, killed, victim = sys.argv[1:4]
+split = sys.argv.index("--")
+servers, goal_ids = sys.argv[4:split], sys.argv[split + 1 :]
+stamp = lambda text: datetime.datetime.strptime(text, "%Y-%m-%dT%H:%M:%S.%fZ")
+line = re.compile(r"^(\S+Z) graspga-server: (?:goal (\S+) (accepted|executing|succeeded|canceled|aborted)|server \S+ .* is gone)")
+events = []  # (time, server, goal or None, what)
+for server in servers:
+    for text in open(f"{work}/fleet/{server}.log"):
+        m = line.match(text)
+        if m:
+            events.append((stamp(m[1]), server, m[2], m[3] or "gone"))
+kill = stamp(killed)
+short = {s: f"server {i + 1}" + (" (killed)" if s == victim else "") for i, s in enumerate(servers)}
+
+exits = dict(re.findall(r"goal (\d+) exit (\d+)", open(f"{work}/burst.out").read()))
+assert len(exits) == len(goal_ids) and set(exits.values()) == {"0"}, f"not every goal succeeded: {exits}"
+where, lost, running = {}, [], []
+for n, goal in enumerate(goal_ids, 1):
+    mine = [e for e in events if e[2] == goal]
+    done = [e for e in mine if e[3] == "succeeded"]
+    assert len(done) == 1, f"goal {n} ({goal}): {len(done)} succeeded lines: {mine}"
+    assert not [e for e in mine if e[3] in ("canceled", "aborted")], f"goal {n} ({goal}) ended otherwise too: {mine}"
+    at = where[goal] = done[0][1]
+    ran = [e for e in mine if e[3] == "executing" and e[1] != victim]
+    assert len(ran) == (at != victim), f"goal {n} ({goal}) did not start exactly once on the survivors: {mine}"
+    if at != victim and any(e[1] == victim for e in mine):
+        again = min(e[0] for e in mine if e[3] == "accepted" and e[1] != victim)
+        lost.append((n, again, done[0][0]))
+        if any(e[3] == "executing" and e[1] == victim for e in mine):
+            running.append(n)
+    record = json.load(open(f"{work}/fleet/goal{n}.json"))
+    offline = json.load(open(f"{work}/fleet/offline{n}.json"))
+    got = [(g["indices"], g["epsilon"]) for g in record["grasps"]]
+    want = [(g["indices"], g["epsilon"]) for g in offline["grasps"]]
+    assert got and got == want, f"goal {n} ({goal}): grasps differ from the offline run"
+assert running, f"no goal was running on {victim} when it was killed: {[e for e in events if e[1] == victim]}"
+for server in servers:
+    assert server == victim or server in where.values(), f"{server} completed no goal"
+print(f"e2e: {len(goal_ids)} goals, each succeeded exactly once, with the offline run's grasps")
+for server in servers:
+    count = lambda what: sum(1 for e in events if e[1] == server and e[3] == what)
+    ok = sum(1 for s in where.values() if s == server)
+    print(f"e2e:   {short[server]}: {count('accepted')} accepted, {count('executing')} started, {ok} succeeded")
+after = lambda t: (t - kill).total_seconds()
+gone = [after(e[0]) for e in events if e[3] == "gone" and e[0] >= kill]
+print(f"e2e: at the SIGKILL the killed server had {len(running)} goal(s) running (goal {', '.join(map(str, running))}) "
+      f"and {len(lost) - len(running)} queued; the survivors saw it gone after "
+      + (f"{min(gone):.1f} s" if gone else "? s"))
+print(f"e2e: failover: its {len(lost)} goals accepted again by the survivors {min(after(a) for _, a, _ in lost):.1f}"
+      f"-{max(after(a) for _, a, _ in lost):.1f} s after the SIGKILL, all succeeded by {max(after(d) for _, _, d in lost):.1f} s")
+PY
+failovers=$(cat "$work"/fleet/goal*.log | grep -c "failover" || true)
+echo "e2e: the clients reported $failovers failovers"
 step "passed"
 echo "e2e: 1 passed, 0 failed"
