@@ -21,6 +21,16 @@ std::array<std::uint8_t, 12> guid_prefix_of(const Uuid& participant_id) {
   return prefix;
 }
 
+std::string client_partition(const Uuid& client_id) {
+  static const char* digits = "0123456789abcdef";
+  std::string name = "graspga.client.";
+  for (std::uint8_t byte : client_id) {
+    name += digits[byte >> 4];
+    name += digits[byte & 15];
+  }
+  return name;
+}
+
 Stamp stamp_from_seconds(double seconds) {
   Stamp stamp;
   const double whole = std::floor(seconds);

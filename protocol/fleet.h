@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "graspga.h"
@@ -28,6 +29,14 @@ Uuid participant_id(const std::array<std::uint8_t, 12>& guid_prefix);
 /// The GUID prefix inside a participant id (its first 12 bytes).
 std::array<std::uint8_t, 12> guid_prefix_of(const Uuid& participant_id);
 
+/// The DDS partition of one client's goal events and results, "graspga.client.<32 hex digits
+/// of its id>": servers write a client's there, so a client receives only its own (its start-up
+/// cost does not grow with other clients' stored results). Goals with a zero client id use the
+/// default partition.
+std::string client_partition(const Uuid& client_id);
+/// The pattern of every client's partition, for observers and attached goals.
+inline constexpr const char* kEveryClientPartition = "graspga.client.*";
+
 /// Seconds since the epoch as a stamp, and back. Stamps compare by (sec, nanosec).
 Stamp stamp_from_seconds(double seconds);
 double seconds_of(const Stamp& stamp);
@@ -37,8 +46,8 @@ bool stamp_before_or_at(const Stamp& a, const Stamp& b);
 int free_capacity(const wire::ServerState_& server);
 
 /// The server a client should name for its next goal: the accepting server with the most free
-/// worker slots (workers - running - queued - `pending` goals this client sent it that its state
-/// does not list yet), then the most free capacity, then the highest rendezvous score of
+/// worker slots (workers - running - queued - `pending`: goals this client sent it that its
+/// state does not list yet), then the most free capacity, then the highest rendezvous score of
 /// `goal_id` (so concurrent clients spread instead of herding). Nothing if none accepts.
 std::optional<Uuid> pick_server(const std::vector<wire::ServerState_>& servers,
                                 const std::map<Uuid, int>& pending, const Uuid& goal_id);

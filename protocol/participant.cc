@@ -1,7 +1,11 @@
 #include "protocol/participant.h"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
 #include <mutex>
@@ -22,6 +26,18 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, const std::s
   std::lock_guard<std::mutex> lock(profile_mutex);
   fdds::DomainParticipantQos qos;
   factory->get_default_participant_qos(qos);  // FASTRTPS_DEFAULT_PROFILES_FILE, if set
+  if (profile_file.empty() && std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr) {
+    // Fast DDS's built-in transports (shared memory, then UDPv4), but with the shared-memory
+    // port health check at 100 ms instead of 1 s: sending to the port of a process that was
+    // killed blocks the writer for that long, and a server streaming feedback to a killed client
+    // otherwise answered no one else for seconds, until the client's lease ran out.
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->healthy_check_timeout_ms(100);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.push_back(shm);
+    qos.transport().user_transports.push_back(
+        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   if (!profile_file.empty()) {
     if (!std::filesystem::is_regular_file(profile_file)) {
       throw std::runtime_error("Fast DDS profile '" + profile_file + "' does not exist");
@@ -99,9 +115,34 @@ fdds::Topic* Participant::make_topic(const std::string& name, fdds::TypeSupport 
   return topic;
 }
 
+fdds::Publisher* Participant::publisher(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return publisher_;
+  auto& found = partition_publishers_[partitions];
+  if (found == nullptr) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    for (const auto& name : partitions) qos.partition().push_back(name.c_str());
+    found = participant_->create_publisher(qos);
+    if (found == nullptr) throw std::runtime_error("cannot create a DDS publisher");
+  }
+  return found;
+}
+
+fdds::Subscriber* Participant::subscriber(const std::vector<std::string>& partitions) {
+  if (partitions.empty()) return subscriber_;
+  auto& found = partition_subscribers_[partitions];
+  if (found == nullptr) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    for (const auto& name : partitions) qos.partition().push_back(name.c_str());
+    found = participant_->create_subscriber(qos);
+    if (found == nullptr) throw std::runtime_error("cannot create a DDS subscriber");
+  }
+  return found;
+}
+
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                                      fdds::DataWriterListener* listener) {
-  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener);
+                                      fdds::DataWriterListener* listener,
+                                      const std::vector<std::string>& partitions) {
+  fdds::DataWriter* writer = publisher(partitions)->create_datawriter(topic, qos, listener);
   if (writer == nullptr) {
     throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
   }
@@ -110,13 +151,26 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
-                                      fdds::DataReaderListener* listener) {
-  fdds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener);
+                                      fdds::DataReaderListener* listener,
+                                      const std::vector<std::string>& partitions) {
+  fdds::DataReader* reader = subscriber(partitions)->create_datareader(topic, qos, listener);
   if (reader == nullptr) {
     throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
   }
   readers_.push_back(reader);
   return reader;
+}
+
+}  // namespace graspga::dds
+
+namespace graspga::dds {
+
+void Participant::delete_writer(fdds::DataWriter* writer) {
+  const auto found = std::find(writers_.begin(), writers_.end(), writer);
+  if (found == writers_.end()) return;
+  writers_.erase(found);
+  writer->set_listener(nullptr);
+  const_cast<fdds::Publisher*>(writer->get_publisher())->delete_datawriter(writer);
 }
 
 }  // namespace graspga::dds

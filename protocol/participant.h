@@ -48,14 +48,23 @@ class Participant {
     return make_topic(name, type);
   }
 
+  /// A writer in the DDS partitions `partitions` (none: the default partition); its readers
+  /// are those whose partitions match (patterns such as "graspga.client.*" allowed).
   /// @throws std::runtime_error if the writer cannot be created.
   eprosima::fastdds::dds::DataWriter* writer(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
-      eprosima::fastdds::dds::DataWriterListener* listener = nullptr);
-  /// @throws std::runtime_error if the reader cannot be created.
+      eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
+      const std::vector<std::string>& partitions = {});
+  /// A reader in the DDS partitions `partitions` (none: the default partition; "" names it in
+  /// a list). @throws std::runtime_error if the reader cannot be created.
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic,
                                              const eprosima::fastdds::dds::DataReaderQos& qos,
-                                             eprosima::fastdds::dds::DataReaderListener* listener);
+                                             eprosima::fastdds::dds::DataReaderListener* listener,
+                                             const std::vector<std::string>& partitions = {});
+
+  /// Deletes a writer made by writer() (its instances are unregistered: readers see them
+  /// NOT_ALIVE_NO_WRITERS and a late joiner is sent nothing of them).
+  void delete_writer(eprosima::fastdds::dds::DataWriter* writer);
 
   /// Detaches every listener, so no callback runs during teardown.
   void detach_listeners();
@@ -70,8 +79,13 @@ class Participant {
                                             eprosima::fastdds::dds::TypeSupport type);
 
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions);
+  eprosima::fastdds::dds::Subscriber* subscriber(const std::vector<std::string>& partitions);
+
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Publisher*> partition_publishers_;
+  std::map<std::vector<std::string>, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
   std::vector<eprosima::fastdds::dds::DataReader*> readers_;
   std::vector<eprosima::fastdds::dds::DataWriter*> writers_;

@@ -89,8 +89,12 @@ class Client::Impl {
     cancel_writer_ =
         participant_->writer(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
                              dds::writer_qos(dds::TopicKind::kRequest), &cancel_writer_listener_);
+    // This client's goals' events and results only: servers write them in its partition, so
+    // what a new client receives does not grow with other clients' stored results.
+    const std::vector<std::string> mine{
+        dds::client_partition(dds::participant_id(participant_->guid_prefix()))};
     participant_->reader(participant_->topic<GoalEvent_PubSubType>(topics_.goal_event),
-                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
+                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_, mine);
     participant_->reader(
         participant_->topic<PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
         dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
@@ -98,7 +102,7 @@ class Client::Impl {
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
     participant_->reader(participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
-                         dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
+                         dds::reader_qos(dds::TopicKind::kResult), &result_listener_, mine);
     participant_->reader(participant_->topic<CancelReply_PubSubType>(topics_.cancel_reply),
                          dds::reader_qos(dds::TopicKind::kEvent), &cancel_reply_listener_);
     participant_->reader(participant_->topic<ServerState_PubSubType>(topics_.servers),
@@ -135,6 +139,20 @@ class Client::Impl {
   }
 
   std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
+
+  /// Starts reading every client's goal events and results, for attached goals (whoever
+  /// submitted them). Call from a user thread (it creates entities).
+  void follow_all_goals() {
+    std::lock_guard<std::mutex> lock(attach_mutex_);
+    if (following_all_) return;
+    following_all_ = true;
+    const std::vector<std::string> every{"", dds::kEveryClientPartition};
+    participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
+                         dds::reader_qos(dds::TopicKind::kEvent), &attached_event_listener_, every);
+    participant_->reader(
+        participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+        dds::reader_qos(dds::TopicKind::kResult), &attached_result_listener_, every);
+  }
 
   /// Names the server for a goal (unless it names one already), remembers the request for a
   /// failover, and publishes it.
@@ -269,15 +287,26 @@ class Client::Impl {
     kEndpoints
   };
 
-  /// The server to name for a goal: most free capacity, counting this client's goals sent to a
-  /// server and not yet answered. Call with mutex_ held.
+  /// The server to name for a goal: most free capacity, counting this client's unfinished goals
+  /// that a server's state does not list yet. Call with mutex_ held.
   std::optional<Uuid> pick_locked(const Uuid& goal_id) {
+    // A goal of this client that its server's last state does not list yet (not answered, or
+    // answered with the state still on its way) is counted on top of that state.
+    const auto servers = directory_.servers();
+    std::map<Uuid, std::set<Uuid>> listed;
+    for (const auto& server : servers) {
+      auto& ids = listed[server.server_id().uuid()];
+      for (const auto& list : {server.running(), server.queued()})
+        for (const auto& uuid : list) ids.insert(uuid.uuid());
+    }
     std::map<Uuid, int> pending;
     for (auto& [id, state] : states_) {
       std::lock_guard<std::mutex> goal_lock(state->mutex);
-      if (state->submitter && state->acceptance == Acceptance::kPending) ++pending[state->server];
+      if (!state->submitter || state->result || state->acceptance == Acceptance::kRejected)
+        continue;
+      if (!listed[state->server].count(id)) ++pending[state->server];
     }
-    return dds::pick_server(directory_.servers(), pending, goal_id);
+    return dds::pick_server(servers, pending, goal_id);
   }
 
   void on_server(const dds::ServerDirectory::Change& change) {
@@ -351,9 +380,13 @@ class Client::Impl {
     };
   }
 
+  /// Every endpoint matched a server's, but for the goal-event and result readers: those match
+  /// a server's writers for this client's partition, made at its first goal.
   bool all_matched_locked() const {
-    for (int count : matched_)
-      if (count <= 0) return false;
+    for (int endpoint = 0; endpoint < kEndpoints; ++endpoint) {
+      if (endpoint == kEvent || endpoint == kResult) continue;
+      if (matched_[endpoint] <= 0) return false;
+    }
     return true;
   }
 
@@ -551,6 +584,12 @@ class Client::Impl {
   std::map<Uuid, wire_action::PlanGrasps_ResultMessage_> orphan_results_;
   std::map<Uuid, std::map<Uuid, CancelOutcome>> pending_cancels_;  ///< Replies by server.
   std::deque<dds::ServerDirectory::Change> server_changes_;
+  std::mutex attach_mutex_;
+  bool following_all_ = false;
+  dds::TakeListener<wire::GoalEvent_> attached_event_listener_{
+      [this](wire::GoalEvent_&& e) { on_event(std::move(e)); }};
+  dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> attached_result_listener_{
+      [this](wire_action::PlanGrasps_ResultMessage_&& r) { on_result(std::move(r)); }};
   std::deque<std::shared_ptr<GoalHandle::State>> callback_queue_;
   std::thread dispatcher_;
 };
@@ -586,8 +625,9 @@ std::shared_ptr<GoalHandle> Client::submit(Goal goal, std::optional<Uuid> goal_i
 }
 
 std::shared_ptr<GoalHandle> Client::attach(const Uuid& goal_id) {
-  return std::shared_ptr<GoalHandle>(
-      new GoalHandle(*this, goal_id, impl_->track(goal_id, std::nullopt)));
+  auto state = impl_->track(goal_id, std::nullopt);
+  impl_->follow_all_goals();
+  return std::shared_ptr<GoalHandle>(new GoalHandle(*this, goal_id, state));
 }
 
 CancelOutcome Client::cancel_all(std::chrono::milliseconds timeout) {

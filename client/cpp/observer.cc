@@ -38,8 +38,10 @@ class Observer::Impl {
     participant_->reader(
         participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
         dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
+    // Every client's events and results: the default partition and every client's own.
+    const std::vector<std::string> every{"", dds::kEveryClientPartition};
     participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
-                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_);
+                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_, every);
     participant_->reader(
         participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
@@ -48,7 +50,7 @@ class Observer::Impl {
         dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
     participant_->reader(
         participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
-        dds::reader_qos(dds::TopicKind::kResult), &result_listener_);
+        dds::reader_qos(dds::TopicKind::kResult), &result_listener_, every);
   }
 
   ~Impl() { participant_.reset(); }  // waits for callbacks in flight, before the listeners go

@@ -51,6 +51,8 @@ struct Goal {
   bool unnamed = false;    ///< The goal named no server: this one took it by rendezvous.
   bool withdrawn = false;  ///< Given up without a result: another server runs it.
   std::optional<Clock::time_point> orphan_deadline;  ///< Its client is gone: cancel then.
+  /// The result, while only its client's own writer holds it (see retire_client_writers_locked).
+  std::shared_ptr<wire_action::PlanGrasps_ResultMessage_> result;
   Clock::time_point finished;
 };
 
@@ -151,7 +153,7 @@ class GraspServer::Impl {
                          reader_qos(TopicKind::kRequest), &cancel_listener_);
     std::lock_guard<std::mutex> lock(mutex_);
     publish_status_locked();
-    publish_state_locked();
+    write_state_locked();
   }
 
   ~Impl() {
@@ -181,10 +183,12 @@ class GraspServer::Impl {
       std::deque<Incoming> arrived;
       {
         std::unique_lock<std::mutex> inbox_lock(inbox_mutex_);
-        inbox_changed_.wait_for(inbox_lock, std::chrono::milliseconds(200),
-                                [this] { return stop_requested_ || !inbox_.empty(); });
+        inbox_changed_.wait_for(inbox_lock, std::chrono::milliseconds(200), [this] {
+          return stop_requested_ || !inbox_.empty() || state_wake_;
+        });
         if (stop_requested_) break;
         arrived.swap(inbox_);
+        state_wake_ = false;
       }
       lock.lock();
       for (Incoming& incoming : arrived) handle_locked(incoming);
@@ -195,8 +199,8 @@ class GraspServer::Impl {
       }
       expire_results_locked();
       cancel_orphans_locked();
-      if (Clock::now() >= next_state) {
-        publish_state_locked();  // a heartbeat for monitors, besides every change
+      if (state_dirty_ || Clock::now() >= next_state) {
+        write_state_locked();  // every change, and a heartbeat for monitors every second
         next_state = Clock::now() + std::chrono::seconds(1);
       }
       lock.unlock();
@@ -302,9 +306,23 @@ class GraspServer::Impl {
     return state;
   }
 
-  void publish_state_locked() {
+  /// Writes the server's state now.
+  void write_state_locked() {
     wire::ServerState_ state = own_state_locked();
     state_writer_->write(&state);
+    state_dirty_ = false;
+  }
+
+  /// The state changed: the control loop writes it once for every change since its last pass
+  /// (a burst of goals is one write, not one per goal and per step).
+  void publish_state_locked() {
+    if (state_dirty_) return;
+    state_dirty_ = true;
+    {
+      std::lock_guard<std::mutex> inbox_lock(inbox_mutex_);  // order: mutex_, then inbox_mutex_
+      state_wake_ = true;
+    }
+    inbox_changed_.notify_all();
   }
 
   /// Every live server as this one sees it: the peers' advertised states and its own.
@@ -379,6 +397,8 @@ class GraspServer::Impl {
   }
 
   void handle_participant_lost_locked(const Uuid& participant) {
+    if (directory_.find(participant)) return;  // a server, not a client
+    retire_client_writers_locked(participant);
     if (options_.orphan_grace_s <= 0.0) return;
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(
@@ -426,6 +446,58 @@ class GraspServer::Impl {
 
   // --- goals -------------------------------------------------------------------------------
 
+  /// The writers of one client's goal events and results, in its partition.
+  struct ClientWriters {
+    fdds::DataWriter* event = nullptr;
+    fdds::DataWriter* result = nullptr;
+  };
+
+  /// The writers for `client`'s samples: its own, made the first time (in the control thread,
+  /// never in a listener); the shared ones, in the default partition, for a zero id or a client
+  /// that is gone.
+  ClientWriters writers_for_locked(const Uuid& client) {
+    if (is_zero(client) || gone_clients_.count(client)) return {goal_event_writer_, result_writer_};
+    auto& writers = client_writers_[client];
+    if (writers.event == nullptr) {
+      using namespace graspga::action::dds_;
+      const std::vector<std::string> partition{client_partition(client)};
+      writers.event =
+          participant_->writer(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
+                               writer_qos(TopicKind::kEvent), nullptr, partition);
+      writers.result = participant_->writer(
+          participant_->topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+          writer_qos(TopicKind::kResult), nullptr, partition);
+    }
+    return writers;
+  }
+
+  /// A client is gone: its goals' acceptances and results move to the shared writers (so
+  /// observers and `graspga runs --resume` still read them), and its own writers are deleted (so
+  /// new clients are not sent their discovery data).
+  void retire_client_writers_locked(const Uuid& client) {
+    const auto found = client_writers_.find(client);
+    gone_clients_.insert(client);
+    if (found == client_writers_.end()) return;
+    for (auto& [id, goal] : goals_) {
+      if (goal->client_id != client) continue;
+      wire::GoalEvent_ event;
+      event.goal_id().uuid(id);
+      event.client_id().uuid(client);
+      event.server_id().uuid(id_);
+      event.accepted(true);
+      event.stamp(goal->stamp);
+      goal_event_writer_->write(&event);
+      if (goal->result) {
+        result_writer_->write(goal->result.get());
+        goal->result.reset();  // the shared writer's history holds it now
+      }
+    }
+    participant_->delete_writer(found->second.event);
+    participant_->delete_writer(found->second.result);
+    client_writers_.erase(found);
+    log("client " + to_string(client) + " is gone: its results moved to the shared writers");
+  }
+
   void publish_goal_event(const Uuid& id, const Uuid& client_id, bool accepted,
                           const std::string& reason) {
     wire::GoalEvent_ event;
@@ -435,7 +507,7 @@ class GraspServer::Impl {
     event.accepted(accepted);
     event.reason(reason);
     event.stamp(now_stamp());
-    goal_event_writer_->write(&event);
+    writers_for_locked(client_id).event->write(&event);
   }
 
   void handle_goal_locked(IncomingGoal& incoming) {
@@ -571,7 +643,11 @@ class GraspServer::Impl {
                      wire_action::PlanGrasps_ResultMessage_& result) {
     result.client_id().uuid(goal->client_id);
     result.server_id().uuid(id_);
-    result_writer_->write(&result);
+    writers_for_locked(goal->client_id).result->write(&result);
+    if (client_writers_.count(goal->client_id)) {
+      // Kept while the client's own writer holds it, to move it if the client goes.
+      goal->result = std::make_shared<wire_action::PlanGrasps_ResultMessage_>(result);
+    }
     goal->status = result.status();
     goal->terminal = true;
     goal->finished = Clock::now();
@@ -600,14 +676,15 @@ class GraspServer::Impl {
     for (auto it = goals_.begin(); it != goals_.end();) {
       const Goal& goal = *it->second;
       if (goal.terminal && now - goal.finished >= expiry) {
+        const ClientWriters writers = writers_for_locked(goal.client_id);
         wire_action::PlanGrasps_ResultMessage_ key;
         key.goal_id().uuid(goal.id);
-        result_writer_->dispose(&key, fdds::HANDLE_NIL);
-        result_writer_->unregister_instance(&key, fdds::HANDLE_NIL);
+        writers.result->dispose(&key, fdds::HANDLE_NIL);
+        writers.result->unregister_instance(&key, fdds::HANDLE_NIL);
         wire::GoalEvent_ event_key;
         event_key.goal_id().uuid(goal.id);
-        goal_event_writer_->dispose(&event_key, fdds::HANDLE_NIL);
-        goal_event_writer_->unregister_instance(&event_key, fdds::HANDLE_NIL);
+        writers.event->dispose(&event_key, fdds::HANDLE_NIL);
+        writers.event->unregister_instance(&event_key, fdds::HANDLE_NIL);
         log("goal " + to_string(goal.id) + " result expired");
         it = goals_.erase(it);
         changed = true;
@@ -619,12 +696,21 @@ class GraspServer::Impl {
     for (auto it = shadows_.begin(); it != shadows_.end();) {
       it = now - it->second.seen >= expiry ? shadows_.erase(it) : std::next(it);
     }
-    if (changed) publish_status_locked();
+    if (changed) {
+      publish_status_locked();
+      for (auto it = gone_clients_.begin(); it != gone_clients_.end();) {
+        const Uuid client = *it;
+        const bool holds = std::any_of(goals_.begin(), goals_.end(), [&](const auto& goal) {
+          return goal.second->client_id == client;
+        });
+        it = holds ? std::next(it) : gone_clients_.erase(it);
+      }
+    }
   }
 
   void shutdown_locked(std::unique_lock<std::mutex>& lock) {
     shutting_down_ = true;
-    publish_state_locked();  // accepting: false
+    write_state_locked();  // accepting: false
     std::vector<std::string> peers;
     for (const auto& server : fleet_locked())
       if (server.server_id().uuid() != id_ && server.accepting())
@@ -669,6 +755,14 @@ class GraspServer::Impl {
     status_writer_->wait_for_acknowledgments(bound);
     goal_event_writer_->wait_for_acknowledgments(bound);
     state_writer_->wait_for_acknowledgments(bound);
+    const auto clients_deadline = Clock::now() + std::chrono::seconds(2);  // all clients' writers
+    for (auto& [client, writers] : client_writers_) {
+      for (auto* writer : {writers.result, writers.event}) {
+        const double left = std::chrono::duration<double>(clients_deadline - Clock::now()).count();
+        if (left <= 0) break;
+        writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left));
+      }
+    }
     log("stopped");
     lock.lock();
   }
@@ -809,16 +903,20 @@ class GraspServer::Impl {
   fdds::DataWriter* result_writer_ = nullptr;
   fdds::DataWriter* state_writer_ = nullptr;
 
-  std::mutex mutex_;        ///< Everything below but the inbox.
-  std::mutex inbox_mutex_;  ///< The inbox and stop_requested_ only.
+  std::mutex mutex_;          ///< Everything below but the inbox.
+  std::mutex inbox_mutex_;    ///< The inbox, stop_requested_ and state_wake_ only.
+  bool state_dirty_ = false;  ///< The state changed since it was last written.
+  bool state_wake_ = false;   ///< Wakes the control loop to write the state.
   std::condition_variable inbox_changed_;
   std::condition_variable work_available_;
   std::deque<Incoming> inbox_;
   std::map<Uuid, std::shared_ptr<Goal>> goals_;
   std::map<Uuid, Shadow> shadows_;
   std::vector<IncomingGoal> deferred_;
-  std::set<Uuid> peers_;  ///< The other servers this one knows of (for its log).  ///< Unnamed
-                          ///< goals that came before unnamed_since_.
+  std::set<Uuid> peers_;  ///< The other servers this one knows of (for its log).
+  std::map<Uuid, ClientWriters> client_writers_;
+  std::set<Uuid> gone_clients_;  ///< Clients whose participant was lost: shared writers.  ///<
+                                 ///< Unnamed goals that came before unnamed_since_.
   std::deque<std::shared_ptr<Goal>> queued_;
   std::vector<std::thread> workers_;
   bool stop_requested_ = false;

@@ -9,6 +9,8 @@
         <transport_id>graspga_shm_large</transport_id>
         <type>SHM</type>
         <segment_size>67108864</segment_size>
+        <!-- Sending to a killed process's port blocks for this long (default 1000 ms). -->
+        <healthy_check_timeout_ms>100</healthy_check_timeout_ms>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>graspga_large_udp</transport_id>
