@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
@@ -21,6 +22,7 @@
 
 #include "graspga_client.h"
 #include "io/object_source.h"
+#include "observer.h"
 #include "server_process.h"
 
 namespace {
@@ -59,10 +61,12 @@ long peak_rss_kb(pid_t pid) {
   return -1;
 }
 
-graspga::client::Goal goal_for(const graspga::LoadedObject& o, int population, int generations) {
+graspga::client::Goal goal_for(const graspga::LoadedObject& o, int population, int generations,
+                               int feedback_every = 1) {
   graspga::PlanParameters parameters;
   parameters.search.population = population;
   parameters.search.generations = generations;
+  parameters.feedback_every = feedback_every;
   parameters.top_k = 10;
   return graspga::dds::make_goal(o.name, o.source, o.points.positions, o.points.normals,
                                  parameters);
@@ -142,7 +146,8 @@ void goals_per_second(int domain) {
 }
 
 /// Goals per second for CPU-bound goals (400 points, 100 x 2000: about 0.5 s each) on `servers`
-/// servers of one worker each, one client naming the server with the most free capacity.
+/// servers of one worker each, one client naming the server with the most free capacity,
+/// feedback every 100 generations.
 double fleet_goals_per_second(int domain, int servers) {
   std::vector<std::unique_ptr<graspga::testing::ServerProcess>> fleet;
   for (int i = 0; i < servers; ++i) {
@@ -161,16 +166,22 @@ double fleet_goals_per_second(int domain, int servers) {
   std::vector<std::shared_ptr<graspga::client::GoalHandle>> handles;
   const auto start = Clock::now();
   for (int i = 0; i < count; ++i) {
-    handles.push_back(client.submit(goal_for(object, 100, 2000)));
+    // Feedback every 100 generations: the figure is the search's, not the feedback stream's.
+    handles.push_back(client.submit(goal_for(object, 100, 2000, 100)));
     handles.back()->wait_accepted(10s);  // so the next goal counts this one's server as busier
   }
-  for (auto& h : handles) h->wait_result(300s);
+  std::map<graspga::dds::Uuid, int> per_server;
+  for (auto& h : handles) {
+    h->wait_result(300s);
+    ++per_server[h->server_id()];
+  }
   const double rate = count / (ms_since(start) / 1000.0);
+  std::string spread;
+  for (const auto& [id, n] : per_server) spread += (spread.empty() ? "" : "/") + std::to_string(n);
   std::printf(
-      "| CPU-bound goals (400 points, 100 x 2000), %d servers x 1 worker, %2d goals | %8.2f "
-      "goals/s "
-      "| | | |\n",
-      servers, count, rate);
+      "| CPU-bound goals (400 points, 100 x 2000), %d servers x 1 worker, %2d goals, spread %s | "
+      "%8.2f goals/s | | | |\n",
+      servers, count, spread.c_str(), rate);
   return rate;
 }
 
@@ -221,6 +232,78 @@ void failover_time(int domain, int repeats) {
       "| failover: SIGKILL to the goal running again (%d kills)  | %8.0f ms | %8.0f ms | %8.0f ms "
       "| DDS lease 3 s |\n",
       repeats, s.median, s.p95, s.max);
+}
+
+}  // namespace
+void isolated(const std::function<void()>& measure);
+namespace {
+
+/// Bytes received on the loopback interface so far (every interface's traffic on this host).
+long long loopback_rx_bytes() {
+  std::ifstream dev("/proc/net/dev");
+  std::string line;
+  while (std::getline(dev, line)) {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(0, colon);
+    name.erase(0, name.find_first_not_of(' '));
+    if (name == "lo") return std::stoll(line.substr(colon + 1));
+  }
+  return -1;
+}
+
+/// Start-up cost of a new client while `others` other clients' results are stored: loopback
+/// bytes (UDPv4 only, so that every byte crosses the interface) from creating the participant
+/// until 2 s after it sees the server, for a graspga Client (filtered to its own goals) and for
+/// an Observer (everything, as a client without the filter gets). An upper bound: it also
+/// counts what the new participant sends.
+void startup_bytes(int domain, int others) {
+  const std::string udp = GRASPGA_PROFILES_DIR "/udp_only.xml";
+  graspga::testing::ServerProcess server(domain, {"--profile", udp, "--max-queued", "1000"},
+                                         GRASPGA_SERVER_BIN);
+  graspga::Random rng(5);
+  const auto object = graspga::load_object("ellipsoid42", 2000, rng);
+  const Eigen::Matrix3Xd no_normals(3, 0);
+  const std::string stored_file = "/tmp/graspga_bench_stored_" + std::to_string(::getpid());
+  isolated([&] {
+    std::size_t stored = 0;
+    for (int i = 0; i < others; ++i) {  // each result carries 2000 estimated normals: 48 kB
+      Client other(domain, "graspga/plan_grasps", udp);
+      if (!other.wait_for_server(10s)) throw std::runtime_error("no server");
+      graspga::PlanParameters parameters;
+      parameters.search.population = 4;
+      parameters.search.generations = 1;
+      const auto handle = other.submit(graspga::dds::make_goal(
+          object.name, object.source, object.points.positions, no_normals, parameters));
+      const auto result = handle->wait_result(60s);
+      if (!result) throw std::runtime_error("no result");
+      stored += graspga::action::dds_::PlanGrasps_ResultMessage_::getCdrSerializedSize(*result);
+    }
+    std::ofstream(stored_file) << stored;
+  });
+  std::size_t stored = 0;
+  std::ifstream(stored_file) >> stored;
+  std::remove(stored_file.c_str());
+  if (stored == 0) throw std::runtime_error("the other clients' results were not stored");
+  auto measure = [&](const char* who, auto make) {
+    isolated([&] {
+      const long long before = loopback_rx_bytes();
+      auto participant = make();
+      const auto deadline = Clock::now() + 10s;
+      while (!participant->server_available() && Clock::now() < deadline)
+        std::this_thread::sleep_for(10ms);
+      std::this_thread::sleep_for(2s);
+      const long long bytes = loopback_rx_bytes() - before;
+      std::printf(
+          "| start-up bytes of a new %-8s, %d other clients' results stored (%.1f MB) | %.3f MB "
+          "| %.2f %% of them | | |\n",
+          who, others, stored / 1e6, bytes / 1e6, 100.0 * static_cast<double>(bytes) / stored);
+    });
+  };
+  measure("client", [&] { return std::make_unique<Client>(domain, "graspga/plan_grasps", udp); });
+  measure("observer", [&] {
+    return std::make_unique<graspga::client::Observer>(domain, "graspga/plan_grasps", udp);
+  });
 }
 
 }  // namespace
@@ -284,6 +367,7 @@ int main(int argc, char** argv) {
           two / one, three / one, std::thread::hardware_concurrency());
     });
     isolated([&] { failover_time(domain + 10, 8); });
+    startup_bytes(domain + 11, 100);  // forks its own measurements
   }
   return 0;
 }
