@@ -65,6 +65,7 @@ class Client::Impl {
   Impl(int domain, const std::string& action_name, const std::string& profile_file)
       : domain_(domain),
         action_name_(action_name),
+        profile_file_(profile_file),
         topics_(dds::action_topics(action_name)),
         participant_(std::make_unique<dds::Participant>(domain, "graspga_client", profile_file)),
         event_listener_([this](wire::GoalEvent_&& e) { on_event(std::move(e)); }, matched(kEvent)),
@@ -113,6 +114,10 @@ class Client::Impl {
   ~Impl() {
     // Entities first: deleting them waits for callbacks in flight, which use the listeners and
     // the state below.
+    {
+      std::lock_guard<std::mutex> lock(attach_mutex_);
+      attach_participant_.reset();
+    }
     participant_.reset();
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -141,16 +146,21 @@ class Client::Impl {
   std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
 
   /// Starts reading every client's goal events and results, for attached goals (whoever
-  /// submitted them). Call from a user thread (it creates entities).
+  /// submitted them), on a second participant of this client: readers made on the first one
+  /// once it had a reader of its own partition on the same topic missed results (Fast DDS 2.9).
+  /// Call from a user thread (it creates entities).
   void follow_all_goals() {
     std::lock_guard<std::mutex> lock(attach_mutex_);
-    if (following_all_) return;
-    following_all_ = true;
+    if (attach_participant_) return;
+    attach_participant_ =
+        std::make_unique<dds::Participant>(domain_, "graspga_client_attach", profile_file_);
     const std::vector<std::string> every{"", dds::kEveryClientPartition};
-    participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
-                         dds::reader_qos(dds::TopicKind::kEvent), &attached_event_listener_, every);
-    participant_->reader(
-        participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+    attach_participant_->reader(
+        attach_participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
+        dds::reader_qos(dds::TopicKind::kEvent), &attached_event_listener_, every);
+    attach_participant_->reader(
+        attach_participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(
+            topics_.result),
         dds::reader_qos(dds::TopicKind::kResult), &attached_result_listener_, every);
   }
 
@@ -560,6 +570,7 @@ class Client::Impl {
 
   int domain_;
   std::string action_name_;
+  std::string profile_file_;
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
   dds::TakeListener<wire::GoalEvent_> event_listener_;
@@ -585,7 +596,7 @@ class Client::Impl {
   std::map<Uuid, std::map<Uuid, CancelOutcome>> pending_cancels_;  ///< Replies by server.
   std::deque<dds::ServerDirectory::Change> server_changes_;
   std::mutex attach_mutex_;
-  bool following_all_ = false;
+  std::unique_ptr<dds::Participant> attach_participant_;  ///< Made at the first attach.
   dds::TakeListener<wire::GoalEvent_> attached_event_listener_{
       [this](wire::GoalEvent_&& e) { on_event(std::move(e)); }};
   dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> attached_result_listener_{

@@ -365,6 +365,12 @@ TEST(FleetTest, AGoalWhoseClientIsGoneIsCanceledAfterTheGraceAndItsResultStaysRe
   ASSERT_TRUE(client.wait_for_server(15s));
   const auto handle = client.attach(dds::parse_uuid(goal));
   const auto result = handle->wait_result(30s);
+  if (!result) {
+    int seen = 0;
+    while (auto event = observer.next(500ms))
+      if (std::get_if<client::ResultMessage>(&event->message)) ++seen;
+    ADD_FAILURE() << "no result for the attached goal; an observer saw " << seen << " results";
+  }
   ASSERT_TRUE(result.has_value()) << server.log();
   EXPECT_EQ(result->status(), dds::kStatusCanceled);
   EXPECT_THAT(result->result().message(), HasSubstr("its client was gone for 1 s"));
