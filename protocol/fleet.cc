@@ -45,6 +45,13 @@ bool stamp_before_or_at(const Stamp& a, const Stamp& b) {
   return std::make_tuple(a.sec(), a.nanosec()) <= std::make_tuple(b.sec(), b.nanosec());
 }
 
+std::set<Uuid> listed_goals(const wire::ServerState_& server) {
+  std::set<Uuid> goals;
+  for (const auto& id : server.running()) goals.insert(id.uuid());
+  for (const auto& id : server.queued()) goals.insert(id.uuid());
+  return goals;
+}
+
 int free_capacity(const wire::ServerState_& server) {
   return server.workers() + server.max_queued() - static_cast<int>(server.running().size()) -
          static_cast<int>(server.queued().size());

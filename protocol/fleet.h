@@ -13,6 +13,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ inline constexpr const char* kEveryClientPartition = "graspga.client.*";
 Stamp stamp_from_seconds(double seconds);
 double seconds_of(const Stamp& stamp);
 bool stamp_before_or_at(const Stamp& a, const Stamp& b);
+
+/// The goals a server's state lists, running or queued.
+std::set<Uuid> listed_goals(const wire::ServerState_& server);
 
 /// Goals a server can take now without waiting: workers + max_queued - running - queued.
 int free_capacity(const wire::ServerState_& server);

@@ -304,11 +304,8 @@ class Client::Impl {
     // answered with the state still on its way) is counted on top of that state.
     const auto servers = directory_.servers();
     std::map<Uuid, std::set<Uuid>> listed;
-    for (const auto& server : servers) {
-      auto& ids = listed[server.server_id().uuid()];
-      for (const auto& list : {server.running(), server.queued()})
-        for (const auto& uuid : list) ids.insert(uuid.uuid());
-    }
+    for (const auto& server : servers)
+      listed[server.server_id().uuid()] = dds::listed_goals(server);
     std::map<Uuid, int> pending;
     for (auto& [id, state] : states_) {
       std::lock_guard<std::mutex> goal_lock(state->mutex);
@@ -349,26 +346,12 @@ class Client::Impl {
       std::optional<Uuid> target;
       wire_action::PlanGrasps_SendGoal_Request_ request;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
         std::lock_guard<std::mutex> goal_lock(state->mutex);
         request = *state->request;
-        // Pending count without this goal: it no longer waits on the lost server.
-        const Uuid from = state->server;
-        state->server = Uuid{};
         target = dds::pick_server(directory_.servers(), {}, request.goal_id().uuid());
-        if (!target) {
-          state->stranded = true;
-          state->server = from;
-          continue;
-        }
-        state->stranded = false;
-        state->server = *target;
-        Failover failover;
-        failover.from = from;
-        failover.to = *target;
-        failover.lost_after_s =
-            std::chrono::duration<double>(Clock::now() - state->submitted).count();
-        state->failovers.push_back(failover);
+        state->stranded = !target;
+        if (!target) continue;
+        record_failover(*state, *target);
         request.goal().server_id().uuid(*target);
         state->request = request;
       }

@@ -346,9 +346,7 @@ class GraspServer::Impl {
       log("server " + to_string(peer) + " on " + change.state.host() + " joined (" +
           std::to_string(peers_.size() + 1) + " servers)");
     }
-    std::set<Uuid> listed;
-    for (const auto& list : {change.state.running(), change.state.queued()})
-      for (const auto& uuid : list) listed.insert(uuid.uuid());
+    const std::set<Uuid> listed = listed_goals(change.state);
     for (const Uuid& id : listed) {
       // Two servers run the same unnamed goal only if they disagreed on who takes it (a
       // discovery race); the one with the lower rendezvous score gives it up.

@@ -1,0 +1,40 @@
+#pragma once
+// Objects and goals for the DDS tests: built-in objects sampled exactly as graspga-offline and
+// graspga-request sample them, and goals made from them.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "core/plan_parameters.h"
+#include "core/random.h"
+#include "graspga_client.h"
+#include "io/object_source.h"
+
+namespace graspga::testing {
+
+/// A built-in object sampled exactly as graspga-offline and graspga-request sample it.
+inline LoadedObject object(const std::string& name, Eigen::Index points, std::uint64_t seed) {
+  Random rng(derive_seed(seed, kSamplingStream));
+  return load_object(name, points, rng);
+}
+
+/// A GA search of `population` x `generations` keeping the 10 best grasps.
+inline PlanParameters small_search(std::uint64_t seed, int population = 30, int generations = 8) {
+  PlanParameters parameters;
+  parameters.search.seed = seed;
+  parameters.search.population = population;
+  parameters.search.generations = generations;
+  parameters.top_k = 10;
+  return parameters;
+}
+
+/// The goal of an object, with its normals or (send_normals false) without.
+inline client::Goal goal_for(const LoadedObject& o, const PlanParameters& parameters,
+                             bool send_normals = true) {
+  const Eigen::Matrix3Xd none(3, 0);
+  return dds::make_goal(o.name, o.source, o.points.positions,
+                        send_normals ? o.points.normals : none, parameters);
+}
+
+}  // namespace graspga::testing
