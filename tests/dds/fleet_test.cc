@@ -17,6 +17,7 @@
 #include "io/object_source.h"
 #include "observer.h"
 #include "server_process.h"
+#include "test_goals.h"
 
 namespace graspga {
 namespace {
@@ -27,23 +28,10 @@ using client::Client;
 using dds::Uuid;
 using ::testing::HasSubstr;
 
-LoadedObject object(const std::string& name, Eigen::Index points, std::uint64_t seed) {
-  Random rng(derive_seed(seed, kSamplingStream));
-  return load_object(name, points, rng);
-}
+using testing::goal_for;
+using testing::object;
 
-PlanParameters search(std::uint64_t seed, int population, int generations) {
-  PlanParameters parameters;
-  parameters.search.seed = seed;
-  parameters.search.population = population;
-  parameters.search.generations = generations;
-  parameters.top_k = 10;
-  return parameters;
-}
-
-client::Goal goal_for(const LoadedObject& o, const PlanParameters& parameters) {
-  return dds::make_goal(o.name, o.source, o.points.positions, o.points.normals, parameters);
-}
+using testing::small_search;
 
 /// Servers with one worker each, as the fleet figures are taken.
 std::vector<std::unique_ptr<testing::ServerProcess>> start_servers(
@@ -163,7 +151,8 @@ TEST(FleetTest, ThirtyGoalsOfThreeClientsRunOnceEachAndOnEveryServer) {
   for (int c = 0; c < 3; ++c) {
     submitters.emplace_back([&, c] {
       for (int g = 0; g < 10; ++g) {
-        handles[c].push_back(clients[c]->submit(goal_for(torus, search(100 + 10 * c + g, 30, 60))));
+        handles[c].push_back(
+            clients[c]->submit(goal_for(torus, small_search(100 + 10 * c + g, 30, 60))));
         std::this_thread::sleep_for(30ms);
       }
     });
@@ -204,7 +193,8 @@ TEST(FleetTest, GoalsThatNameNoServerRunOnceAndSpread) {
   const LoadedObject torus = object("torus", 300, 4);
   std::vector<std::shared_ptr<client::GoalHandle>> handles;
   for (int g = 0; g < 12; ++g)
-    handles.push_back(client.submit(goal_for(torus, search(200 + g, 30, 30)), std::nullopt, false));
+    handles.push_back(
+        client.submit(goal_for(torus, small_search(200 + g, 30, 30)), std::nullopt, false));
   std::vector<int> per_server(3, 0);
   for (auto& handle : handles) {
     ASSERT_EQ(handle->wait_accepted(20s), Acceptance::kAccepted) << handle->rejection_reason();
@@ -225,14 +215,14 @@ TEST(FleetTest, AServerThatJoinsLateTakesNewWork) {
   ASSERT_TRUE(client.wait_for_server(15s));
   ASSERT_TRUE(wait_for_servers(client, 1));
   const LoadedObject torus = object("torus", 300, 5);
-  auto first = client.submit(goal_for(torus, search(300, 30, 30)));
+  auto first = client.submit(goal_for(torus, small_search(300, 30, 30)));
   ASSERT_TRUE(first->wait_result(60s).has_value());
   servers.push_back(
       std::make_unique<testing::ServerProcess>(domain, std::vector<std::string>{"--workers", "1"}));
   ASSERT_TRUE(wait_for_servers(client, 2));
   std::vector<std::shared_ptr<client::GoalHandle>> handles;
   for (int g = 0; g < 4; ++g)
-    handles.push_back(client.submit(goal_for(torus, search(301 + g, 30, 200))));
+    handles.push_back(client.submit(goal_for(torus, small_search(301 + g, 30, 200))));
   for (auto& handle : handles) ASSERT_TRUE(handle->wait_result(60s).has_value());
   int late = 0;
   for (auto& handle : handles) late += executions(servers, handle->id())[1];
@@ -257,7 +247,7 @@ TEST(FleetTest, AKilledServersRunningAndQueuedGoalsSucceedElsewhereWithTheOfflin
   };
   std::vector<Sent> sent;
   for (int g = 0; g < 6; ++g) {
-    const PlanParameters p = search(400 + g, kPopulation, kGenerations);
+    const PlanParameters p = small_search(400 + g, kPopulation, kGenerations);
     // Two of them name no server: the servers, not the client, move those.
     sent.push_back({p, client.submit(goal_for(torus, p), std::nullopt, g < 4)});
   }
@@ -315,7 +305,8 @@ TEST(FleetTest, SigtermHandsRunningAndQueuedGoalsOver) {
   const LoadedObject torus = object("torus", 400, 7);
   std::vector<std::shared_ptr<client::GoalHandle>> handles;
   for (int g = 0; g < 4; ++g)
-    handles.push_back(client.submit(goal_for(torus, search(500 + g, kPopulation, kGenerations))));
+    handles.push_back(
+        client.submit(goal_for(torus, small_search(500 + g, kPopulation, kGenerations))));
   for (auto& h : handles) ASSERT_EQ(h->wait_accepted(20s), Acceptance::kAccepted);
   ASSERT_TRUE(handles[0]->next_feedback(20s).has_value());
   const Uuid leaving = handles[0]->server_id();

@@ -14,6 +14,7 @@
 #include "io/object_source.h"
 #include "io/run_json.h"
 #include "server_process.h"
+#include "test_goals.h"
 
 namespace graspga {
 namespace {
@@ -26,27 +27,9 @@ using ::testing::HasSubstr;
 const std::string kUdpOnly = std::string(GRASPGA_PROFILES_DIR) + "/udp_only.xml";
 const std::string kLargeSamples = std::string(GRASPGA_PROFILES_DIR) + "/large_samples.xml";
 
-/// A built-in object sampled exactly as graspga-offline and graspga-request sample it.
-LoadedObject object(const std::string& name, Eigen::Index points, std::uint64_t seed) {
-  Random rng(derive_seed(seed, kSamplingStream));
-  return load_object(name, points, rng);
-}
-
-PlanParameters small_search(std::uint64_t seed, int population = 30, int generations = 8) {
-  PlanParameters parameters;
-  parameters.search.seed = seed;
-  parameters.search.population = population;
-  parameters.search.generations = generations;
-  parameters.top_k = 10;
-  return parameters;
-}
-
-client::Goal goal_for(const LoadedObject& o, const PlanParameters& parameters,
-                      bool send_normals = true) {
-  const Eigen::Matrix3Xd none(3, 0);
-  return dds::make_goal(o.name, o.source, o.points.positions,
-                        send_normals ? o.points.normals : none, parameters);
-}
+using testing::goal_for;
+using testing::object;
+using testing::small_search;
 
 /// Collects every feedback of a goal until its result.
 struct Finished {

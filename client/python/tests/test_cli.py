@@ -17,6 +17,15 @@ from conftest import cli_command, run_cli, wait_until
 SMALL = ["--points", "300", "--population", "20", "--generations", "6", "--seed", "3"]
 
 
+def start_torus_plan(server, db, generations: int, *extra: str, capture: bool = False) -> subprocess.Popen:
+    """`graspga plan torus` (300 points, population 20) in the background, as a user starts it;
+    its output captured as text, or discarded."""
+    output = subprocess.PIPE if capture else subprocess.DEVNULL
+    command = [*cli_command(), "plan", "torus", "--points", "300", "--generations", str(generations)]
+    command += ["--population", "20", *extra, "--domain", str(server.domain), "--db", str(db)]
+    return subprocess.Popen(command, stdout=output, stderr=output, text=True)
+
+
 def generations_recorded(db, run_id=1) -> int:
     if not db.exists():
         return 0
@@ -92,26 +101,7 @@ def test_plan_runs_the_explore_method_as_offline(server, db):
 
 
 def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
-    process = subprocess.Popen(
-        [
-            *cli_command(),
-            "plan",
-            "torus",
-            "--points",
-            "300",
-            "--generations",
-            "100000",
-            "--population",
-            "20",
-            "--domain",
-            str(server.domain),
-            "--db",
-            str(db),
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    process = start_torus_plan(server, db, 100000, capture=True)
     assert wait_until(lambda: generations_recorded(db) >= 2)
     process.send_signal(signal.SIGINT)
     stdout, stderr = process.communicate(timeout=30)
@@ -125,25 +115,7 @@ def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
 
 
 def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, db):
-    process = subprocess.Popen(
-        [
-            *cli_command(),
-            "plan",
-            "torus",
-            "--points",
-            "300",
-            "--generations",
-            "100000",
-            "--population",
-            "20",
-            "--domain",
-            str(server.domain),
-            "--db",
-            str(db),
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    process = start_torus_plan(server, db, 100000)
     assert wait_until(lambda: generations_recorded(db) >= 3)
     process.kill()
     process.wait()
@@ -155,27 +127,7 @@ def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, 
 
 
 def test_runs_resume_records_the_result_a_server_still_holds(server, db):
-    process = subprocess.Popen(
-        [
-            *cli_command(),
-            "plan",
-            "torus",
-            "--points",
-            "300",
-            "--generations",
-            "20000",
-            "--population",
-            "20",
-            "--seed",
-            "8",
-            "--domain",
-            str(server.domain),
-            "--db",
-            str(db),
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
+    process = start_torus_plan(server, db, 20000, "--seed", "8")
     assert wait_until(lambda: generations_recorded(db) >= 3)
     process.kill()
     process.wait()
