@@ -68,15 +68,16 @@ class Client::Impl {
         profile_file_(profile_file),
         topics_(dds::action_topics(action_name)),
         participant_(std::make_unique<dds::Participant>(domain, "graspga_client", profile_file)),
-        event_listener_([this](wire::GoalEvent_&& e) { on_event(std::move(e)); }, matched(kEvent)),
+        // The goal-event and result readers match a server's writers for this client's
+        // partition, made at its first goal: they do not say whether a server is there.
+        event_listener_([this](wire::GoalEvent_&& e) { on_event(std::move(e)); }),
         feedback_listener_(
             [this](wire_action::PlanGrasps_FeedbackMessage_&& f) { on_feedback(std::move(f)); },
             matched(kFeedback)),
         status_listener_([this](action_msgs::msg::dds_::GoalStatusArray_&& s) { on_status(s); },
                          matched(kStatus)),
         result_listener_(
-            [this](wire_action::PlanGrasps_ResultMessage_&& r) { on_result(std::move(r)); },
-            matched(kResult)),
+            [this](wire_action::PlanGrasps_ResultMessage_&& r) { on_result(std::move(r)); }),
         cancel_reply_listener_([this](wire::CancelReply_&& r) { on_cancel_reply(std::move(r)); },
                                matched(kCancelReply)),
         goal_writer_listener_(matched(kGoalWriter)),
@@ -286,16 +287,7 @@ class Client::Impl {
   }
 
  private:
-  enum Endpoint {
-    kEvent,
-    kFeedback,
-    kStatus,
-    kResult,
-    kCancelReply,
-    kGoalWriter,
-    kCancelWriter,
-    kEndpoints
-  };
+  enum Endpoint { kFeedback, kStatus, kCancelReply, kGoalWriter, kCancelWriter, kEndpoints };
 
   /// The server to name for a goal: most free capacity, counting this client's unfinished goals
   /// that a server's state does not list yet. Call with mutex_ held.
@@ -373,13 +365,9 @@ class Client::Impl {
     };
   }
 
-  /// Every endpoint matched a server's, but for the goal-event and result readers: those match
-  /// a server's writers for this client's partition, made at its first goal.
   bool all_matched_locked() const {
-    for (int endpoint = 0; endpoint < kEndpoints; ++endpoint) {
-      if (endpoint == kEvent || endpoint == kResult) continue;
-      if (matched_[endpoint] <= 0) return false;
-    }
+    for (int count : matched_)
+      if (count <= 0) return false;
     return true;
   }
 
