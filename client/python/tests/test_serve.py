@@ -147,9 +147,12 @@ def run_with_goal(api, goal_id):
     return next((row for row in api.get("/api/runs") if row["goal_id"] == goal_id), None)
 
 
-def argv_log(tmp_path):
+def argv_log(tmp_path, command="plan"):
+    """The command lines the fake `graspga` ran as ``command`` (all of them for None): the
+    server also runs ``runs --resume`` and ``ping`` in the background, at its own time."""
     log = tmp_path / "argv.jsonl"
-    return [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
+    lines = [json.loads(line) for line in log.read_text().splitlines()] if log.exists() else []
+    return [argv for argv in lines if command is None or argv[0] == command]
 
 
 # -- reading runs ------------------------------------------------------------------------------
@@ -550,14 +553,14 @@ def test_server_availability_comes_from_ping(serve, monkeypatch, tmp_path, exit_
     assert bool(answer["message"]) is not available
     assert [s["host"] for s in answer["servers"]] == (["fake"] if available else [])
     api.get("/api/server")  # cached: no second ping
-    pings = [argv for argv in argv_log(tmp_path) if argv[0] == "ping"]
+    pings = argv_log(tmp_path, "ping")
     assert pings == [["ping", "--json", "--domain", "12", "--action-name", "test/plan", "--server-timeout", "1"]]
 
 
 def test_serve_resumes_interrupted_runs_at_start(serve, tmp_path):
     serve(domain=12, action_name="test/plan")
     assert wait_for(
-        lambda: any(argv[:2] == ["runs", "--resume"] and "12" in argv for argv in argv_log(tmp_path)),
+        lambda: any(argv[1] == "--resume" and "12" in argv for argv in argv_log(tmp_path, "runs")),
         "graspga runs --resume",
     )
 
