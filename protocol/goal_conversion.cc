@@ -85,6 +85,7 @@ PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const Goa
   }
   request.points.positions = matrix_from_flat(positions);
   validate_positions(request.points.positions, what);
+  validate_distinct_positions(request.points.positions, what);
 
   const auto& normals = object.normals();
   if (normals.empty()) {

@@ -22,6 +22,7 @@ dev_packages=(
   "${build_packages[@]}"
   python3-pytest python3-matplotlib python3-scipy
   clang-format black flake8
+  clang libclang-rt-14-dev python3-hypothesis
   cyclonedds-dev cyclonedds-tools
   chromium
   podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl

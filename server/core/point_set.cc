@@ -1,8 +1,12 @@
 #include "point_set.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
+#include <vector>
 
 namespace graspga {
 namespace {
@@ -32,8 +36,28 @@ void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& wh
   }
 }
 
+void validate_distinct_positions(const Eigen::Matrix3Xd& positions, const std::string& what) {
+  // Two fingers on one point are one contact: a point given twice is refused, not guessed at.
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(positions.cols()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  const auto key = [&](Eigen::Index i) {
+    return std::make_tuple(positions(0, i), positions(1, i), positions(2, i), i);
+  };
+  std::sort(order.begin(), order.end(),
+            [&](Eigen::Index a, Eigen::Index b) { return key(a) < key(b); });
+  for (std::size_t k = 1; k < order.size(); ++k) {
+    const Eigen::Index first = order[k - 1];
+    const Eigen::Index second = order[k];
+    if (positions.col(first) == positions.col(second)) {
+      fail(what, "point " + std::to_string(second) + " duplicates point " + std::to_string(first) +
+                     " at " + describe_column(positions, first) + "; remove duplicate points");
+    }
+  }
+}
+
 void validate_point_set(const PointSet& points, const std::string& what) {
   validate_positions(points.positions, what);
+  validate_distinct_positions(points.positions, what);
   if (points.normals.cols() != points.positions.cols()) {
     fail(what, "has " + std::to_string(points.normals.cols()) + " normals for " +
                    std::to_string(points.positions.cols()) + " points");

@@ -26,8 +26,16 @@ inline constexpr Eigen::Index kMinimumPoints = 4;
 /// @throws std::invalid_argument naming the problem and the first offending point.
 void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& what = "point set");
 
-/// Checks a whole point set: validate_positions(), then as many normals as positions, every
-/// normal finite and of unit length (within 1e-6; a zero normal is named as such).
+/// Checks that no point is given twice (the same three coordinates): two fingers on one point
+/// would be one contact. O(N log N).
+/// @throws std::invalid_argument "point J duplicates point I at (x, y, z); remove duplicate
+///         points" (I < J, the first duplicate in coordinate order).
+void validate_distinct_positions(const Eigen::Matrix3Xd& positions,
+                                 const std::string& what = "point set");
+
+/// Checks a whole point set: validate_positions(), validate_distinct_positions(), then as many
+/// normals as positions, every normal finite and of unit length (within 1e-6; a zero normal is
+/// named as such).
 /// @throws std::invalid_argument naming the problem and the first offending point.
 void validate_point_set(const PointSet& points, const std::string& what = "point set");
 

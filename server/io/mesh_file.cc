@@ -3,14 +3,99 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#include "io/point_file.h"
 
 namespace graspga {
 namespace {
 
 std::string quoted(const std::string& path) { return "mesh file '" + path + "'"; }
+
+// The formats graspga hands to assimp: their readers are checked (tests, fuzzing) not to
+// allocate for what a file declares but does not hold, once the headers below are checked.
+const std::array<std::string_view, 7> kMeshExtensions = {".obj", ".stl",  ".ply", ".off",
+                                                         ".dae", ".gltf", ".glb"};
+
+std::string lowercase_extension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
+}
+
+std::string mesh_extension_list() {
+  std::string list;
+  for (const std::string_view extension : kMeshExtensions) {
+    list += (list.empty() ? "" : ", ") + std::string(extension);
+  }
+  return list;
+}
+
+// assimp's OFF reader allocates the vertex and face counts of the header before reading a row:
+// they must fit in the file, at a vertex line "0 0 0\n" (6 bytes) and a face line of 2 bytes.
+void check_off_header(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream lines(text);
+  std::string line;
+  std::vector<std::string> words;
+  // The counts follow the keyword (OFF, COFF, NOFF, ...), on its line or the next one that is
+  // not a comment.
+  while (words.size() < 4 && std::getline(lines, line)) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream split(line);
+    for (std::string word; split >> word;) words.push_back(word);
+  }
+  if (words.empty() || words[0].find("OFF") == std::string::npos) return;  // assimp says why
+  const auto count = [&](std::size_t i, const char* what) -> unsigned long long {
+    if (i >= words.size()) {
+      throw std::invalid_argument(quoted(path) + ": OFF header has no " + what + " count");
+    }
+    try {
+      std::size_t used = 0;
+      const unsigned long long value = std::stoull(words[i], &used);
+      if (used == words[i].size() && words[i][0] != '-') return value;
+    } catch (const std::exception&) {
+    }
+    throw std::invalid_argument(quoted(path) + ": OFF header's " + what + " count '" + words[i] +
+                                "' is not a count");
+  };
+  const unsigned long long vertices = count(1, "vertex");
+  const unsigned long long faces = count(2, "face");
+  const auto limit = static_cast<unsigned long long>(text.size());
+  if (vertices > limit / 6 || faces > limit / 2 || vertices * 6 + faces * 2 > limit) {
+    throw std::invalid_argument(quoted(path) + ": OFF header declares " + std::to_string(vertices) +
+                                " vertices and " + std::to_string(faces) +
+                                " faces, more than its " + std::to_string(text.size()) +
+                                " bytes can hold");
+  }
+}
+
+// What graspga checks before assimp reads the file.
+void check_before_assimp(const std::string& path) {
+  const std::string extension = lowercase_extension(path);
+  if (std::find(kMeshExtensions.begin(), kMeshExtensions.end(), extension) ==
+      kMeshExtensions.end()) {
+    throw std::invalid_argument(
+        quoted(path) + ": " +
+        (extension.empty() ? std::string("has no extension") : "format '" + extension + "'") +
+        " is not read; graspga reads meshes in " + mesh_extension_list() +
+        " (convert others, e.g. with 'assimp export IN OUT.obj')");
+  }
+  if (extension == ".ply") read_ply_counts(path);
+  if (extension == ".off") check_off_header(path);
+}
 
 // Reads the file with `flags`; the importer owns the scene.
 const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, unsigned flags) {
@@ -21,6 +106,7 @@ const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, u
     }
     throw std::invalid_argument(quoted(path) + " does not exist");
   }
+  check_before_assimp(path);
   const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) {
     throw std::invalid_argument("cannot read " + quoted(path) + ": " + importer.GetErrorString());

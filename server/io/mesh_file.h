@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Reads triangle meshes from the files assimp understands (OBJ, STL, PLY, COLLADA, glTF, ...).
+/// Reads triangle meshes with assimp, in the formats graspga checks before assimp reads them:
+/// OBJ, STL, PLY, OFF, COLLADA (.dae) and glTF (.gltf, .glb).
 
 #include <string>
 
@@ -14,8 +15,10 @@ namespace graspga {
 /// line primitives are dropped. The winding is kept as the file has it.
 /// @param path  the file.
 /// @return 3 x V vertices, 3 x F faces (F >= 1).
-/// @throws std::invalid_argument if the file does not exist, assimp cannot read it (the message
-///         carries assimp's), it has no triangle faces, or validate_mesh() fails.
+/// @throws std::invalid_argument if the file does not exist, its extension is not one of those
+///         formats, its header declares more than the file holds (PLY, OFF: checked before
+///         assimp allocates for it), assimp cannot read it (the message carries assimp's), it
+///         has no triangle faces, or validate_mesh() fails.
 TriangleMesh load_mesh(const std::string& path);
 
 /// Whether assimp reads the file and finds at least one face with 3 or more corners. A PLY

@@ -43,6 +43,7 @@ LoadedObject from_point_file(const std::string& path, std::string name, std::str
                              const std::string& what) {
   PointFile file = read_point_file(path);
   validate_positions(file.positions, what);
+  validate_distinct_positions(file.positions, what);
   LoadedObject object;
   object.name = std::move(name);
   object.source = std::move(source);
@@ -115,7 +116,7 @@ LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Ra
   LoadedObject object;
   if (has_text_points_extension(path)) {
     object = from_point_file(name_or_path, name, "points:" + absolute, what);
-  } else if (is_ply_file(name_or_path) && !mesh_file_has_faces(name_or_path)) {
+  } else if (is_ply_file(name_or_path) && read_ply_counts(name_or_path).faces == 0) {
     object = from_point_file(name_or_path, name, "points:" + absolute, what);
   } else {
     object = from_mesh(load_mesh(name_or_path), name, "mesh:" + absolute, count, rng, what);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -420,6 +421,43 @@ void read_ascii_row(LineReader& lines, const PlyElement& element, std::uint64_t 
   }
 }
 
+// The fewest bytes a row of `element` takes: in binary its scalars and list counts (a list may
+// be empty); in ascii a character and a separator for each of those values.
+std::uint64_t min_row_bytes(const PlyElement& element, PlyFormat format) {
+  std::uint64_t bytes = 0;
+  for (const PlyProperty& property : element.properties) {
+    if (format == PlyFormat::kAscii) {
+      bytes += 2;
+    } else {
+      bytes += byte_size(property.is_list ? property.count_type : property.type);
+    }
+  }
+  // An ascii row is a line even with no properties.
+  return format == PlyFormat::kAscii ? std::max<std::uint64_t>(bytes, 1) : bytes;
+}
+
+// Refuses, before anything is allocated for them, element counts that the data cannot hold:
+// the rows up to and including the vertices' must fit in `data_size` bytes at their smallest.
+void check_declared_sizes(const PlyHeader& header, std::vector<PlyElement>::const_iterator vertex,
+                          std::size_t data_size, const std::string& what) {
+  std::uint64_t needed = 0;
+  for (auto element = header.elements.begin(); element <= vertex; ++element) {
+    const std::uint64_t row = min_row_bytes(*element, header.format);
+    // A binary row of no properties takes no bytes; such rows are skipped, however many.
+    if (row == 0) continue;
+    const bool overflows =
+        element->count > (std::numeric_limits<std::uint64_t>::max() - needed) / row;
+    if (overflows || needed + element->count * row > data_size) {
+      const std::string at_least =
+          overflows ? "more than 2^64" : std::to_string(needed + element->count * row);
+      fail(what, "element '" + element->name + "' declares " + std::to_string(element->count) +
+                     " rows, at least " + at_least + " bytes, but the data has only " +
+                     std::to_string(data_size) + " bytes");
+    }
+    needed += element->count * row;
+  }
+}
+
 PointFile read_ply(std::string_view text, const std::string& path) {
   const std::string what = "PLY file '" + path + "'";
   const PlyHeader header = parse_ply_header(text, what);
@@ -429,11 +467,7 @@ PointFile read_ply(std::string_view text, const std::string& path) {
   const VertexLayout layout = vertex_layout(*vertex, what);
 
   const std::string_view data = text.substr(header.data_offset);
-  // Every vertex takes at least one byte; refuse absurd counts before allocating for them.
-  if (vertex->count > data.size()) {
-    fail(what, "declares " + std::to_string(vertex->count) + " vertices but has only " +
-                   std::to_string(data.size()) + " bytes of data");
-  }
+  check_declared_sizes(header, vertex, data.size(), what);
   PointFile result;
   result.has_normals = layout.has_normals;
   const auto n = static_cast<Eigen::Index>(vertex->count);
@@ -447,6 +481,7 @@ PointFile read_ply(std::string_view text, const std::string& path) {
   // after it (a mesh's faces) are not needed.
   for (auto element = header.elements.begin(); element <= vertex; ++element) {
     std::vector<double> values(element->properties.size());
+    if (binary && element->properties.empty() && element != vertex) continue;  // no bytes
     for (std::uint64_t row = 0; row < element->count; ++row) {
       if (binary) {
         read_binary_row(cursor, *element, row, values, what);
@@ -523,9 +558,28 @@ void append_little_endian(std::string& out, double value) {
 }  // namespace
 
 PointFile read_point_file(const std::string& path) {
+  return parse_point_file(read_whole_file(path), path);
+}
+
+PointFile parse_point_file(std::string_view bytes, const std::string& path) {
+  if (starts_with_ply_magic(bytes)) return read_ply(bytes, path);
+  return read_text_points(bytes, path);
+}
+
+PlyCounts read_ply_counts(const std::string& path) {
   const std::string text = read_whole_file(path);
-  if (starts_with_ply_magic(text)) return read_ply(text, path);
-  return read_text_points(text, path);
+  if (!starts_with_ply_magic(text)) fail("PLY file '" + path + "'", "does not start with 'ply'");
+  const std::string what = "PLY file '" + path + "'";
+  const PlyHeader header = parse_ply_header(text, what);
+  PlyCounts counts;
+  const std::size_t data_size = text.size() - header.data_offset;
+  for (auto element = header.elements.begin(); element != header.elements.end(); ++element) {
+    if (element->name == "vertex") counts.vertices = element->count;
+    if (element->name == "face") counts.faces = element->count;
+  }
+  // Every element, faces included, must fit in the data: assimp allocates what is declared.
+  check_declared_sizes(header, header.elements.end() - 1, data_size, what);
+  return counts;
 }
 
 bool is_ply_file(const std::string& path) {

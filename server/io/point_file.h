@@ -3,7 +3,9 @@
 /// Point files: PLY vertices (ascii, binary little or big endian) and text `x y z [nx ny nz]`.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "core/point_set.h"
 
@@ -30,6 +32,22 @@ struct PointFile {
 ///         the message names the file and the line (text, PLY header and ascii data) or the
 ///         element and its index (binary data).
 PointFile read_point_file(const std::string& path);
+
+/// As read_point_file(), on the file's bytes; `path` names the file in messages.
+PointFile parse_point_file(std::string_view bytes, const std::string& path);
+
+/// The element counts a PLY header declares.
+struct PlyCounts {
+  std::uint64_t vertices = 0;  ///< Rows of the `vertex` element (0 if absent).
+  std::uint64_t faces = 0;     ///< Rows of the `face` element (0 if absent).
+};
+
+/// Reads a PLY header and checks that the data can hold every element it declares, at the
+/// smallest size of its rows, so that no reader (this one or assimp) allocates for rows the
+/// file does not have.
+/// @throws std::invalid_argument for a header error, or "element 'E' declares N rows, at least
+///         B bytes, but the data has only S bytes".
+PlyCounts read_ply_counts(const std::string& path);
 
 /// Whether the file starts with the PLY magic line `ply`.
 /// @throws std::invalid_argument if the file does not exist or cannot be opened.

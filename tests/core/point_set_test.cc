@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 namespace graspga {
@@ -40,6 +41,21 @@ TEST(PointSetTest, RejectsNonFinitePositions) {
   set.positions(1, 2) = std::numeric_limits<double>::infinity();
   EXPECT_THAT([&] { validate_positions(set.positions); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("position of point 2 is not finite")));
+}
+
+TEST(PointSetTest, RejectsDuplicatePoints) {
+  PointSet set = tetrahedron();
+  set.positions.col(3) = set.positions.col(1);
+  EXPECT_THAT([&] { validate_point_set(set, "object 'x'"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "object 'x': point 3 duplicates point 1 at (-1, -1, 1); remove duplicate "
+                  "points")));
+  EXPECT_THAT([&] { validate_distinct_positions(set.positions); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("; remove duplicate points")));
+  // Positions alone (what normal estimation takes) may repeat.
+  EXPECT_NO_THROW(validate_positions(set.positions));
+  set.positions(2, 3) = std::nextafter(set.positions(2, 3), 1e9);  // one ulp apart: distinct
+  EXPECT_NO_THROW(validate_point_set(set));
 }
 
 TEST(PointSetTest, RejectsMismatchedNormalCount) {

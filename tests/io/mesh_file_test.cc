@@ -117,10 +117,47 @@ TEST_F(MeshFileTest, RejectsUnreadableFile) {
   EXPECT_THAT([&] { load_mesh(dae); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "cannot read mesh file '" + dae + "': Unable to read file, malformed XML")));
-  const std::string unknown = write("noise.foo", "garbage garbage\n");
-  EXPECT_THAT([&] { mesh_file_has_faces(unknown); },
+  const std::string garbage = write("noise.stl", "garbage garbage\n");
+  EXPECT_THAT([&] { mesh_file_has_faces(garbage); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("cannot read mesh file '" + garbage)));
+}
+
+TEST_F(MeshFileTest, RefusesFormatsItDoesNotCheck) {
+  const std::string unknown = write("noise.3ds", "garbage garbage\n");
+  EXPECT_THAT([&] { load_mesh(unknown); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "mesh file '" + unknown +
+                  "': format '.3ds' is not read; graspga reads meshes in .obj, .stl, .ply, .off, "
+                  ".dae, .gltf, .glb (convert others, e.g. with 'assimp export IN OUT.obj')")));
+  EXPECT_THAT([&] { load_mesh(write("Makefile", "all:\n")); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("has no extension is not read")));
+}
+
+TEST_F(MeshFileTest, RefusesHeadersThatDeclareMoreThanTheFileHolds) {
+  // assimp would allocate 10^9 vertices (tens of GB) for these few bytes.
+  const std::string off =
+      write("big.off", "OFF\n1000000000 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT([&] { load_mesh(off); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "mesh file '" + off +
+                  "': OFF header declares 1000000000 vertices and 1000000000 faces, more than "
+                  "its 54 bytes can hold")));
+  const std::string bad = write("bad.off", "OFF\n3 x 0\n");
+  EXPECT_THAT([&] { load_mesh(bad); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
+                                           "OFF header's face count 'x' is not a count")));
+  const std::string ply =
+      write("big.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 500000000\nproperty list uchar int vertex_indices\n"
+            "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_THAT([&] { load_mesh(ply); },
               ThrowsMessage<std::invalid_argument>(
-                  HasSubstr("cannot read mesh file '" + unknown + "': No suitable reader found")));
+                  HasSubstr("PLY file '" + ply + "': element 'face' declares 500000000 rows")));
+  // A well-formed OFF reads.
+  const std::string tetrahedron = write("tet.off",
+                                        "OFF\n# a comment\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                        "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_EQ(load_mesh(tetrahedron).faces.cols(), 4);
 }
 
 TEST_F(MeshFileTest, RejectsMeshWithoutFaces) {

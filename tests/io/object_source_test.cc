@@ -254,6 +254,16 @@ TEST_F(ObjectSourceTest, RejectsNonFinitePoint) {
                   HasSubstr("object file '" + path + "': position of point 1 is not finite")));
 }
 
+TEST_F(ObjectSourceTest, RejectsDuplicatePoints) {
+  Random rng(8);
+  // Without normals too: the duplicate is named before normals are estimated.
+  const std::string path = write("twice.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 0 0\n");
+  EXPECT_THAT([&] { load_object(path, 10, rng); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "object file '" + path +
+                  "': point 4 duplicates point 1 at (1, 0, 0); remove duplicate points")));
+}
+
 TEST_F(ObjectSourceTest, RejectsZeroNormal) {
   Random rng(8);
   const std::string path =

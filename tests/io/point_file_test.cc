@@ -153,6 +153,7 @@ TEST_F(PointFileTest, WritePlyRoundTripsBitExact) {
 TEST_F(PointFileTest, WritePlyRejectsInvalidPointSetAndWritesNothing) {
   PointSet points;
   points.positions = Eigen::Matrix3Xd::Zero(3, 4);
+  points.positions.leftCols(3).setIdentity();
   points.normals = Eigen::Matrix3Xd::Zero(3, 4);
   points.normals.row(2).setOnes();
   points.positions(0, 1) = std::numeric_limits<double>::quiet_NaN();
@@ -170,6 +171,7 @@ TEST_F(PointFileTest, WritePlyRejectsInvalidPointSetAndWritesNothing) {
 TEST_F(PointFileTest, WritePlyReportsUnwritablePath) {
   PointSet points;
   points.positions = Eigen::Matrix3Xd::Zero(3, 4);
+  points.positions.leftCols(3).setIdentity();
   points.normals = Eigen::Matrix3Xd::Zero(3, 4);
   points.normals.row(0).setOnes();
   const std::string path = (dir_ / "no_such_dir" / "x.ply").string();
@@ -240,7 +242,7 @@ TEST_F(PointFileTest, RejectsBadPlyHeaders) {
   expect_error(
       "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
       "property float z\nend_header\n0 0 0\n",
-      "declares 100 vertices but has only 6 bytes of data");
+      "element 'vertex' declares 100 rows, at least 600 bytes, but the data has only 6 bytes");
 }
 
 TEST_F(PointFileTest, RejectsBadAsciiPlyData) {
@@ -257,24 +259,83 @@ TEST_F(PointFileTest, RejectsBadAsciiPlyData) {
         << data;
   };
   // The header takes lines 1 to 9; vertex 0 is on line 10.
-  expect_error("0 0 0 1\n1 1\n2 2 2 2\n", "line 11 (vertex 1): too few values: missing 'z'");
+  expect_error("0.0 0.0 0.0 1\n1.0 1.0\n2 2 2 2\n",
+               "line 11 (vertex 1): too few values: missing 'z'");
   expect_error("0 0 0 1\n1 1 1 1\n2 2 2 2 2\n", "line 12 (vertex 2): expected 4 values, found 5");
   expect_error("0 0 zero 1\n1 1 1 1\n2 2 2 2\n",
                "line 10 (vertex 0): 'zero' is not a number for 'z'");
   expect_error("0 0 0 1.5\n1 1 1 1\n2 2 2 2\n",
                "line 10 (vertex 0): '1.5' is not an integer for 'flags'");
-  expect_error("0 0 0 1\n1 1 1 1\n", "data ends before vertex 2 of 3");
+  expect_error("0.0 0.0 0.0 1\n1.0 1.0 1.0 1\n", "data ends before vertex 2 of 3");
+  // 3 rows of 4 values take at least 3 x 4 x 2 bytes ("0 " each).
+  expect_error(
+      "0 0 0 1\n1 1 1 1\n",
+      "element 'vertex' declares 3 rows, at least 24 bytes, but the data has only 16 bytes");
 }
 
-TEST_F(PointFileTest, RejectsTruncatedBinaryPly) {
-  std::string content =
+TEST_F(PointFileTest, RejectsBinaryPlyThatCannotHoldWhatItDeclares) {
+  const std::string header =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
-      "property float x\nproperty float y\nproperty float z\nend_header\n";
+      "property float x\nproperty float y\nproperty float z\n";
+  std::string content = header + "end_header\n";
   for (int i = 0; i < 7; ++i) content += binary_float(1.0f, false);  // 2 and a third vertices
-  const std::string path = write("t.ply", content);
+  std::string path = write("t.ply", content);
+  EXPECT_THAT([&] { read_point_file(path); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "PLY file '" + path +
+                  "': element 'vertex' declares 3 rows, at least 36 bytes, but the data has "
+                  "only 28 bytes")));
+  // A count that overflows any size is refused before anything is allocated for it.
+  path = write("huge.ply",
+               "ply\nformat binary_big_endian 1.0\nelement vertex 9223372036854775807\n"
+               "property double x\nproperty double y\nproperty double z\nend_header\n");
+  EXPECT_THAT([&] { read_point_file(path); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "element 'vertex' declares 9223372036854775807 rows, at least more than 2^64 "
+                  "bytes, but the data has only 0 bytes")));
+  // Lists may be empty, so their items are checked as they are read.
+  content = header + "property list uchar int ids\nend_header\n";
+  for (int v = 0; v < 3; ++v) {
+    for (int d = 0; d < 3; ++d) content += binary_float(1.0f, false);
+    content.push_back(static_cast<char>(v == 2 ? 200 : 0));
+  }
+  path = write("list.ply", content);
   EXPECT_THAT([&] { read_point_file(path); },
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("PLY file '" + path + "': data ends inside vertex 2 of 3")));
+}
+
+TEST_F(PointFileTest, SkipsBinaryElementsWithoutPropertiesHoweverMany) {
+  std::string content =
+      "ply\nformat binary_little_endian 1.0\nelement nothing 9223372036854775807\n"
+      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  for (int d = 0; d < 3; ++d) content += binary_float(2.0f, false);
+  const PointFile file = read_point_file(write("empty-rows.ply", content));
+  ASSERT_EQ(file.positions.cols(), 1);
+  EXPECT_EQ(file.positions.col(0), Eigen::Vector3d(2, 2, 2));
+}
+
+TEST_F(PointFileTest, CountsPlyElementsAndChecksThatFacesFit) {
+  const std::string vertices =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  const std::string rows = "0 0 0\n1 0 0\n0 1 0\n";
+  const PlyCounts counts = read_ply_counts(
+      write("mesh.ply", vertices +
+                            "element face 1\nproperty list uchar int vertex_indices\n"
+                            "end_header\n" +
+                            rows + "3 0 1 2\n"));
+  EXPECT_EQ(counts.vertices, 3u);
+  EXPECT_EQ(counts.faces, 1u);
+  const std::string path =
+      write("faces.ply", vertices +
+                             "element face 4000000000\n"
+                             "property list uchar int vertex_indices\nend_header\n" +
+                             rows + "3 0 1 2\n");
+  EXPECT_THAT([&] { read_ply_counts(path); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "element 'face' declares 4000000000 rows, at least 8000000018 bytes, but the "
+                  "data has only 26 bytes")));
 }
 
 TEST_F(PointFileTest, TellsPlyFromOtherFiles) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
 
 #include "protocol/action_topics.h"
@@ -90,6 +91,9 @@ TEST(GoalConversionTest, EveryBadGoalIsRejectedWithItsReason) {
   goal = valid_goal();
   goal.target().positions()[7] = std::numeric_limits<double>::infinity();
   expect_rejected(goal, "position of point 2 is not finite");
+  goal = valid_goal();
+  std::copy_n(goal.target().positions().begin() + 3, 3, goal.target().positions().begin() + 15);
+  expect_rejected(goal, "point 5 duplicates point 1 at");
   goal = valid_goal();
   goal.target().normals().resize(27);
   expect_rejected(goal, "has 9 normals for 10 points");

@@ -6,17 +6,19 @@ from __future__ import annotations
 import http.client
 import json
 import os
+import socket
 import sys
 import threading
 import time
 from pathlib import Path
 from urllib.parse import urlsplit
 
+import numpy as np
 import pytest
 
 from graspga import fields
 from graspga.recorder import Recorder, import_record
-from graspga.server.http import make_server
+from graspga.server.http import HttpLimits, make_server
 from offline_runs import offline_run
 
 HERE = Path(__file__).resolve().parent
@@ -591,3 +593,157 @@ def test_real_cli_plans_on_a_real_service(serve, server, offline):
     record = api.get(f"/api/runs/{goal['run_id']}")
     assert record["status"] == "succeeded"
     assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline["random"][0]["grasps"]]
+
+
+# -- limits: what one client can take of the server -----------------------------------------
+def limited_server(db, web_root, **limits):
+    httpd, url = make_server(db[0], port=0, web_root=web_root, plan_command=FAKE_PLAN, limits=HttpLimits(**limits))
+    thread = threading.Thread(target=httpd.serve_forever, args=(0.05,), daemon=True)
+    thread.start()
+    return httpd, Api(url)
+
+
+@pytest.fixture()
+def limited(db, web_root, monkeypatch, tmp_path):
+    monkeypatch.setenv("FAKE_PLAN_ARGV_LOG", str(tmp_path / "argv.jsonl"))
+    started = []
+
+    def start(**limits):
+        httpd, api = limited_server(db, web_root, **limits)
+        started.append(httpd)
+        return api
+
+    yield start
+    for httpd in started:
+        httpd.shutdown()
+        httpd.server_close()
+
+
+def running_run(db):
+    """A run that stays `running` (no one finishes it), so its event stream stays open."""
+    with Recorder(db[0]) as recorder:
+        return recorder.start_run(
+            goal_id=None,
+            origin="test",
+            object_name="cube",
+            object_source="test",
+            positions=np.eye(4, 3),
+            normals=None,
+            parameters=fields.with_defaults({}, fields.schema()),
+        )
+
+
+def raw_socket(api):
+    return socket.create_connection((api.host, api.port), timeout=TIMEOUT_S)
+
+
+def read_all(sock):
+    chunks = []
+    while chunk := sock.recv(65536):
+        chunks.append(chunk)
+    return b"".join(chunks)
+
+
+def test_an_oversized_body_gets_413_unread(limited, tmp_path):
+    api = limited(max_body_bytes=1000)
+    body = json.dumps({**GOOD, "pad": "x" * 2000})
+    status, answer = api.json("POST", "/api/runs", body, {"Content-Type": "application/json"})
+    assert status == 413
+    assert answer["error"] == f"the request body of {len(body)} bytes is over 1000 bytes"
+    assert argv_log(tmp_path) == []
+    assert api.json("POST", "/api/runs", GOOD)[0] == 202  # a body within the limit still starts
+
+
+def test_a_body_shorter_than_its_length_is_refused(limited):
+    api = limited(request_timeout_s=0.5)
+    with raw_socket(api) as sock:
+        sock.sendall(
+            b"POST /api/runs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+            b'Content-Length: 100\r\n\r\n{"object":'
+        )
+        sock.shutdown(socket.SHUT_WR)
+        answer = read_all(sock)
+    assert answer.startswith(b"HTTP/1.0 400"), answer
+    assert b"the request body ended after 10 of its 100 bytes" in answer
+
+
+@pytest.mark.parametrize(
+    "sent",
+    [
+        b"",
+        b"GET /api/sche",
+        b"GET /api/schema HTTP/1.1\r\nHost: 127.0.0.1\r\n",
+        b"POST /api/runs HTTP/1.1\r\n"
+        b'Host: 127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: 50\r\n\r\n{"obj',
+    ],
+    ids=["nothing", "half a request line", "headers without their end", "half a body"],
+)
+def test_a_stalled_request_is_closed_after_the_timeout(limited, sent):
+    api = limited(request_timeout_s=0.5)
+    with raw_socket(api) as sock:
+        sock.sendall(sent)
+        start = time.monotonic()
+        answer = read_all(sock)  # the server closes it (with 400 for a body cut short)
+        waited = time.monotonic() - start
+    assert 0.4 < waited < 5.0, waited
+    assert answer == b"" or answer.startswith(b"HTTP/1.0 400"), answer
+    assert api.get("/api/schema")["objects"]  # and serves the next one
+
+
+def test_event_streams_are_limited_and_leave_connections_for_the_rest(limited, db):
+    api = limited(max_event_streams=3, max_connections=8)
+    run_id = running_run(db)
+    streams = []
+    try:
+        for _ in range(3):
+            sock = raw_socket(api)
+            sock.sendall(f"GET /api/runs/{run_id}/events HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n".encode())
+            assert sock.recv(12) == b"HTTP/1.0 200"
+            streams.append(sock)
+        status, _, data = api.request("GET", f"/api/runs/{run_id}/events")
+        assert status == 503
+        assert json.loads(data) == {"error": "too many open event streams (at most 3); retry later"}
+        assert api.get("/api/schema")["objects"]  # reads still work
+        assert api.json("POST", "/api/runs", GOOD)[0] == 202  # and so do starts
+    finally:
+        for sock in streams:
+            sock.close()
+    # A closed stream gives its slot back (the server notices at its next write).
+    with Recorder(db[0]) as recorder:
+        recorder.finish_run(run_id, "canceled", "test over", None)
+    wait_for(lambda: api.request("GET", f"/api/runs/{run_id}/events")[0] == 200, "a free event-stream slot")
+
+
+def test_connections_past_the_limit_get_503_without_a_thread(limited):
+    api = limited(max_connections=4, request_timeout_s=5.0)
+    idle = [raw_socket(api) for _ in range(4)]
+    try:
+        time.sleep(0.2)  # accepted, each holding a thread waiting for its request
+        threads = threading.active_count()
+        with raw_socket(api) as sock:
+            answer = read_all(sock)
+        assert answer.startswith(b"HTTP/1.0 503 Service Unavailable"), answer
+        assert b"Retry-After: 1" in answer
+        assert b'"too many connections (at most 4); retry"' in answer
+        assert threading.active_count() == threads
+    finally:
+        for sock in idle:
+            sock.close()
+    assert wait_for(lambda: api.request("GET", "/api/schema")[0] == 200, "a free connection")
+
+
+def test_malformed_requests_get_json_errors_with_a_status_line(serve):
+    api = serve()
+    for raw, status, error in [
+        (b"BREW / HTCPCP/1.0\r\n\r\n", b"400", "Bad request version ('HTCPCP/1.0')"),
+        (b"GET /api/schema\r\n\r\n", b"400", "HTTP/0.9 requests are not served; use HTTP/1.0 or HTTP/1.1"),
+        (b"POST /api/runs\r\n\r\n", b"400", "Bad HTTP/0.9 request type ('POST')"),
+        (b"DELETE /api/runs/1 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n", b"501", "Unsupported method ('DELETE')"),
+    ]:
+        with raw_socket(api) as sock:
+            sock.sendall(raw)
+            answer = read_all(sock)
+        head, _, body = answer.partition(b"\r\n\r\n")
+        assert head.startswith(b"HTTP/1.0 " + status), answer
+        assert b"Content-Type: application/json" in head
+        assert json.loads(body) == {"error": error}

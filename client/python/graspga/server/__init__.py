@@ -1,5 +1,5 @@
 """Servers of graspga: `graspga serve`, the web viewer and its JSON API over the run database."""
 
-from .http import make_server, serve, validate_plan_request
+from .http import HttpLimits, make_server, serve, validate_plan_request
 
-__all__ = ["make_server", "serve", "validate_plan_request"]
+__all__ = ["HttpLimits", "make_server", "serve", "validate_plan_request"]

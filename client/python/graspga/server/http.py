@@ -5,7 +5,7 @@ Recorder connection behind a lock (SQLite in WAL mode: writers in other processe
 it). Runs are started by spawning the `graspga plan` command line, so the server holds no DDS
 entities itself; availability of a planning service is asked of `graspga ping`.
 
-API (JSON; errors are {"error": message} with a 4xx status)::
+API (JSON; errors are {"error": message} with a 4xx status, or 503 past HttpLimits)::
 
     GET  /api/runs                    Recorder.list_runs() rows, newest first
     GET  /api/runs/<id>               Recorder.run_record(id): graspga.run/1 plus id, status, message
@@ -24,6 +24,7 @@ API (JSON; errors are {"error": message} with a 4xx status)::
 from __future__ import annotations
 
 import collections
+import dataclasses
 import ipaddress
 import json
 import mimetypes
@@ -74,6 +75,25 @@ PING_CACHE_S = 2.0  # /api/server runs `graspga ping` at most this often
 PING_TIMEOUT_S = 15.0
 MAX_RUNNING_LAUNCHES = 4  # concurrent `graspga plan` children (the machine has few cores)
 MAX_BODY_BYTES = 64 * 1024
+
+
+@dataclasses.dataclass(frozen=True)
+class HttpLimits:
+    """What one client can take of the server. Past them: 413 for a body, the connection closed
+    for a stalled request, 503 (with Retry-After) for a connection or an event stream too many."""
+
+    max_body_bytes: int = MAX_BODY_BYTES
+    #: A request's line, headers and body must each arrive within this (a socket timeout); a
+    #: response no one reads fails after it too.
+    request_timeout_s: float = 10.0
+    #: Connections served at once (a thread each); more are answered 503 at once, by the
+    #: accepting thread, without a thread of their own.
+    max_connections: int = 64
+    #: Open event streams, each a connection for the life of a run; they never take the last
+    #: connections, so reads and starts keep working.
+    max_event_streams: int = 16
+
+
 CANCEL_GRACE_S = 5.0  # on shutdown: SIGINT to children, then SIGKILL after this
 
 mimetypes.add_type("text/javascript", ".js")
@@ -320,7 +340,11 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         domain: int,
         action_name: str,
         plan_command: list[str],
+        limits: HttpLimits = HttpLimits(),
     ):
+        self.limits = limits
+        self.connection_slots = threading.BoundedSemaphore(limits.max_connections)
+        self.stream_slots = threading.BoundedSemaphore(min(limits.max_event_streams, limits.max_connections - 1))
         self.store = _Store(db_path)
         try:
             super().__init__(address, _Handler)
@@ -346,6 +370,34 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         )
         self.closing = threading.Event()
         self.loopback = _is_loopback(address[0])
+
+    def process_request(self, request: Any, client_address: Any) -> None:
+        """A thread for the connection if a slot is free; else a 503 from this thread."""
+        if not self.connection_slots.acquire(blocking=False):
+            try:
+                request.settimeout(1.0)
+                body = _dumps({"error": f"too many connections (at most {self.limits.max_connections}); retry"})
+                request.sendall(
+                    (
+                        "HTTP/1.0 503 Service Unavailable\r\nContent-Type: application/json\r\n"
+                        f"Retry-After: 1\r\nContent-Length: {len(body)}\r\nConnection: close\r\n\r\n{body}"
+                    ).encode()
+                )
+            except OSError:
+                pass
+            self.shutdown_request(request)
+            return
+        try:
+            super().process_request(request, client_address)
+        except BaseException:
+            self.connection_slots.release()
+            raise
+
+    def process_request_thread(self, request: Any, client_address: Any) -> None:
+        try:
+            super().process_request_thread(request, client_address)
+        finally:
+            self.connection_slots.release()
 
     def server_close(self) -> None:
         self.closing.set()
@@ -381,6 +433,34 @@ class _Handler(BaseHTTPRequestHandler):
     server: GraspgaHTTPServer
     server_version = "graspga-serve"
 
+    def setup(self) -> None:
+        self.timeout = self.server.limits.request_timeout_s  # the socket's, for every read and write
+        super().setup()
+
+    def parse_request(self) -> bool:
+        if not super().parse_request():
+            return False
+        if self.request_version == "HTTP/0.9":  # no status line or headers could answer it
+            self.send_error(HTTPStatus.BAD_REQUEST, "HTTP/0.9 requests are not served; use HTTP/1.0 or HTTP/1.1")
+            return False
+        return True
+
+    def send_error(self, code: int, message: str | None = None, explain: str | None = None) -> None:
+        """The standard library's own refusals (a bad request line or headers, an unknown method)
+        as the API's: a status line, even for a request that named no HTTP/1.x, and JSON."""
+        if not self.request_version.startswith("HTTP/1."):
+            self.request_version = "HTTP/1.0"
+        self.close_connection = True
+        short = self.responses.get(code, ("error", ""))[0]
+        body = _dumps({"error": message or short}).encode()
+        self.send_response(code, short)
+        self.send_header("Content-Type", "application/json; charset=utf-8")
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Connection", "close")
+        self.end_headers()
+        if self.command != "HEAD" and code >= 200 and code not in (204, 304):
+            self.wfile.write(body)
+
     def do_GET(self) -> None:
         self._handle("GET")
 
@@ -403,7 +483,7 @@ class _Handler(BaseHTTPRequestHandler):
                 )
         except RequestError as error:
             self._send_json({"error": error.message, **error.extra}, error.status)
-        except (BrokenPipeError, ConnectionResetError):
+        except (BrokenPipeError, ConnectionResetError, TimeoutError):
             self.close_connection = True
 
     def _check_host(self) -> None:
@@ -464,7 +544,18 @@ class _Handler(BaseHTTPRequestHandler):
         The stream ends with the status that is no longer `running`, after every generation."""
         store = self.server.store
         run_id = self._run_id(run)
-        row = store.run(run_id)
+        store.run(run_id)  # 404 for a run that does not exist
+        if not self.server.stream_slots.acquire(blocking=False):
+            raise RequestError(
+                HTTPStatus.SERVICE_UNAVAILABLE,
+                f"too many open event streams (at most {self.server.limits.max_event_streams}); retry later",
+            )
+        try:
+            self._stream_events(store, run_id)
+        finally:
+            self.server.stream_slots.release()
+
+    def _stream_events(self, store: "_Store", run_id: int) -> None:
         last_id = self.headers.get("Last-Event-ID", "")
         sent = int(last_id) if last_id.isascii() and last_id.isdigit() else -1
         self.send_response(HTTPStatus.OK)
@@ -520,10 +611,19 @@ class _Handler(BaseHTTPRequestHandler):
         length = self.headers.get("Content-Length", "")
         if not length.isdigit():
             raise RequestError(HTTPStatus.LENGTH_REQUIRED, "Content-Length is required")
-        if int(length) > MAX_BODY_BYTES:
-            raise RequestError(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the request body is over {MAX_BODY_BYTES} bytes")
+        limit = self.server.limits.max_body_bytes
+        if int(length) > limit:
+            self.close_connection = True  # the body is not read
+            raise RequestError(
+                HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the request body of {int(length)} bytes is over {limit} bytes"
+            )
+        data = self.rfile.read(int(length))
+        if len(data) < int(length):
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST, f"the request body ended after {len(data)} of its {int(length)} bytes"
+            )
         try:
-            body = json.loads(self.rfile.read(int(length)) or b"null")
+            body = json.loads(data or b"null")
         except (ValueError, UnicodeDecodeError) as error:
             raise RequestError(HTTPStatus.BAD_REQUEST, f"the request body is not JSON: {error}") from None
         goal_id = self.server.launcher.start(validate_plan_request(body))
@@ -620,6 +720,8 @@ class _Handler(BaseHTTPRequestHandler):
         self.send_header("Content-Length", str(len(body)))
         self.send_header("Cache-Control", "no-store")
         self.send_header("X-Content-Type-Options", "nosniff")
+        if status == HTTPStatus.SERVICE_UNAVAILABLE:
+            self.send_header("Retry-After", "1")
         self.end_headers()
         self.wfile.write(body)
 
@@ -640,13 +742,14 @@ def make_server(
     domain: int = 0,
     action_name: str = DEFAULT_ACTION_NAME,
     plan_command: list[str] | None = None,
+    limits: HttpLimits = HttpLimits(),
 ) -> tuple[GraspgaHTTPServer, str]:
     """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
 
     ``plan_command`` is the `graspga` command line the server runs as ``plan_command + ["plan",
     ...]`` and ``+ ["ping", ...]`` (default: this interpreter's ``-m graspga``); at once, it also
     runs ``+ ["runs", "--resume", ...]`` in the background, so runs left ``interrupted`` whose
-    results a server still holds are recorded complete.
+    results a server still holds are recorded complete. ``limits``: what one client can take.
 
     :raises RecorderError: if the database cannot be opened.
     :raises OSError: if the address cannot be bound.
@@ -654,7 +757,7 @@ def make_server(
     db = Path(db_path).resolve()
     root = Path(web_root if web_root is not None else DEFAULT_WEB_ROOT)
     command = list(plan_command) if plan_command is not None else [sys.executable, "-m", "graspga"]
-    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command)
+    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command, limits)
     _resume_in_background(httpd, db, domain, action_name)
     bound_host, bound_port = httpd.server_address[:2]
     shown = f"[{bound_host}]" if ":" in str(bound_host) else bound_host
