@@ -1,7 +1,11 @@
 #include "io/run_json.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -12,7 +16,209 @@ nlohmann::json vector3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()};
 
 nlohmann::json indices(const Grasp& grasp) { return {grasp[0], grasp[1], grasp[2], grasp[3]}; }
 
+// Reads members of a parsed record, naming the path of whatever is wrong.
+class RecordReader {
+ public:
+  explicit RecordReader(std::string what) : what_(std::move(what)) {}
+
+  [[noreturn]] void fail(const std::string& path, const std::string& problem) const {
+    throw std::invalid_argument(what_ + ": " + path + ": " + problem);
+  }
+
+  const nlohmann::json& member(const nlohmann::json& object, const std::string& path,
+                               const char* key) const {
+    const auto it = object.find(key);
+    if (it == object.end()) fail(join(path, key), "missing");
+    return *it;
+  }
+
+  const nlohmann::json& object(const nlohmann::json& value, const std::string& path) const {
+    if (!value.is_object()) fail(path, "expected an object, got " + describe(value));
+    return value;
+  }
+
+  const nlohmann::json& array(const nlohmann::json& value, const std::string& path,
+                              std::size_t size = kAnySize) const {
+    if (!value.is_array()) fail(path, "expected an array, got " + describe(value));
+    if (size != kAnySize && value.size() != size) {
+      fail(path,
+           "expected " + std::to_string(size) + " elements, got " + std::to_string(value.size()));
+    }
+    return value;
+  }
+
+  double real(const nlohmann::json& value, const std::string& path) const {
+    if (!value.is_number()) fail(path, "expected a number, got " + describe(value));
+    const double number = value.get<double>();
+    if (!std::isfinite(number)) fail(path, "not finite");
+    return number;
+  }
+
+  std::int64_t integer(const nlohmann::json& value, const std::string& path, std::int64_t lo,
+                       std::int64_t hi) const {
+    if (!value.is_number_integer()) fail(path, "expected an integer, got " + describe(value));
+    if (value.is_number_unsigned() && value.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)) {
+      fail(path,
+           value.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
+    const auto number = value.get<std::int64_t>();
+    if (number < lo || number > hi) {
+      fail(path, std::to_string(number) + " is outside [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+    }
+    return number;
+  }
+
+  std::string text(const nlohmann::json& value, const std::string& path) const {
+    if (!value.is_string()) fail(path, "expected a string, got " + describe(value));
+    return value.get<std::string>();
+  }
+
+  bool boolean(const nlohmann::json& value, const std::string& path) const {
+    if (!value.is_boolean()) fail(path, "expected true or false, got " + describe(value));
+    return value.get<bool>();
+  }
+
+  Eigen::Vector3d vector3(const nlohmann::json& value, const std::string& path) const {
+    array(value, path, 3);
+    return {real(value[0], path + "[0]"), real(value[1], path + "[1]"),
+            real(value[2], path + "[2]")};
+  }
+
+  Grasp indices(const nlohmann::json& value, const std::string& path, std::int64_t points) const {
+    array(value, path, 4);
+    Grasp grasp{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      grasp[i] = static_cast<int>(integer(value[i], path + "[" + std::to_string(i) + "]", 0,
+                                          std::max<std::int64_t>(points - 1, 0)));
+    }
+    return grasp;
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  static std::string at(const std::string& path, std::size_t index) {
+    return path + "[" + std::to_string(index) + "]";
+  }
+
+  static constexpr std::size_t kAnySize = static_cast<std::size_t>(-1);
+
+ private:
+  static std::string describe(const nlohmann::json& value) {
+    std::string text = value.dump();
+    if (text.size() > 40) text = text.substr(0, 37) + "...";
+    return std::string(value.type_name()) + " " + text;
+  }
+
+  std::string what_;
+};
+
 }  // namespace
+
+RunRecord run_from_json(std::string_view text, const std::string& what) {
+  nlohmann::json run;
+  try {
+    run = nlohmann::json::parse(text.begin(), text.end());
+  } catch (const nlohmann::json::exception& error) {  // a syntax error, a number too big
+    throw std::invalid_argument(what + ": not JSON: " + error.what());
+  }
+  const RecordReader read(what);
+  read.object(run, "the record");
+  const std::string schema = read.text(read.member(run, "", "schema"), "schema");
+  if (schema != kRunSchema) {
+    read.fail("schema", "'" + schema + "' is not " + std::string(kRunSchema));
+  }
+  RunRecord record;
+  const auto& object = read.object(read.member(run, "", "object"), "object");
+  record.object_name = read.text(read.member(object, "object", "name"), "object.name");
+  record.object_source = read.text(read.member(object, "object", "source"), "object.source");
+  const std::int64_t points =
+      read.integer(read.member(object, "object", "num_points"), "object.num_points", kMinimumPoints,
+                   std::numeric_limits<int>::max());
+  record.num_points = static_cast<Eigen::Index>(points);
+  record.frame.centroid =
+      read.vector3(read.member(object, "object", "centroid"), "object.centroid");
+  record.frame.torque_scale =
+      read.real(read.member(object, "object", "torque_scale"), "object.torque_scale");
+  for (const RequestField& field : request_fields()) {
+    const auto dot = field.wire.find('.');
+    if (dot == std::string::npos) continue;
+    const std::string group = field.wire.substr(0, dot);
+    const std::string path = group + "." + field.name;
+    const auto group_it = run.find(group);
+    if (group_it == run.end() || group_it->is_null()) continue;
+    read.object(*group_it, group);
+    const auto value = group_it->find(field.name);
+    if (value == group_it->end() || value->is_null()) continue;
+    FieldValue given;
+    if (field.type == FieldType::kInteger) {
+      given = read.integer(*value, path, std::numeric_limits<std::int64_t>::min(),
+                           std::numeric_limits<std::int64_t>::max());
+    } else if (field.type == FieldType::kReal) {
+      given = read.real(*value, path);
+    } else {
+      given = read.text(*value, path);
+    }
+    try {
+      set_field(record.parameters, field, given);
+    } catch (const FieldError& error) {
+      read.fail(path, error.detail());
+    }
+  }
+  record.evaluations = read.integer(read.member(run, "", "evaluations"), "evaluations", 0,
+                                    std::numeric_limits<std::int64_t>::max());
+  record.unique_force_closure = static_cast<std::size_t>(
+      read.integer(read.member(run, "", "unique_force_closure"), "unique_force_closure", 0,
+                   std::numeric_limits<std::int64_t>::max()));
+  record.final_population_force_closure = static_cast<std::size_t>(
+      read.integer(read.member(run, "", "final_population_force_closure"),
+                   "final_population_force_closure", 0, std::numeric_limits<std::int64_t>::max()));
+  record.stopped = read.boolean(read.member(run, "", "stopped"), "stopped");
+  record.elapsed_s = read.real(read.member(run, "", "elapsed_s"), "elapsed_s");
+
+  const auto& generations = read.array(read.member(run, "", "generations"), "generations");
+  record.generations.reserve(generations.size());
+  for (std::size_t g = 0; g < generations.size(); ++g) {
+    const std::string path = RecordReader::at("generations", g);
+    const auto& entry = read.object(generations[g], path);
+    GenerationReport report;
+    report.generation =
+        static_cast<int>(read.integer(read.member(entry, path, "generation"), path + ".generation",
+                                      0, std::numeric_limits<int>::max()));
+    report.evaluations =
+        read.integer(read.member(entry, path, "evaluations"), path + ".evaluations", 0,
+                     std::numeric_limits<std::int64_t>::max());
+    report.best_epsilon =
+        read.real(read.member(entry, path, "best_epsilon"), path + ".best_epsilon");
+    report.mean_fitness =
+        read.real(read.member(entry, path, "mean_fitness"), path + ".mean_fitness");
+    report.unique_force_closure = static_cast<std::size_t>(
+        read.integer(read.member(entry, path, "unique_force_closure"),
+                     path + ".unique_force_closure", 0, std::numeric_limits<std::int64_t>::max()));
+    report.best_grasp =
+        read.indices(read.member(entry, path, "best_grasp"), path + ".best_grasp", points);
+    record.generations.push_back(report);
+  }
+
+  const auto& grasps = read.array(read.member(run, "", "grasps"), "grasps");
+  record.grasps.reserve(grasps.size());
+  for (std::size_t k = 0; k < grasps.size(); ++k) {
+    const std::string path = RecordReader::at("grasps", k);
+    const auto& entry = read.object(grasps[k], path);
+    GraspRecord grasp;
+    grasp.indices = read.indices(read.member(entry, path, "indices"), path + ".indices", points);
+    const auto& contacts = read.array(read.member(entry, path, "contacts"), path + ".contacts", 4);
+    const auto& normals = read.array(read.member(entry, path, "normals"), path + ".normals", 4);
+    for (std::size_t i = 0; i < 4; ++i) {
+      grasp.contacts[i] = read.vector3(contacts[i], RecordReader::at(path + ".contacts", i));
+      grasp.normals[i] = read.vector3(normals[i], RecordReader::at(path + ".normals", i));
+    }
+    grasp.epsilon = read.real(read.member(entry, path, "epsilon"), path + ".epsilon");
+    record.grasps.push_back(grasp);
+  }
+  return record;
+}
 
 nlohmann::json run_to_json(const RunRecord& record) {
   nlohmann::json run;

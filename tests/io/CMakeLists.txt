@@ -1,7 +1,8 @@
-graspga_test_binary(io_tests
+graspga_test_binary(io_tests LABEL unit
   SOURCES
     mesh_file_test.cc
     point_file_test.cc
     normal_estimation_test.cc
     object_source_test.cc
-  LIBS graspga_io)
+    run_json_test.cc
+  LIBS graspga_io graspga_run_json)

@@ -362,6 +362,43 @@ def cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_import(args: argparse.Namespace) -> int:
+    """Records a graspga-offline run (its --json record and --points-out PLY) in the database."""
+    import numpy as np
+
+    from . import _native
+    from .recorder import import_record
+
+    try:
+        text = Path(args.record).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as error:
+        return _fail(f"cannot read run file '{args.record}': {error}", EXIT_USAGE)
+    try:
+        record = json.loads(_native.read_run_json(text, f"run file '{args.record}'"))
+        points = _native.load_object(args.points)
+    except ValueError as error:
+        return _fail(str(error), EXIT_USAGE)
+    positions, normals = points["positions"], points["normals"]
+    count = record["object"]["num_points"]
+    if len(positions) != count:
+        return _fail(
+            f"point file '{args.points}' has {len(positions)} points, but the run was planned on {count}", EXIT_USAGE
+        )
+    for rank, grasp in enumerate(record["grasps"], 1):
+        if not np.array_equal(positions[grasp["indices"]], np.asarray(grasp["contacts"])):
+            return _fail(
+                f"point file '{args.points}' is not the run's: the contacts of grasp {rank} are not its points "
+                f"{grasp['indices']}",
+                EXIT_USAGE,
+            )
+    with _open_recorder(args) as recorder:
+        run_id = import_record(
+            recorder, record, positions, normals, status="canceled" if record["stopped"] else "succeeded"
+        )
+    print(f"imported run {run_id}: {record['object']['name']}, {len(record['grasps'])} grasps")
+    return EXIT_OK
+
+
 def cmd_delete(args: argparse.Namespace) -> int:
     with _open_recorder(args) as recorder:
         run_id = recorder.find_run(args.run)
@@ -460,6 +497,14 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--output", "-o", help="file (default: standard output)")
     _add_db(export)
     export.set_defaults(func=cmd_export)
+
+    imported = sub.add_parser(
+        "import", help="record a graspga-offline run: its --json record and the --points-out PLY of its points"
+    )
+    imported.add_argument("record", help="the graspga.run/1 JSON file")
+    imported.add_argument("--points", required=True, help="the run's points (graspga-offline --points-out FILE)")
+    _add_db(imported)
+    imported.set_defaults(func=cmd_import)
 
     monitor = sub.add_parser("monitor", help="live table of every goal on the domain; --db records them all")
     _add_dds(monitor)

@@ -1,9 +1,12 @@
 // Point-set sources: built-in objects, mesh and point files, normal estimation, PLY export.
 
+#include <nlohmann/json.hpp>
+
 #include "bindings.h"
 #include "io/normal_estimation.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
+#include "io/run_json.h"
 #include "numpy_eigen.h"
 
 namespace graspga::python {
@@ -48,6 +51,16 @@ Raises ValueError naming the problem.)");
       },
       py::arg("positions"), py::arg("neighbors") = 18,
       "Unit inward normals (N, 3) of a bare point cloud (CGAL jet estimation + MST orientation).");
+
+  m.def(
+      "read_run_json",
+      [](const std::string& text, const std::string& what) {
+        return run_to_json(run_from_json(text, what)).dump();
+      },
+      py::arg("text"), py::arg("what") = "run",
+      R"(A graspga.run/1 JSON text checked and rewritten as graspga-offline writes it (unknown
+members dropped, absent request fields at their defaults). Raises ValueError naming the path of
+the first problem, e.g. "run: grasps[2].indices[1]: 300 is outside [0, 299]".)");
 
   m.def(
       "write_ply",

@@ -13,6 +13,7 @@ import pytest
 
 import graspga
 from conftest import cli_command, run_cli, wait_until
+from offline_runs import OFFLINE
 
 SMALL = ["--points", "300", "--population", "20", "--generations", "6", "--seed", "3"]
 
@@ -345,3 +346,70 @@ def test_bad_ros_domain_id_is_refused(db):
     result = run_cli("ping", env={**os.environ, "ROS_DOMAIN_ID": "banana"})
     assert result.returncode == 2
     assert "ROS_DOMAIN_ID" in result.stderr and "banana" in result.stderr
+
+
+def test_import_records_an_offline_run_as_it_was(db, tmp_path):
+    record_path, points_path = tmp_path / "run.json", tmp_path / "points.ply"
+    subprocess.run(
+        [
+            str(OFFLINE),
+            "--object",
+            "torus",
+            *SMALL,
+            "--quiet",
+            "--json",
+            str(record_path),
+            "--points-out",
+            str(points_path),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    result = run_cli("import", str(record_path), "--points", str(points_path), "--db", str(db))
+    assert result.returncode == 0, result.stderr
+    written = json.loads(record_path.read_text())
+    assert result.stdout == f"imported run 1: torus, {len(written['grasps'])} grasps\n"
+    exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
+    assert exported["grasps"] == written["grasps"]  # bit for bit
+    assert exported["generations"] == written["generations"]
+    assert exported["status"] == "succeeded"
+    with sqlite3.connect(db) as connection:
+        assert connection.execute("SELECT origin FROM runs").fetchall() == [("import",)]
+
+
+def test_import_names_what_is_wrong(db, tmp_path):
+    record_path, points_path = tmp_path / "run.json", tmp_path / "points.ply"
+    subprocess.run(
+        [
+            str(OFFLINE),
+            "--object",
+            "torus",
+            *SMALL,
+            "--quiet",
+            "--json",
+            str(record_path),
+            "--points-out",
+            str(points_path),
+        ],
+        check=True,
+        capture_output=True,
+    )
+    record = json.loads(record_path.read_text())
+    record["grasps"][0]["indices"][2] = 300
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(record))
+    result = run_cli("import", str(bad), "--points", str(points_path), "--db", str(db))
+    assert result.returncode == 2
+    assert f"run file '{bad}': grasps[0].indices[2]: 300 is outside [0, 299]" in result.stderr
+    other = tmp_path / "other.ply"
+    subprocess.run(
+        [str(OFFLINE), "--object", "duck", *SMALL, "--quiet", "--points-out", str(other)],
+        check=True,
+        capture_output=True,
+    )
+    result = run_cli("import", str(record_path), "--points", str(other), "--db", str(db))
+    assert result.returncode == 2
+    assert f"point file '{other}' is not the run's: the contacts of grasp 1 are not its points" in result.stderr
+    result = run_cli("import", str(tmp_path / "missing.json"), "--points", str(points_path), "--db", str(db))
+    assert result.returncode == 2 and "cannot read run file" in result.stderr
+    assert run_cli("runs", "--db", str(db)).stdout.count("\n") <= 1  # nothing was recorded

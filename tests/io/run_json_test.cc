@@ -1,0 +1,118 @@
+#include "io/run_json.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+namespace graspga {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+RunRecord sample_record() {
+  RunRecord record;
+  record.object_name = "duck";
+  record.object_source = "builtin:duck";
+  record.num_points = 300;
+  record.frame.centroid = {0.1, 1.0 / 3.0, -2e-17};
+  record.frame.torque_scale = 0.7071067811865476;
+  record.parameters.search.population = 20;
+  record.parameters.search.seed = 12345678901234ULL;
+  record.evaluations = 2100;
+  record.unique_force_closure = 17;
+  record.final_population_force_closure = 3;
+  record.stopped = true;
+  record.elapsed_s = 0.125;
+  GenerationReport report;
+  report.generation = 1;
+  report.evaluations = 40;
+  report.best_epsilon = 0.0123456789012345;
+  report.mean_fitness = 1e-300;
+  report.unique_force_closure = 2;
+  report.best_grasp = {1, 2, 3, 299};
+  record.generations = {report, report};
+  record.generations[1].generation = 2;
+  GraspRecord grasp;
+  grasp.indices = {4, 5, 6, 7};
+  for (std::size_t i = 0; i < 4; ++i) {
+    grasp.contacts[i] = Eigen::Vector3d(0.1 * i, -1.0 / 7.0, 3.0);
+    grasp.normals[i] = Eigen::Vector3d(0, 0, -1);
+  }
+  grasp.epsilon = 0.0123456789012345;
+  record.grasps = {grasp};
+  return record;
+}
+
+std::string text_of(const RunRecord& record) { return run_to_json(record).dump(2); }
+
+TEST(RunJsonTest, ReadsBackWhatItWritesBitForBit) {
+  const RunRecord record = sample_record();
+  const RunRecord read = run_from_json(text_of(record), "run");
+  EXPECT_EQ(run_to_json(read), run_to_json(record));
+  EXPECT_EQ(read.frame.centroid, record.frame.centroid);
+  EXPECT_EQ(read.grasps[0].contacts[1], record.grasps[0].contacts[1]);
+  EXPECT_EQ(read.parameters.search.seed, 12345678901234ULL);
+}
+
+TEST(RunJsonTest, IgnoresUnknownMembersAndDefaultsAbsentOrNullFields) {
+  nlohmann::json run = run_to_json(sample_record());
+  run["added_later"] = {1, 2, 3};
+  run["object"]["colour"] = "yellow";
+  run["search"]["mutation_scheme"] = nullptr;  // runs recorded before the field existed
+  run["search"].erase("population");
+  const RunRecord read = run_from_json(run.dump(), "run");
+  EXPECT_EQ(read.parameters.search.population, PlanParameters{}.search.population);
+  EXPECT_EQ(run_to_json(read)["search"]["mutation_scheme"],
+            run_to_json(RunRecord{})["search"]["mutation_scheme"]);
+}
+
+TEST(RunJsonTest, NamesThePathOfEveryProblem) {
+  const auto expect_error = [](const nlohmann::json& run, const std::string& message) {
+    EXPECT_THAT([&] { run_from_json(run.dump(), "run file 'r.json'"); },
+                ThrowsMessage<std::invalid_argument>(HasSubstr("run file 'r.json': " + message)))
+        << run.dump();
+  };
+  const nlohmann::json good = run_to_json(sample_record());
+  nlohmann::json run = good;
+  run["schema"] = "graspga.run/2";
+  expect_error(run, "schema: 'graspga.run/2' is not graspga.run/1");
+  run = good;
+  run.erase("generations");
+  expect_error(run, "generations: missing");
+  run = good;
+  run["grasps"][0]["contacts"][2] = {1, 2};
+  expect_error(run, "grasps[0].contacts[2]: expected 3 elements, got 2");
+  run = good;
+  run["grasps"][0]["indices"][3] = 300;
+  expect_error(run, "grasps[0].indices[3]: 300 is outside [0, 299]");
+  run = good;
+  run["generations"][1]["best_grasp"][0] = -1;
+  expect_error(run, "generations[1].best_grasp[0]: -1 is outside [0, 299]");
+  run = good;
+  run["generations"][0]["best_epsilon"] = "high";
+  expect_error(run, "generations[0].best_epsilon: expected a number, got string \"high\"");
+  run = good;
+  run["object"]["num_points"] = 3;
+  expect_error(run, "object.num_points: 3 is outside [4, 2147483647]");
+  run = good;
+  run["search"]["population"] = 1;
+  expect_error(run, "search.population: 1 is outside [2, 1000000]");
+  run = good;
+  run["contact_model"]["metric"] = "L7";
+  expect_error(run, "contact_model.metric: ");
+  run = good;
+  run["stopped"] = 1;
+  expect_error(run, "stopped: expected true or false, got number 1");
+  expect_error(nlohmann::json::array(), "the record: expected an object, got array []");
+  EXPECT_THAT([] { run_from_json("{\"schema\": ", "run"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("run: not JSON: ")));
+  EXPECT_THAT([] { run_from_json("{\"elapsed_s\": 1e999}", "run"); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("run: not JSON: ")));
+}
+
+}  // namespace
+}  // namespace graspga
