@@ -7,6 +7,7 @@
 #include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -82,6 +83,54 @@ void check_off_header(const std::string& path) {
   }
 }
 
+// assimp parses glTF's JSON recursively and, when it is not a glTF object, tries every other
+// reader on it: the JSON must be an object nested at most kMaxJsonDepth deep.
+constexpr int kMaxJsonDepth = 64;
+
+void check_gltf_json(const std::string& path, bool binary) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (binary) {
+    // glb: a 12-byte header, then the JSON chunk (length, type "JSON", bytes).
+    if (text.size() < 20 || text.compare(0, 4, "glTF") != 0 || text.compare(16, 4, "JSON") != 0) {
+      throw std::invalid_argument(quoted(path) +
+                                  ": not a binary glTF (no glTF header and JSON chunk)");
+    }
+    std::uint32_t length = 0;
+    for (int i = 3; i >= 0; --i) length = (length << 8) | static_cast<unsigned char>(text[12 + i]);
+    if (length > text.size() - 20) {
+      throw std::invalid_argument(quoted(path) + ": its JSON chunk of " + std::to_string(length) +
+                                  " bytes is longer than the file");
+    }
+    text = text.substr(20, length);
+  }
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] != '{') {
+    throw std::invalid_argument(quoted(path) + ": not glTF: its JSON is not an object");
+  }
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = first; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > kMaxJsonDepth) {
+        throw std::invalid_argument(quoted(path) + ": its JSON nests deeper than " +
+                                    std::to_string(kMaxJsonDepth) + " levels");
+      }
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+}
+
 // What graspga checks before assimp reads the file.
 void check_before_assimp(const std::string& path) {
   const std::string extension = lowercase_extension(path);
@@ -95,6 +144,7 @@ void check_before_assimp(const std::string& path) {
   }
   if (extension == ".ply") read_ply_counts(path);
   if (extension == ".off") check_off_header(path);
+  if (extension == ".gltf" || extension == ".glb") check_gltf_json(path, extension == ".glb");
 }
 
 // Reads the file with `flags`; the importer owns the scene.

@@ -153,6 +153,18 @@ TEST_F(MeshFileTest, RefusesHeadersThatDeclareMoreThanTheFileHolds) {
   EXPECT_THAT([&] { load_mesh(ply); },
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("PLY file '" + ply + "': element 'face' declares 500000000 rows")));
+  const std::string deep = write("deep.gltf", std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_THAT([&] { load_mesh(deep); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("mesh file '" + deep + "': not glTF: its JSON is not an object")));
+  const std::string nested =
+      write("nested.gltf", "{\"a\": " + std::string(65, '[') + std::string(65, ']') + "}");
+  EXPECT_THAT([&] { load_mesh(nested); }, ThrowsMessage<std::invalid_argument>(
+                                              HasSubstr("its JSON nests deeper than 64 levels")));
+  const std::string glb =
+      write("short.glb", std::string("glTF\x02\0\0\0\x20\0\0\0\xff\0\0\0JSON{}", 22));
+  EXPECT_THAT([&] { load_mesh(glb); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
+                                           "its JSON chunk of 255 bytes is longer than the file")));
   // A well-formed OFF reads.
   const std::string tetrahedron = write("tet.off",
                                         "OFF\n# a comment\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
