@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <exception>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -21,6 +22,22 @@
 #include <vector>
 
 namespace graspga::dds {
+
+/// A generated PubSubType whose deserialize() refuses a malformed sample (returns false: Fast DDS
+/// then drops it) instead of letting Fast CDR's exceptions out: the generated code catches only
+/// a buffer that ends early, so a peer's sample with, say, a boolean byte of 2 would throw
+/// through DataReader::take() and end the process. Every topic graspga makes uses it.
+template <typename PubSubType>
+class CheckedPubSubType : public PubSubType {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      return PubSubType::deserialize(payload, data);
+    } catch (const std::exception&) {  // fastcdr::exception::Exception, std::bad_alloc, ...
+      return false;
+    }
+  }
+};
 
 /// Name of the participant profile graspga takes from a --profile XML file.
 inline constexpr const char* kParticipantProfile = "graspga";
@@ -44,7 +61,7 @@ class Participant {
   /// The topic `name` of type `PubSubType` (its type registered once).
   template <typename PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new CheckedPubSubType<PubSubType>());
     return make_topic(name, type);
   }
 

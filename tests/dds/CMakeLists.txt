@@ -1,8 +1,9 @@
-graspga_test_binary(dds_tests
+graspga_test_binary(dds_tests LABEL dds
   SOURCES
     fleet_test.cc
     grasp_service_test.cc
     graspga_request_test.cc
+    hostile_samples_test.cc
     server_options_test.cc
   LIBS graspga_client graspga_dds_server graspga_io graspga_run_json nlohmann_json::nlohmann_json)
 target_compile_definitions(dds_tests PRIVATE
