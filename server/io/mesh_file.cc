@@ -173,21 +173,43 @@ Eigen::Index count_triangles(const aiScene& scene) {
   return count;
 }
 
+// Whether some face has 3 or more corners (before triangulation a quad counts).
+bool has_polygons(const aiScene& scene) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    const aiMesh* mesh = scene.mMeshes[m];
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      if (mesh->mFaces[f].mNumIndices >= 3) return true;
+    }
+  }
+  return false;
+}
+
+// assimp's post-processing steps assert (and abort: Debian builds assimp with its assertions)
+// on some scenes a malformed file gives, such as a face without indices; its validation step
+// refuses those first.
+const aiScene* post_process(Assimp::Importer& importer, const std::string& path, unsigned steps) {
+  const aiScene* scene = importer.ApplyPostProcessing(steps);
+  if (scene == nullptr) {
+    throw std::invalid_argument("cannot read " + quoted(path) + ": " + importer.GetErrorString());
+  }
+  return scene;
+}
+
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path) {
   Assimp::Importer importer;
-  const aiScene* scene =
-      read_scene(importer, path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
-  // Checked before pre-transforming: assimp refuses to pre-transform a scene of bare points
-  // ("all meshes are orphaned"), which would hide the real problem.
+  const aiScene* scene = read_scene(importer, path, 0);
+  // Checked before validating and pre-transforming: assimp calls a scene of bare points
+  // invalid ("contains no faces") or refuses it ("all meshes are orphaned"), which would hide
+  // the real problem.
+  if (!has_polygons(*scene)) throw std::invalid_argument(quoted(path) + " has no triangle faces");
+  post_process(importer, path, aiProcess_ValidateDataStructure);
+  scene = post_process(importer, path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
   if (count_triangles(*scene) == 0) {
     throw std::invalid_argument(quoted(path) + " has no triangle faces");
   }
-  scene = importer.ApplyPostProcessing(aiProcess_PreTransformVertices);
-  if (scene == nullptr) {
-    throw std::invalid_argument("cannot read " + quoted(path) + ": " + importer.GetErrorString());
-  }
+  scene = post_process(importer, path, aiProcess_PreTransformVertices);
   const Eigen::Index face_count = count_triangles(*scene);
   // Meshes no node refers to are dropped by the pre-transform.
   if (face_count == 0) throw std::invalid_argument(quoted(path) + " has no triangle faces");
@@ -221,14 +243,7 @@ TriangleMesh load_mesh(const std::string& path) {
 
 bool mesh_file_has_faces(const std::string& path) {
   Assimp::Importer importer;
-  const aiScene* scene = read_scene(importer, path, 0);
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[m];
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      if (mesh->mFaces[f].mNumIndices >= 3) return true;
-    }
-  }
-  return false;
+  return has_polygons(*read_scene(importer, path, 0));
 }
 
 }  // namespace graspga

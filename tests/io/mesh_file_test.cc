@@ -165,6 +165,13 @@ TEST_F(MeshFileTest, RefusesHeadersThatDeclareMoreThanTheFileHolds) {
       write("short.glb", std::string("glTF\x02\0\0\0\x20\0\0\0\xff\0\0\0JSON{}", 22));
   EXPECT_THAT([&] { load_mesh(glb); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
                                            "its JSON chunk of 255 bytes is longer than the file")));
+  // A vertex line short: assimp makes a face without indices, which its triangulation would
+  // abort on (an assertion); its validation step refuses the scene first.
+  const std::string short_off = write(
+      "short.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  EXPECT_THAT([&] { load_mesh(short_off); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "cannot read mesh file '" + short_off + "': Validation failed: ")));
   // A well-formed OFF reads.
   const std::string tetrahedron = write("tet.off",
                                         "OFF\n# a comment\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
