@@ -18,6 +18,24 @@ option(GRASPGA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizers for every target (CMakePresets.json: asan, tsan, fuzz; scripts/sanitize.sh runs them).
+set(GRASPGA_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, as -fsanitize takes them: address,undefined or thread")
+if(GRASPGA_SANITIZE)
+  add_compile_options(-fsanitize=${GRASPGA_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${GRASPGA_SANITIZE})
+endif()
+# libFuzzer targets of the readers (fuzz/): clang only.
+option(GRASPGA_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(GRASPGA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "GRASPGA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage feedback from every library the targets call; the targets link libFuzzer itself.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Debian's interpreter (with numpy, pytest, pybind11), not whatever python3 comes first on PATH.
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the graspga module and tests")
 set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
@@ -46,6 +64,10 @@ if(GRASPGA_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+
+if(GRASPGA_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(GRASPGA_BUILD_BENCHMARKS)

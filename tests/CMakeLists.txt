@@ -1,10 +1,11 @@
-# One gtest binary per module; the files mirror the source tree.
+# One gtest binary per module; the files mirror the source tree. LABEL: "unit" (no DDS, no
+# other process but the program under test) or "dds" (real participants), for ctest -L.
 function(graspga_test_binary name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${ARG_LABEL})
 endfunction()
 
 add_subdirectory(core)
@@ -23,8 +24,24 @@ set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
 add_test(NAME python_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/client/python/tests)
+# An AddressSanitizer build's extension needs the runtime loaded first; CPython's own
+# allocations at exit are not leaks of ours.
+set(python_sanitizer_env "")
+if(GRASPGA_SANITIZE MATCHES "address")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(python_sanitizer_env "LD_PRELOAD=${asan_runtime};ASAN_OPTIONS=detect_leaks=0")
+elseif(GRASPGA_SANITIZE MATCHES "thread")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libtsan.so
+                  OUTPUT_VARIABLE tsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(python_sanitizer_env "LD_PRELOAD=${tsan_runtime}")
+endif()
+if(GRASPGA_SANITIZE)
+  # This tree's package, not the release one scripts/install-python.sh put in .venv.
+  set(python_sanitizer_env "${python_sanitizer_env};GRASPGA_CLI=${Python3_EXECUTABLE} -m graspga")
+endif()
 set_tests_properties(python_tests PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_BUILD_DIR=${CMAKE_BINARY_DIR};${python_sanitizer_env}"
   TIMEOUT 900)
 
 # The viewer: data transforms (node's test runner) and the page end to end in Debian's chromium
@@ -36,7 +53,7 @@ if(NODE)
   add_test(NAME web_e2e_tests COMMAND ${NODE} --test test/e2e.test.mjs
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
   set_tests_properties(web_e2e_tests PROPERTIES TIMEOUT 600
-    ENVIRONMENT "GRASPGA_PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web;GRASPGA_OFFLINE=$<TARGET_FILE:graspga-offline>")
+    ENVIRONMENT "GRASPGA_PYTHON_ENV=${python_sanitizer_env};GRASPGA_PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web;GRASPGA_OFFLINE=$<TARGET_FILE:graspga-offline>")
 endif()
 
 # Server and clients in separate containers (podman), built from docker/Dockerfile.

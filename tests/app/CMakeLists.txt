@@ -1,4 +1,4 @@
-graspga_test_binary(app_tests
+graspga_test_binary(app_tests LABEL unit
   SOURCES
     offline_options_test.cc
     graspga_offline_test.cc

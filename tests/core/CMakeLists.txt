@@ -1,4 +1,4 @@
-graspga_test_binary(core_tests
+graspga_test_binary(core_tests LABEL unit
   SOURCES
     point_set_test.cc
     triangle_mesh_test.cc

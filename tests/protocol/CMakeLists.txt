@@ -1,4 +1,4 @@
-graspga_test_binary(protocol_tests
+graspga_test_binary(protocol_tests LABEL unit
   SOURCES
     goal_conversion_test.cc
     wire_fields_test.cc

@@ -38,7 +38,12 @@ const contexts = new Set();
 
 function pythonEnv(extra = {}) {
   const path = [PYTHONPATH, process.env.PYTHONPATH].filter(Boolean).join(':');
-  return { ...process.env, PYTHONPATH: path, ...extra };
+  // GRASPGA_PYTHON_ENV: "NAME=VALUE;..." for the Python children only (a sanitizer build's
+  // LD_PRELOAD, which the browser must not get).
+  const sanitizer = Object.fromEntries((process.env.GRASPGA_PYTHON_ENV ?? '').split(';')
+    .filter((entry) => entry.includes('=')).map((entry) => [entry.slice(0, entry.indexOf('=')),
+      entry.slice(entry.indexOf('=') + 1)]));
+  return { ...process.env, ...sanitizer, PYTHONPATH: path, ...extra };
 }
 
 /** Starts test/serve_fixture.py; resolves to {url, db, runs, stop} once it serves. */
