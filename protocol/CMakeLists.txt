@@ -16,6 +16,7 @@ add_library(graspga_protocol
   fleet.cc
   goal_conversion.cc
   participant.cc
+  security.cc
   status.cc
   uuid.cc
   ${wire_fields_dir}/wire_fields.h

@@ -20,8 +20,10 @@ namespace {
 // The factory is process-wide: load each profile file once.
 std::mutex profile_mutex;
 
-fdds::DomainParticipantQos participant_qos(const std::string& name, const std::string& profile_file,
-                                           double lease_s) {
+fdds::DomainParticipantQos participant_qos(const std::string& name,
+                                           const ParticipantOptions& options) {
+  const std::string& profile_file = options.profile_file;
+  const double lease_s = options.lease_s;
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::lock_guard<std::mutex> lock(profile_mutex);
   fdds::DomainParticipantQos qos;
@@ -52,6 +54,12 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, const std::s
                                "' has no participant profile named '" + kParticipantProfile + "'");
     }
   }
+  if (!options.security_dir.empty()) {
+    const auto security = security_properties(options.security_dir);
+    for (const auto& property : security.properties()) {
+      qos.properties().properties().push_back(property);
+    }
+  }
   qos.name(name);
   const auto seconds = static_cast<std::int32_t>(lease_s);
   const auto nanos = static_cast<std::uint32_t>((lease_s - seconds) * 1e9);
@@ -66,12 +74,22 @@ fdds::DomainParticipantQos participant_qos(const std::string& name, const std::s
 
 }  // namespace
 
-Participant::Participant(int domain, const std::string& name, const std::string& profile_file,
-                         double lease_s, fdds::DomainParticipantListener* listener) {
+Participant::Participant(int domain, const std::string& name, const ParticipantOptions& options,
+                         fdds::DomainParticipantListener* listener)
+    : security_dir_(options.security_dir) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain),
-                                             participant_qos(name, profile_file, lease_s), listener,
+                                             participant_qos(name, options), listener,
                                              fdds::StatusMask::none());
+  if (participant_ == nullptr && secured()) {
+    throw SecurityError("Fast DDS refused the credentials in security directory '" + security_dir_ +
+                        "' on domain " + std::to_string(domain) + ": check that " +
+                        kSecurityCertificateFile + " is signed by " + kSecurityCaFile +
+                        " and matches " + kSecurityKeyFile + ", that " + kSecurityGovernanceFile +
+                        " and " + kSecurityPermissionsFile + " are signed by " + kSecurityCaFile +
+                        ", and that " + kSecurityPermissionsFile + " grants " +
+                        kSecurityCertificateFile + "'s subject this domain");
+  }
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain));
   }
@@ -143,9 +161,7 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
                                       fdds::DataWriterListener* listener,
                                       const std::vector<std::string>& partitions) {
   fdds::DataWriter* writer = publisher(partitions)->create_datawriter(topic, qos, listener);
-  if (writer == nullptr) {
-    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name());
-  }
+  if (writer == nullptr) endpoint_failed("publish", topic->get_name(), partitions);
   writers_.push_back(writer);
   return writer;
 }
@@ -154,16 +170,23 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReader
                                       fdds::DataReaderListener* listener,
                                       const std::vector<std::string>& partitions) {
   fdds::DataReader* reader = subscriber(partitions)->create_datareader(topic, qos, listener);
-  if (reader == nullptr) {
-    throw std::runtime_error("cannot create a DDS reader on " + topic->get_name());
-  }
+  if (reader == nullptr) endpoint_failed("subscribe", topic->get_name(), partitions);
   readers_.push_back(reader);
   return reader;
 }
 
-}  // namespace graspga::dds
-
-namespace graspga::dds {
+void Participant::endpoint_failed(const std::string& action, const std::string& topic,
+                                  const std::vector<std::string>& partitions) const {
+  const std::string entity = action == "publish" ? "writer" : "reader";
+  if (!secured()) throw std::runtime_error("cannot create a DDS " + entity + " on " + topic);
+  std::string where = partitions.empty() ? " (default partition)" : " (partitions";
+  for (const auto& partition : partitions) where += " '" + partition + "'";
+  if (!partitions.empty()) where += ")";
+  throw SecurityError("cannot create a DDS " + entity + " on " + topic + where +
+                      ": the permissions in '" +
+                      (std::filesystem::path(security_dir_) / kSecurityPermissionsFile).string() +
+                      "' do not allow this identity to " + action + " it");
+}
 
 void Participant::delete_writer(fdds::DataWriter* writer) {
   const auto found = std::find(writers_.begin(), writers_.end(), writer);

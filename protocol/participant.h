@@ -20,22 +20,34 @@
 #include <string>
 #include <vector>
 
+#include "protocol/security.h"
+
 namespace graspga::dds {
 
 /// Name of the participant profile graspga takes from a --profile XML file.
 inline constexpr const char* kParticipantProfile = "graspga";
 
+/// How a participant talks: transports, security and lease.
+struct ParticipantOptions {
+  /// A Fast DDS XML file whose participant profile named kParticipantProfile gives the
+  /// transports; empty: Fast DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory +
+  /// UDPv4).
+  std::string profile_file;
+  /// A security directory (protocol/security.h, docs/security.md); empty: no DDS-Security.
+  std::string security_dir;
+  /// The DDS lease in seconds: a peer that dies is noticed within it.
+  double lease_s = 3.0;
+};
+
 /// Owns a DomainParticipant and everything created through it.
 class Participant {
  public:
-  /// Creates the participant on `domain`. Transports come from `profile_file` (a Fast DDS XML
-  /// file whose participant profile named kParticipantProfile is used) or, when empty, from Fast
-  /// DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory + UDPv4). The lease
-  /// duration is set to `lease_s` seconds so that a peer that dies is noticed within that bound.
-  /// `listener`, if given, hears of remote participants found and lost (no entity statuses).
-  /// @throws std::runtime_error if the profile cannot be loaded or an entity cannot be created.
-  Participant(int domain, const std::string& name, const std::string& profile_file,
-              double lease_s = 3.0,
+  /// Creates the participant on `domain` as `options` say. `listener`, if given, hears of remote
+  /// participants found and lost (no entity statuses).
+  /// @throws SecurityError (protocol/security.h) if the security directory is bad or Fast DDS
+  ///         refuses its credentials; std::runtime_error if the profile cannot be loaded or an
+  ///         entity cannot be created.
+  Participant(int domain, const std::string& name, const ParticipantOptions& options = {},
               eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -50,13 +62,15 @@ class Participant {
 
   /// A writer in the DDS partitions `partitions` (none: the default partition); its readers
   /// are those whose partitions match (patterns such as "graspga.client.*" allowed).
-  /// @throws std::runtime_error if the writer cannot be created.
+  /// @throws SecurityError if the participant is secured and its permissions do not allow the
+  ///         writer, std::runtime_error if it cannot be created otherwise.
   eprosima::fastdds::dds::DataWriter* writer(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const std::vector<std::string>& partitions = {});
   /// A reader in the DDS partitions `partitions` (none: the default partition; "" names it in
-  /// a list). @throws std::runtime_error if the reader cannot be created.
+  /// a list). @throws SecurityError if the participant is secured and its permissions do not
+  /// allow the reader, std::runtime_error if it cannot be created otherwise.
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic,
                                              const eprosima::fastdds::dds::DataReaderQos& qos,
                                              eprosima::fastdds::dds::DataReaderListener* listener,
@@ -71,12 +85,20 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
 
+  /// True if the participant runs DDS-Security (it was given a security directory).
+  bool secured() const { return !security_dir_.empty(); }
+
   /// The participant's GUID prefix: the first 12 bytes of every one of its endpoints' GUIDs.
   std::array<std::uint8_t, 12> guid_prefix() const;
 
  private:
   eprosima::fastdds::dds::Topic* make_topic(const std::string& name,
                                             eprosima::fastdds::dds::TypeSupport type);
+  /// The error for an endpoint that could not be created ("publish" or "subscribe").
+  [[noreturn]] void endpoint_failed(const std::string& action, const std::string& topic,
+                                    const std::vector<std::string>& partitions) const;
+
+  std::string security_dir_;
 
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions);

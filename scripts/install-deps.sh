@@ -21,6 +21,7 @@ build_packages=(
 dev_packages=(
   "${build_packages[@]}"
   python3-pytest python3-matplotlib python3-scipy
+  openssl
   clang-format black flake8
   cyclonedds-dev cyclonedds-tools
   chromium

@@ -62,12 +62,12 @@ class WriterMatchListener final : public fdds::DataWriterListener {
 
 class Client::Impl {
  public:
-  Impl(int domain, const std::string& action_name, const std::string& profile_file)
+  Impl(int domain, const std::string& action_name, const dds::ParticipantOptions& options)
       : domain_(domain),
         action_name_(action_name),
-        profile_file_(profile_file),
+        participant_options_(options),
         topics_(dds::action_topics(action_name)),
-        participant_(std::make_unique<dds::Participant>(domain, "graspga_client", profile_file)),
+        participant_(std::make_unique<dds::Participant>(domain, "graspga_client", options)),
         // The goal-event and result readers match a server's writers for this client's
         // partition, made at its first goal: they do not say whether a server is there.
         event_listener_([this](wire::GoalEvent_&& e) { on_event(std::move(e)); }),
@@ -154,7 +154,7 @@ class Client::Impl {
     std::lock_guard<std::mutex> lock(attach_mutex_);
     if (attach_participant_) return;
     attach_participant_ =
-        std::make_unique<dds::Participant>(domain_, "graspga_client_attach", profile_file_);
+        std::make_unique<dds::Participant>(domain_, "graspga_client_attach", participant_options_);
     const std::vector<std::string> every{"", dds::kEveryClientPartition};
     attach_participant_->reader(
         attach_participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
@@ -541,7 +541,7 @@ class Client::Impl {
 
   int domain_;
   std::string action_name_;
-  std::string profile_file_;
+  dds::ParticipantOptions participant_options_;
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
   dds::TakeListener<wire::GoalEvent_> event_listener_;
@@ -578,8 +578,10 @@ class Client::Impl {
 
 // --- Client --------------------------------------------------------------------------------
 
-Client::Client(int domain, const std::string& action_name, const std::string& profile_file)
-    : impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {
+Client::Client(int domain, const std::string& action_name, const std::string& profile_file,
+               const std::string& security_dir)
+    : impl_(std::make_unique<Impl>(domain, action_name,
+                                   dds::ParticipantOptions{profile_file, security_dir})) {
   const auto prefix = impl_->guid_prefix();
   std::copy(prefix.begin(), prefix.end(), client_id_.begin());
 }

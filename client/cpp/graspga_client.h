@@ -100,10 +100,12 @@ class GoalHandle {
 /// A DDS participant talking to the graspga servers on one domain and action name.
 class Client {
  public:
-  /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
-  ///         bad action name.
+  /// `security_dir`, if not empty, turns on DDS-Security with that identity (docs/security.md).
+  /// @throws dds::SecurityError if the security directory is bad, refused, or its permissions do
+  ///         not allow a client's writers and readers; std::runtime_error if DDS entities cannot
+  ///         be created; std::invalid_argument for a bad action name.
   Client(int domain, const std::string& action_name = dds::kDefaultActionName,
-         const std::string& profile_file = "");
+         const std::string& profile_file = "", const std::string& security_dir = "");
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;

@@ -27,6 +27,7 @@ struct RequestOptions {
   int domain = 0;
   std::string action_name = graspga::dds::kDefaultActionName;
   std::string profile;
+  std::string security_dir;
   double server_timeout_s = 10.0;
   bool send_normals = true;
   std::string object = "duck";
@@ -58,6 +59,10 @@ graspga::CommandLine request_command_line(RequestOptions* o) {
               })
       .option("--profile", "FILE", "Fast DDS XML profile for transports",
               [o](const std::string& v) { o->profile = v; })
+      .option("--security", "DIR",
+              "DDS-Security: this identity's certificates, governance and permissions "
+              "(docs/security.md)",
+              [o](const std::string& v) { o->security_dir = v; })
       .option("--server-timeout", "S", "seconds to wait for a server (default 10)",
               [o](const std::string& v) {
                 o->server_timeout_s = graspga::parse_real_in("--server-timeout", v, 0.0, 86400.0);
@@ -101,7 +106,8 @@ int run(const RequestOptions& options) {
                object.source.c_str(), static_cast<long long>(object.points.size()),
                options.send_normals ? object.normals_origin.c_str() : "the server (not sent)");
 
-  graspga::client::Client client(options.domain, options.action_name, options.profile);
+  graspga::client::Client client(options.domain, options.action_name, options.profile,
+                                 options.security_dir);
   const auto timeout =
       std::chrono::milliseconds(static_cast<long>(options.server_timeout_s * 1000));
   if (!client.wait_for_server(timeout)) {

@@ -16,9 +16,9 @@ namespace wire_action = ::graspga::action::dds_;
 
 class Observer::Impl {
  public:
-  Impl(int domain, const std::string& action_name, const std::string& profile_file)
+  Impl(int domain, const std::string& action_name, const dds::ParticipantOptions& options)
       : topics_(dds::action_topics(action_name)),
-        participant_(std::make_unique<dds::Participant>(domain, "graspga_observer", profile_file)),
+        participant_(std::make_unique<dds::Participant>(domain, "graspga_observer", options)),
         goal_listener_(
             [this](wire_action::PlanGrasps_SendGoal_Request_&& m) { push(std::move(m)); }),
         event_listener_([this](wire::GoalEvent_&& m) { push(std::move(m)); }),
@@ -33,25 +33,35 @@ class Observer::Impl {
         result_listener_(
             [this](wire_action::PlanGrasps_ResultMessage_&& m) { push(std::move(m)); }),
         directory_([this](const dds::ServerDirectory::Change& change) { push(change); }) {
-    participant_->reader(participant_->topic<wire::ServerState_PubSubType>(topics_.servers),
-                         dds::reader_qos(dds::TopicKind::kEvent), &directory_);
-    participant_->reader(
-        participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
-        dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
+    read(participant_->topic<wire::ServerState_PubSubType>(topics_.servers),
+         dds::reader_qos(dds::TopicKind::kEvent), &directory_);
+    read(participant_->topic<wire_action::PlanGrasps_SendGoal_Request_PubSubType>(topics_.goal),
+         dds::reader_qos(dds::TopicKind::kRequest), &goal_listener_);
     // Every client's events and results: the default partition and every client's own.
     const std::vector<std::string> every{"", dds::kEveryClientPartition};
-    participant_->reader(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
-                         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_, every);
-    participant_->reader(
-        participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
-        dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
-    participant_->reader(
-        participant_->topic<wire_action::PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
-        dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
-    participant_->reader(
-        participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
-        dds::reader_qos(dds::TopicKind::kResult), &result_listener_, every);
+    read(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
+         dds::reader_qos(dds::TopicKind::kEvent), &event_listener_, every);
+    read(participant_->topic<action_msgs::msg::dds_::GoalStatusArray_PubSubType>(topics_.status),
+         dds::reader_qos(dds::TopicKind::kStatus), &status_listener_);
+    read(participant_->topic<wire_action::PlanGrasps_FeedbackMessage_PubSubType>(topics_.feedback),
+         dds::reader_qos(dds::TopicKind::kFeedback), &feedback_listener_);
+    read(participant_->topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics_.result),
+         dds::reader_qos(dds::TopicKind::kResult), &result_listener_, every);
   }
+
+  /// A reader on `topic`; when secured, a topic the permissions deny is left out.
+  void read(eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataReaderQos& qos,
+            eprosima::fastdds::dds::DataReaderListener* listener,
+            const std::vector<std::string>& partitions = {}) {
+    try {
+      participant_->reader(topic, qos, listener, partitions);
+      readable_.push_back(topic->get_name());
+    } catch (const dds::SecurityError&) {
+      if (!participant_->secured()) throw;
+    }
+  }
+
+  std::vector<std::string> readable_topics() const { return readable_; }
 
   ~Impl() { participant_.reset(); }  // waits for callbacks in flight, before the listeners go
 
@@ -82,6 +92,7 @@ class Observer::Impl {
  private:
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
+  std::vector<std::string> readable_;
   dds::TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   dds::TakeListener<wire::GoalEvent_> event_listener_;
   dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
@@ -94,8 +105,12 @@ class Observer::Impl {
   int status_writers_ = 0;
 };
 
-Observer::Observer(int domain, const std::string& action_name, const std::string& profile_file)
-    : impl_(std::make_unique<Impl>(domain, action_name, profile_file)) {}
+Observer::Observer(int domain, const std::string& action_name, const std::string& profile_file,
+                   const std::string& security_dir)
+    : impl_(std::make_unique<Impl>(domain, action_name,
+                                   dds::ParticipantOptions{profile_file, security_dir})) {}
+
+std::vector<std::string> Observer::readable_topics() const { return impl_->readable_topics(); }
 Observer::~Observer() = default;
 std::optional<ObservedEvent> Observer::next(std::chrono::milliseconds timeout) {
   return impl_->next(timeout);

@@ -30,10 +30,13 @@ struct ObservedEvent {
 /// results and events already published (transient local) first, then everything live.
 class Observer {
  public:
-  /// @throws std::runtime_error if DDS entities cannot be created, std::invalid_argument for a
-  ///         bad action name.
+  /// `security_dir`, if not empty, turns on DDS-Security with that identity (docs/security.md);
+  /// topics its permissions do not let it read are left out (a `monitor` identity reads status,
+  /// feedback and servers only): readable_topics() lists those it reads.
+  /// @throws dds::SecurityError if the security directory is bad or refused, std::runtime_error
+  ///         if DDS entities cannot be created, std::invalid_argument for a bad action name.
   Observer(int domain, const std::string& action_name = dds::kDefaultActionName,
-           const std::string& profile_file = "");
+           const std::string& profile_file = "", const std::string& security_dir = "");
   ~Observer();
   Observer(const Observer&) = delete;
   Observer& operator=(const Observer&) = delete;
@@ -46,6 +49,10 @@ class Observer {
 
   /// Every live server's latest advertised state.
   std::vector<::graspga::msg::dds_::ServerState_> servers() const;
+
+  /// The DDS topics this observer reads: servers, goal, goal_event, status, feedback and result,
+  /// or, when secured, those of them its permissions allow.
+  std::vector<std::string> readable_topics() const;
 
  private:
   class Impl;

@@ -42,6 +42,7 @@ namespace {
 struct Goal {
   Uuid id{};
   Uuid client_id{};
+  Uuid sender{};  ///< The participant whose writer sent the goal (a cancel's scope when secured).
   builtin_interfaces::msg::dds_::Time_ stamp;
   PlanRequest request;
   std::atomic<bool> cancel_requested{false};
@@ -105,19 +106,21 @@ class GraspServer::Impl {
       : options_(std::move(options)),
         topics_(action_topics(options_.action_name)),
         participants_([this](const Uuid& id) { enqueue_incoming(ParticipantLost{id}); }),
-        participant_(std::make_unique<Participant>(options_.domain, "graspga_server",
-                                                   options_.profile_file, options_.lease_s,
-                                                   &participants_)),
+        participant_(std::make_unique<Participant>(
+            options_.domain, "graspga_server",
+            ParticipantOptions{options_.profile_file, options_.security_dir, options_.lease_s},
+            &participants_)),
         id_(participant_id(participant_->guid_prefix())),
         goal_listener_(
             [this](wire_action::PlanGrasps_SendGoal_Request_&& goal, const fdds::SampleInfo& info) {
               Stamp written;
               written.sec(info.source_timestamp.seconds());
               written.nanosec(info.source_timestamp.nanosec());
-              enqueue_incoming(IncomingGoal{std::move(goal), written});
+              enqueue_incoming(IncomingGoal{std::move(goal), written, sender_of(info)});
             }),
-        cancel_listener_(
-            [this](wire::CancelRequest_&& cancel) { enqueue_incoming(std::move(cancel)); }),
+        cancel_listener_([this](wire::CancelRequest_&& cancel, const fdds::SampleInfo& info) {
+          enqueue_incoming(IncomingCancel{std::move(cancel), sender_of(info)});
+        }),
         directory_([this](const ServerDirectory::Change& change) {
           if (change.state.server_id().uuid() != id_) enqueue_incoming(change);
         }) {
@@ -211,16 +214,32 @@ class GraspServer::Impl {
   }
 
  private:
-  /// A goal sample and when its writer wrote it (the same for every server that receives it).
+  /// A goal sample, when its writer wrote it (the same for every server that receives it) and
+  /// the participant of that writer.
   struct IncomingGoal {
     wire_action::PlanGrasps_SendGoal_Request_ request;
     Stamp written;
+    Uuid sender{};
+  };
+  /// A cancel request and the participant of the writer that sent it.
+  struct IncomingCancel {
+    wire::CancelRequest_ request;
+    Uuid sender{};
   };
   struct ParticipantLost {
     Uuid id;
   };
   using Incoming =
-      std::variant<IncomingGoal, wire::CancelRequest_, ServerDirectory::Change, ParticipantLost>;
+      std::variant<IncomingGoal, IncomingCancel, ServerDirectory::Change, ParticipantLost>;
+
+  /// The participant id of a sample's writer. With DDS-Security it is authenticated: a
+  /// participant's GUID prefix is bound to its certificate during the handshake.
+  static Uuid sender_of(const fdds::SampleInfo& info) {
+    std::array<std::uint8_t, 12> prefix{};
+    const auto& value = info.sample_identity.writer_guid().guidPrefix.value;
+    std::copy(std::begin(value), std::end(value), prefix.begin());
+    return participant_id(prefix);
+  }
 
   /// A goal that names no server and that another server took: kept, so that if that server
   /// is lost the goal runs here or on another survivor.
@@ -265,8 +284,8 @@ class GraspServer::Impl {
   void handle_locked(Incoming& incoming) {
     if (auto* goal = std::get_if<IncomingGoal>(&incoming)) {
       handle_goal_locked(*goal);
-    } else if (auto* cancel = std::get_if<wire::CancelRequest_>(&incoming)) {
-      handle_cancel_locked(*cancel);
+    } else if (auto* cancel = std::get_if<IncomingCancel>(&incoming)) {
+      handle_cancel_locked(cancel->request, cancel->sender);
     } else if (auto* change = std::get_if<ServerDirectory::Change>(&incoming)) {
       handle_peer_locked(*change);
     } else if (auto* lost = std::get_if<ParticipantLost>(&incoming)) {
@@ -540,6 +559,11 @@ class GraspServer::Impl {
     if (is_zero(id)) return reject("goal id is zero (the client must make a random UUID)");
     if (goals_.count(id) != 0) return reject("duplicate goal id " + name);
     if (shutting_down_) return reject("the server is shutting down");
+    if (participant_->secured() && !is_zero(client_id) && client_id != incoming.sender) {
+      return reject("client id " + to_string(client_id) +
+                    " is not the id of the participant that sent the goal, " +
+                    to_string(incoming.sender) + " (security is on: a client sends its own)");
+    }
     auto goal = std::make_shared<Goal>();
     try {
       goal->request = to_plan_request(message.goal(), options_.limits);
@@ -553,6 +577,7 @@ class GraspServer::Impl {
     }
     goal->id = id;
     goal->client_id = client_id;
+    goal->sender = incoming.sender;
     goal->unnamed = is_zero(message.goal().server_id().uuid());
     goal->stamp = now_stamp();
     goals_[id] = goal;
@@ -572,7 +597,14 @@ class GraspServer::Impl {
     return true;
   }
 
-  void handle_cancel_locked(const wire::CancelRequest_& request) {
+  /// With DDS-Security, a cancel reaches only the goals that its sender submitted (its
+  /// authenticated participant): to it, others' goals are unknown, so a zero cancel request
+  /// cancels all of its own goals and nothing else. Unsecured, anyone may cancel any goal.
+  bool may_cancel_locked(const Goal& goal, const Uuid& sender) const {
+    return !participant_->secured() || goal.sender == sender;
+  }
+
+  void handle_cancel_locked(const wire::CancelRequest_& request, const Uuid& sender) {
     const Uuid named = request.server_id().uuid();
     if (!is_zero(named) && named != id_) return;  // for another server
     wire::CancelReply_ reply;
@@ -584,9 +616,13 @@ class GraspServer::Impl {
     reply.return_code(kCancelErrorNone);
     bool known = false;
     if (!is_zero(goal_id)) {
-      shadows_.erase(goal_id);  // its owner cancels it
+      const auto shadow = shadows_.find(goal_id);
+      if (shadow != shadows_.end() &&
+          (!participant_->secured() || shadow->second.goal.sender == sender)) {
+        shadows_.erase(shadow);  // its owner cancels it
+      }
       const auto found = goals_.find(goal_id);
-      if (found == goals_.end()) {
+      if (found == goals_.end() || !may_cancel_locked(*found->second, sender)) {
         reply.return_code(kCancelErrorUnknownGoal);
       } else if (found->second->terminal) {
         known = true;
@@ -596,7 +632,8 @@ class GraspServer::Impl {
       }
     } else {
       for (auto& [id, goal] : goals_) {
-        if (!goal->terminal && (is_zero(client_id) || goal->client_id == client_id)) {
+        if (!goal->terminal && (is_zero(client_id) || goal->client_id == client_id) &&
+            may_cancel_locked(*goal, sender)) {
           targets.push_back(goal);
         }
       }

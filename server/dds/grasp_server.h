@@ -22,7 +22,10 @@ namespace graspga::dds {
 struct ServerOptions {
   int domain = 0;
   std::string action_name = kDefaultActionName;
-  std::string profile_file;     ///< Fast DDS XML profile; empty: Fast DDS's default transports.
+  std::string profile_file;  ///< Fast DDS XML profile; empty: Fast DDS's default transports.
+  /// DDS-Security directory (docs/security.md); empty: unsecured. When secured, a goal's client
+  /// id must be zero or its sender's, and a cancel reaches only the goals its sender submitted.
+  std::string security_dir;
   int workers = 1;              ///< Goals run concurrently.
   std::size_t max_queued = 16;  ///< Accepted goals waiting for a worker; beyond: rejected.
   GoalLimits limits;

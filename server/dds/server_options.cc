@@ -17,6 +17,10 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               })
       .option("--profile", "FILE", "Fast DDS XML profile for transports (see server/dds/profiles/)",
               [o](const std::string& v) { o->profile_file = v; })
+      .option("--security", "DIR",
+              "DDS-Security: this identity's certificates, governance and permissions "
+              "(docs/security.md)",
+              [o](const std::string& v) { o->security_dir = v; })
       .option("--workers", "N", "goals run concurrently (default: the number of cores)",
               [o](const std::string& v) { o->workers = parse_int_in("--workers", v, 1, 1024); })
       .option("--max-queued", "N", "accepted goals that may wait for a worker (default 16)",

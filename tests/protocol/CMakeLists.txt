@@ -1,6 +1,7 @@
 graspga_test_binary(protocol_tests
   SOURCES
     goal_conversion_test.cc
+    security_test.cc
     wire_fields_test.cc
   LIBS graspga_protocol)
 target_include_directories(protocol_tests PRIVATE ${CMAKE_BINARY_DIR}/protocol/generated)
