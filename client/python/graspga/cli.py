@@ -79,6 +79,13 @@ def _add_dds(parser: argparse.ArgumentParser) -> None:
         default=os.environ.get("GRASPGA_PROFILE", ""),
         help="Fast DDS XML transport profile (default: $GRASPGA_PROFILE)",
     )
+    parser.add_argument(
+        "--security",
+        metavar="DIR",
+        default=os.environ.get("GRASPGA_SECURITY", ""),
+        help="DDS-Security: this identity's certificates, governance and permissions "
+        "(docs/security.md; default: $GRASPGA_SECURITY)",
+    )
 
 
 def _add_db(parser: argparse.ArgumentParser) -> None:
@@ -124,7 +131,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     except (ValueError, RuntimeError) as error:
         return _fail(str(error))
     normals = None if args.no_normals else loaded.normals
-    with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
+    with graspga.Client(args.domain, args.action_name, args.profile, args.security) as client, Recorder(
+        args.db
+    ) as recorder:
         if not client.wait_for_server(args.server_timeout):
             return _fail(
                 f"no graspga server for action '{args.action_name}' on domain {args.domain} "
@@ -226,7 +235,7 @@ def cmd_ping(args: argparse.Namespace) -> int:
 
     from .monitor import server_table
 
-    with graspga.Client(args.domain, args.action_name, args.profile) as client:
+    with graspga.Client(args.domain, args.action_name, args.profile, args.security) as client:
         found = client.wait_for_server(args.server_timeout)
         servers = client.servers if found else []
     if args.json:
@@ -285,7 +294,9 @@ def cmd_runs(args: argparse.Namespace) -> int:
     if args.resume:
         import graspga
 
-        with graspga.Client(args.domain, args.action_name, args.profile) as client, _open_recorder(args) as recorder:
+        with graspga.Client(args.domain, args.action_name, args.profile, args.security) as client, _open_recorder(
+            args
+        ) as recorder:
             if not recorder.interrupted_runs():
                 print("no interrupted runs to resume", file=sys.stderr)
             elif not client.wait_for_server(args.server_timeout):
@@ -393,6 +404,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         web_root=_web_root(args.web_root),
         domain=args.domain,
         action_name=args.action_name,
+        security=args.security,
     )
     return EXIT_OK
 
@@ -508,7 +520,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     try:
         return args.func(args)
-    except RecorderError as error:
+    except (RecorderError, _native.SecurityError) as error:
         return _fail(str(error))
     except BrokenPipeError:
         return EXIT_OK

@@ -191,12 +191,21 @@ class Goal:
 
 
 class Client:
-    """A DDS client of graspga-server. ``with Client() as c:`` closes its DDS entities on exit."""
+    """A DDS client of graspga-server. ``with Client() as c:`` closes its DDS entities on exit.
+    ``security``: a DDS-Security directory (docs/security.md).
+    :raises SecurityError: naming a bad security directory or file, credentials Fast DDS refused,
+        or a topic the identity's permissions do not allow a client (e.g. a ``monitor``'s)."""
 
-    def __init__(self, domain: int | None = None, action_name: str = _native.DEFAULT_ACTION_NAME, profile: str = ""):
+    def __init__(
+        self,
+        domain: int | None = None,
+        action_name: str = _native.DEFAULT_ACTION_NAME,
+        profile: str = "",
+        security: str = "",
+    ):
         self.domain = _native.default_domain_id() if domain is None else int(domain)
         self.action_name = action_name
-        self._native = _native.Client(self.domain, action_name, profile)
+        self._native = _native.Client(self.domain, action_name, profile, security)
 
     def __enter__(self) -> "Client":
         return self

@@ -21,6 +21,13 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
     from .recorder import Recorder
     from .recording import GoalRecording, follow_goal, wait_accepted
 
+    if args.security:
+        print(
+            "graspga: demo takes no --security: it starts its own server, which needs a server "
+            "identity (start graspga-server --security SERVER_DIR yourself; docs/security.md)",
+            file=sys.stderr,
+        )
+        return 2
     server_bin = args.server_bin or os.environ.get("GRASPGA_SERVER_BIN") or _paths.SERVER_BIN
     if not Path(server_bin).exists():
         print(f"graspga: graspga-server not found at '{server_bin}' (build it, or pass --server-bin)", file=sys.stderr)

@@ -64,14 +64,17 @@ def monitor(args: argparse.Namespace) -> int:
         from .recorder import Recorder
 
         recorder = Recorder(args.db)
-    observer = _native.Observer(args.domain, args.action_name, args.profile)
+    observer = _native.Observer(args.domain, args.action_name, args.profile, args.security)
     goals: dict[str, _Tracked] = {}
     servers: dict[str, dict[str, Any]] = {}
     deadline = time.monotonic() + args.duration if args.duration else None
     interactive = sys.stdout.isatty()
     last_draw = 0.0
+    secured = f" (secured: reading {', '.join(observer.readable_topics)})" if args.security else ""
     print(
-        f"monitoring {args.action_name} on domain {args.domain}" + (f", recording into {args.db}" if recorder else ""),
+        f"monitoring {args.action_name} on domain {args.domain}"
+        + (f", recording into {args.db}" if recorder else "")
+        + secured,
         file=sys.stderr,
     )
     try:

@@ -251,12 +251,14 @@ void bind_client(py::module_& m) {
           "Asks the server to cancel; returns its reply (return_code -1: none).");
 
   py::class_<PyClient>(m, "Client", "A DDS participant talking to graspga-server.")
-      .def(py::init([](int domain, const std::string& action_name, const std::string& profile) {
+      .def(py::init([](int domain, const std::string& action_name, const std::string& profile,
+                       const std::string& security) {
              py::gil_scoped_release release;
-             return PyClient{std::make_shared<Client>(domain, action_name, profile)};
+             return PyClient{std::make_shared<Client>(domain, action_name, profile, security)};
            }),
            py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
-           py::arg("profile") = "")
+           py::arg("profile") = "", py::arg("security") = "",
+           "security: a DDS-Security directory (docs/security.md); empty: unsecured.")
       .def(
           "wait_for_server",
           [](const PyClient& c, double timeout) {
@@ -316,13 +318,18 @@ alias). normals=None asks the server to estimate them.)")
           "Deletes the DDS entities now (goal handles of this client then raise).");
 
   py::class_<PyObserver>(m, "Observer", "Reads every goal event, status, feedback and result.")
-      .def(
-          py::init([](int domain, const std::string& action_name, const std::string& profile) {
-            py::gil_scoped_release release;
-            return PyObserver{std::make_unique<client::Observer>(domain, action_name, profile), {}};
-          }),
-          py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
-          py::arg("profile") = "")
+      .def(py::init([](int domain, const std::string& action_name, const std::string& profile,
+                       const std::string& security) {
+             py::gil_scoped_release release;
+             return PyObserver{
+                 std::make_unique<client::Observer>(domain, action_name, profile, security), {}};
+           }),
+           py::arg("domain"), py::arg("action_name") = dds::kDefaultActionName,
+           py::arg("profile") = "", py::arg("security") = "",
+           "security: a DDS-Security directory; topics its permissions deny are not read.")
+      .def_property_readonly(
+          "readable_topics", [](const PyObserver& o) { return o.observer->readable_topics(); },
+          "The DDS topics this observer reads (when secured: those its permissions allow).")
       .def_property_readonly("server_available",
                              [](const PyObserver& o) { return o.observer->server_available(); })
       .def_property_readonly(

@@ -185,9 +185,10 @@ class _Launch:
 class _Launcher:
     """Starts and cancels runs as `plan_command plan ...` children."""
 
-    def __init__(self, plan_command: list[str], db_path: Path, domain: int, action_name: str):
+    def __init__(self, plan_command: list[str], db_path: Path, domain: int, action_name: str, security_args: list[str]):
         self.plan_command, self.db_path = plan_command, db_path
         self.domain, self.action_name = domain, action_name
+        self.security_args = security_args  # ["--security", DIR] or none
         self._launches: dict[str, _Launch] = {}
         self._lock = threading.Lock()
 
@@ -196,7 +197,8 @@ class _Launcher:
         for name, value in params.items():
             if name != "object":
                 command += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
-        return command + ["--domain", str(self.domain), "--action-name", self.action_name, "--quiet"]
+        dds = ["--domain", str(self.domain), "--action-name", self.action_name, *self.security_args]
+        return command + dds + ["--quiet"]
 
     def start(self, params: Mapping[str, Any]) -> str:
         goal_id = str(uuid.uuid4())
@@ -320,6 +322,7 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         domain: int,
         action_name: str,
         plan_command: list[str],
+        security_args: list[str],
     ):
         self.store = _Store(db_path)
         try:
@@ -328,7 +331,7 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
             self.store.close()
             raise
         self.web_root = web_root.resolve()
-        self.launcher = _Launcher(plan_command, db_path, domain, action_name)
+        self.launcher = _Launcher(plan_command, db_path, domain, action_name, security_args)
         self.availability = _Availability(
             [
                 *plan_command,
@@ -340,6 +343,7 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
                 action_name,
                 "--server-timeout",
                 "1",
+                *security_args,
             ],
             domain,
             action_name,
@@ -640,13 +644,15 @@ def make_server(
     domain: int = 0,
     action_name: str = DEFAULT_ACTION_NAME,
     plan_command: list[str] | None = None,
+    security: str = "",
 ) -> tuple[GraspgaHTTPServer, str]:
     """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
 
     ``plan_command`` is the `graspga` command line the server runs as ``plan_command + ["plan",
     ...]`` and ``+ ["ping", ...]`` (default: this interpreter's ``-m graspga``); at once, it also
     runs ``+ ["runs", "--resume", ...]`` in the background, so runs left ``interrupted`` whose
-    results a server still holds are recorded complete.
+    results a server still holds are recorded complete. ``security``: the DDS-Security directory
+    those commands get (``--security``; docs/security.md).
 
     :raises RecorderError: if the database cannot be opened.
     :raises OSError: if the address cannot be bound.
@@ -654,7 +660,8 @@ def make_server(
     db = Path(db_path).resolve()
     root = Path(web_root if web_root is not None else DEFAULT_WEB_ROOT)
     command = list(plan_command) if plan_command is not None else [sys.executable, "-m", "graspga"]
-    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command)
+    security_args = ["--security", str(security)] if security else []
+    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command, security_args)
     _resume_in_background(httpd, db, domain, action_name)
     bound_host, bound_port = httpd.server_address[:2]
     shown = f"[{bound_host}]" if ":" in str(bound_host) else bound_host
@@ -665,7 +672,7 @@ def _resume_in_background(httpd: "GraspgaHTTPServer", db_path: Any, domain: int,
     """Runs left `interrupted` whose results a server still holds are recorded complete, as
     `graspga runs --resume` does, by a child process (this one keeps no DDS entities)."""
     command = [*httpd.launcher.plan_command, "runs", "--resume", "--limit", "1", "--db", str(db_path)]
-    command += ["--domain", str(domain), "--action-name", action_name]
+    command += ["--domain", str(domain), "--action-name", action_name, *httpd.launcher.security_args]
     try:
         child = subprocess.Popen(
             command, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=_child_env()
@@ -683,9 +690,10 @@ def serve(
     domain: int = 0,
     action_name: str = DEFAULT_ACTION_NAME,
     plan_command: list[str] | None = None,
+    security: str = "",
 ) -> None:
     """Serves until Ctrl-C (or SIGTERM); then cancels the runs it started and returns."""
-    httpd, url = make_server(db_path, host, port, web_root, domain, action_name, plan_command)
+    httpd, url = make_server(db_path, host, port, web_root, domain, action_name, plan_command, security)
     if not (httpd.web_root / "index.html").is_file():
         print(
             f"graspga serve: the viewer is not built in '{httpd.web_root}' (cd web && npm ci && "
