@@ -6,7 +6,8 @@ target_include_directories(graspga-service-bench PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(graspga-service-bench PRIVATE graspga_client graspga_io)
 target_compile_definitions(graspga-service-bench PRIVATE
   GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>"
-  GRASPGA_PROFILES_DIR="${CMAKE_BINARY_DIR}/share/graspga/profiles")
+  GRASPGA_PROFILES_DIR="${CMAKE_BINARY_DIR}/share/graspga/profiles"
+  GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(graspga-service-bench graspga-server)
 
 # graspga-evaluator-bench: cost per grasp of the Qhull reference and the fast evaluator (its

@@ -1,10 +1,11 @@
 // graspga-service-bench: figures of the DDS service on loopback, against a real graspga-server
 // process: submit-to-accepted time by object size, feedback latency, goals per second for small
 // goals, the server's peak memory for a 10^6-point goal, and, for several servers on one domain,
-// goals per second with 1, 2 and 3 servers and the failover time. Prints a table; asserts
-// nothing.
+// goals per second with 1, 2 and 3 servers and the failover time; with --security-only, a small
+// goal's submit-to-result time with and without DDS-Security (a test PKI made by
+// scripts/security/make-test-pki.sh in a scratch directory). Prints a table; asserts nothing.
 //
-//   build/bin/graspga-service-bench [--domain N] [--no-fleet | --fleet-only]
+//   build/bin/graspga-service-bench [--domain N] [--no-fleet | --fleet-only | --security-only]
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -106,6 +108,38 @@ void submit_to_accepted(int domain, Eigen::Index points, const std::string& prof
       static_cast<long long>(points),
       profile.empty() ? "default" : profile.substr(profile.rfind('/') + 1).c_str(), s.median, s.p95,
       s.max, static_cast<double>(rss) / 1024.0);
+}
+
+/// Submit-to-result time of a small goal (1200 points, 4 x 10), with the identities in
+/// `pki` (make-test-pki.sh's server and client) or, if empty, unsecured; default transports.
+void submit_to_result(int domain, const std::string& pki, int repeats) {
+  std::vector<std::string> args{"--workers", "1"};
+  if (!pki.empty()) args.insert(args.end(), {"--security", pki + "/server"});
+  graspga::testing::ServerProcess server(domain, args, GRASPGA_SERVER_BIN);
+  {  // once the server is up: a new client's time to match it (authentication included)
+    Client probe(domain, "graspga/plan_grasps", "", pki.empty() ? "" : pki + "/client");
+    if (!probe.wait_for_server(20s)) throw std::runtime_error("no server");
+  }
+  const auto created = Clock::now();
+  Client client(domain, "graspga/plan_grasps", "", pki.empty() ? "" : pki + "/client");
+  if (!client.wait_for_server(20s)) throw std::runtime_error("no server");
+  const double matched_ms = ms_since(created);
+  const auto object = ellipsoid(1200);
+  client.submit(goal_for(object, 4, 10))->wait_result(60s);  // warm-up: the first match
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    auto goal = goal_for(object, 4, 10);
+    const auto start = Clock::now();
+    const auto handle = client.submit(std::move(goal));
+    if (!handle->wait_result(60s)) throw std::runtime_error("no result");
+    times.push_back(ms_since(start));
+  }
+  const Stats s = stats(times);
+  const char* mode = pki.empty() ? "unsecured" : "DDS-Security";
+  std::printf(
+      "| submit-to-result, 1200 points, 4 x 10, %-12s | %8.2f ms | %8.2f ms | %8.2f ms | |\n", mode,
+      s.median, s.p95, s.max);
+  std::printf("| new client to server matched, %-12s | %8.1f ms | | | |\n", mode, matched_ms);
 }
 
 void feedback_latency(int domain) {
@@ -331,6 +365,7 @@ int main(int argc, char** argv) {
   int domain = 150;
   bool fleet = true;
   bool single = true;
+  bool security = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--domain" && i + 1 < argc) {
@@ -339,9 +374,13 @@ int main(int argc, char** argv) {
       fleet = false;
     } else if (arg == "--fleet-only") {
       single = false;
+    } else if (arg == "--security-only") {
+      single = fleet = false;
+      security = true;
     } else {
       std::fprintf(stderr,
-                   "usage: graspga-service-bench [--domain N] [--no-fleet | --fleet-only]\n");
+                   "usage: graspga-service-bench [--domain N] [--no-fleet | --fleet-only | "
+                   "--security-only]\n");
       return 2;
     }
   }
@@ -368,6 +407,18 @@ int main(int argc, char** argv) {
     });
     isolated([&] { failover_time(domain + 10, 8); });
     startup_bytes(domain + 11, 100);  // forks its own measurements
+  }
+  if (security) {
+    const std::string pki = "/tmp/graspga_bench_pki_" + std::to_string(::getpid());
+    if (std::system((std::string(GRASPGA_SOURCE_DIR) + "/scripts/security/make-test-pki.sh " + pki +
+                     " > /dev/null")
+                        .c_str()) != 0) {
+      std::fprintf(stderr, "graspga-service-bench: make-test-pki.sh failed\n");
+      return 1;
+    }
+    isolated([&] { submit_to_result(domain, "", 50); });
+    isolated([&] { submit_to_result(domain + 1, pki, 50); });
+    std::system(("rm -rf " + pki).c_str());
   }
   return 0;
 }

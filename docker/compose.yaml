@@ -9,6 +9,14 @@
 #     discovery fleet-1 fleet-2 fleet-3 fleet-viewer
 # then open http://127.0.0.1:8001 ; plan with
 #   docker compose -f docker/compose.yaml run --rm fleet-viewer plan duck
+#
+# Profile `secure` (docs/security.md): a server and a viewer with DDS-Security, each with its own
+# identity from GRASPGA_PKI (default ../build/pki, as scripts/security/make-test-pki.sh makes it;
+# its server/ and client/ directories readable by the images' user, uid 10001):
+#   scripts/security/make-test-pki.sh build/pki && sudo chown -R 10001 build/pki/server build/pki/client
+#   docker compose -f docker/compose.yaml --profile secure up --build -d secure-server secure-viewer
+# then open http://127.0.0.1:8002 ; plan with
+#   docker compose -f docker/compose.yaml run --rm secure-viewer plan duck
 name: graspga
 
 x-fleet-env: &fleet-env
@@ -63,6 +71,30 @@ services:
     ports: ["127.0.0.1:${GRASPGA_FLEET_PORT:-8001}:8000"]
     volumes: ["fleet-runs:/var/lib/graspga"]
     depends_on: [fleet-1, fleet-2, fleet-3]
+
+  secure-server:
+    build: {context: .., dockerfile: docker/Dockerfile, target: server}
+    image: graspga-server
+    profiles: [secure]
+    environment:
+      ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+    command: ["--security", "/etc/graspga/security"]
+    volumes: ["${GRASPGA_PKI:-../build/pki}/server:/etc/graspga/security:ro"]
+    restart: unless-stopped
+  secure-viewer:
+    build: {context: .., dockerfile: docker/Dockerfile, target: client}
+    image: graspga-client
+    profiles: [secure]
+    environment:
+      ROS_DOMAIN_ID: ${ROS_DOMAIN_ID:-0}
+      GRASPGA_SECURITY: /etc/graspga/security  # every graspga command's --security default
+    command: ["serve", "--host", "0.0.0.0", "--port", "8000"]
+    ports: ["127.0.0.1:${GRASPGA_SECURE_PORT:-8002}:8000"]
+    volumes:
+      - "${GRASPGA_PKI:-../build/pki}/client:/etc/graspga/security:ro"
+      - "secure-runs:/var/lib/graspga"
+    depends_on: [secure-server]
 volumes:
   runs: {}
   fleet-runs: {}
+  secure-runs: {}
