@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include <algorithm>
 #include <cmath>
@@ -54,6 +55,15 @@ fdds::DomainParticipantQos participant_qos(const std::string& name,
                                "' has no participant profile named '" + kParticipantProfile + "'");
     }
   }
+  if (const int loss = test_packet_loss_percent(); loss > 0) {
+    // Fast DDS's test transport: UDPv4 that drops `loss` % of the datagrams it sends (every
+    // message kind alike, discovery included); no shared memory, which would bypass it.
+    auto lossy = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    lossy->percentageOfMessagesToDrop = static_cast<std::uint8_t>(loss);
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports.clear();
+    qos.transport().user_transports.push_back(lossy);
+  }
   if (!options.security_dir.empty()) {
     const auto security = security_properties(options.security_dir);
     for (const auto& property : security.properties()) {
@@ -73,6 +83,18 @@ fdds::DomainParticipantQos participant_qos(const std::string& name,
 }
 
 }  // namespace
+
+int test_packet_loss_percent() {
+  const char* env = std::getenv(kTestPacketLossVariable);
+  if (env == nullptr || *env == '\0') return 0;
+  char* end = nullptr;
+  const long value = std::strtol(env, &end, 10);
+  if (*end != '\0' || value < 0 || value > 99) {
+    throw std::runtime_error(std::string(kTestPacketLossVariable) + ": '" + env +
+                             "' is not a whole percentage in [0, 99]");
+  }
+  return static_cast<int>(value);
+}
 
 Participant::Participant(int domain, const std::string& name, const ParticipantOptions& options,
                          fdds::DomainParticipantListener* listener)
@@ -173,6 +195,16 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReader
   if (reader == nullptr) endpoint_failed("subscribe", topic->get_name(), partitions);
   readers_.push_back(reader);
   return reader;
+}
+
+void ParticipantLossListener::on_participant_discovery(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
+    return;
+  Uuid id{};
+  std::copy_n(info.info.m_guid.guidPrefix.value, 12, id.begin());
+  on_lost_(id);
 }
 
 void Participant::endpoint_failed(const std::string& action, const std::string& topic,

@@ -16,16 +16,28 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "protocol/security.h"
+#include "protocol/uuid.h"
 
 namespace graspga::dds {
 
 /// Name of the participant profile graspga takes from a --profile XML file.
 inline constexpr const char* kParticipantProfile = "graspga";
+
+/// The environment variable of a test facility (docs/dds-contract.md, "Transports"): set to a
+/// percentage P, every participant of the process sends over Fast DDS's test UDPv4 transport,
+/// which drops P % of the datagrams it sends, instead of its usual transports (a --profile
+/// included), with no shared memory.
+inline constexpr const char* kTestPacketLossVariable = "GRASPGA_TEST_PACKET_LOSS";
+
+/// The percentage GRASPGA_TEST_PACKET_LOSS asks for; 0 when unset or empty.
+/// @throws std::runtime_error if it is not a whole number in [0, 99].
+int test_packet_loss_percent();
 
 /// How a participant talks: transports, security and lease.
 struct ParticipantOptions {
@@ -37,6 +49,20 @@ struct ParticipantOptions {
   std::string security_dir;
   /// The DDS lease in seconds: a peer that dies is noticed within it.
   double lease_s = 3.0;
+};
+
+/// Tells of remote participants that are lost (their lease ran out) or left, by participant id
+/// (the GUID prefix, zero-padded, as fleet.h's participant_id). Runs on a Fast DDS thread:
+/// `on_lost` must only queue.
+class ParticipantLossListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit ParticipantLossListener(std::function<void(const Uuid&)> on_lost)
+      : on_lost_(std::move(on_lost)) {}
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+ private:
+  std::function<void(const Uuid&)> on_lost_;
 };
 
 /// Owns a DomainParticipant and everything created through it.

@@ -14,6 +14,7 @@
 #include "protocol/action_topics.h"
 #include "protocol/fleet.h"
 #include "protocol/participant.h"
+#include "protocol/status.h"
 #include "protocol/take_listener.h"
 
 namespace graspga::client {
@@ -40,6 +41,7 @@ struct GoalHandle::State {
   bool stranded = false;  ///< Its server was lost and no other one was there to take it.
   std::vector<Failover> failovers;
   Clock::time_point submitted = Clock::now();
+  dds::Stamp sent{};  ///< When the request was last written (wall clock, as servers stamp it).
 };
 
 namespace {
@@ -110,6 +112,8 @@ class Client::Impl {
     participant_->reader(participant_->topic<ServerState_PubSubType>(topics_.servers),
                          dds::reader_qos(dds::TopicKind::kEvent), &directory_);
     dispatcher_ = std::thread([this] { dispatch(); });
+    // Once everything it reaches exists; discovery only (no status: data goes to the readers).
+    participant_->get()->set_listener(&participants_, fdds::StatusMask::none());
   }
 
   ~Impl() {
@@ -180,6 +184,7 @@ class Client::Impl {
       state->server = request.goal().server_id().uuid();
       state->unnamed = dds::is_zero(state->server);
       state->request = request;
+      state->sent = dds::now_stamp();
     }
     publish_goal(request);
   }
@@ -308,6 +313,17 @@ class Client::Impl {
     return dds::pick_server(servers, pending, goal_id);
   }
 
+  /// A participant is lost. The directory reports the servers it has heard from; one it has
+  /// not (its state had not arrived, so this client's goal named no server) may still have
+  /// accepted a goal of this client: it is reported here, by id.
+  void on_participant_lost(const Uuid& id) {
+    if (directory_.find(id)) return;
+    dds::ServerDirectory::Change change;
+    change.alive = false;
+    change.state.server_id().uuid(id);
+    on_server(change);
+  }
+
   void on_server(const dds::ServerDirectory::Change& change) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -328,8 +344,15 @@ class Client::Impl {
         if (!change.alive && state->unnamed && state->server == server && state->taken_over_by) {
           record_failover(*state, *state->taken_over_by);
         }
-        if (!state->submitter || state->result || !state->request || state->unnamed ||
+        if (!state->submitter || state->result || !state->request ||
             state->acceptance == Acceptance::kRejected)
+          continue;
+        // A goal that names no server is the servers' to move, unless none of those left was
+        // there to hear it (all joined after it was sent: a restarted server): then this client
+        // moves it, naming one.
+        if (state->unnamed &&
+            !(change.alive ? state->stranded
+                           : state->server == server && !heard_by_a_server(*state)))
           continue;
         if (change.alive ? state->stranded : state->server == server) moving.push_back(state);
       }
@@ -346,10 +369,22 @@ class Client::Impl {
         record_failover(*state, *target);
         request.goal().server_id().uuid(*target);
         state->request = request;
+        state->unnamed = false;
+        state->sent = dds::now_stamp();
       }
       publish_goal(request);
       state->changed.notify_all();
     }
+  }
+
+  /// True if a live server took goals naming no server when `state`'s request was sent, so
+  /// holds it and takes it over if its owner is lost (docs/dds-contract.md, "Many servers").
+  bool heard_by_a_server(const GoalHandle::State& state) const {
+    for (const auto& server : directory_.servers()) {
+      if (server.accepting() && dds::stamp_before_or_at(server.unnamed_since(), state.sent))
+        return true;
+    }
+    return false;
   }
 
   std::function<void(int)> matched(Endpoint endpoint) {
@@ -544,6 +579,7 @@ class Client::Impl {
   dds::ParticipantOptions participant_options_;
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
+  dds::ParticipantLossListener participants_{[this](const Uuid& id) { on_participant_lost(id); }};
   dds::TakeListener<wire::GoalEvent_> event_listener_;
   dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
   dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;

@@ -250,26 +250,6 @@ class GraspServer::Impl {
     Clock::time_point seen;
   };
 
-  /// Tells the control loop of remote participants that are lost, by id.
-  class ParticipantWatch final : public fdds::DomainParticipantListener {
-   public:
-    explicit ParticipantWatch(std::function<void(const Uuid&)> on_lost)
-        : on_lost_(std::move(on_lost)) {}
-    void on_participant_discovery(
-        fdds::DomainParticipant*,
-        eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-      using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-      if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
-        return;
-      std::array<std::uint8_t, 12> prefix{};
-      std::copy_n(info.info.m_guid.guidPrefix.value, prefix.size(), prefix.begin());
-      on_lost_(participant_id(prefix));
-    }
-
-   private:
-    std::function<void(const Uuid&)> on_lost_;
-  };
-
   /// Called by DDS listeners, which may hold a reader's lock: takes only the inbox's own mutex,
   /// never mutex_ (the control thread writes, reaching this participant's own readers, while
   /// holding mutex_).
@@ -922,7 +902,7 @@ class GraspServer::Impl {
 
   ServerOptions options_;
   ActionTopics topics_;
-  ParticipantWatch participants_;
+  ParticipantLossListener participants_;
   std::unique_ptr<Participant> participant_;
   Uuid id_{};
   std::string host_;

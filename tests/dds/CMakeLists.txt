@@ -3,6 +3,7 @@ graspga_test_binary(dds_tests
     fleet_test.cc
     grasp_service_test.cc
     graspga_request_test.cc
+    packet_loss_test.cc
     security_test.cc
     server_options_test.cc
   LIBS graspga_client graspga_dds_server graspga_io graspga_run_json nlohmann_json::nlohmann_json)
