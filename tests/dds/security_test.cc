@@ -299,12 +299,12 @@ TEST(SecurityTest, ASecuredRequestPlansTheSameGraspsAsAnUnsecuredOne) {
 
 TEST(SecurityTest, BadSecurityDirectoriesAreClearErrorsOfTheCommands) {
   auto o = testing::run_command(std::string(GRASPGA_SERVER_BIN) +
-                                " --domain 156 --security /nonexistent/server");
+                                " --domain 150 --security /nonexistent/server");
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_THAT(o.output, HasSubstr("graspga-server: security directory '/nonexistent/server' does "
                                   "not exist"));
   o = testing::run_command(std::string(GRASPGA_REQUEST_BIN) +
-                           " --domain 156 --object torus --points 100 --security " +
+                           " --domain 150 --object torus --points 100 --security " +
                            security_dir("monitor"));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_THAT(o.output, HasSubstr("graspga-request: cannot create a DDS writer on "
@@ -313,7 +313,7 @@ TEST(SecurityTest, BadSecurityDirectoriesAreClearErrorsOfTheCommands) {
                                   security_dir("monitor") +
                                   "/permissions.p7s' do not allow this identity to publish it"));
   // A server with a client's identity may not write what a server writes.
-  o = testing::run_command(std::string(GRASPGA_SERVER_BIN) + " --domain 156 --security " +
+  o = testing::run_command(std::string(GRASPGA_SERVER_BIN) + " --domain 150 --security " +
                            security_dir("client"));
   EXPECT_EQ(o.exit_code, 1);
   EXPECT_THAT(o.output, HasSubstr("graspga-server: cannot create a DDS writer on "

@@ -85,19 +85,19 @@ def _plan_while_capturing(domain: int, security: dict[str, str]) -> tuple[UdpCap
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="a raw packet socket needs root")
 def test_a_secured_run_sends_neither_the_object_name_nor_its_points_in_clear(pki):
-    secured, point = _plan_while_capturing(157, {"server": str(pki / "server"), "client": str(pki / "client")})
+    secured, point = _plan_while_capturing(159, {"server": str(pki / "server"), "client": str(pki / "client")})
     assert len(secured.payloads) > 50  # the run's traffic was seen
     assert not secured.contains(SECRET_NAME.encode())
     assert not secured.contains(point)
     assert not secured.contains(b"graspga/plan_grasps")  # topic names travel encrypted too
 
-    plain, point = _plan_while_capturing(157, {})  # the same capture sees them without security
+    plain, point = _plan_while_capturing(159, {})  # the same capture sees them without security
     assert plain.contains(SECRET_NAME.encode())
     assert plain.contains(point)
 
 
 def test_a_monitor_identity_cannot_plan_but_monitors_status_and_feedback(pki, db):
-    domain = 158
+    domain = 159
     server = Server(domain, "--security", str(pki / "server"))
     try:
         denied = run_cli(
