@@ -36,10 +36,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
     fields.add_arguments(plan, fields.service_fields())  # the real CLI's request fields
     plan.add_argument("--domain", type=int, default=0)
     plan.add_argument("--action-name", default="graspga/plan_grasps")
+    plan.add_argument("--security", default="")
     plan.add_argument("--quiet", action="store_true")
     ping = commands.add_parser("ping")
     ping.add_argument("--domain", type=int, default=0)
     ping.add_argument("--action-name", default="graspga/plan_grasps")
+    ping.add_argument("--security", default="")
     ping.add_argument("--server-timeout", type=float, default=1.0)
     ping.add_argument("--json", action="store_true")
     runs = commands.add_parser("runs")  # `graspga serve` resumes interrupted runs at start
@@ -48,6 +50,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     runs.add_argument("--db", required=True)
     runs.add_argument("--domain", type=int, default=0)
     runs.add_argument("--action-name", default="graspga/plan_grasps")
+    runs.add_argument("--security", default="")
     return parser.parse_args(argv)
 
 

@@ -557,6 +557,18 @@ def test_server_availability_comes_from_ping(serve, monkeypatch, tmp_path, exit_
     assert pings == [["ping", "--json", "--domain", "12", "--action-name", "test/plan", "--server-timeout", "1"]]
 
 
+def test_every_command_serve_runs_gets_its_security_directory(serve, tmp_path):
+    api = serve(domain=12, action_name="test/plan", security="/etc/graspga/security")
+    api.get("/api/server")
+    goal_id = api.json("POST", "/api/runs", GOOD)[1]["goal_id"]
+    wait_for(lambda: run_with_goal(api, goal_id), "the run row")
+    assert wait_for(lambda: argv_log(tmp_path, "runs"), "graspga runs --resume")
+    for command in ("ping", "plan", "runs"):
+        argv = argv_log(tmp_path, command)[0]
+        assert argv[argv.index("--security") + 1] == "/etc/graspga/security", argv
+        assert argv[argv.index("--domain") + 1] == "12", argv
+
+
 def test_serve_resumes_interrupted_runs_at_start(serve, tmp_path):
     serve(domain=12, action_name="test/plan")
     assert wait_for(
