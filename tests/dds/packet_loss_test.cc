@@ -143,22 +143,24 @@ struct Burst {
   std::vector<std::unique_ptr<testing::ServerProcess>> requests;
 };
 
-TEST(PacketLossRestartTest, AServerKilledInABurstEndsEveryRequestWithServerLostWithinTheLease) {
-  Burst burst(1000000);
-  burst.server->signal(SIGKILL);
-  burst.server->wait(5s);
-  const auto killed = std::chrono::steady_clock::now();
-  for (auto& request : burst.requests) {
-    EXPECT_EQ(request->wait(15s), 3) << request->log();
-    EXPECT_THAT(request->log(), HasSubstr("graspga-request: lost the graspga server (action "
-                                          "graspga/plan_grasps, domain 158): it stopped or is "
-                                          "unreachable"));
+// Both cases in one test: they share the domain, and ctest runs tests in parallel.
+TEST(PacketLossRestartTest, AServerKilledOrRestartedInABurstEndsEveryRequestClearly) {
+  {
+    SCOPED_TRACE("killed");
+    Burst burst(1000000);
+    burst.server->signal(SIGKILL);
+    burst.server->wait(5s);
+    const auto killed = std::chrono::steady_clock::now();
+    for (auto& request : burst.requests) {
+      EXPECT_EQ(request->wait(15s), 3) << request->log();
+      EXPECT_THAT(request->log(), HasSubstr("graspga-request: lost the graspga server (action "
+                                            "graspga/plan_grasps, domain 158): it stopped or is "
+                                            "unreachable"));
+    }
+    // The lease (3 s), the client's 100 ms check, and a margin for a loaded machine.
+    EXPECT_LT(std::chrono::steady_clock::now() - killed, 3s + 2s);
   }
-  // The lease (3 s), the client's 100 ms check, and a margin for a loaded machine.
-  EXPECT_LT(std::chrono::steady_clock::now() - killed, 3s + 2s);
-}
-
-TEST(PacketLossRestartTest, AServerRestartedInABurstEndsEveryRequestClearlyAndNoneHangs) {
+  SCOPED_TRACE("restarted");
   Burst burst(4000);
   burst.server->signal(SIGKILL);
   burst.server->wait(5s);
