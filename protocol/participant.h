@@ -17,9 +17,13 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "protocol/security.h"
+#include "protocol/uuid.h"
 
 namespace graspga::dds {
 
@@ -42,17 +46,51 @@ class CheckedPubSubType : public PubSubType {
 /// Name of the participant profile graspga takes from a --profile XML file.
 inline constexpr const char* kParticipantProfile = "graspga";
 
+/// The environment variable of a test facility (docs/dds-contract.md, "Transports"): set to a
+/// percentage P, every participant of the process sends over Fast DDS's test UDPv4 transport,
+/// which drops P % of the datagrams it sends, instead of its usual transports (a --profile
+/// included), with no shared memory.
+inline constexpr const char* kTestPacketLossVariable = "GRASPGA_TEST_PACKET_LOSS";
+
+/// The percentage GRASPGA_TEST_PACKET_LOSS asks for; 0 when unset or empty.
+/// @throws std::runtime_error if it is not a whole number in [0, 99].
+int test_packet_loss_percent();
+
+/// How a participant talks: transports, security and lease.
+struct ParticipantOptions {
+  /// A Fast DDS XML file whose participant profile named kParticipantProfile gives the
+  /// transports; empty: Fast DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory +
+  /// UDPv4).
+  std::string profile_file;
+  /// A security directory (protocol/security.h, docs/security.md); empty: no DDS-Security.
+  std::string security_dir;
+  /// The DDS lease in seconds: a peer that dies is noticed within it.
+  double lease_s = 3.0;
+};
+
+/// Tells of remote participants that are lost (their lease ran out) or left, by participant id
+/// (the GUID prefix, zero-padded, as fleet.h's participant_id). Runs on a Fast DDS thread:
+/// `on_lost` must only queue.
+class ParticipantLossListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  explicit ParticipantLossListener(std::function<void(const Uuid&)> on_lost)
+      : on_lost_(std::move(on_lost)) {}
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+ private:
+  std::function<void(const Uuid&)> on_lost_;
+};
+
 /// Owns a DomainParticipant and everything created through it.
 class Participant {
  public:
-  /// Creates the participant on `domain`. Transports come from `profile_file` (a Fast DDS XML
-  /// file whose participant profile named kParticipantProfile is used) or, when empty, from Fast
-  /// DDS's defaults (FASTRTPS_DEFAULT_PROFILES_FILE, else shared memory + UDPv4). The lease
-  /// duration is set to `lease_s` seconds so that a peer that dies is noticed within that bound.
-  /// `listener`, if given, hears of remote participants found and lost (no entity statuses).
-  /// @throws std::runtime_error if the profile cannot be loaded or an entity cannot be created.
-  Participant(int domain, const std::string& name, const std::string& profile_file,
-              double lease_s = 3.0,
+  /// Creates the participant on `domain` as `options` say. `listener`, if given, hears of remote
+  /// participants found and lost (no entity statuses).
+  /// @throws SecurityError (protocol/security.h) if the security directory is bad or Fast DDS
+  ///         refuses its credentials; std::runtime_error if the profile cannot be loaded or an
+  ///         entity cannot be created.
+  Participant(int domain, const std::string& name, const ParticipantOptions& options = {},
               eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -67,13 +105,15 @@ class Participant {
 
   /// A writer in the DDS partitions `partitions` (none: the default partition); its readers
   /// are those whose partitions match (patterns such as "graspga.client.*" allowed).
-  /// @throws std::runtime_error if the writer cannot be created.
+  /// @throws SecurityError if the participant is secured and its permissions do not allow the
+  ///         writer, std::runtime_error if it cannot be created otherwise.
   eprosima::fastdds::dds::DataWriter* writer(
       eprosima::fastdds::dds::Topic* topic, const eprosima::fastdds::dds::DataWriterQos& qos,
       eprosima::fastdds::dds::DataWriterListener* listener = nullptr,
       const std::vector<std::string>& partitions = {});
   /// A reader in the DDS partitions `partitions` (none: the default partition; "" names it in
-  /// a list). @throws std::runtime_error if the reader cannot be created.
+  /// a list). @throws SecurityError if the participant is secured and its permissions do not
+  /// allow the reader, std::runtime_error if it cannot be created otherwise.
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic,
                                              const eprosima::fastdds::dds::DataReaderQos& qos,
                                              eprosima::fastdds::dds::DataReaderListener* listener,
@@ -88,12 +128,20 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant* get() const { return participant_; }
 
+  /// True if the participant runs DDS-Security (it was given a security directory).
+  bool secured() const { return !security_dir_.empty(); }
+
   /// The participant's GUID prefix: the first 12 bytes of every one of its endpoints' GUIDs.
   std::array<std::uint8_t, 12> guid_prefix() const;
 
  private:
   eprosima::fastdds::dds::Topic* make_topic(const std::string& name,
                                             eprosima::fastdds::dds::TypeSupport type);
+  /// The error for an endpoint that could not be created ("publish" or "subscribe").
+  [[noreturn]] void endpoint_failed(const std::string& action, const std::string& topic,
+                                    const std::vector<std::string>& partitions) const;
+
+  std::string security_dir_;
 
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher(const std::vector<std::string>& partitions);

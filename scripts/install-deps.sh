@@ -21,6 +21,7 @@ build_packages=(
 dev_packages=(
   "${build_packages[@]}"
   python3-pytest python3-matplotlib python3-scipy
+  openssl
   clang-format black flake8
   clang libclang-rt-14-dev python3-hypothesis
   cyclonedds-dev cyclonedds-tools
