@@ -57,3 +57,16 @@ if(GRASPGA_BUILD_TESTS)
       ENVIRONMENT "GRASPGA_EXPECTED=${message}")
   endforeach()
 endif()
+
+# graspga-soak: many goals from many concurrent clients against one server process; goals lost,
+# rejections by reason, the server's RSS and descriptors over the run (docs/performance.md).
+add_executable(graspga-soak soak.cc)
+target_include_directories(graspga-soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
+target_link_libraries(graspga-soak PRIVATE graspga_client graspga_io Threads::Threads)
+target_compile_definitions(graspga-soak PRIVATE GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>")
+add_dependencies(graspga-soak graspga-server)
+if(GRASPGA_BUILD_TESTS)
+  # A short soak: fails if any goal does not end as planned.
+  add_test(NAME soak_short COMMAND graspga-soak --goals 100 --clients 2 --domain 171)
+  set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 120)
+endif()
