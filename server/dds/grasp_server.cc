@@ -43,7 +43,7 @@ struct Goal {
   Uuid id{};
   Uuid client_id{};
   builtin_interfaces::msg::dds_::Time_ stamp;
-  PlanRequest request;
+  PlanRequest request;  ///< Released when the goal ends: a finished goal keeps only its result.
   std::atomic<bool> cancel_requested{false};
   std::string cancel_reason;  ///< Why it was canceled (set under the server mutex before the flag).
   std::int8_t status = kStatusAccepted;
@@ -486,7 +486,7 @@ class GraspServer::Impl {
       event.stamp(goal->stamp);
       goal_event_writer_->write(&event);
       if (goal->result) {
-        result_writer_->write(goal->result.get());
+        write_result(result_writer_, *goal->result);
         goal->result.reset();  // the shared writer's history holds it now
       }
     }
@@ -641,7 +641,7 @@ class GraspServer::Impl {
                      wire_action::PlanGrasps_ResultMessage_& result) {
     result.client_id().uuid(goal->client_id);
     result.server_id().uuid(id_);
-    writers_for_locked(goal->client_id).result->write(&result);
+    write_result(writers_for_locked(goal->client_id).result, result);
     if (client_writers_.count(goal->client_id)) {
       // Kept while the client's own writer holds it, to move it if the client goes.
       goal->result = std::make_shared<wire_action::PlanGrasps_ResultMessage_>(result);
@@ -649,10 +649,25 @@ class GraspServer::Impl {
     goal->status = result.status();
     goal->terminal = true;
     goal->finished = Clock::now();
+    // The object is not needed any more, and a server holds finished goals for the result
+    // expiry: of a 300-point goal, the points were half of what a finished goal kept.
+    goal->request = PlanRequest{};
     publish_status_locked();
     publish_state_locked();
     log("goal " + to_string(goal->id) + " " + status_name(goal->status) + ": " +
         result.result().message());
+  }
+
+  /// Writes a result as the first sample of its instance. The instance is registered first
+  /// with a sample holding only the key, because Fast DDS 2.9 keeps a copy of the payload that
+  /// creates an instance for as long as the instance lives: written straight away, every
+  /// retained result was held twice.
+  static void write_result(fdds::DataWriter* writer,
+                           wire_action::PlanGrasps_ResultMessage_& result) {
+    wire_action::PlanGrasps_ResultMessage_ key;
+    key.goal_id(result.goal_id());
+    writer->register_instance(&key);
+    writer->write(&result);
   }
 
   void publish_status_locked() {
