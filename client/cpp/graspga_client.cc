@@ -486,6 +486,7 @@ class Client::Impl {
         return;
       state->status = result.status();
       state->result = std::move(result);
+      state->request.reset();  // kept for a failover only: a client keeps every goal's state
       if (!state->submitter && state->acceptance == Acceptance::kPending) {
         state->acceptance = Acceptance::kAccepted;  // an attached goal: the result proves it
       }
