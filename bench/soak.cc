@@ -11,6 +11,9 @@
 // its RSS after the baseline goals; 1 otherwise; 2 for a bad command line.
 
 #include <dirent.h>
+#include <pthread.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -49,6 +52,7 @@ struct SoakOptions {
   std::string server_binary = GRASPGA_SERVER_BIN;
   int workers = 2;                            ///< The server's --workers.
   std::vector<std::string> server_arguments;  ///< More arguments for the server.
+  std::string profile;     ///< Fast DDS XML profile of the server and the clients; empty: default.
   std::uint64_t seed = 1;  ///< Plans the mix, samples the objects, seeds the searches.
   int points = 300;        ///< Points sampled on each built-in object.
   int population = 40;
@@ -419,7 +423,7 @@ std::string incomplete_result(const graspga::client::ResultMessage& result,
 
 /// Runs one goal to its end and says whether it ended as planned.
 Outcome run_goal(Client& client, const PlannedGoal& planned, graspga::client::Goal goal) {
-  constexpr auto kWait = 120s;
+  constexpr auto kWait = 30s;  // a goal takes milliseconds; a wait this long is a loss
   Outcome outcome;
   const auto handle = client.submit(goal);
   const Acceptance acceptance = handle->wait_accepted(kWait);
@@ -488,7 +492,8 @@ Outcome run_goal(Client& client, const PlannedGoal& planned, graspga::client::Go
 
 std::string usage() {
   return "usage: graspga-soak [--goals N] [--clients K] [--domain D] [--server PATH]\n"
-         "                    [--workers W] [--server-arg ARG]... [--seed S] [--points P]\n"
+         "                    [--workers W] [--server-arg ARG]... [--profile FILE]\n"
+         "                    [--seed S] [--points P]\n"
          "                    [--population N] [--generations N] [--baseline-goals N]\n"
          "                    [--max-rss-growth F] [--json]\n"
          "Starts graspga-server (PATH, default the build's) on domain D (default 170) as a child\n"
@@ -528,6 +533,8 @@ SoakOptions parse_options(int argc, char** argv) {
       o.server_binary = value;
     } else if (arg == "--workers") {
       o.workers = static_cast<int>(integer(arg, value, 1, 1024));
+    } else if (arg == "--profile") {
+      o.profile = value;
     } else if (arg == "--server-arg") {
       o.server_arguments.push_back(value);
     } else if (arg == "--seed") {
@@ -555,6 +562,13 @@ SoakOptions parse_options(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGINT/SIGTERM (a ctest timeout, say) are taken by one thread, which kills the server child
+  // before exiting: a soak that is stopped leaves no server behind on its domain.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   SoakOptions options;
   try {
     options = parse_options(argc, argv);
@@ -574,13 +588,24 @@ int main(int argc, char** argv) {
     std::vector<std::string> server_arguments{"--workers", std::to_string(options.workers),
                                               "--max-queued",
                                               std::to_string(std::max(16, 2 * options.clients))};
+    if (!options.profile.empty())
+      server_arguments.insert(server_arguments.end(), {"--profile", options.profile});
     server_arguments.insert(server_arguments.end(), options.server_arguments.begin(),
                             options.server_arguments.end());
     graspga::testing::ServerProcess server(options.domain, server_arguments, options.server_binary);
+    std::thread([&stop_signals, pid = server.pid()] {
+      int received = 0;
+      sigwait(&stop_signals, &received);
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+      std::fprintf(stderr, "graspga-soak: stopped by signal %d\n", received);
+      std::_Exit(128 + received);
+    }).detach();
 
     std::vector<std::unique_ptr<Client>> clients;
     for (int k = 0; k < options.clients; ++k) {
-      clients.push_back(std::make_unique<Client>(options.domain));
+      clients.push_back(std::make_unique<Client>(options.domain, graspga::dds::kDefaultActionName,
+                                                 options.profile));
       if (!clients.back()->wait_for_server(20s))
         throw std::runtime_error("client " + std::to_string(k) + " found no server; its log:\n" +
                                  server.log());
