@@ -236,7 +236,6 @@ class Tally {
   void record(const PlannedGoal& goal, const Outcome& outcome) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++ended_;
-    ++by_plan_[goal.plan];
     if (!outcome.as_expected) {
       lost_.push_back("goal " + std::to_string(goal.index) + " (" + plan_name(goal.plan) + ", " +
                       kMethods[goal.method] + "): " + outcome.detail);
@@ -245,7 +244,9 @@ class Tally {
       ++kind.count;
       if (kind.reasons.insert(outcome.rejection_reason).second && kind.example.empty())
         kind.example = outcome.rejection_reason;
-    } else if (goal.plan != Plan::kSucceed) {
+    } else if (goal.plan == Plan::kSucceed) {
+      ++succeeded_;
+    } else {
       ++(outcome.canceled_before_start ? canceled_queued_ : canceled_running_);
     }
     if (ended_ == std::min(options_.baseline_goals, options_.goals)) baseline_ = take_locked();
@@ -275,10 +276,6 @@ class Tally {
     const double rate = wall_s_ > 0 ? ended_ / wall_s_ : 0.0;
     int rejected = 0;
     for (const auto& [kind, r] : rejections_) rejected += r.count;
-    const auto count_of = [&](Plan plan) {
-      const auto found = by_plan_.find(plan);
-      return found == by_plan_.end() ? 0 : found->second;
-    };
 
     std::printf(
         "graspga-soak: %d goals from %d clients, server %s --workers %d, %d points, "
@@ -287,8 +284,7 @@ class Tally {
         options_.points, options_.population, options_.generations,
         static_cast<unsigned long long>(options_.seed));
     std::printf("\n| outcome | goals |\n|---|---|\n");
-    std::printf("| succeeded with the whole result | %d |\n",
-                count_of(Plan::kSucceed) - lost_of(Plan::kSucceed));
+    std::printf("| succeeded with the whole result | %d |\n", succeeded_);
     std::printf("| canceled while queued | %d |\n", canceled_queued_);
     std::printf("| canceled while running | %d |\n", canceled_running_);
     std::printf("| rejected with the expected reason | %d |\n", rejected);
@@ -339,8 +335,7 @@ class Tally {
           "\"baseline_goals\":%d,\"baseline_rss_kb\":%ld,\"baseline_fds\":%d,"
           "\"final_rss_kb\":%ld,\"final_hwm_kb\":%ld,\"final_fds\":%d,\"rss_growth\":%.4f,"
           "\"client_process_rss_kb\":%ld,\"wall_s\":%.2f,\"goals_per_s\":%.2f}\n",
-          options_.goals, options_.clients, lost,
-          count_of(Plan::kSucceed) - lost_of(Plan::kSucceed), canceled_queued_, canceled_running_,
+          options_.goals, options_.clients, lost, succeeded_, canceled_queued_, canceled_running_,
           rejected, reasons.str().c_str(), baseline_.goals_ended, baseline_.rss_kb,
           baseline_.open_fds, final_.rss_kb, final_.hwm_kb, final_.open_fds, growth,
           final_self_.rss_kb, wall_s_, rate);
@@ -361,13 +356,6 @@ class Tally {
     return s;
   }
 
-  int lost_of(Plan plan) const {
-    const std::string tag = std::string("(") + plan_name(plan) + ",";
-    return static_cast<int>(std::count_if(lost_.begin(), lost_.end(), [&](const std::string& l) {
-      return l.find(tag) != std::string::npos;
-    }));
-  }
-
   static std::string json_escaped(const std::string& text) {
     std::string out;
     for (char c : text) {
@@ -383,7 +371,7 @@ class Tally {
   Clock::time_point start_;
   mutable std::mutex mutex_;
   int ended_ = 0;
-  std::map<Plan, int> by_plan_;
+  int succeeded_ = 0;
   /// Rejections of one kind of invalid goal: how many, and the reasons given.
   struct Rejections {
     int count = 0;
