@@ -52,7 +52,7 @@ TEST(HostileSamplesTest, MalformedGoalsAreDroppedAndTheServerKeepsServing) {
   constexpr int kDomain = 143;
   testing::ServerProcess server(kDomain);
   {
-    dds::Participant rogue(kDomain, "rogue", "");
+    dds::Participant rogue(kDomain, "rogue", dds::ParticipantOptions{});
     const std::string type_name = action::dds_::PlanGrasps_SendGoal_Request_PubSubType().getName();
     eprosima::fastdds::dds::TypeSupport type(new RawBytesType(type_name));
     type.register_type(rogue.get());
