@@ -57,7 +57,6 @@ void validate_distinct_positions(const Eigen::Matrix3Xd& positions, const std::s
 
 void validate_point_set(const PointSet& points, const std::string& what) {
   validate_positions(points.positions, what);
-  validate_distinct_positions(points.positions, what);
   if (points.normals.cols() != points.positions.cols()) {
     fail(what, "has " + std::to_string(points.normals.cols()) + " normals for " +
                    std::to_string(points.positions.cols()) + " points");

@@ -27,7 +27,8 @@ inline constexpr Eigen::Index kMinimumPoints = 4;
 void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& what = "point set");
 
 /// Checks that no point is given twice (the same three coordinates): two fingers on one point
-/// would be one contact. O(N log N).
+/// would be one contact. O(N log N). Inputs (files, goals) are checked with it; the core takes
+/// coincident points, as degenerate geometry.
 /// @throws std::invalid_argument "point J duplicates point I at (x, y, z); remove duplicate
 ///         points" (I < J, the first duplicate in coordinate order).
 void validate_distinct_positions(const Eigen::Matrix3Xd& positions,

@@ -46,16 +46,16 @@ TEST(PointSetTest, RejectsNonFinitePositions) {
 TEST(PointSetTest, RejectsDuplicatePoints) {
   PointSet set = tetrahedron();
   set.positions.col(3) = set.positions.col(1);
-  EXPECT_THAT([&] { validate_point_set(set, "object 'x'"); },
+  EXPECT_THAT([&] { validate_distinct_positions(set.positions, "object 'x'"); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "object 'x': point 3 duplicates point 1 at (-1, -1, 1); remove duplicate "
                   "points")));
   EXPECT_THAT([&] { validate_distinct_positions(set.positions); },
               ThrowsMessage<std::invalid_argument>(HasSubstr("; remove duplicate points")));
-  // Positions alone (what normal estimation takes) may repeat.
-  EXPECT_NO_THROW(validate_positions(set.positions));
-  set.positions(2, 3) = std::nextafter(set.positions(2, 3), 1e9);  // one ulp apart: distinct
+  // The core takes coincident points (degenerate geometry); inputs are checked for them.
   EXPECT_NO_THROW(validate_point_set(set));
+  set.positions(2, 3) = std::nextafter(set.positions(2, 3), 1e9);  // one ulp apart: distinct
+  EXPECT_NO_THROW(validate_distinct_positions(set.positions));
 }
 
 TEST(PointSetTest, RejectsMismatchedNormalCount) {
