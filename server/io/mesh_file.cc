@@ -7,6 +7,7 @@
 #include <array>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -43,44 +44,122 @@ std::string mesh_extension_list() {
   return list;
 }
 
-// assimp's OFF reader allocates the vertex and face counts of the header before reading a row:
-// they must fit in the file, at a vertex line "0 0 0\n" (6 bytes) and a face line of 2 bytes.
-void check_off_header(const std::string& path) {
+// OFF is read here, not by assimp: its OFF reader allocates the header's counts before reading
+// a row and reads past its arrays on a face that names a vertex it does not have.
+// Line by line: the keyword ((ST)(C)(N)OFF; the counts may follow it on its line), the counts
+// "V F E", V vertex lines (x y z first; colours, normals and texture coordinates after them
+// are skipped), F face lines "K i1 ... iK" (a colour may follow). Faces are fan-triangulated.
+TriangleMesh read_off(const std::string& path) {
+  const std::string what = "OFF file '" + path + "'";
   std::ifstream in(path, std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::istringstream lines(text);
-  std::string line;
-  std::vector<std::string> words;
-  // The counts follow the keyword (OFF, COFF, NOFF, ...), on its line or the next one that is
-  // not a comment.
-  while (words.size() < 4 && std::getline(lines, line)) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-    std::istringstream split(line);
-    for (std::string word; split >> word;) words.push_back(word);
-  }
-  if (words.empty() || words[0].find("OFF") == std::string::npos) return;  // assimp says why
-  const auto count = [&](std::size_t i, const char* what) -> unsigned long long {
-    if (i >= words.size()) {
-      throw std::invalid_argument(quoted(path) + ": OFF header has no " + what + " count");
+  std::size_t number = 0;
+  // The words of the next line that has any ('#' starts a comment), or none at the end.
+  const auto next_words = [&]() {
+    std::vector<std::string> words;
+    std::string line;
+    while (words.empty() && std::getline(lines, line)) {
+      ++number;
+      if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+      std::istringstream split(line);
+      for (std::string word; split >> word;) words.push_back(word);
     }
-    try {
-      std::size_t used = 0;
-      const unsigned long long value = std::stoull(words[i], &used);
-      if (used == words[i].size() && words[i][0] != '-') return value;
-    } catch (const std::exception&) {
-    }
-    throw std::invalid_argument(quoted(path) + ": OFF header's " + what + " count '" + words[i] +
-                                "' is not a count");
+    return words;
   };
-  const unsigned long long vertices = count(1, "vertex");
-  const unsigned long long faces = count(2, "face");
-  const auto limit = static_cast<unsigned long long>(text.size());
-  if (vertices > limit / 6 || faces > limit / 2 || vertices * 6 + faces * 2 > limit) {
-    throw std::invalid_argument(quoted(path) + ": OFF header declares " + std::to_string(vertices) +
-                                " vertices and " + std::to_string(faces) +
-                                " faces, more than its " + std::to_string(text.size()) +
-                                " bytes can hold");
+  const auto fail = [&](const std::string& problem) -> void {
+    throw std::invalid_argument(what + ": line " + std::to_string(number) + ": " + problem);
+  };
+  const auto count = [&](const std::string& word, const char* name) {
+    std::size_t used = 0;
+    unsigned long long value = 0;
+    try {
+      value = std::stoull(word, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != word.size() || word[0] == '-')
+      fail(std::string(name) + " '" + word + "' is not a count");
+    return value;
+  };
+  const auto real = [&](const std::string& word) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(word, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != word.size() || !std::isfinite(value)) fail("'" + word + "' is not a finite number");
+    return value;
+  };
+  std::vector<std::string> words = next_words();
+  static const std::array<std::string_view, 8> kKeywords = {"OFF",   "COFF",   "NOFF",   "CNOFF",
+                                                            "STOFF", "STCOFF", "STNOFF", "STCNOFF"};
+  if (words.empty() || std::find(kKeywords.begin(), kKeywords.end(), words[0]) == kKeywords.end()) {
+    fail("expected the keyword OFF (or COFF, NOFF, CNOFF, ST...), got '" +
+         (words.empty() ? std::string() : words[0]) + "'");
   }
+  words.erase(words.begin());
+  if (words.empty()) words = next_words();
+  if (words.size() < 2) fail("expected the counts 'vertices faces [edges]'");
+  const unsigned long long vertex_count = count(words[0], "vertex count");
+  const unsigned long long face_count = count(words[1], "face count");
+  // Refused before anything is allocated for them: a vertex line takes 6 bytes, a face 2.
+  const auto size = static_cast<unsigned long long>(text.size());
+  if (vertex_count > size / 6 || face_count > size / 2 ||
+      vertex_count * 6 + face_count * 2 > size) {
+    fail("declares " + std::to_string(vertex_count) + " vertices and " +
+         std::to_string(face_count) + " faces, more than its " + std::to_string(text.size()) +
+         " bytes can hold");
+  }
+  TriangleMesh mesh;
+  mesh.vertices.resize(3, static_cast<Eigen::Index>(vertex_count));
+  for (unsigned long long v = 0; v < vertex_count; ++v) {
+    words = next_words();
+    if (words.size() < 3) {
+      fail(words.empty() ? "the file ends at vertex " + std::to_string(v) + " of " +
+                               std::to_string(vertex_count)
+                         : "vertex " + std::to_string(v) + " has fewer than 3 coordinates");
+    }
+    for (Eigen::Index d = 0; d < 3; ++d) {
+      mesh.vertices(d, static_cast<Eigen::Index>(v)) = real(words[static_cast<std::size_t>(d)]);
+    }
+  }
+  std::vector<std::array<int, 3>> triangles;
+  for (unsigned long long f = 0; f < face_count; ++f) {
+    words = next_words();
+    if (words.empty()) {
+      fail("the file ends at face " + std::to_string(f) + " of " + std::to_string(face_count));
+    }
+    const unsigned long long corners = count(words[0], "corner count");
+    if (corners < 3)
+      fail("face " + std::to_string(f) + " has " + words[0] + " corners, fewer than 3");
+    if (words.size() < corners + 1) {
+      fail("face " + std::to_string(f) + " lists " + std::to_string(words.size() - 1) + " of its " +
+           words[0] + " corners");
+    }
+    std::vector<int> corner(corners);
+    for (std::size_t k = 0; k < corners; ++k) {
+      const unsigned long long index = count(words[k + 1], "vertex index");
+      if (index >= vertex_count) {
+        fail("face " + std::to_string(f) + " names vertex " + words[k + 1] + " of " +
+             std::to_string(vertex_count));
+      }
+      corner[k] = static_cast<int>(index);
+    }
+    for (std::size_t k = 1; k + 1 < corners; ++k)
+      triangles.push_back({corner[0], corner[k], corner[k + 1]});
+  }
+  mesh.faces.resize(3, static_cast<Eigen::Index>(triangles.size()));
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      mesh.faces(k, static_cast<Eigen::Index>(t)) = triangles[t][static_cast<std::size_t>(k)];
+    }
+  }
+  if (mesh.faces.cols() == 0) throw std::invalid_argument(quoted(path) + " has no triangle faces");
+  validate_mesh(mesh, quoted(path));
+  return mesh;
 }
 
 // assimp parses glTF's JSON recursively and, when it is not a glTF object, tries every other
@@ -143,12 +222,12 @@ void check_before_assimp(const std::string& path) {
         " (convert others, e.g. with 'assimp export IN OUT.obj')");
   }
   if (extension == ".ply") read_ply_counts(path);
-  if (extension == ".off") check_off_header(path);
   if (extension == ".gltf" || extension == ".glb") check_gltf_json(path, extension == ".glb");
 }
 
 // Reads the file with `flags`; the importer owns the scene.
-const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, unsigned flags) {
+// The file exists, is a regular file, and its format is one graspga reads.
+void read_scene_checks(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
     if (std::filesystem::exists(path, error)) {
@@ -157,6 +236,10 @@ const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, u
     throw std::invalid_argument(quoted(path) + " does not exist");
   }
   check_before_assimp(path);
+}
+
+const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, unsigned flags) {
+  read_scene_checks(path);
   const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) {
     throw std::invalid_argument("cannot read " + quoted(path) + ": " + importer.GetErrorString());
@@ -198,6 +281,10 @@ const aiScene* post_process(Assimp::Importer& importer, const std::string& path,
 }  // namespace
 
 TriangleMesh load_mesh(const std::string& path) {
+  if (lowercase_extension(path) == ".off") {
+    read_scene_checks(path);
+    return read_off(path);
+  }
   Assimp::Importer importer;
   const aiScene* scene = read_scene(importer, path, 0);
   // Checked before validating and pre-transforming: assimp calls a scene of bare points
@@ -242,6 +329,10 @@ TriangleMesh load_mesh(const std::string& path) {
 }
 
 bool mesh_file_has_faces(const std::string& path) {
+  if (lowercase_extension(path) == ".off") {
+    read_scene_checks(path);
+    return read_off(path).faces.cols() > 0;
+  }
   Assimp::Importer importer;
   return has_polygons(*read_scene(importer, path, 0));
 }

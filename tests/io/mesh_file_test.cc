@@ -139,12 +139,12 @@ TEST_F(MeshFileTest, RefusesHeadersThatDeclareMoreThanTheFileHolds) {
       write("big.off", "OFF\n1000000000 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   EXPECT_THAT([&] { load_mesh(off); },
               ThrowsMessage<std::invalid_argument>(HasSubstr(
-                  "mesh file '" + off +
-                  "': OFF header declares 1000000000 vertices and 1000000000 faces, more than "
+                  "OFF file '" + off +
+                  "': line 2: declares 1000000000 vertices and 1000000000 faces, more than "
                   "its 54 bytes can hold")));
   const std::string bad = write("bad.off", "OFF\n3 x 0\n");
-  EXPECT_THAT([&] { load_mesh(bad); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
-                                           "OFF header's face count 'x' is not a count")));
+  EXPECT_THAT([&] { load_mesh(bad); }, ThrowsMessage<std::invalid_argument>(
+                                           HasSubstr("line 2: face count 'x' is not a count")));
   const std::string ply =
       write("big.ply",
             "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
@@ -165,13 +165,31 @@ TEST_F(MeshFileTest, RefusesHeadersThatDeclareMoreThanTheFileHolds) {
       write("short.glb", std::string("glTF\x02\0\0\0\x20\0\0\0\xff\0\0\0JSON{}", 22));
   EXPECT_THAT([&] { load_mesh(glb); }, ThrowsMessage<std::invalid_argument>(HasSubstr(
                                            "its JSON chunk of 255 bytes is longer than the file")));
-  // A vertex line short: assimp makes a face without indices, which its triangulation would
-  // abort on (an assertion); its validation step refuses the scene first.
-  const std::string short_off = write(
-      "short.off", "OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
-  EXPECT_THAT([&] { load_mesh(short_off); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr(
-                  "cannot read mesh file '" + short_off + "': Validation failed: ")));
+  // OFF is read by graspga (assimp's reader reads past its arrays on a face naming a vertex it
+  // lacks); each problem names its line.
+  const auto expect_off_error = [&](const std::string& content, const std::string& message) {
+    const std::string path = write("e.off", content);
+    EXPECT_THAT([&] { load_mesh(path); }, ThrowsMessage<std::invalid_argument>(
+                                              HasSubstr("OFF file '" + path + "': " + message)))
+        << content;
+  };
+  expect_off_error("OFF\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+                   "line 9: the file ends at face 2 of 4");
+  expect_off_error("OFF 4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 9\n",
+                   "line 6: face 0 names vertex 9 of 4");
+  expect_off_error("OFF 4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n4 0 1 2\n",
+                   "line 6: face 0 lists 3 of its 4 corners");
+  expect_off_error("OFF 4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n2 0 1\n",
+                   "line 6: face 0 has 2 corners, fewer than 3");
+  expect_off_error("OFF 4 1 0\n0 0 0\n1 nan 0\n0 1 0\n0 0 1\n3 0 1 2\n",
+                   "line 3: 'nan' is not a finite number");
+  expect_off_error("4OFF\n1 1 0\n", "line 1: expected the keyword OFF");
+  // A quad with a colour after it, and colours after a vertex (COFF): both read.
+  const TriangleMesh quad =
+      load_mesh(write("quad.off",
+                      "COFF\n5 3 0\n0 0 0 255 0 0 255\n1 0 0 1 1 1 1\n1 1 0 1 1 1 1\n0 1 0 1 1 1 "
+                      "1\n0.5 0.5 1 1 1 1 1\n4 0 3 2 1 0.5 0.5 0.5\n3 0 1 4\n3 1 2 4\n"));
+  EXPECT_EQ(quad.faces.cols(), 4);
   // A well-formed OFF reads.
   const std::string tetrahedron = write("tet.off",
                                         "OFF\n# a comment\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
