@@ -40,7 +40,7 @@ ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
   "${dictionary[@]}" "$corpus" "$seeds" > "$log" 2>&1
 status=$?
 set -e
-tail -n 25 "$log" | grep -E "^(#[0-9]+.*DONE|stat::|Done)" || true
+grep -E "DONE|^stat::" "$log" | tail -n 8 || true
 if ((status != 0)); then
   echo "fuzz.sh: $target failed (exit $status); the input and log are in $artifacts/" >&2
   tail -n 60 "$log" >&2
