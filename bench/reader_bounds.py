@@ -69,49 +69,100 @@ def files(dir: Path) -> list[tuple[str, Path]]:
         out.append((name, path))
 
     points = sphere(20000, rng)
-    add("points.xyz (x y z nx ny nz)", "".join(f"{x:.9f} {y:.9f} {z:.9f} {-x:.6f} {-y:.6f} {-z:.6f}\n" for x, y, z in points))
+    add(
+        "points.xyz (x y z nx ny nz)",
+        "".join(f"{x:.9f} {y:.9f} {z:.9f} {-x:.6f} {-y:.6f} {-z:.6f}\n" for x, y, z in points),
+    )
     out[-1] = (out[-1][0], out[-1][1].rename(dir / "points_normals.xyz"))
     add("cloud.xyz (no normals)", "".join(f"{x:.9f} {y:.9f} {z:.9f}\n" for x, y, z in points[:15000]))
     out[-1] = (out[-1][0], out[-1][1].rename(dir / "cloud.xyz"))
-    header = "ply\nformat binary_little_endian 1.0\nelement vertex {}\n" + "".join(
-        f"property double {p}\n" for p in ("x", "y", "z", "nx", "ny", "nz")
-    ) + "end_header\n"
+    header = (
+        "ply\nformat binary_little_endian 1.0\nelement vertex {}\n"
+        + "".join(f"property double {p}\n" for p in ("x", "y", "z", "nx", "ny", "nz"))
+        + "end_header\n"
+    )
     many = sphere(21000, rng)
-    add("cloud.ply", header.format(len(many)).encode() + b"".join(
-        struct.pack("<6d", x, y, z, -x, -y, -z) for x, y, z in many))
-    add("ascii.ply", "ply\nformat ascii 1.0\nelement vertex 20000\nproperty float x\nproperty float y\n"
-        "property float z\nend_header\n" + "".join(f"{x:.7f} {y:.7f} {z:.7f}\n" for x, y, z in points))
+    add(
+        "cloud.ply",
+        header.format(len(many)).encode() + b"".join(struct.pack("<6d", x, y, z, -x, -y, -z) for x, y, z in many),
+    )
+    add(
+        "ascii.ply",
+        "ply\nformat ascii 1.0\nelement vertex 20000\nproperty float x\nproperty float y\n"
+        "property float z\nend_header\n" + "".join(f"{x:.7f} {y:.7f} {z:.7f}\n" for x, y, z in points),
+    )
     vertices, faces = icosphere_like(120, 200)
-    add("sphere.obj", "".join(f"v {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in vertices)
-        + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces))
+    add(
+        "sphere.obj",
+        "".join(f"v {x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in vertices)
+        + "".join(f"f {a + 1} {b + 1} {c + 1}\n" for a, b, c in faces),
+    )
     stl_faces = faces[:20000]
-    add("sphere.stl", b"\0" * 80 + struct.pack("<I", len(stl_faces)) + b"".join(
-        struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *vertices[i]) for i in f) + b"\0\0"
-        for f in stl_faces))
-    add("sphere.off", f"OFF\n{len(vertices)} {len(faces)} 0\n" + "".join(f"{x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in vertices)
-        + "".join(f"3 {a} {b} {c}\n" for a, b, c in faces))
+    add(
+        "sphere.stl",
+        b"\0" * 80
+        + struct.pack("<I", len(stl_faces))
+        + b"".join(
+            struct.pack("<3f", 0, 0, 0) + b"".join(struct.pack("<3f", *vertices[i]) for i in f) + b"\0\0"
+            for f in stl_faces
+        ),
+    )
+    add(
+        "sphere.off",
+        f"OFF\n{len(vertices)} {len(faces)} 0\n"
+        + "".join(f"{x:.6f} {y:.6f} {z:.6f}\n" for x, y, z in vertices)
+        + "".join(f"3 {a} {b} {c}\n" for a, b, c in faces),
+    )
     small_v, small_f = icosphere_like(60, 100)
     buffer = b"".join(struct.pack("<3f", *v) for v in small_v) + b"".join(struct.pack("<3I", *f) for f in small_f)
     gltf = {
-        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
         "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1}]}],
-        "buffers": [{"byteLength": len(buffer), "uri": "data:application/octet-stream;base64," + base64.b64encode(buffer).decode()}],
-        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 12 * len(small_v)},
-                        {"buffer": 0, "byteOffset": 12 * len(small_v), "byteLength": 12 * len(small_f)}],
-        "accessors": [{"bufferView": 0, "componentType": 5126, "count": len(small_v), "type": "VEC3",
-                       "min": [-1, -1, -1], "max": [1, 1, 1]},
-                      {"bufferView": 1, "componentType": 5125, "count": 3 * len(small_f), "type": "SCALAR"}],
+        "buffers": [
+            {
+                "byteLength": len(buffer),
+                "uri": "data:application/octet-stream;base64," + base64.b64encode(buffer).decode(),
+            }
+        ],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": 12 * len(small_v)},
+            {"buffer": 0, "byteOffset": 12 * len(small_v), "byteLength": 12 * len(small_f)},
+        ],
+        "accessors": [
+            {
+                "bufferView": 0,
+                "componentType": 5126,
+                "count": len(small_v),
+                "type": "VEC3",
+                "min": [-1, -1, -1],
+                "max": [1, 1, 1],
+            },
+            {"bufferView": 1, "componentType": 5125, "count": 3 * len(small_f), "type": "SCALAR"},
+        ],
     }
     add("sphere.gltf", json.dumps(gltf))
     # Hostile: headers that declare far more than the file holds.
-    add("huge-count.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty double x\n"
-        "property double y\nproperty double z\nend_header\n" + "\0" * 96)
-    add("huge-faces.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-        "element face 2000000000\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n")
+    add(
+        "huge-count.ply",
+        "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty double x\n"
+        "property double y\nproperty double z\nend_header\n" + "\0" * 96,
+    )
+    add(
+        "huge-faces.ply",
+        "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 2000000000\nproperty list uchar int vertex_indices\nend_header\n"
+        "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n",
+    )
     add("huge-counts.off", "OFF\n1000000000 1000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
     add("huge-count.stl", b"\0" * 80 + struct.pack("<I", 4000000000) + b"\0" * 50)
-    add("empty-rows.ply", "ply\nformat binary_little_endian 1.0\nelement nothing 9000000000000000000\n"
-        "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + "\0" * 12)
+    add(
+        "empty-rows.ply",
+        "ply\nformat binary_little_endian 1.0\nelement nothing 9000000000000000000\n"
+        "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n" + "\0" * 12,
+    )
     huge_accessor = json.loads(json.dumps(gltf))
     huge_accessor["accessors"][0]["count"] = 2000000000
     add("huge-accessor.gltf", json.dumps(huge_accessor))
@@ -122,8 +173,21 @@ def files(dir: Path) -> list[tuple[str, Path]]:
 
 def measure(offline: Path, path: Path) -> tuple[float, int, int, str]:
     """(wall s, peak RSS bytes, exit status, last stderr line) of graspga-offline on the file."""
-    command = ["/usr/bin/time", "-f", "%e %M", str(offline), "--object", str(path), "--population", "2",
-               "--generations", "1", "--points", "200", "--quiet"]
+    command = [
+        "/usr/bin/time",
+        "-f",
+        "%e %M",
+        str(offline),
+        "--object",
+        str(path),
+        "--population",
+        "2",
+        "--generations",
+        "1",
+        "--points",
+        "200",
+        "--quiet",
+    ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     lines = done.stderr.strip().splitlines()
     wall, rss_kb = lines[-1].split()
@@ -145,8 +209,10 @@ def main() -> int:
             ok = rss <= bound and (size >= MB or wall <= 1.0)
             failures += not ok
             result = "read" if status == 0 else f"refused: {message.split(': ', 2)[-1][:70]}"
-            print(f"{path.name:<28} {size / 1024:>7.0f} kB {wall:>5.2f} s {rss / MB:>6.0f} MB {bound / MB:>6.0f} MB  "
-                  f"{'ok' if ok else 'OVER'}  {result}")
+            print(
+                f"{path.name:<28} {size / 1024:>7.0f} kB {wall:>5.2f} s {rss / MB:>6.0f} MB {bound / MB:>6.0f} MB  "
+                f"{'ok' if ok else 'OVER'}  {result}"
+            )
     print(f"{failures} files over a bound")
     return 1 if failures else 0
 

@@ -22,8 +22,8 @@ namespace graspga {
 namespace {
 
 using namespace std::chrono_literals;
-using ::testing::HasSubstr;
 using eprosima::fastrtps::types::ReturnCode_t;
+using ::testing::HasSubstr;
 
 // A type that claims another type's name and writes whatever bytes it is given.
 class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
