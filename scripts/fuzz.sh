@@ -33,7 +33,7 @@ log="$artifacts/last-run.log"
 set +e
 # LeakSanitizer on; ASan's allocator returns null instead of dying on a huge request only
 # where libFuzzer's malloc limit has not caught it first.
-ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=1}" \
+ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=1:allocator_may_return_null=1" \
   LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0" \
   "$binary" -max_total_time="$seconds" -timeout=5 -malloc_limit_mb=84 -rss_limit_mb=2048 \
   -max_len=1048576 -len_control=100 -print_final_stats=1 -artifact_prefix="$artifacts/" \

@@ -15,6 +15,10 @@ cd "$(dirname "$0")/.."
 suite="${1:?usage: scripts/sanitize.sh smoke|asan|tsan [ctest arguments]}"
 shift
 jobs="$(nproc)"
+# Fast DDS 2.9 (Debian's, not ours) deletes an 88-byte object through a 56-byte type in
+# RTPSWriter::~RTPSWriter; ASan's check for that is off, every other check on.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}new_delete_type_mismatch=0"
+export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp:print_suppressions=0"
 case "$suite" in
   smoke)
     cmake --preset fuzz
