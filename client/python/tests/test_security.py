@@ -8,6 +8,7 @@ import os
 import socket
 import struct
 import subprocess
+import time
 import threading
 from pathlib import Path
 
@@ -126,7 +127,7 @@ def test_a_monitor_identity_cannot_plan_but_monitors_status_and_feedback(pki, db
                 "--domain",
                 str(domain),
                 "--duration",
-                "12",
+                "20",
                 "--security",
                 str(pki / "monitor"),
             ],
@@ -134,6 +135,14 @@ def test_a_monitor_identity_cannot_plan_but_monitors_status_and_feedback(pki, db
             stderr=subprocess.PIPE,
             text=True,
         )
+        # Feedback is volatile: the monitor sees it only once its secured participant has done
+        # its handshakes and matched the server's writers, which takes a while under load.
+        started = []
+        for line in monitor.stderr:
+            started.append(line)
+            if "secured: reading" in line:
+                break
+        time.sleep(3.0)
         planned = run_cli(
             "plan",
             "torus",
@@ -159,6 +168,7 @@ def test_a_monitor_identity_cannot_plan_but_monitors_status_and_feedback(pki, db
         with graspga.Recorder(db) as recorder:
             goal_id = recorder.get_run(1)["goal_id"]
         out, err = monitor.communicate(timeout=60)
+        err = "".join(started) + err
     finally:
         server.stop()
     assert (
