@@ -348,7 +348,8 @@ def test_bad_ros_domain_id_is_refused(db):
     assert "ROS_DOMAIN_ID" in result.stderr and "banana" in result.stderr
 
 
-def test_import_records_an_offline_run_as_it_was(db, tmp_path):
+def offline_run_files(tmp_path):
+    """A graspga-offline run on the torus: its --json record and its --points-out PLY."""
     record_path, points_path = tmp_path / "run.json", tmp_path / "points.ply"
     subprocess.run(
         [
@@ -365,6 +366,11 @@ def test_import_records_an_offline_run_as_it_was(db, tmp_path):
         check=True,
         capture_output=True,
     )
+    return record_path, points_path
+
+
+def test_import_records_an_offline_run_as_it_was(db, tmp_path):
+    record_path, points_path = offline_run_files(tmp_path)
     result = run_cli("import", str(record_path), "--points", str(points_path), "--db", str(db))
     assert result.returncode == 0, result.stderr
     written = json.loads(record_path.read_text())
@@ -378,22 +384,7 @@ def test_import_records_an_offline_run_as_it_was(db, tmp_path):
 
 
 def test_import_names_what_is_wrong(db, tmp_path):
-    record_path, points_path = tmp_path / "run.json", tmp_path / "points.ply"
-    subprocess.run(
-        [
-            str(OFFLINE),
-            "--object",
-            "torus",
-            *SMALL,
-            "--quiet",
-            "--json",
-            str(record_path),
-            "--points-out",
-            str(points_path),
-        ],
-        check=True,
-        capture_output=True,
-    )
+    record_path, points_path = offline_run_files(tmp_path)
     record = json.loads(record_path.read_text())
     record["grasps"][0]["indices"][2] = 300
     bad = tmp_path / "bad.json"
