@@ -24,6 +24,12 @@ namespace {
 
 std::string quoted(const std::string& path) { return "mesh file '" + path + "'"; }
 
+// The file's bytes (read_scene_checks() has made sure it is a regular file).
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 // The formats graspga hands to assimp: their readers are checked (tests, fuzzing) not to
 // allocate for what a file declares but does not hold, once the headers below are checked.
 const std::array<std::string_view, 7> kMeshExtensions = {".obj", ".stl",  ".ply", ".off",
@@ -51,8 +57,7 @@ std::string mesh_extension_list() {
 // are skipped), F face lines "K i1 ... iK" (a colour may follow). Faces are fan-triangulated.
 TriangleMesh read_off(const std::string& path) {
   const std::string what = "OFF file '" + path + "'";
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string text = file_bytes(path);
   std::istringstream lines(text);
   std::size_t number = 0;
   // The words of the next line that has any ('#' starts a comment), or none at the end.
@@ -167,8 +172,7 @@ TriangleMesh read_off(const std::string& path) {
 constexpr int kMaxJsonDepth = 64;
 
 void check_gltf_json(const std::string& path, bool binary) {
-  std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = file_bytes(path);
   if (binary) {
     // glb: a 12-byte header, then the JSON chunk (length, type "JSON", bytes).
     if (text.size() < 20 || text.compare(0, 4, "glTF") != 0 || text.compare(16, 4, "JSON") != 0) {
