@@ -9,7 +9,10 @@ function(graspga_fuzzer name)
   add_test(NAME fuzz_smoke_${name}
     COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh ${name} ${GRASPGA_FUZZ_SMOKE_SECONDS}
             ${CMAKE_BINARY_DIR})
-  set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz TIMEOUT 600)
+  # A fixed seed: the smoke mutates the same inputs on every run, so a finding is repeatable
+  # and CI does not pass or fail by luck. Long runs (scripts/fuzz.sh by hand) draw their own.
+  set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz TIMEOUT 600
+    ENVIRONMENT GRASPGA_FUZZ_SEED=1)
 endfunction()
 
 set(GRASPGA_FUZZ_SMOKE_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under ctest")

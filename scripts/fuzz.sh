@@ -4,7 +4,9 @@
 # largest input of 1 MB), 2 GB resident at most. New inputs go to BUILD_DIR/fuzz-corpus/TARGET
 # (kept between runs); a crash, leak, timeout or out-of-memory leaves its input there as
 # crash-*, leak-*, timeout-* or oom-* and exits non-zero. The closing line reports execs/s and
-# coverage.
+# coverage. GRASPGA_FUZZ_SEED=N fixes libFuzzer's seed, so that a run mutates the same inputs in
+# the same order each time (ctest's smokes do, so that CI is repeatable); unset, each run draws
+# its own.
 #
 #   scripts/fuzz.sh TARGET [SECONDS] [BUILD_DIR]     e.g. scripts/fuzz.sh point_file_fuzzer 600
 #
@@ -29,6 +31,8 @@ artifacts="$build/fuzz-artifacts/$target"
 mkdir -p "$corpus" "$artifacts"
 dictionary=()
 if [[ -f "fuzz/$target.dict" ]]; then dictionary=(-dict="fuzz/$target.dict"); fi
+seed=()
+if [[ -n "${GRASPGA_FUZZ_SEED:-}" ]]; then seed=(-seed="$GRASPGA_FUZZ_SEED"); fi
 log="$artifacts/last-run.log"
 set +e
 # LeakSanitizer on; ASan's allocator returns null instead of dying on a huge request only
@@ -37,7 +41,7 @@ ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=1:allocator_may_return
   LSAN_OPTIONS="suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0" \
   "$binary" -max_total_time="$seconds" -timeout=5 -malloc_limit_mb=84 -rss_limit_mb=2048 \
   -max_len=1048576 -len_control=100 -print_final_stats=1 -artifact_prefix="$artifacts/" \
-  "${dictionary[@]}" "$corpus" "$seeds" > "$log" 2>&1
+  "${dictionary[@]}" "${seed[@]}" "$corpus" "$seeds" > "$log" 2>&1
 status=$?
 set -e
 grep -E "DONE|^stat::" "$log" | tail -n 8 || true

@@ -1,6 +1,7 @@
 # graspga_io: adapters that turn files and built-in objects into core PointSets.
 # assimp reads meshes, CGAL estimates normals of bare point clouds.
 add_library(graspga_io
+  child_process.cc
   mesh_file.cc
   point_file.cc
   normal_estimation.cc

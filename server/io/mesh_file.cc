@@ -9,6 +9,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -17,6 +18,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/child_process.h"
 #include "io/point_file.h"
 
 namespace graspga {
@@ -229,7 +231,6 @@ void check_before_assimp(const std::string& path) {
   if (extension == ".gltf" || extension == ".glb") check_gltf_json(path, extension == ".glb");
 }
 
-// Reads the file with `flags`; the importer owns the scene.
 // The file exists, is a regular file, and its format is one graspga reads.
 void read_scene_checks(const std::string& path) {
   std::error_code error;
@@ -242,8 +243,8 @@ void read_scene_checks(const std::string& path) {
   check_before_assimp(path);
 }
 
+// Reads the file with `flags` (read_scene_checks() has passed); the importer owns the scene.
 const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, unsigned flags) {
-  read_scene_checks(path);
   const aiScene* scene = importer.ReadFile(path, flags);
   if (scene == nullptr) {
     throw std::invalid_argument("cannot read " + quoted(path) + ": " + importer.GetErrorString());
@@ -282,13 +283,21 @@ const aiScene* post_process(Assimp::Importer& importer, const std::string& path,
   return scene;
 }
 
-}  // namespace
+// What assimp may use in its reader process: a runaway is stopped at these, well above what
+// the formats need (docs/robustness.md measures 64 MB + 20 x the file size at most).
+ChildLimits assimp_limits(const std::string& path) {
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  const std::uintmax_t megabytes = error ? 0 : (size >> 20) + 1;
+  ChildLimits limits;
+  limits.cpu_seconds = static_cast<int>(std::min<std::uintmax_t>(5 + 2 * megabytes, 3600));
+  limits.extra_address_space_bytes = (std::size_t{256} << 20) + 32 * (error ? 0 : size);
+  return limits;
+}
 
-TriangleMesh load_mesh(const std::string& path) {
-  if (lowercase_extension(path) == ".off") {
-    read_scene_checks(path);
-    return read_off(path);
-  }
+// The mesh as assimp gives it, in the reader process: V and F (8 bytes each), then V x 3
+// doubles, then F x 3 ints. Only this runs assimp; validation is the caller's.
+std::string read_with_assimp(const std::string& path) {
   Assimp::Importer importer;
   const aiScene* scene = read_scene(importer, path, 0);
   // Checked before validating and pre-transforming: assimp calls a scene of bare points
@@ -301,44 +310,83 @@ TriangleMesh load_mesh(const std::string& path) {
     throw std::invalid_argument(quoted(path) + " has no triangle faces");
   }
   scene = post_process(importer, path, aiProcess_PreTransformVertices);
-  const Eigen::Index face_count = count_triangles(*scene);
+  const std::uint64_t face_count = static_cast<std::uint64_t>(count_triangles(*scene));
   // Meshes no node refers to are dropped by the pre-transform.
   if (face_count == 0) throw std::invalid_argument(quoted(path) + " has no triangle faces");
-  Eigen::Index vertex_count = 0;
+  std::uint64_t vertex_count = 0;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) vertex_count += scene->mMeshes[m]->mNumVertices;
 
-  TriangleMesh result;
-  result.vertices.resize(3, vertex_count);
-  result.faces.resize(3, face_count);
-  Eigen::Index first_vertex = 0;
-  Eigen::Index face = 0;
+  std::string bytes;
+  bytes.reserve(16 + vertex_count * 3 * sizeof(double) + face_count * 3 * sizeof(int));
+  const auto put = [&bytes](const auto& value) {
+    bytes.append(reinterpret_cast<const char*>(&value), sizeof(value));
+  };
+  put(vertex_count);
+  put(face_count);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
-      result.vertices.col(first_vertex + v) << p.x, p.y, p.z;
+      for (const double coordinate : {double{p.x}, double{p.y}, double{p.z}}) put(coordinate);
     }
+  }
+  std::uint64_t first_vertex = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& triangle = mesh->mFaces[f];
       if (triangle.mNumIndices != 3) continue;  // points and lines left by aiProcess_Triangulate
-      for (int k = 0; k < 3; ++k) {
-        result.faces(k, face) = static_cast<int>(first_vertex + triangle.mIndices[k]);
-      }
-      ++face;
+      for (int k = 0; k < 3; ++k) put(static_cast<int>(first_vertex + triangle.mIndices[k]));
     }
     first_vertex += mesh->mNumVertices;
   }
+  return bytes;
+}
+
+TriangleMesh decode_mesh(const std::string& bytes, const std::string& path) {
+  std::uint64_t counts[2] = {0, 0};
+  if (bytes.size() >= sizeof(counts)) std::memcpy(counts, bytes.data(), sizeof(counts));
+  const std::uint64_t vertex_count = counts[0];
+  const std::uint64_t face_count = counts[1];
+  const std::size_t vertex_bytes = vertex_count * 3 * sizeof(double);
+  if (bytes.size() < sizeof(counts) || vertex_count > bytes.size() || face_count > bytes.size() ||
+      bytes.size() != sizeof(counts) + vertex_bytes + face_count * 3 * sizeof(int)) {
+    throw std::runtime_error(quoted(path) + ": its reader's answer is garbled");
+  }
+  TriangleMesh mesh;
+  mesh.vertices.resize(3, static_cast<Eigen::Index>(vertex_count));
+  mesh.faces.resize(3, static_cast<Eigen::Index>(face_count));
+  std::memcpy(mesh.vertices.data(), bytes.data() + sizeof(counts), vertex_bytes);
+  std::memcpy(mesh.faces.data(), bytes.data() + sizeof(counts) + vertex_bytes,
+              face_count * 3 * sizeof(int));
+  return mesh;
+}
+
+}  // namespace
+
+// assimp is not graspga's: fuzzing has found files that crash it (a null read in one of its
+// importers) after every check above. It reads in a child process, so such a file is refused
+// with a message and the caller lives on.
+TriangleMesh load_mesh(const std::string& path) {
+  read_scene_checks(path);
+  if (lowercase_extension(path) == ".off") return read_off(path);
+  TriangleMesh result = decode_mesh(run_in_child_process([&path] { return read_with_assimp(path); },
+                                                         assimp_limits(path), quoted(path)),
+                                    path);
   validate_mesh(result, quoted(path));
   return result;
 }
 
 bool mesh_file_has_faces(const std::string& path) {
-  if (lowercase_extension(path) == ".off") {
-    read_scene_checks(path);
-    return read_off(path).faces.cols() > 0;
-  }
-  Assimp::Importer importer;
-  return has_polygons(*read_scene(importer, path, 0));
+  read_scene_checks(path);
+  if (lowercase_extension(path) == ".off") return read_off(path).faces.cols() > 0;
+  const std::string answer = run_in_child_process(
+      [&path] {
+        Assimp::Importer importer;
+        return std::string(has_polygons(*read_scene(importer, path, 0)) ? "1" : "0");
+      },
+      assimp_limits(path), quoted(path));
+  return answer == "1";
 }
 
 }  // namespace graspga

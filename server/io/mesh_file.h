@@ -12,12 +12,14 @@ namespace graspga {
 /// Reads every mesh of the file's scene into one TriangleMesh, in the file's own units.
 /// Polygons are triangulated, identical vertices joined and node transforms applied (a COLLADA
 /// scene, for instance, places and scales its meshes by its nodes and its `<unit>`). Point and
-/// line primitives are dropped. The winding is kept as the file has it.
+/// line primitives are dropped. The winding is kept as the file has it. assimp runs in a child
+/// process (run_in_child_process()): a file that crashes or spins it is refused with a message.
 /// @param path  the file.
 /// @return 3 x V vertices, 3 x F faces (F >= 1).
 /// @throws std::invalid_argument if the file does not exist, its extension is not one of those
 ///         formats, its header declares more than the file holds (PLY, OFF: checked before
-///         assimp allocates for it), assimp cannot read it (the message carries assimp's), it
+///         assimp allocates for it), assimp cannot read it (the message carries assimp's) or
+///         crashes or exceeds its limits on it, it
 ///         has no triangle faces, or validate_mesh() fails.
 TriangleMesh load_mesh(const std::string& path);
 

@@ -1,5 +1,6 @@
 graspga_test_binary(io_tests LABEL unit
   SOURCES
+    child_process_test.cc
     mesh_file_test.cc
     point_file_test.cc
     normal_estimation_test.cc
