@@ -76,7 +76,24 @@ fdds::DataWriterQos writer_qos(TopicKind kind) {
   return qos;
 }
 
-fdds::DataReaderQos reader_qos(TopicKind kind) { return make_qos<fdds::DataReaderQos>(kind); }
+fdds::DataReaderQos reader_qos(TopicKind kind) {
+  fdds::DataReaderQos qos = make_qos<fdds::DataReaderQos>(kind);
+  if (kind == TopicKind::kEvent || kind == TopicKind::kResult) {
+    // A remote writer's dispose or unregister arrives with an empty payload (the key travels as
+    // a key hash), and Fast DDS 2.9's DYNAMIC_RESERVE payload pool refuses an empty payload
+    // (TopicPayloadPool_impl/Dynamic.hpp: `size > 0u && ...`). The reader then drops the change
+    // without acknowledging it, and every later sample of that writer waits behind it for
+    // ever: a client stopped receiving results once the server expired one of its older
+    // results. (A reader in the writer's process is spared: intraprocess delivery hands it the
+    // change as it is.) These keyed topics are where instances end (expired results, servers
+    // that leave), so their readers preallocate a few payloads of the type's bound instead and
+    // grow them when a sample is larger.
+    qos.endpoint().history_memory_policy =
+        eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+    qos.resource_limits().allocated_samples = 4;
+  }
+  return qos;
+}
 
 int parse_domain_id(const std::string& text) {
   char* end = nullptr;

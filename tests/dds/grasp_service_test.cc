@@ -23,6 +23,7 @@ using namespace std::chrono_literals;
 using client::Acceptance;
 using client::Client;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::string kUdpOnly = std::string(GRASPGA_PROFILES_DIR) + "/udp_only.xml";
 const std::string kLargeSamples = std::string(GRASPGA_PROFILES_DIR) + "/large_samples.xml";
@@ -290,6 +291,66 @@ TEST(GraspServiceTest, ALateClientStillGetsTheResult) {
   EXPECT_EQ(result->status(), dds::kStatusSucceeded);
   EXPECT_EQ(result->result().grasps(), first_result.result().grasps());
   EXPECT_EQ(handle->wait_accepted(1s), Acceptance::kAccepted);
+}
+
+// Expiring a result disposes and unregisters its instance on the client's writer. Fast DDS
+// 2.9's readers in DYNAMIC_RESERVE memory mode never accepted that key-only change, and every
+// later result of the writer queued behind it: the second goal here never got its result.
+TEST(GraspServiceTest, ResultsStillArriveAfterEarlierOnesExpire) {
+  const int domain = 114;
+  testing::ServerProcess server(domain, {"--result-expiry", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+  const LoadedObject ellipsoid = object("ellipsoid42", 300, 8);
+  for (int goal = 0; goal < 3; ++goal) {
+    const auto handle = client.submit(goal_for(ellipsoid, small_search(8 + goal)));
+    const auto result = handle->wait_result(10s);
+    ASSERT_TRUE(result.has_value()) << "goal " << goal << " got no result; log:\n" << server.log();
+    EXPECT_EQ(result->status(), dds::kStatusSucceeded);
+    // Until the server has expired this goal's result (1 s after it ended, checked every
+    // 100 ms or so), so the next goal's result is written after a dispose and an unregister.
+    const auto deadline = std::chrono::steady_clock::now() + 10s;
+    const std::string expired = "goal " + dds::to_string(handle->id()) + " result expired";
+    while (server.log().find(expired) == std::string::npos &&
+           std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(50ms);
+    }
+    ASSERT_THAT(server.log(), HasSubstr(expired));
+  }
+}
+
+TEST(GraspServiceTest, BeyondMaxResultsTheOldestResultsExpireFirst) {
+  const int domain = 115;
+  testing::ServerProcess server(domain, {"--max-results", "2", "--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+  const LoadedObject ellipsoid = object("ellipsoid42", 300, 8);
+  std::vector<dds::Uuid> ids;
+  for (int goal = 0; goal < 4; ++goal) {
+    const auto handle = client.submit(goal_for(ellipsoid, small_search(20 + goal)));
+    const auto result = handle->wait_result(10s);
+    ASSERT_TRUE(result.has_value()) << "goal " << goal << "; log:\n" << server.log();
+    ids.push_back(handle->id());
+  }
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  const std::string second_expired =
+      "goal " + dds::to_string(ids[1]) + " result expired (more than 2 finished goals kept)";
+  while (server.log().find(second_expired) == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(50ms);
+  }
+  const std::string log = server.log();
+  EXPECT_THAT(log, HasSubstr("goal " + dds::to_string(ids[0]) +
+                             " result expired (more than 2 finished goals kept)"));
+  EXPECT_THAT(log, HasSubstr(second_expired));
+  for (int goal = 2; goal < 4; ++goal) {
+    EXPECT_THAT(log, Not(HasSubstr("goal " + dds::to_string(ids[goal]) + " result expired")));
+  }
+  // A late reader is still sent the two kept results, and nothing of the expired ones.
+  Client late(domain);
+  ASSERT_TRUE(late.wait_for_server(10s));
+  EXPECT_TRUE(late.attach(ids[3])->wait_result(10s).has_value());
+  EXPECT_FALSE(late.attach(ids[0])->wait_result(2s).has_value());
 }
 
 TEST(GraspServiceTest, AKilledServerIsReportedWithinTheLease) {
