@@ -50,7 +50,10 @@ struct SoakOptions {
   int clients = 8;
   int domain = 170;
   std::string server_binary = GRASPGA_SERVER_BIN;
-  int workers = 2;                            ///< The server's --workers.
+  int workers = 2;  ///< The server's --workers.
+  /// The server's --max-results: below the baseline, so that what the server keeps has reached
+  /// its bound before the baseline is measured and any growth after it is a leak.
+  int max_results = 50;
   std::vector<std::string> server_arguments;  ///< More arguments for the server.
   std::string profile;     ///< Fast DDS XML profile of the server and the clients; empty: default.
   std::uint64_t seed = 1;  ///< Plans the mix, samples the objects, seeds the searches.
@@ -480,7 +483,8 @@ Outcome run_goal(Client& client, const PlannedGoal& planned, graspga::client::Go
 
 std::string usage() {
   return "usage: graspga-soak [--goals N] [--clients K] [--domain D] [--server PATH]\n"
-         "                    [--workers W] [--server-arg ARG]... [--profile FILE]\n"
+         "                    [--workers W] [--max-results R] [--server-arg ARG]...\n"
+         "                    [--profile FILE]\n"
          "                    [--seed S] [--points P]\n"
          "                    [--population N] [--generations N] [--baseline-goals N]\n"
          "                    [--max-rss-growth F] [--json]\n"
@@ -489,7 +493,9 @@ std::string usage() {
          "participant on its own thread: GA, random search and explore on the built-in objects,\n"
          "10 % canceled once accepted or once running, 5 % invalid. Exit status 1 if a goal is\n"
          "lost or the server's final RSS exceeds (1 + F) x its RSS after the baseline goals\n"
-         "(default F 0.10, baseline 100 goals).\n";
+         "(default F 0.10, baseline 100 goals). The server keeps R finished goals (its\n"
+         "--max-results, default 50): its retention is full before the baseline, so growth\n"
+         "after it is a leak.\n";
 }
 
 SoakOptions parse_options(int argc, char** argv) {
@@ -521,6 +527,8 @@ SoakOptions parse_options(int argc, char** argv) {
       o.server_binary = value;
     } else if (arg == "--workers") {
       o.workers = static_cast<int>(integer(arg, value, 1, 1024));
+    } else if (arg == "--max-results") {
+      o.max_results = static_cast<int>(integer(arg, value, 0, 100000000));
     } else if (arg == "--profile") {
       o.profile = value;
     } else if (arg == "--server-arg") {
@@ -573,9 +581,10 @@ int main(int argc, char** argv) {
     }
     const std::vector<PlannedGoal> planned = plan_goals(options);
 
-    std::vector<std::string> server_arguments{"--workers", std::to_string(options.workers),
-                                              "--max-queued",
-                                              std::to_string(std::max(16, 2 * options.clients))};
+    std::vector<std::string> server_arguments{
+        "--workers",     std::to_string(options.workers),
+        "--max-queued",  std::to_string(std::max(16, 2 * options.clients)),
+        "--max-results", std::to_string(options.max_results)};
     if (!options.profile.empty())
       server_arguments.insert(server_arguments.end(), {"--profile", options.profile});
     server_arguments.insert(server_arguments.end(), options.server_arguments.begin(),

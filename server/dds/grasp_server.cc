@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -702,10 +703,24 @@ class GraspServer::Impl {
   void expire_results_locked() {
     const auto now = Clock::now();
     const auto expiry = std::chrono::duration<double>(options_.result_expiry_s);
+    // Beyond --max-results finished goals, the oldest go first (finish time, then id).
+    std::vector<std::pair<Clock::time_point, Uuid>> finished;
+    if (goals_.size() > options_.max_results) {
+      for (const auto& [id, goal] : goals_)
+        if (goal->terminal) finished.emplace_back(goal->finished, id);
+    }
+    std::set<Uuid> over_count;
+    if (finished.size() > options_.max_results) {
+      const std::size_t excess = finished.size() - options_.max_results;
+      std::nth_element(finished.begin(), finished.begin() + static_cast<std::ptrdiff_t>(excess - 1),
+                       finished.end());
+      for (std::size_t k = 0; k < excess; ++k) over_count.insert(finished[k].second);
+    }
     bool changed = false;
     for (auto it = goals_.begin(); it != goals_.end();) {
       const Goal& goal = *it->second;
-      if (goal.terminal && now - goal.finished >= expiry) {
+      const bool expired = goal.terminal && now - goal.finished >= expiry;
+      if (expired || over_count.count(goal.id) > 0) {
         const ClientWriters writers = writers_for_locked(goal.client_id);
         wire_action::PlanGrasps_ResultMessage_ key;
         key.goal_id().uuid(goal.id);
@@ -715,7 +730,10 @@ class GraspServer::Impl {
         event_key.goal_id().uuid(goal.id);
         writers.event->dispose(&event_key, fdds::HANDLE_NIL);
         writers.event->unregister_instance(&event_key, fdds::HANDLE_NIL);
-        log("goal " + to_string(goal.id) + " result expired");
+        log("goal " + to_string(goal.id) + " result expired" +
+            (expired ? std::string()
+                     : " (more than " + std::to_string(options_.max_results) +
+                           " finished goals kept)"));
         it = goals_.erase(it);
         changed = true;
       } else {

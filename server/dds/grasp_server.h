@@ -30,6 +30,9 @@ struct ServerOptions {
   std::size_t max_queued = 16;  ///< Accepted goals waiting for a worker; beyond: rejected.
   GoalLimits limits;
   double result_expiry_s = 600.0;  ///< Results stay readable this long after completion.
+  /// At most this many finished goals are kept; beyond, the oldest results expire early, so the
+  /// server's memory is bounded whatever the rate of goals.
+  std::size_t max_results = 10000;
   double lease_s = 3.0;            ///< DDS lease: clients notice a dead server within this.
   /// A goal whose client participant is lost is canceled this long after; 0: it runs on.
   double orphan_grace_s = 60.0;

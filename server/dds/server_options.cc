@@ -38,6 +38,12 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               [o](const std::string& v) {
                 o->result_expiry_s = parse_int_in("--result-expiry", v, 0, 86400 * 365);
               })
+      .option("--max-results", "N",
+              "finished goals kept; beyond, the oldest results expire first (default 10000)",
+              [o](const std::string& v) {
+                o->max_results =
+                    static_cast<std::size_t>(parse_int_in("--max-results", v, 0, 100000000));
+              })
       .option("--orphan-grace", "S",
               "seconds a goal runs on after its client's participant is lost, then it is "
               "canceled; 0: run on, as ROS 2 does (default 60)",

@@ -24,10 +24,11 @@ TEST(ServerOptionsTest, DefaultsAndEveryOption) {
   EXPECT_GE(defaults.workers, 1);
   EXPECT_EQ(defaults.max_queued, 16u);
   EXPECT_EQ(defaults.result_expiry_s, 600.0);
+  EXPECT_EQ(defaults.max_results, 10000u);
   const ServerOptions o =
       parse({"--domain", "7", "--action-name=robot/grasps", "--profile", "p.xml", "--workers", "3",
-             "--max-queued", "0", "--max-points=1000", "--result-expiry", "5", "--evaluator",
-             "qhull", "--health-file", "/tmp/h"});
+             "--max-queued", "0", "--max-points=1000", "--result-expiry", "5", "--max-results",
+             "50", "--evaluator", "qhull", "--health-file", "/tmp/h"});
   EXPECT_EQ(o.domain, 7);
   EXPECT_EQ(o.action_name, "robot/grasps");
   EXPECT_EQ(o.profile_file, "p.xml");
@@ -35,6 +36,7 @@ TEST(ServerOptionsTest, DefaultsAndEveryOption) {
   EXPECT_EQ(o.max_queued, 0u);
   EXPECT_EQ(o.limits.max_points, 1000u);
   EXPECT_EQ(o.result_expiry_s, 5.0);
+  EXPECT_EQ(o.max_results, 50u);
   EXPECT_EQ(o.evaluator, EvaluatorKind::kQhull);
   EXPECT_EQ(o.health_file, "/tmp/h");
   bool help = false;
@@ -52,6 +54,7 @@ TEST(ServerOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--action-name", "/bad"}, "--action-name: ");
   expect_usage_error({"--evaluator", "exact"}, "--evaluator: unknown evaluator 'exact'");
   expect_usage_error({"--result-expiry", "-1"}, "--result-expiry: -1 is outside");
+  expect_usage_error({"--max-results", "many"}, "--max-results: ");
   // Request fields come with each goal, not on the server's command line.
   expect_usage_error({"--population", "10"}, "unknown argument '--population'");
 }
