@@ -1,5 +1,6 @@
 #include "dds/grasp_server.h"
 
+#include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -203,11 +204,14 @@ class GraspServer::Impl {
       }
       expire_results_locked();
       cancel_orphans_locked();
+      bool second_passed = false;
       if (state_dirty_ || Clock::now() >= next_state) {
+        second_passed = Clock::now() >= next_state;
         write_state_locked();  // every change, and a heartbeat for monitors every second
         next_state = Clock::now() + std::chrono::seconds(1);
       }
       lock.unlock();
+      if (second_passed) release_free_memory();
       touch_health_file();
     }
     lock.lock();
@@ -272,6 +276,16 @@ class GraspServer::Impl {
     } else if (auto* lost = std::get_if<ParticipantLost>(&incoming)) {
       handle_participant_lost_locked(lost->id);
     }
+  }
+
+  /// Hands the heap's free pages back to the system, once a second. Goals come and go on many
+  /// threads (workers, Fast DDS's), each with its own malloc arena, and what a finished goal
+  /// freed stayed resident in whichever arena held it: the soak's RSS crept up by about 10 %
+  /// over its first thousand goals with nothing leaked. Trimming keeps RSS what is in use.
+  static void release_free_memory() {
+#if defined(__GLIBC__)
+    ::malloc_trim(0);
+#endif
   }
 
   /// Rewrites the health file: its modification time says the control loop is alive.
