@@ -183,6 +183,7 @@ class GraspServer::Impl {
     log("serving " + options_.action_name + " on domain " + std::to_string(options_.domain) +
         " with " + std::to_string(count) + " workers as server " + to_string(id_) + " on " + host_);
     auto next_state = Clock::now();
+    auto next_release = Clock::now() + std::chrono::seconds(1);
     std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
     while (true) {
       std::deque<Incoming> arrived;
@@ -204,14 +205,15 @@ class GraspServer::Impl {
       }
       expire_results_locked();
       cancel_orphans_locked();
-      bool second_passed = false;
       if (state_dirty_ || Clock::now() >= next_state) {
-        second_passed = Clock::now() >= next_state;
         write_state_locked();  // every change, and a heartbeat for monitors every second
         next_state = Clock::now() + std::chrono::seconds(1);
       }
       lock.unlock();
-      if (second_passed) release_free_memory();
+      if (Clock::now() >= next_release) {
+        release_free_memory();
+        next_release = Clock::now() + std::chrono::seconds(1);
+      }
       touch_health_file();
     }
     lock.lock();
