@@ -11,6 +11,7 @@ under 1 MB. Exit status 1 if a file breaks a bound.
 from __future__ import annotations
 
 import argparse
+import os
 import base64
 import json
 import math
@@ -171,12 +172,13 @@ def files(dir: Path) -> list[tuple[str, Path]]:
     return out
 
 
-def measure(offline: Path, path: Path) -> tuple[float, int, int, str]:
-    """(wall s, peak RSS bytes, exit status, last stderr line) of graspga-offline on the file."""
+def measure(offline: Path, path: Path) -> tuple[float, float, int, int, str]:
+    """(wall s, CPU s, peak RSS bytes, exit status, last stderr line) of graspga-offline on the
+    file. CPU time is user + system, the reader process's included."""
     command = [
         "/usr/bin/time",
         "-f",
-        "%e %M",
+        "%e %U %S %M",
         str(offline),
         "--object",
         str(path),
@@ -190,9 +192,9 @@ def measure(offline: Path, path: Path) -> tuple[float, int, int, str]:
     ]
     done = subprocess.run(command, capture_output=True, text=True, timeout=300)
     lines = done.stderr.strip().splitlines()
-    wall, rss_kb = lines[-1].split()
+    wall, user, system, rss_kb = lines[-1].split()
     message = next((line for line in reversed(lines[:-1]) if line.startswith("graspga-offline:")), "")
-    return float(wall), int(rss_kb) * 1024, done.returncode, message
+    return float(wall), float(user) + float(system), int(rss_kb) * 1024, done.returncode, message
 
 
 def main() -> int:
@@ -200,17 +202,22 @@ def main() -> int:
     parser.add_argument("--offline", default=str(Path(__file__).resolve().parents[1] / "build/bin/graspga-offline"))
     args = parser.parse_args()
     failures = 0
-    print(f"{'file':<28} {'size':>9} {'time':>7} {'peak RSS':>9} {'RSS bound':>9}  result")
+    # The time bound is judged on CPU time: graspga-offline reads on one thread, so that is its
+    # wall time on an idle machine, and it does not move with what else the 2 cores are doing.
+    load = os.getloadavg()[0]
+    print(f"load average {load:.1f} at the start")
+    print(f"{'file':<28} {'size':>9} {'wall':>7} {'CPU':>7} {'peak RSS':>9} {'RSS bound':>9}  result")
     with tempfile.TemporaryDirectory(prefix="graspga-bounds-") as tmp:
         for name, path in files(Path(tmp)):
             size = path.stat().st_size
-            wall, rss, status, message = measure(Path(args.offline), path)
+            wall, cpu, rss, status, message = measure(Path(args.offline), path)
             bound = 64 * MB + 20 * size
-            ok = rss <= bound and (size >= MB or wall <= 1.0)
+            ok = rss <= bound and (size >= MB or cpu <= 1.0)
             failures += not ok
             result = "read" if status == 0 else f"refused: {message.split(': ', 2)[-1][:70]}"
             print(
-                f"{path.name:<28} {size / 1024:>7.0f} kB {wall:>5.2f} s {rss / MB:>6.0f} MB {bound / MB:>6.0f} MB  "
+                f"{path.name:<28} {size / 1024:>7.0f} kB {wall:>5.2f} s {cpu:>5.2f} s {rss / MB:>6.0f} MB "
+                f"{bound / MB:>6.0f} MB  "
                 f"{'ok' if ok else 'OVER'}  {result}"
             )
     print(f"{failures} files over a bound")
