@@ -33,7 +33,7 @@ struct ServerOptions {
   /// At most this many finished goals are kept; beyond, the oldest results expire early, so the
   /// server's memory is bounded whatever the rate of goals.
   std::size_t max_results = 10000;
-  double lease_s = 3.0;            ///< DDS lease: clients notice a dead server within this.
+  double lease_s = 3.0;  ///< DDS lease: clients notice a dead server within this.
   /// A goal whose client participant is lost is canceled this long after; 0: it runs on.
   double orphan_grace_s = 60.0;
   /// A new server takes goals that name no server from this long after it starts, so that the
