@@ -189,6 +189,27 @@ class Client::Impl {
     publish_goal(request);
   }
 
+  /// Drops the states of goals that have ended and that no handle refers to any more: nothing
+  /// can read them, and a long-lived client kept each one (its result and any feedback no one
+  /// took) for ever.
+  void forget_ended_locked() {
+    for (auto it = states_.begin(); it != states_.end();) {
+      const auto& state = it->second;
+      bool ended = false;
+      if (state.use_count() == 1) {  // only this map holds it; handles and queued callbacks don't
+        std::lock_guard<std::mutex> goal_lock(state->mutex);
+        ended = state->result.has_value() || state->acceptance == Acceptance::kRejected;
+      }
+      it = ended ? states_.erase(it) : std::next(it);
+    }
+  }
+
+  std::size_t tracked_goals() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    forget_ended_locked();
+    return states_.size();
+  }
+
   bool server_available() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return all_matched_locked();
@@ -196,6 +217,7 @@ class Client::Impl {
 
   std::shared_ptr<GoalHandle::State> track(const Uuid& id, std::optional<Uuid> submitter) {
     std::lock_guard<std::mutex> lock(mutex_);
+    forget_ended_locked();
     auto& state = states_[id];
     if (!state) state = std::make_shared<GoalHandle::State>();
     state->submitter = submitter;
@@ -632,6 +654,8 @@ bool Client::wait_for_server(std::chrono::milliseconds timeout) {
 bool Client::server_available() const { return impl_->server_available(); }
 
 std::vector<wire::ServerState_> Client::servers() const { return impl_->servers(); }
+
+std::size_t Client::tracked_goals() const { return impl_->tracked_goals(); }
 
 std::shared_ptr<GoalHandle> Client::submit(Goal goal, std::optional<Uuid> goal_id,
                                            bool name_server) {

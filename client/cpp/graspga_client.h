@@ -5,6 +5,7 @@
 /// reported as an error within the DDS lease (a few seconds), never a hang.
 
 #include <chrono>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -130,6 +131,10 @@ class Client {
   /// A handle on a goal submitted elsewhere (e.g. by an earlier process): its result, status and
   /// further feedback are tracked from now on.
   std::shared_ptr<GoalHandle> attach(const Uuid& goal_id);
+
+  /// Goals whose state this client holds: those a handle still refers to, and those not yet
+  /// ended. The state of an ended goal goes with its last handle.
+  std::size_t tracked_goals() const;
 
   /// Cancels every goal this client submitted.
   CancelOutcome cancel_all(std::chrono::milliseconds timeout);

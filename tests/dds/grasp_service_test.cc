@@ -176,6 +176,40 @@ TEST(GraspServiceTest, CancelStopsARunningGoalWithinAGeneration) {
   EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorGoalTerminated);
 }
 
+bool tracked_goals_become(const Client& client, std::size_t count,
+                          std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (client.tracked_goals() != count) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+// A long-lived client forgets an ended goal with its last handle; the soak's clients grew by
+// about 9 kB a goal before (results and untaken feedback kept for ever).
+TEST(GraspServiceTest, AnEndedGoalIsForgottenWithItsLastHandle) {
+  const int domain = 116;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s));
+  const LoadedObject torus = object("torus", 300, 3);
+  auto finished = client.submit(goal_for(torus, small_search(3)));
+  ASSERT_TRUE(finished->wait_result(10s).has_value());
+  EXPECT_EQ(client.tracked_goals(), 1u);  // its handle can still read it
+  finished.reset();
+  // Feedback still queued for the goal's callback holds it a moment longer.
+  EXPECT_TRUE(tracked_goals_become(client, 0u, 10s));
+
+  // A running goal is kept without a handle, until it ends.
+  auto running = client.submit(goal_for(torus, small_search(3, 30, 100000)));
+  ASSERT_EQ(running->wait_accepted(10s), Acceptance::kAccepted);
+  running.reset();
+  EXPECT_EQ(client.tracked_goals(), 1u);
+  EXPECT_EQ(client.cancel_all(10s).return_code, dds::kCancelErrorNone);
+  EXPECT_TRUE(tracked_goals_become(client, 0u, 10s));
+}
+
 TEST(GraspServiceTest, CancelOfAQueuedGoalAndBeforeAcceptanceAndOfAnUnknownGoal) {
   const int domain = 105;
   testing::ServerProcess server(domain, {"--workers", "1"});
