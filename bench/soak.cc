@@ -528,7 +528,7 @@ SoakOptions parse_options(int argc, char** argv) {
     } else if (arg == "--workers") {
       o.workers = static_cast<int>(integer(arg, value, 1, 1024));
     } else if (arg == "--max-results") {
-      o.max_results = static_cast<int>(integer(arg, value, 0, 100000000));
+      o.max_results = static_cast<int>(integer(arg, value, 1, 100000000));
     } else if (arg == "--profile") {
       o.profile = value;
     } else if (arg == "--server-arg") {

@@ -39,10 +39,11 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
                 o->result_expiry_s = parse_int_in("--result-expiry", v, 0, 86400 * 365);
               })
       .option("--max-results", "N",
-              "finished goals kept; beyond, the oldest results expire first (default 10000)",
+              "finished goals kept; beyond, the oldest results expire first (default 10000; keep "
+              "it well above the goals in flight, or a slow client may miss its result)",
               [o](const std::string& v) {
                 o->max_results =
-                    static_cast<std::size_t>(parse_int_in("--max-results", v, 0, 100000000));
+                    static_cast<std::size_t>(parse_int_in("--max-results", v, 1, 100000000));
               })
       .option("--orphan-grace", "S",
               "seconds a goal runs on after its client's participant is lost, then it is "

@@ -55,6 +55,7 @@ TEST(ServerOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--evaluator", "exact"}, "--evaluator: unknown evaluator 'exact'");
   expect_usage_error({"--result-expiry", "-1"}, "--result-expiry: -1 is outside");
   expect_usage_error({"--max-results", "many"}, "--max-results: ");
+  expect_usage_error({"--max-results", "0"}, "--max-results: 0 is outside [1, 100000000]");
   // Request fields come with each goal, not on the server's command line.
   expect_usage_error({"--population", "10"}, "unknown argument '--population'");
 }
