@@ -24,17 +24,23 @@ set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
 add_test(NAME python_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/client/python/tests)
-# An AddressSanitizer build's extension needs the runtime loaded first; CPython's own
-# allocations at exit are not leaks of ours.
+# A sanitizer build's extension needs the runtime loaded first, and libstdc++ with it: CPython
+# does not link it, and the runtime's __cxa_throw interceptor, finding no real one at start-up,
+# aborted the first C++ exception the extension threw ("CHECK failed ... real___cxa_throw").
+# CPython's own allocations at exit are not leaks of ours; Fast DDS's type-mismatched delete is
+# set aside as scripts/sanitize.sh does.
 set(python_sanitizer_env "")
+execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(GRASPGA_SANITIZE MATCHES "address")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(python_sanitizer_env "LD_PRELOAD=${asan_runtime};ASAN_OPTIONS=detect_leaks=0")
+  set(python_sanitizer_env
+      "LD_PRELOAD=${asan_runtime}:${cxx_runtime};ASAN_OPTIONS=detect_leaks=0:new_delete_type_mismatch=0")
 elseif(GRASPGA_SANITIZE MATCHES "thread")
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libtsan.so
                   OUTPUT_VARIABLE tsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(python_sanitizer_env "LD_PRELOAD=${tsan_runtime}")
+  set(python_sanitizer_env "LD_PRELOAD=${tsan_runtime}:${cxx_runtime}")
 endif()
 if(GRASPGA_SANITIZE)
   # This tree's package, not the release one scripts/install-python.sh put in .venv.
