@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,16 @@
 
 namespace graspga::dds {
 
-/// A generated PubSubType whose deserialize() refuses a malformed sample (returns false: Fast DDS
-/// then drops it) instead of letting Fast CDR's exceptions out: the generated code catches only
-/// a buffer that ends early, so a peer's sample with, say, a boolean byte of 2 would throw
-/// through DataReader::take() and end the process. Every topic graspga makes uses it.
+/// A generated PubSubType made safe to share between threads and peers. Every topic graspga
+/// makes uses it.
+/// - deserialize() refuses a malformed sample (returns false: Fast DDS then drops it) instead of
+///   letting Fast CDR's exceptions out: the generated code catches only a buffer that ends
+///   early, so a peer's sample with, say, a boolean byte of 2 would throw through
+///   DataReader::take() and end the process.
+/// - getKey() runs one call at a time: the generated one serializes the key into a buffer and an
+///   MD5 state that are members of the type, and a topic's writer and reader share the type, so
+///   a server writing its ServerState_ while receiving another server's raced on them
+///   (ThreadSanitizer, FleetTest): a key hash could be computed from the other sample's bytes.
 template <typename PubSubType>
 class CheckedPubSubType : public PubSubType {
  public:
@@ -41,6 +48,15 @@ class CheckedPubSubType : public PubSubType {
       return false;
     }
   }
+
+  bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle,
+              bool force_md5 = false) override {
+    std::lock_guard<std::mutex> lock(key_mutex_);
+    return PubSubType::getKey(data, handle, force_md5);
+  }
+
+ private:
+  std::mutex key_mutex_;
 };
 
 /// Name of the participant profile graspga takes from a --profile XML file.

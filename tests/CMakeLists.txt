@@ -24,6 +24,12 @@ set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
 add_test(NAME python_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/client/python/tests)
+# ThreadSanitizer builds: a shim that scripts/sanitize.sh tsan preloads into every process, so
+# that ThreadSanitizer sees Fast DDS's timed-mutex locks (tests/sanitizers/tsan_clocklock.cc).
+if(GRASPGA_SANITIZE MATCHES "thread")
+  add_library(graspga_tsan_clocklock SHARED sanitizers/tsan_clocklock.cc)
+endif()
+
 # A sanitizer build's extension needs the runtime loaded first, and libstdc++ with it: CPython
 # does not link it, and the runtime's __cxa_throw interceptor, finding no real one at start-up,
 # aborted the first C++ exception the extension threw ("CHECK failed ... real___cxa_throw").
