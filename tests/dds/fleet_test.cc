@@ -323,11 +323,13 @@ TEST(FleetTest, SigtermHandsRunningAndQueuedGoalsOver) {
   EXPECT_THAT(servers[index]->log(), HasSubstr("over to 1 other servers"));
 }
 
-/// graspga-request submits a long goal; once it runs, the request process is killed.
+/// graspga-request submits a goal that runs until it is canceled; once it runs, the request
+/// process is killed. 10^6 generations (the most a goal may ask for) take minutes: 10^5 ended
+/// in 8 s on an idle machine, before a test's cancel, which then found the goal terminated.
 std::string orphan_goal(int domain, client::Observer& observer) {
   testing::ServerProcess request(domain,
                                  {"--object", "torus", "--points", "300", "--population", "40",
-                                  "--generations", "100000", "--quiet"},
+                                  "--generations", "1000000", "--quiet"},
                                  GRASPGA_REQUEST_BIN);
   std::string goal;
   const auto deadline = std::chrono::steady_clock::now() + 20s;
