@@ -578,7 +578,10 @@ PlyCounts read_ply_counts(const std::string& path) {
     if (element->name == "face") counts.faces = element->count;
   }
   // Every element, faces included, must fit in the data: assimp allocates what is declared.
-  check_declared_sizes(header, header.elements.end() - 1, data_size, what);
+  // A header without elements declares nothing (its file then has no points, said later).
+  if (!header.elements.empty()) {
+    check_declared_sizes(header, header.elements.end() - 1, data_size, what);
+  }
   return counts;
 }
 

@@ -336,6 +336,12 @@ TEST_F(PointFileTest, CountsPlyElementsAndChecksThatFacesFit) {
               ThrowsMessage<std::invalid_argument>(HasSubstr(
                   "element 'face' declares 4000000000 rows, at least 8000000018 bytes, but the "
                   "data has only 26 bytes")));
+  // A header without elements counts nothing (the mesh fuzzer's smoke found its check reading
+  // before the start of the element list).
+  const PlyCounts none =
+      read_ply_counts(write("none.ply", "ply\nformat ascii 1.0\nend_header\n0 0 0\n"));
+  EXPECT_EQ(none.vertices, 0u);
+  EXPECT_EQ(none.faces, 0u);
 }
 
 TEST_F(PointFileTest, TellsPlyFromOtherFiles) {
