@@ -326,11 +326,14 @@ TEST(FleetTest, SigtermHandsRunningAndQueuedGoalsOver) {
 /// graspga-request submits a goal that runs until it is canceled; once it runs, the request
 /// process is killed. 10^6 generations (the most a goal may ask for) take minutes: 10^5 ended
 /// in 8 s on an idle machine, before a test's cancel, which then found the goal terminated.
+/// Feedback every 1000 generations: at one per generation (about 15,000 a second) the flood
+/// to the test's readers delayed a cancel reply past its 5 s on a loaded machine.
 std::string orphan_goal(int domain, client::Observer& observer) {
-  testing::ServerProcess request(domain,
-                                 {"--object", "torus", "--points", "300", "--population", "40",
-                                  "--generations", "1000000", "--quiet"},
-                                 GRASPGA_REQUEST_BIN);
+  testing::ServerProcess request(
+      domain,
+      {"--object", "torus", "--points", "300", "--population", "40", "--generations", "1000000",
+       "--feedback-every", "1000", "--quiet"},
+      GRASPGA_REQUEST_BIN);
   std::string goal;
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (goal.empty() && std::chrono::steady_clock::now() < deadline) {
@@ -381,9 +384,9 @@ TEST(FleetTest, WithGraceZeroAGoalWhoseClientIsGoneRunsOn) {
   ASSERT_TRUE(client.wait_for_server(15s));
   const auto handle = client.attach(dds::parse_uuid(goal));
   EXPECT_FALSE(handle->wait_result(6s).has_value());  // beyond the lease: still running
-  EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorNone);
+  EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorNone) << server.log();
   const auto result = handle->wait_result(10s);
-  ASSERT_TRUE(result.has_value());
+  ASSERT_TRUE(result.has_value()) << server.log();
   EXPECT_THAT(result->result().message(), HasSubstr("canceled on request"));
 }
 
