@@ -14,7 +14,7 @@
 
 namespace {
 
-namespace action = graspga::action::dds_;
+namespace action = graspga_interfaces::action::dds_;
 
 template <typename PubSubType, typename Sample>
 bool deserialize(const std::uint8_t* data, std::size_t size, Sample& sample) {

@@ -16,7 +16,7 @@
 
 namespace {
 
-namespace action = graspga::action::dds_;
+namespace action = graspga_interfaces::action::dds_;
 
 template <typename PubSubType, typename Sample>
 void write_seed(const std::string& path, std::uint8_t kind, Sample& sample) {

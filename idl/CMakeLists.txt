@@ -7,6 +7,7 @@ set(GRASPGA_IDL_FILES
   builtin_interfaces
   action_msgs
   graspga
+  rmw_dds_common
 )
 set(generated_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set(idl_sources)

@@ -22,7 +22,7 @@
 
 namespace graspga::dds {
 
-namespace wire = ::graspga::msg::dds_;
+namespace wire = ::graspga_interfaces::msg::dds_;
 using Stamp = builtin_interfaces::msg::dds_::Time_;
 
 /// A participant's id as graspga uses it on the wire: its 12-byte GUID prefix, zero-padded.

@@ -18,8 +18,8 @@
 
 namespace graspga::dds {
 
-namespace wire = ::graspga::msg::dds_;
-namespace wire_action = ::graspga::action::dds_;
+namespace wire = ::graspga_interfaces::msg::dds_;
+namespace wire_action = ::graspga_interfaces::action::dds_;
 
 /// A goal as the server runs it: validated, in core types.
 struct PlanRequest {

@@ -111,7 +111,7 @@ def header(members: list[tuple[str, str]], source: str) -> str:
 
 namespace graspga::dds::generated {{
 
-using Goal = ::graspga::action::dds_::{GOAL_STRUCT};
+using Goal = ::graspga_interfaces::action::dds_::{GOAL_STRUCT};
 
 /// One request parameter of the goal: its wire path, IDL type and accessors.
 struct WireMember {{

@@ -20,6 +20,11 @@ add_test(NAME bench_report_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/bench)
 set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
 
+# The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, against idl/.
+add_test(NAME ros_interfaces_match_idl
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/ros)
+set_tests_properties(ros_interfaces_match_idl PROPERTIES TIMEOUT 120 LABELS unit)
+
 # The Python front: pytest against real graspga-server processes and SQLite files. Uses the
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
 add_test(NAME python_tests

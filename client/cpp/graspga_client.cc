@@ -20,8 +20,8 @@
 namespace graspga::client {
 
 namespace fdds = eprosima::fastdds::dds;
-namespace wire = ::graspga::msg::dds_;
-namespace wire_action = ::graspga::action::dds_;
+namespace wire = ::graspga_interfaces::msg::dds_;
+namespace wire_action = ::graspga_interfaces::action::dds_;
 using Clock = std::chrono::steady_clock;
 
 struct GoalHandle::State {

@@ -19,9 +19,9 @@
 namespace graspga::client {
 
 using dds::Uuid;
-using Feedback = ::graspga::action::dds_::PlanGrasps_Feedback_;
-using Goal = ::graspga::action::dds_::PlanGrasps_Goal_;
-using ResultMessage = ::graspga::action::dds_::PlanGrasps_ResultMessage_;
+using Feedback = ::graspga_interfaces::action::dds_::PlanGrasps_Feedback_;
+using Goal = ::graspga_interfaces::action::dds_::PlanGrasps_Goal_;
+using ResultMessage = ::graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_;
 
 /// The server went away while a client waited for it.
 class ServerLost : public std::runtime_error {
@@ -118,7 +118,7 @@ class Client {
   bool server_available() const;
 
   /// Every live server's latest advertised state (id, host, workers, queue, running goals).
-  std::vector<::graspga::msg::dds_::ServerState_> servers() const;
+  std::vector<::graspga_interfaces::msg::dds_::ServerState_> servers() const;
 
   /// Publishes the goal with a fresh goal id (or `goal_id` if given), naming the server with
   /// the most free capacity (or, if the goal names a server already, that one). If that server

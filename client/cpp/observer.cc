@@ -11,8 +11,8 @@
 
 namespace graspga::client {
 
-namespace wire = ::graspga::msg::dds_;
-namespace wire_action = ::graspga::action::dds_;
+namespace wire = ::graspga_interfaces::msg::dds_;
+namespace wire_action = ::graspga_interfaces::action::dds_;
 
 class Observer::Impl {
  public:

@@ -18,9 +18,9 @@ namespace graspga::client {
 /// One thing seen on the action's topics.
 struct ObservedEvent {
   using Status = ::action_msgs::msg::dds_::GoalStatusArray_;
-  using Event = ::graspga::msg::dds_::GoalEvent_;
-  using FeedbackMessage = ::graspga::action::dds_::PlanGrasps_FeedbackMessage_;
-  using GoalRequest = ::graspga::action::dds_::PlanGrasps_SendGoal_Request_;
+  using Event = ::graspga_interfaces::msg::dds_::GoalEvent_;
+  using FeedbackMessage = ::graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_;
+  using GoalRequest = ::graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_;
   /// A server's advertised state, or its departure.
   using ServerChange = dds::ServerDirectory::Change;
   std::variant<GoalRequest, Event, Status, FeedbackMessage, ResultMessage, ServerChange> message;
@@ -48,7 +48,7 @@ class Observer {
   bool server_available() const;
 
   /// Every live server's latest advertised state.
-  std::vector<::graspga::msg::dds_::ServerState_> servers() const;
+  std::vector<::graspga_interfaces::msg::dds_::ServerState_> servers() const;
 
   /// The DDS topics this observer reads: servers, goal, goal_event, status, feedback and result,
   /// or, when secured, those of them its permissions allow.

@@ -126,8 +126,8 @@ class GraspServer::Impl {
         directory_([this](const ServerDirectory::Change& change) {
           if (change.state.server_id().uuid() != id_) enqueue_incoming(change);
         }) {
-    using namespace graspga::action::dds_;
-    using namespace graspga::msg::dds_;
+    using namespace graspga_interfaces::action::dds_;
+    using namespace graspga_interfaces::msg::dds_;
     unnamed_since_ = stamp_from_seconds(seconds_of(now_stamp()) + options_.unnamed_settle_s);
     char host[256] = {};
     ::gethostname(host, sizeof host - 1);
@@ -473,7 +473,7 @@ class GraspServer::Impl {
     if (is_zero(client) || gone_clients_.count(client)) return {goal_event_writer_, result_writer_};
     auto& writers = client_writers_[client];
     if (writers.event == nullptr) {
-      using namespace graspga::action::dds_;
+      using namespace graspga_interfaces::action::dds_;
       const std::vector<std::string> partition{client_partition(client)};
       writers.event =
           participant_->writer(participant_->topic<wire::GoalEvent_PubSubType>(topics_.goal_event),

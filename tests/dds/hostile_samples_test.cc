@@ -53,7 +53,8 @@ TEST(HostileSamplesTest, MalformedGoalsAreDroppedAndTheServerKeepsServing) {
   testing::ServerProcess server(kDomain);
   {
     dds::Participant rogue(kDomain, "rogue", dds::ParticipantOptions{});
-    const std::string type_name = action::dds_::PlanGrasps_SendGoal_Request_PubSubType().getName();
+    const std::string type_name =
+        graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_PubSubType().getName();
     eprosima::fastdds::dds::TypeSupport type(new RawBytesType(type_name));
     type.register_type(rogue.get());
     auto* topic = rogue.get()->create_topic(dds::action_topics(dds::kDefaultActionName).goal,

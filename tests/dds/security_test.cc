@@ -34,8 +34,8 @@ using client::Client;
 using ::testing::HasSubstr;
 using testing::security_dir;
 using ::testing::ThrowsMessage;
-namespace wire = ::graspga::msg::dds_;
-namespace wire_action = ::graspga::action::dds_;
+namespace wire = ::graspga_interfaces::msg::dds_;
+namespace wire_action = ::graspga_interfaces::action::dds_;
 
 const std::string kAction = dds::kDefaultActionName;
 

@@ -27,12 +27,12 @@
 enum { kStatusExecuting = 2, kStatusSucceeded = 4, kStatusCanceled = 5 };
 
 typedef struct unique_identifier_msgs_msg_dds__UUID_ Uuid;
-typedef graspga_action_dds__PlanGrasps_SendGoal_Request_ GoalRequest;
-typedef graspga_action_dds__PlanGrasps_ResultMessage_ ResultMessage;
-typedef graspga_msg_dds__GoalEvent_ GoalEvent;
-typedef graspga_msg_dds__CancelRequest_ CancelRequest;
-typedef graspga_msg_dds__CancelReply_ CancelReply;
-typedef graspga_msg_dds__ServerState_ ServerState;
+typedef graspga_interfaces_action_dds__PlanGrasps_SendGoal_Request_ GoalRequest;
+typedef graspga_interfaces_action_dds__PlanGrasps_ResultMessage_ ResultMessage;
+typedef graspga_interfaces_msg_dds__GoalEvent_ GoalEvent;
+typedef graspga_interfaces_msg_dds__CancelRequest_ CancelRequest;
+typedef graspga_interfaces_msg_dds__CancelReply_ CancelReply;
+typedef graspga_interfaces_msg_dds__ServerState_ ServerState;
 typedef action_msgs_msg_dds__GoalStatusArray_ GoalStatusArray;
 
 typedef struct {
@@ -241,14 +241,14 @@ static void connect_client(Client* c, const Options* o) {
          dds_strretcode(c->participant));
   const char* a = o->action;
   c->goal_writer = make_writer(c->participant,
-                               &graspga_action_dds__PlanGrasps_SendGoal_Request__desc, a, "goal");
+                               &graspga_interfaces_action_dds__PlanGrasps_SendGoal_Request__desc, a, "goal");
   c->cancel_writer =
-      make_writer(c->participant, &graspga_msg_dds__CancelRequest__desc, a, "cancel");
-  c->events = make_input(c->participant, &graspga_msg_dds__GoalEvent__desc, a, "goal_event");
+      make_writer(c->participant, &graspga_interfaces_msg_dds__CancelRequest__desc, a, "cancel");
+  c->events = make_input(c->participant, &graspga_interfaces_msg_dds__GoalEvent__desc, a, "goal_event");
   c->results =
-      make_input(c->participant, &graspga_action_dds__PlanGrasps_ResultMessage__desc, a, "result");
-  c->replies = make_input(c->participant, &graspga_msg_dds__CancelReply__desc, a, "cancel_reply");
-  c->servers = make_input(c->participant, &graspga_msg_dds__ServerState__desc, a, "servers");
+      make_input(c->participant, &graspga_interfaces_action_dds__PlanGrasps_ResultMessage__desc, a, "result");
+  c->replies = make_input(c->participant, &graspga_interfaces_msg_dds__CancelReply__desc, a, "cancel_reply");
+  c->servers = make_input(c->participant, &graspga_interfaces_msg_dds__ServerState__desc, a, "servers");
   c->status =
       make_input(c->participant, &action_msgs_msg_dds__GoalStatusArray__desc, a, "_action/status");
 
@@ -316,7 +316,7 @@ static Uuid send_goal(Client* c, const GoalSpec* spec) {
   GoalRequest request;
   memset(&request, 0, sizeof request);  // client_id and server_id zero: foreign, any server
   request.goal_id = random_uuid();
-  graspga_msg_dds__ObjectPoints_* target = &request.goal.target;
+  graspga_interfaces_msg_dds__ObjectPoints_* target = &request.goal.target;
   target->name = "cyclone_sphere";
   target->source = "graspga-cyclone-client";
   const uint32_t values = (uint32_t)(3 * spec->points);
@@ -329,7 +329,7 @@ static Uuid send_goal(Client* c, const GoalSpec* spec) {
   request.goal.contact_model.friction_half_angle_deg = 10.0;
   request.goal.contact_model.cone_edges = 8;
   request.goal.contact_model.metric = "L1";
-  graspga_msg_dds__SearchParameters_* search = &request.goal.search;
+  graspga_interfaces_msg_dds__SearchParameters_* search = &request.goal.search;
   search->method = "ga";
   search->seed = 1;
   search->population = spec->population;
@@ -377,7 +377,7 @@ static bool match_result(const void* sample, void* arg) {
   const ResultMessage* message = sample;
   ResultFound* found = arg;
   if (!same_uuid(&message->goal_id, &found->goal_id)) return false;
-  const graspga_action_dds__PlanGrasps_Result_* result = &message->result;
+  const graspga_interfaces_action_dds__PlanGrasps_Result_* result = &message->result;
   found->status = message->status;
   snprintf(found->message, sizeof found->message, "%s", result->message ? result->message : "");
   found->grasps = result->grasps._length;

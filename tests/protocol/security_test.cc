@@ -128,8 +128,8 @@ TEST(SecuredParticipantTest, PermissionsDecideWhichWritersAndReadersItMayCreate)
   Participant monitor(150, "graspga_test_monitor",
                       ParticipantOptions{"", testing::security_dir("monitor")});
   EXPECT_TRUE(monitor.secured());
-  using graspga::action::dds_::PlanGrasps_FeedbackMessage_PubSubType;
-  using graspga::action::dds_::PlanGrasps_SendGoal_Request_PubSubType;
+  using graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_PubSubType;
+  using graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_PubSubType;
   monitor.reader(monitor.topic<PlanGrasps_FeedbackMessage_PubSubType>(topics.feedback),
                  reader_qos(TopicKind::kFeedback), nullptr);
   const std::string permissions = testing::security_dir("monitor") + "/permissions.p7s";
@@ -161,7 +161,7 @@ TEST(SecuredParticipantTest, PermissionsDecideWhichWritersAndReadersItMayCreate)
 TEST(SecuredParticipantTest, AnUnsecuredParticipantCreatesEverything) {
   Participant plain(150, "graspga_test_plain");
   EXPECT_FALSE(plain.secured());
-  using graspga::action::dds_::PlanGrasps_SendGoal_Request_PubSubType;
+  using graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_PubSubType;
   plain.writer(plain.topic<PlanGrasps_SendGoal_Request_PubSubType>("rt/graspga/plan_grasps/goal"),
                writer_qos(TopicKind::kRequest));
 }

@@ -27,7 +27,7 @@ std::chrono::milliseconds millis(double seconds) {
   return std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
 }
 
-py::dict grasp_dict(const ::graspga::msg::dds_::Grasp_& grasp) {
+py::dict grasp_dict(const ::graspga_interfaces::msg::dds_::Grasp_& grasp) {
   const GraspRecord record = dds::from_wire_grasp(grasp);
   py::dict out;
   out["indices"] =
@@ -61,7 +61,7 @@ py::dict cancel_dict(const client::CancelOutcome& outcome) {
 
 /// A server's advertised state: id, host, pid, workers, max_queued, accepting, running and
 /// queued goal ids.
-py::dict server_dict(const ::graspga::msg::dds_::ServerState_& state) {
+py::dict server_dict(const ::graspga_interfaces::msg::dds_::ServerState_& state) {
   py::dict out;
   out["id"] = dds::to_string(state.server_id().uuid());
   out["host"] = state.host();
@@ -77,7 +77,7 @@ py::dict server_dict(const ::graspga::msg::dds_::ServerState_& state) {
   return out;
 }
 
-py::list server_list(const std::vector<::graspga::msg::dds_::ServerState_>& states) {
+py::list server_list(const std::vector<::graspga_interfaces::msg::dds_::ServerState_>& states) {
   py::list out;
   for (const auto& state : states) out.append(server_dict(state));
   return out;
