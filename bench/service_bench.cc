@@ -311,7 +311,8 @@ void startup_bytes(int domain, int others) {
           object.name, object.source, object.points.positions, no_normals, parameters));
       const auto result = handle->wait_result(60s);
       if (!result) throw std::runtime_error("no result");
-      stored += graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_::getCdrSerializedSize(*result);
+      stored += graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_::getCdrSerializedSize(
+          *result);
     }
     std::ofstream(stored_file) << stored;
   });

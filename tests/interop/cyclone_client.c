@@ -240,15 +240,18 @@ static void connect_client(Client* c, const Options* o) {
     fail("cannot create a participant on domain %d: %s (is CYCLONEDDS_URI valid?)", o->domain,
          dds_strretcode(c->participant));
   const char* a = o->action;
-  c->goal_writer = make_writer(c->participant,
-                               &graspga_interfaces_action_dds__PlanGrasps_SendGoal_Request__desc, a, "goal");
+  c->goal_writer = make_writer(
+      c->participant, &graspga_interfaces_action_dds__PlanGrasps_SendGoal_Request__desc, a, "goal");
   c->cancel_writer =
       make_writer(c->participant, &graspga_interfaces_msg_dds__CancelRequest__desc, a, "cancel");
-  c->events = make_input(c->participant, &graspga_interfaces_msg_dds__GoalEvent__desc, a, "goal_event");
-  c->results =
-      make_input(c->participant, &graspga_interfaces_action_dds__PlanGrasps_ResultMessage__desc, a, "result");
-  c->replies = make_input(c->participant, &graspga_interfaces_msg_dds__CancelReply__desc, a, "cancel_reply");
-  c->servers = make_input(c->participant, &graspga_interfaces_msg_dds__ServerState__desc, a, "servers");
+  c->events =
+      make_input(c->participant, &graspga_interfaces_msg_dds__GoalEvent__desc, a, "goal_event");
+  c->results = make_input(
+      c->participant, &graspga_interfaces_action_dds__PlanGrasps_ResultMessage__desc, a, "result");
+  c->replies =
+      make_input(c->participant, &graspga_interfaces_msg_dds__CancelReply__desc, a, "cancel_reply");
+  c->servers =
+      make_input(c->participant, &graspga_interfaces_msg_dds__ServerState__desc, a, "servers");
   c->status =
       make_input(c->participant, &action_msgs_msg_dds__GoalStatusArray__desc, a, "_action/status");
 
