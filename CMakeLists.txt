@@ -18,6 +18,9 @@ option(GRASPGA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Install layout and graspga_export_library(), used by each directory's install rules.
+include(cmake/GraspgaInstall.cmake)
+
 # Sanitizers for every target (CMakePresets.json: asan, tsan, fuzz; scripts/sanitize.sh runs them).
 set(GRASPGA_SANITIZE "" CACHE STRING
     "Sanitizers for every target, as -fsanitize takes them: address,undefined or thread")
@@ -74,3 +77,19 @@ if(GRASPGA_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Installation: the package configuration of the libraries each directory exported
+# (graspga::client and what it links), and the Debian package of the whole install (cpack).
+include(CMakePackageConfigHelpers)
+set(GRASPGA_INSTALL_PROFILESDIR ${CMAKE_INSTALL_DATADIR}/graspga/profiles)
+install(EXPORT graspgaTargets NAMESPACE graspga:: DESTINATION ${GRASPGA_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/graspgaConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfig.cmake
+  INSTALL_DESTINATION ${GRASPGA_INSTALL_CMAKEDIR}
+  PATH_VARS GRASPGA_INSTALL_PROFILESDIR)
+# 0.x: a minor release may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfigVersion.cmake
+        DESTINATION ${GRASPGA_INSTALL_CMAKEDIR})

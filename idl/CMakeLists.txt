@@ -37,3 +37,9 @@ target_link_libraries(graspga_idl PUBLIC fastrtps fastcdr)
 # Generated code is not ours to keep warning-clean.
 target_compile_options(graspga_idl PRIVATE -w)
 set_target_properties(graspga_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installation: graspga::idl and every generated header (whatever IDL files there are), at the
+# top of include/graspga as the sources include them ("graspga.h").
+graspga_export_library(graspga_idl idl)
+install(DIRECTORY ${generated_dir}/ DESTINATION ${GRASPGA_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")

@@ -25,3 +25,8 @@ target_include_directories(graspga_protocol PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${wire_fields_dir})
 target_link_libraries(graspga_protocol PUBLIC graspga_core graspga_idl fastrtps)
 set_target_properties(graspga_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installation: graspga::protocol and its headers (the client's header includes them).
+graspga_export_library(graspga_protocol protocol)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${GRASPGA_INSTALL_INCLUDEDIR}/protocol
+        FILES_MATCHING PATTERN "*.h")

@@ -14,6 +14,7 @@ add_subdirectory(app)
 add_subdirectory(protocol)
 add_subdirectory(dds)
 add_subdirectory(interop)
+add_subdirectory(install)
 
 # The reproduction report (bench/reproduce_report.py) on synthetic data.
 add_test(NAME bench_report_tests

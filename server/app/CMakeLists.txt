@@ -4,3 +4,6 @@ target_link_libraries(graspga_app_options PUBLIC graspga_core)
 
 add_executable(graspga-offline graspga_offline.cc)
 target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json)
+
+# Installation
+install(TARGETS graspga-offline RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,3 +27,8 @@ add_library(graspga_core
 target_include_directories(graspga_core PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(graspga_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Qhull::qhull_r)
 set_target_properties(graspga_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installation: graspga::core (the client's plan parameters and records) and its headers.
+graspga_export_library(graspga_core core)
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${GRASPGA_INSTALL_INCLUDEDIR}/core
+        FILES_MATCHING PATTERN "*.h")

@@ -10,3 +10,9 @@ target_link_libraries(graspga-server PRIVATE graspga_dds_server Threads::Threads
 foreach(profile udp_only large_samples)
   configure_file(profiles/${profile}.xml ${CMAKE_BINARY_DIR}/share/graspga/profiles/${profile}.xml COPYONLY)
 endforeach()
+
+# Installation: the server, and the profiles in share/graspga/profiles as in the build tree
+# (bin/ and share/ side by side: <prefix>/share/graspga/profiles/udp_only.xml).
+install(TARGETS graspga-server RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/profiles/ DESTINATION ${CMAKE_INSTALL_DATADIR}/graspga/profiles
+        FILES_MATCHING PATTERN "*.xml")

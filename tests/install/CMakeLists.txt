@@ -1,0 +1,5 @@
+# What users install: the C++ package (cmake --install, find_package(graspga)), checked from
+# outside the tree against a real graspga-server. Label "install".
+add_test(NAME install_cpp_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_cpp_consumer PROPERTIES LABELS install TIMEOUT 600)
