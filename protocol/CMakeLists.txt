@@ -16,6 +16,7 @@ add_library(graspga_protocol
   fleet.cc
   goal_conversion.cc
   participant.cc
+  ros2_services.cc
   security.cc
   status.cc
   uuid.cc

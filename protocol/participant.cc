@@ -55,6 +55,11 @@ fdds::DomainParticipantQos participant_qos(const std::string& name,
                                "' has no participant profile named '" + kParticipantProfile + "'");
     }
   }
+  if (!options.ros_enclave.empty()) {
+    const std::string user_data = "enclave=" + options.ros_enclave + ";";
+    qos.user_data().data_vec(
+        std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
+  }
   if (const int loss = test_packet_loss_percent(); loss > 0) {
     // Fast DDS's test transport: UDPv4 that drops `loss` % of the datagrams it sends (every
     // message kind alike, discovery included); no shared memory, which would bypass it.

@@ -82,6 +82,9 @@ struct ParticipantOptions {
   std::string security_dir;
   /// The DDS lease in seconds: a peer that dies is noticed within it.
   double lease_s = 3.0;
+  /// A ROS 2 security enclave (e.g. "/") put in the participant's user data as rmw does
+  /// ("enclave=/;"): ROS 2 takes only such participants into its graph. Empty: none.
+  std::string ros_enclave;
 };
 
 /// Tells of remote participants that are lost (their lease ran out) or left, by participant id

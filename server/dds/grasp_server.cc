@@ -27,6 +27,7 @@
 #include "protocol/action_topics.h"
 #include "protocol/fleet.h"
 #include "protocol/participant.h"
+#include "protocol/ros2_services.h"
 #include "protocol/status.h"
 #include "protocol/take_listener.h"
 
@@ -37,6 +38,10 @@ using Clock = std::chrono::steady_clock;
 using action_msgs::msg::dds_::GoalInfo_;
 using action_msgs::msg::dds_::GoalStatus_;
 using action_msgs::msg::dds_::GoalStatusArray_;
+using RosCancelRequest = action_msgs::srv::dds_::CancelGoal_Request_;
+using RosCancelResponse = action_msgs::srv::dds_::CancelGoal_Response_;
+using RosResultRequest = graspga_interfaces::action::dds_::PlanGrasps_GetResult_Request_;
+using RosResultResponse = graspga_interfaces::action::dds_::PlanGrasps_GetResult_Response_;
 
 namespace {
 
@@ -54,8 +59,10 @@ struct Goal {
   bool unnamed = false;    ///< The goal named no server: this one took it by rendezvous.
   bool withdrawn = false;  ///< Given up without a result: another server runs it.
   std::optional<Clock::time_point> orphan_deadline;  ///< Its client is gone: cancel then.
-  /// The result, while only its client's own writer holds it (see retire_client_writers_locked).
+  /// The result, while only its client's own writer holds it (see retire_client_writers_locked),
+  /// or for ROS 2's get_result service if the goal came by ROS 2's send_goal.
   std::shared_ptr<wire_action::PlanGrasps_ResultMessage_> result;
+  bool via_ros = false;  ///< Sent by ROS 2's send_goal service.
   Clock::time_point finished;
 };
 
@@ -110,7 +117,8 @@ class GraspServer::Impl {
         participants_([this](const Uuid& id) { enqueue_incoming(ParticipantLost{id}); }),
         participant_(std::make_unique<Participant>(
             options_.domain, "graspga_server",
-            ParticipantOptions{options_.profile_file, options_.security_dir, options_.lease_s},
+            ParticipantOptions{options_.profile_file, options_.security_dir, options_.lease_s,
+                               options_.ros ? "/" : ""},
             &participants_)),
         id_(participant_id(participant_->guid_prefix())),
         goal_listener_(
@@ -125,7 +133,25 @@ class GraspServer::Impl {
         }),
         directory_([this](const ServerDirectory::Change& change) {
           if (change.state.server_id().uuid() != id_) enqueue_incoming(change);
-        }) {
+        }),
+        ros_goal_listener_(
+            [this](wire_action::PlanGrasps_SendGoal_Request_&& goal, const fdds::SampleInfo& info) {
+              Stamp written;
+              written.sec(info.source_timestamp.seconds());
+              written.nanosec(info.source_timestamp.nanosec());
+              enqueue_incoming(
+                  IncomingGoal{std::move(goal), written, sender_of(info), ros_request_id(info)});
+            }),
+        ros_cancel_listener_([this](RosCancelRequest&& cancel, const fdds::SampleInfo& info) {
+          enqueue_incoming(
+              IncomingRosCancel{std::move(cancel), ros_request_id(info), sender_of(info)});
+        }),
+        ros_result_listener_([this](RosResultRequest&& request, const fdds::SampleInfo& info) {
+          enqueue_incoming(IncomingRosResult{request.goal_id().uuid(), ros_request_id(info)});
+        }),
+        send_goal_replies_([this] { wake_control_loop(); }),
+        cancel_goal_replies_([this] { wake_control_loop(); }),
+        get_result_replies_([this] { wake_control_loop(); }) {
     using namespace graspga_interfaces::action::dds_;
     using namespace graspga_interfaces::msg::dds_;
     unnamed_since_ = stamp_from_seconds(seconds_of(now_stamp()) + options_.unnamed_settle_s);
@@ -156,6 +182,7 @@ class GraspServer::Impl {
                          reader_qos(TopicKind::kRequest), &goal_listener_);
     participant_->reader(participant_->topic<CancelRequest_PubSubType>(topics_.cancel),
                          reader_qos(TopicKind::kRequest), &cancel_listener_);
+    if (options_.ros) serve_ros_protocol();
     std::lock_guard<std::mutex> lock(mutex_);
     publish_status_locked();
     write_state_locked();
@@ -205,6 +232,7 @@ class GraspServer::Impl {
       }
       expire_results_locked();
       cancel_orphans_locked();
+      flush_ros_replies_locked();
       if (state_dirty_ || Clock::now() >= next_state) {
         write_state_locked();  // every change, and a heartbeat for monitors every second
         next_state = Clock::now() + std::chrono::seconds(1);
@@ -227,6 +255,7 @@ class GraspServer::Impl {
     wire_action::PlanGrasps_SendGoal_Request_ request;
     Stamp written;
     Uuid sender{};
+    std::optional<RosRequestId> ros_reply_to;  ///< Sent by ROS 2's send_goal: reply there.
   };
   /// A cancel request and the participant of the writer that sent it.
   struct IncomingCancel {
@@ -236,8 +265,18 @@ class GraspServer::Impl {
   struct ParticipantLost {
     Uuid id;
   };
-  using Incoming =
-      std::variant<IncomingGoal, IncomingCancel, ServerDirectory::Change, ParticipantLost>;
+  /// ROS 2's cancel_goal and get_result requests, with the id their replies go to.
+  struct IncomingRosCancel {
+    RosCancelRequest request;
+    RosRequestId reply_to;
+    Uuid sender{};
+  };
+  struct IncomingRosResult {
+    Uuid goal_id{};
+    RosRequestId reply_to;
+  };
+  using Incoming = std::variant<IncomingGoal, IncomingCancel, ServerDirectory::Change,
+                                ParticipantLost, IncomingRosCancel, IncomingRosResult>;
 
   /// The participant id of a sample's writer. With DDS-Security it is authenticated: a
   /// participant's GUID prefix is bound to its certificate during the handshake.
@@ -277,6 +316,10 @@ class GraspServer::Impl {
       handle_peer_locked(*change);
     } else if (auto* lost = std::get_if<ParticipantLost>(&incoming)) {
       handle_participant_lost_locked(lost->id);
+    } else if (auto* ros_cancel = std::get_if<IncomingRosCancel>(&incoming)) {
+      handle_ros_cancel_locked(*ros_cancel);
+    } else if (auto* ros_result = std::get_if<IncomingRosResult>(&incoming)) {
+      handle_ros_result_locked(ros_result->goal_id, ros_result->reply_to);
     }
   }
 
@@ -503,7 +546,7 @@ class GraspServer::Impl {
       goal_event_writer_->write(&event);
       if (goal->result) {
         write_result(result_writer_, *goal->result);
-        goal->result.reset();  // the shared writer's history holds it now
+        if (!goal->via_ros) goal->result.reset();  // the shared writer's history holds it now
       }
     }
     participant_->delete_writer(found->second.event);
@@ -551,6 +594,7 @@ class GraspServer::Impl {
     const std::string name = to_string(id);
     auto reject = [&](const std::string& reason) {
       publish_goal_event(id, client_id, false, reason);
+      if (incoming.ros_reply_to) reply_send_goal(*incoming.ros_reply_to, false, now_stamp());
       log("goal " + name + " rejected: " + reason);
     };
     if (is_zero(id)) return reject("goal id is zero (the client must make a random UUID)");
@@ -577,9 +621,11 @@ class GraspServer::Impl {
     goal->sender = incoming.sender;
     goal->unnamed = is_zero(message.goal().server_id().uuid());
     goal->stamp = now_stamp();
+    goal->via_ros = incoming.ros_reply_to.has_value();
     goals_[id] = goal;
     queued_.push_back(goal);
     publish_goal_event(id, client_id, true, "");
+    if (incoming.ros_reply_to) reply_send_goal(*incoming.ros_reply_to, true, goal->stamp);
     publish_status_locked();
     publish_state_locked();
     log("goal " + name + " accepted: " + describe(goal->request));
@@ -652,6 +698,179 @@ class GraspServer::Impl {
         std::to_string(reply.return_code()));
   }
 
+  // --- the ROS 2 action protocol (docs/ros2.md) -----------------------------------------------
+
+  /// The three services' readers and reply writers, and the node announcement that lists every
+  /// endpoint of this participant. A secured participant whose permissions leave out ROS 2's
+  /// topics serves graspga's keyed topics only.
+  void serve_ros_protocol() {
+    using namespace graspga_interfaces::action::dds_;
+    const RosActionServices services = ros_action_services(options_.action_name);
+    try {
+      auto reply_writer = [&](auto topic, RosReplyWriter& replies) {
+        fdds::DataWriter* writer = participant_->writer(topic, ros_service_writer_qos(), &replies);
+        replies.attach(writer);
+        return writer;
+      };
+      std::vector<eprosima::fastrtps::rtps::GUID_t> readers, writers;
+      readers.push_back(guid_of(participant_->reader(
+          participant_->topic<PlanGrasps_SendGoal_Request_PubSubType>(services.send_goal.request),
+          ros_service_reader_qos(), &ros_goal_listener_)));
+      writers.push_back(guid_of(reply_writer(
+          participant_->topic<PlanGrasps_SendGoal_Response_PubSubType>(services.send_goal.reply),
+          send_goal_replies_)));
+      readers.push_back(guid_of(participant_->reader(
+          participant_->topic<action_msgs::srv::dds_::CancelGoal_Request_PubSubType>(
+              services.cancel_goal.request),
+          ros_service_reader_qos(), &ros_cancel_listener_)));
+      writers.push_back(guid_of(
+          reply_writer(participant_->topic<action_msgs::srv::dds_::CancelGoal_Response_PubSubType>(
+                           services.cancel_goal.reply),
+                       cancel_goal_replies_)));
+      readers.push_back(guid_of(participant_->reader(
+          participant_->topic<PlanGrasps_GetResult_Request_PubSubType>(services.get_result.request),
+          ros_service_reader_qos(), &ros_result_listener_)));
+      writers.push_back(guid_of(reply_writer(
+          participant_->topic<PlanGrasps_GetResult_Response_PubSubType>(services.get_result.reply),
+          get_result_replies_)));
+      // The action's two topics are graspga's own feedback and status writers.
+      writers.push_back(guid_of(feedback_writer_));
+      writers.push_back(guid_of(status_writer_));
+      ros_node_ = std::make_unique<RosNodeAnnouncer>(
+          *participant_, options_.ros_graph, options_.ros_node_namespace, options_.ros_node_name);
+      ros_node_->publish(readers, writers);
+    } catch (const SecurityError& error) {
+      log(std::string("ROS 2 action protocol off: ") + error.what());
+    }
+  }
+
+  void wake_control_loop() {
+    {
+      std::lock_guard<std::mutex> inbox_lock(inbox_mutex_);
+      state_wake_ = true;
+    }
+    inbox_changed_.notify_all();
+  }
+
+  void reply_send_goal(const RosRequestId& to, bool accepted, const Stamp& stamp) {
+    graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Response_ reply;
+    reply.accepted(accepted);
+    reply.stamp(stamp);
+    send_goal_replies_.send(reply, to);
+  }
+
+  /// Replies whose client's reply reader matched since; those that waited 5 s are dropped, as
+  /// rmw_fastrtps's server gives up ("client will not receive response").
+  void flush_ros_replies_locked() {
+    int dropped = 0;
+    for (RosReplyWriter* replies :
+         {&send_goal_replies_, &cancel_goal_replies_, &get_result_replies_}) {  // fmt: keep
+      dropped += replies->flush();
+    }
+    if (dropped > 0) {
+      log(std::to_string(dropped) +
+          " ROS 2 service replies dropped: their client's reply reader never matched in 5 s");
+    }
+    // get_result requests for goals that no server here or elsewhere holds any more.
+    for (auto it = result_waiters_.begin(); it != result_waiters_.end();) {
+      const bool held = goals_.count(it->first) || shadows_.count(it->first) ||
+                        listed_by_another_server_locked(it->first);
+      it = held ? std::next(it) : result_waiters_.erase(it);
+    }
+  }
+
+  bool listed_by_another_server_locked(const Uuid& goal_id) const {
+    for (const auto& server : fleet_locked()) {
+      if (server.server_id().uuid() == id_) continue;
+      if (listed_goals(server).count(goal_id)) return true;
+    }
+    return false;
+  }
+
+  /// get_result: a finished goal's result at once; an unfinished one's when it ends. A goal no
+  /// server holds is STATUS_UNKNOWN with an empty result (rclcpp's answer), from one server.
+  void handle_ros_result_locked(const Uuid& goal_id, const RosRequestId& to) {
+    const auto found = goals_.find(goal_id);
+    if (found != goals_.end()) {
+      if (found->second->terminal) {
+        reply_result_locked(*found->second, to);
+      } else {
+        result_waiters_[goal_id].push_back(to);
+      }
+      return;
+    }
+    if (shadows_.count(goal_id) || listed_by_another_server_locked(goal_id)) {
+      result_waiters_[goal_id].push_back(to);  // its server answers; kept for a take-over
+      return;
+    }
+    if (!default_replier_locked()) return;
+    RosResultResponse reply;
+    reply.status(kStatusUnknown);
+    get_result_replies_.send(reply, to);
+  }
+
+  void reply_result_locked(const Goal& goal, const RosRequestId& to) {
+    RosResultResponse reply;
+    reply.status(goal.status);
+    if (goal.result) {
+      reply.result(goal.result->result());
+    } else {
+      reply.result().message("the result is on " + topics_.result +
+                             " (graspga's keyed contract): the goal came from a graspga client");
+    }
+    get_result_replies_.send(reply, to);
+  }
+
+  /// cancel_goal as rcl_action_process_cancel_request decides it: an id and no stamp, that
+  /// goal (ERROR_UNKNOWN_GOAL_ID if unknown, ERROR_GOAL_TERMINATED if not cancelable); else
+  /// every cancelable goal accepted at or before the stamp (a zero stamp: all), plus the named
+  /// one. Cancelable: accepted or executing. With several servers, the goal's server answers
+  /// for one goal, and each server holding goals for many (the client keeps the first reply).
+  void handle_ros_cancel_locked(const IncomingRosCancel& incoming) {
+    const auto& info = incoming.request.goal_info();
+    const Uuid goal_id = info.goal_id().uuid();
+    const bool by_id = !is_zero(goal_id);
+    const bool by_stamp = info.stamp().sec() != 0 || info.stamp().nanosec() != 0;
+    const auto cancelable = [&](const Goal& goal) {
+      return !goal.terminal && goal.status != kStatusCanceling &&
+             may_cancel_locked(goal, incoming.sender);
+    };
+    RosCancelResponse reply;
+    reply.return_code(kCancelErrorNone);
+    std::vector<std::shared_ptr<Goal>> targets;
+    bool answer = true;
+    if (by_id && !by_stamp) {
+      const auto found = goals_.find(goal_id);
+      if (found == goals_.end() || !may_cancel_locked(*found->second, incoming.sender)) {
+        reply.return_code(kCancelErrorUnknownGoal);
+        const auto shadow = shadows_.find(goal_id);
+        answer = shadow == shadows_.end() && !listed_by_another_server_locked(goal_id) &&
+                 default_replier_locked();
+      } else if (!cancelable(*found->second)) {
+        reply.return_code(kCancelErrorGoalTerminated);
+      } else {
+        targets.push_back(found->second);
+      }
+    } else {
+      for (auto& [id, goal] : goals_) {
+        const bool in_time = !by_stamp || stamp_before_or_at(goal->stamp, info.stamp());
+        if (cancelable(*goal) && (in_time || (by_id && id == goal_id))) targets.push_back(goal);
+      }
+      answer = !targets.empty() || default_replier_locked();
+    }
+    if (!answer) return;
+    for (const auto& goal : targets) {
+      GoalInfo_ canceling;
+      canceling.goal_id().uuid(goal->id);
+      canceling.stamp(goal->stamp);
+      reply.goals_canceling().push_back(canceling);
+      cancel_goal_locked(goal, "canceled on request");
+    }
+    cancel_goal_replies_.send(reply, incoming.reply_to);
+    log("ROS 2 cancel_goal: " + std::to_string(targets.size()) + " goals canceling, code " +
+        std::to_string(reply.return_code()));
+  }
+
   /// A queued goal ends at once; a running one is flagged and ends within one generation.
   void cancel_goal_locked(const std::shared_ptr<Goal>& goal, const std::string& why) {
     if (goal->status == kStatusCanceling) return;
@@ -676,8 +895,9 @@ class GraspServer::Impl {
     result.client_id().uuid(goal->client_id);
     result.server_id().uuid(id_);
     write_result(writers_for_locked(goal->client_id).result, result);
-    if (client_writers_.count(goal->client_id)) {
-      // Kept while the client's own writer holds it, to move it if the client goes.
+    if (client_writers_.count(goal->client_id) || goal->via_ros) {
+      // Kept while the client's own writer holds it, to move it if the client goes; and for
+      // ROS 2's get_result until the result expires.
       goal->result = std::make_shared<wire_action::PlanGrasps_ResultMessage_>(result);
     }
     goal->status = result.status();
@@ -690,6 +910,10 @@ class GraspServer::Impl {
     publish_state_locked();
     log("goal " + to_string(goal->id) + " " + status_name(goal->status) + ": " +
         result.result().message());
+    if (auto waiting = result_waiters_.find(goal->id); waiting != result_waiters_.end()) {
+      for (const auto& to : waiting->second) reply_result_locked(*goal, to);
+      result_waiters_.erase(waiting);
+    }
   }
 
   /// Writes a result as the first sample of its instance. The instance is registered first
@@ -959,6 +1183,15 @@ class GraspServer::Impl {
   TakeListener<wire_action::PlanGrasps_SendGoal_Request_> goal_listener_;
   TakeListener<wire::CancelRequest_> cancel_listener_;
   ServerDirectory directory_;
+  TakeListener<wire_action::PlanGrasps_SendGoal_Request_> ros_goal_listener_;
+  TakeListener<RosCancelRequest> ros_cancel_listener_;
+  TakeListener<RosResultRequest> ros_result_listener_;
+  RosReplyWriter send_goal_replies_;
+  RosReplyWriter cancel_goal_replies_;
+  RosReplyWriter get_result_replies_;
+  std::unique_ptr<RosNodeAnnouncer> ros_node_;
+  /// get_result requests for goals not finished here yet, by goal id.
+  std::map<Uuid, std::vector<RosRequestId>> result_waiters_;
   FeedbackReaders feedback_readers_;
   fdds::DataWriter* goal_event_writer_ = nullptr;
   fdds::DataWriter* cancel_reply_writer_ = nullptr;

@@ -1,12 +1,12 @@
 #pragma once
 /// @file
 /// graspga-server: the grasp engine behind the DDS action graspga/plan_grasps. Goals arrive on
-/// the goal topic, are validated and accepted or rejected, run on worker threads (never in a
-/// DDS callback), stream feedback each generation, and end with a keyed result that outlives the
-/// goal for a configurable expiry. Status follows ROS 2's action_msgs/GoalStatusArray. Several
-/// servers share an action: each advertises its capacity on the servers topic, runs the goals
-/// that name it plus its share of those that name none, and takes over a lost peer's unnamed
-/// goals.
+/// the goal topic (or ROS 2's send_goal service), are validated and accepted or rejected, run on
+/// worker threads (never in a DDS callback), stream feedback each generation, and end with a keyed
+/// result that outlives the goal for a configurable expiry. Status follows ROS 2's
+/// action_msgs/GoalStatusArray. Several servers share an action: each advertises its capacity on
+/// the servers topic, runs the goals that name it plus its share of those that name none, and takes
+/// over a lost peer's unnamed goals.
 
 #include <functional>
 #include <memory>
@@ -15,6 +15,7 @@
 #include "core/evaluator_factory.h"
 #include "protocol/action_topics.h"
 #include "protocol/goal_conversion.h"
+#include "protocol/ros2_services.h"
 
 namespace graspga::dds {
 
@@ -42,6 +43,12 @@ struct ServerOptions {
   std::function<void(const std::string&)> log;     ///< One line per goal event; empty: silent.
   EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< qhull: the reference, for checks.
   std::string health_file;  ///< If set, touched every 200 ms while serving (container health).
+  /// Also serve the ROS 2 action protocol (services on rq/ and rr/ topics, docs/ros2.md) and
+  /// appear as the ROS 2 node ros_node_namespace/ros_node_name.
+  bool ros = true;
+  RosGraphLayout ros_graph = RosGraphLayout::kJazzy;  ///< ros_discovery_info's Gid layout.
+  std::string ros_node_namespace = "/";
+  std::string ros_node_name = "graspga_server";
 };
 
 /// The running service. Create, then run() on one thread and stop() from another.

@@ -1,9 +1,39 @@
 #include "dds/server_options.h"
 
+#include <algorithm>
+#include <cctype>
+#include <stdexcept>
 #include <thread>
 
 namespace graspga::dds {
 namespace {
+
+/// "/ns/name", "ns/name" or "name": a ROS 2 node name (letters, digits, '_'; not starting
+/// with a digit) in a namespace of such tokens.
+void set_ros_node(ServerOptions& o, const std::string& text) {
+  std::string path = text.empty() || text.front() == '/' ? text : "/" + text;
+  const auto slash = path.rfind('/');
+  std::string ns = slash == 0 ? "/" : path.substr(0, slash);
+  std::string name = path.substr(slash + 1);
+  const auto token_ok = [](const std::string& token) {
+    if (token.empty() || std::isdigit(static_cast<unsigned char>(token.front()))) return false;
+    for (char c : token)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+    return true;
+  };
+  bool ok = token_ok(name);
+  for (std::size_t start = 1; ok && ns != "/" && start <= ns.size();) {
+    const auto end = std::min(ns.find('/', start), ns.size());
+    ok = token_ok(ns.substr(start, end - start));
+    start = end + 1;
+  }
+  if (!ok) {
+    throw UsageError("--ros-node: '" + text +
+                     "' is not a ROS 2 node name ([/namespace/]name of letters, digits and '_')");
+  }
+  o.ros_node_namespace = ns;
+  o.ros_node_name = name;
+}
 
 CommandLine server_command_line(ServerOptions* o, bool* help) {
   CommandLine line(0);  // no request field: those come with each goal
@@ -57,6 +87,22 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
       .option("--health-file", "FILE",
               "rewritten every 200 ms while serving (for container health checks)",
               [o](const std::string& v) { o->health_file = v; })
+      .option("--ros-distro", "D",
+              "ROS 2 distribution whose graph message layout to announce the node in: jazzy "
+              "(default; also iron, kilted, rolling) or humble",
+              [o](const std::string& v) {
+                try {
+                  o->ros_graph = parse_ros_graph_layout(v);
+                } catch (const std::invalid_argument& error) {
+                  throw UsageError(std::string("--ros-distro: ") + error.what());
+                }
+              })
+      .option("--ros-node", "NAME",
+              "the ROS 2 node the server appears as, [/namespace/]name (default "
+              "/graspga_server)",
+              [o](const std::string& v) { set_ros_node(*o, v); })
+      .flag("--no-ros", "", "serve graspga's keyed topics only, not ROS 2's action services",
+            [o] { o->ros = false; })
       .flag("--help", "-h", "this text", [help] { *help = true; });
   return line;
 }

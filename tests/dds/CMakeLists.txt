@@ -5,6 +5,7 @@ graspga_test_binary(dds_tests LABEL dds
     graspga_request_test.cc
     hostile_samples_test.cc
     packet_loss_test.cc
+    ros2_action_test.cc
     security_test.cc
     server_options_test.cc
   LIBS graspga_client graspga_dds_server graspga_io graspga_run_json nlohmann_json::nlohmann_json)

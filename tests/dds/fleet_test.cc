@@ -257,7 +257,7 @@ TEST(FleetTest, AKilledServersRunningAndQueuedGoalsSucceedElsewhereWithTheOfflin
   const auto victim_state = [&] {
     for (const auto& state : client.servers())
       if (state.server_id().uuid() == victim) return state;
-    return ::graspga::msg::dds_::ServerState_{};
+    return ::graspga_interfaces::msg::dds_::ServerState_{};
   };
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (victim_state().running().empty() && std::chrono::steady_clock::now() < deadline)
@@ -380,10 +380,13 @@ TEST(FleetTest, WithGraceZeroAGoalWhoseClientIsGoneRunsOn) {
   client::Observer observer(domain);
   const std::string goal = orphan_goal(domain, observer);
   ASSERT_FALSE(goal.empty()) << server.log();
+  // Past the killed client's lease (3 s): a client made while the server still sent to the dead
+  // client's shared-memory port matched it only after 15 s once, on a loaded machine.
+  EXPECT_TRUE(server.wait_log("is gone", 10s)) << server.log();
   Client client(domain);
-  ASSERT_TRUE(client.wait_for_server(15s));
+  ASSERT_TRUE(client.wait_for_server(15s)) << server.log();
   const auto handle = client.attach(dds::parse_uuid(goal));
-  EXPECT_FALSE(handle->wait_result(6s).has_value());  // beyond the lease: still running
+  EXPECT_FALSE(handle->wait_result(3s).has_value());  // beyond the lease: still running
   EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorNone) << server.log();
   const auto result = handle->wait_result(10s);
   ASSERT_TRUE(result.has_value()) << server.log();

@@ -78,11 +78,7 @@ TEST_P(GraspServiceTest, DuckRunStreamsEveryGenerationAndMatchesOffline) {
   }
 
   // The same search offline, in this process.
-  const GraspProblem problem(duck.points, ContactModel{});
-  const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);  // the server's default
-  Random rng(search.search.seed);
-  const SearchResult offline = run_search(*evaluator, problem.size(), search.search, rng);
-  const auto expected = best_grasp_records(offline.archive, problem.points(), 10);
+  const auto [offline, expected] = testing::plan_offline(duck, search);
   const auto& got = run.result.result();
   ASSERT_EQ(got.grasps().size(), expected.size());
   ASSERT_GT(expected.size(), 0u);

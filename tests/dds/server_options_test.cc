@@ -45,6 +45,30 @@ TEST(ServerOptionsTest, DefaultsAndEveryOption) {
   EXPECT_THAT(server_usage(), HasSubstr("--max-queued N"));
 }
 
+TEST(ServerOptionsTest, Ros2Options) {
+  const ServerOptions defaults = parse({});
+  EXPECT_TRUE(defaults.ros);
+  EXPECT_EQ(defaults.ros_graph, RosGraphLayout::kJazzy);
+  EXPECT_EQ(defaults.ros_node_namespace, "/");
+  EXPECT_EQ(defaults.ros_node_name, "graspga_server");
+  const ServerOptions o = parse({"--ros-distro", "humble", "--ros-node", "robot/arm/grasps"});
+  EXPECT_EQ(o.ros_graph, RosGraphLayout::kHumble);
+  EXPECT_EQ(o.ros_node_namespace, "/robot/arm");
+  EXPECT_EQ(o.ros_node_name, "grasps");
+  const ServerOptions top = parse({"--ros-node", "/planner", "--no-ros"});
+  EXPECT_EQ(top.ros_node_namespace, "/");
+  EXPECT_EQ(top.ros_node_name, "planner");
+  EXPECT_FALSE(top.ros);
+  expect_usage_error({"--ros-distro", "foxy"},
+                     "--ros-distro: ROS 2 distribution 'foxy' is not one of humble, iron, jazzy, "
+                     "kilted, rolling");
+  for (const std::string bad : {"", "/", "a//b", "1node", "a/b-c", "ns/"}) {
+    expect_usage_error({"--ros-node", bad}, "--ros-node: '" + bad +
+                                                "' is not a ROS 2 node name ([/namespace/]name "
+                                                "of letters, digits and '_')");
+  }
+}
+
 TEST(ServerOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--frobnicate", "1"}, "unknown argument '--frobnicate'");
   expect_usage_error({"--workers"}, "--workers: missing value");

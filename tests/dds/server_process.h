@@ -79,6 +79,15 @@ class ServerProcess {
     text << in.rdbuf();
     return text.str();
   }
+  /// Waits until the log holds `text`; returns whether it does.
+  bool wait_log(const std::string& text, std::chrono::milliseconds timeout) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (log().find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
 
  private:
   pid_t pid_ = -1;

@@ -6,8 +6,11 @@
 #include <cstdint>
 #include <string>
 
+#include "core/evaluator_factory.h"
+#include "core/grasp_evaluator.h"
 #include "core/plan_parameters.h"
 #include "core/random.h"
+#include "core/search.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 
@@ -35,6 +38,22 @@ inline client::Goal goal_for(const LoadedObject& o, const PlanParameters& parame
   const Eigen::Matrix3Xd none(3, 0);
   return dds::make_goal(o.name, o.source, o.points.positions,
                         send_normals ? o.points.normals : none, parameters);
+}
+
+/// The search of `parameters` on `o` in this process, as the server runs it (its default, the
+/// fast evaluator), and its `top_k` best grasps.
+struct OfflineRun {
+  SearchResult search;
+  std::vector<GraspRecord> best;
+};
+inline OfflineRun plan_offline(const LoadedObject& o, const PlanParameters& parameters,
+                               std::size_t top_k = 10) {
+  const GraspProblem problem(o.points, parameters.contact_model);
+  const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);
+  Random rng(parameters.search.seed);
+  OfflineRun run{run_search(*evaluator, problem.size(), parameters.search, rng), {}};
+  run.best = best_grasp_records(run.search.archive, problem.points(), top_k);
+  return run;
 }
 
 }  // namespace graspga::testing

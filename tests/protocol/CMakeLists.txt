@@ -1,6 +1,7 @@
 graspga_test_binary(protocol_tests LABEL unit
   SOURCES
     goal_conversion_test.cc
+    ros2_services_test.cc
     security_test.cc
     wire_fields_test.cc
   LIBS graspga_protocol)

@@ -1,7 +1,9 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- Permissions of a graspga server (docs/security.md): reads goals, cancels and the other
      servers' states; writes goal events and results (in the default partition and in every
-     client's graspga.client.* partition), cancel replies, feedback, status and its state.
+     client's graspga.client.* partition), cancel replies, feedback, status and its state; and
+     ROS 2's side (docs/ros2.md): reads the action's service requests, writes their replies and
+     its node on ros_discovery_info.
      Placeholders between @ signs: SUBJECT, the identity certificate's subject (RFC 2253, as
      `openssl x509 -noout -subject -nameopt RFC2253` prints it); NOT_BEFORE and NOT_AFTER, the
      validity (UTC, YYYY-MM-DDThh:mm:ss). Sign with the permissions CA (openssl smime -sign -text). -->
@@ -32,6 +34,8 @@
             <topic>rt/*/_action/feedback</topic>
             <topic>rt/*/_action/status</topic>
             <topic>rt/*/servers</topic>
+            <topic>rr/*/_action/*Reply</topic>
+            <topic>ros_discovery_info</topic>
           </topics>
         </publish>
         <subscribe>
@@ -39,6 +43,7 @@
             <topic>rt/*/goal</topic>
             <topic>rt/*/cancel</topic>
             <topic>rt/*/servers</topic>
+            <topic>rq/*/_action/*Request</topic>
           </topics>
         </subscribe>
       </allow_rule>
