@@ -422,6 +422,7 @@ class GraspServer::Impl {
     for (auto it = shadows_.begin(); it != shadows_.end();) {
       const bool finished =
           it->second.owner == peer && it->second.listed && !listed.count(it->first);
+      if (finished) held_elsewhere_[it->first] = Clock::now();
       it = finished ? shadows_.erase(it) : std::next(it);
     }
   }
@@ -496,6 +497,7 @@ class GraspServer::Impl {
     goal->cancel_requested = true;
     goal->terminal = true;
     goals_.erase(goal->id);
+    held_elsewhere_[goal->id] = Clock::now();
     log("goal " + to_string(goal->id) + " withdrawn: " + why);
     publish_status_locked();
     publish_state_locked();
@@ -570,8 +572,11 @@ class GraspServer::Impl {
   void handle_goal_locked(IncomingGoal& incoming) {
     const auto& message = incoming.request;
     const Uuid named = message.goal().server_id().uuid();
-    if (!is_zero(named) && named != id_) return;  // another server's goal
     const Uuid id = message.goal_id().uuid();
+    if (!is_zero(named) && named != id_) {  // another server's goal
+      held_elsewhere_[id] = Clock::now();
+      return;
+    }
     if (is_zero(named) && !is_zero(id) && goals_.count(id) == 0) {
       if (!stamp_before_or_at(unnamed_since_, now_stamp())) {
         // Discovery of the other servers may be under way: decide once it has had its time.
@@ -662,6 +667,7 @@ class GraspServer::Impl {
       const auto shadow = shadows_.find(goal_id);
       if (shadow != shadows_.end() &&
           (!participant_->secured() || shadow->second.goal.sender == sender)) {
+        held_elsewhere_[goal_id] = Clock::now();
         shadows_.erase(shadow);  // its owner cancels it
       }
       const auto found = goals_.find(goal_id);
@@ -779,7 +785,10 @@ class GraspServer::Impl {
     }
   }
 
+  /// True if another server holds the goal, or held it until it ended: that server answers
+  /// ROS 2 about it.
   bool listed_by_another_server_locked(const Uuid& goal_id) const {
+    if (held_elsewhere_.count(goal_id)) return true;
     for (const auto& server : fleet_locked()) {
       if (server.server_id().uuid() == id_) continue;
       if (listed_goals(server).count(goal_id)) return true;
@@ -799,6 +808,7 @@ class GraspServer::Impl {
       }
       return;
     }
+    if (held_elsewhere_.count(goal_id)) return;  // its server answers
     if (shadows_.count(goal_id) || listed_by_another_server_locked(goal_id)) {
       result_waiters_[goal_id].push_back(to);  // its server answers; kept for a take-over
       return;
@@ -980,9 +990,13 @@ class GraspServer::Impl {
         ++it;
       }
     }
-    // Shadows whose owner never listed them (it rejected them) are forgotten after the expiry.
+    // Shadows whose owner never listed them (it rejected them) are forgotten after the expiry,
+    // and so are the goals other servers held.
     for (auto it = shadows_.begin(); it != shadows_.end();) {
       it = now - it->second.seen >= expiry ? shadows_.erase(it) : std::next(it);
+    }
+    for (auto it = held_elsewhere_.begin(); it != held_elsewhere_.end();) {
+      it = now - it->second >= expiry ? held_elsewhere_.erase(it) : std::next(it);
     }
     if (changed) {
       publish_status_locked();
@@ -1192,6 +1206,9 @@ class GraspServer::Impl {
   std::unique_ptr<RosNodeAnnouncer> ros_node_;
   /// get_result requests for goals not finished here yet, by goal id.
   std::map<Uuid, std::vector<RosRequestId>> result_waiters_;
+  /// Goals this server received that another server holds or held (named for it, taken by it,
+  /// or run by it after a race), until the result expiry: that server answers ROS 2 about them.
+  std::map<Uuid, Clock::time_point> held_elsewhere_;
   FeedbackReaders feedback_readers_;
   fdds::DataWriter* goal_event_writer_ = nullptr;
   fdds::DataWriter* cancel_reply_writer_ = nullptr;

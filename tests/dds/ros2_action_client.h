@@ -156,11 +156,13 @@ class Ros2ActionClient {
 
   /// rclcpp's wait_for_action_server: every service's request writer and reply reader, the
   /// feedback and the status readers, matched.
-  bool wait_for_action_server(std::chrono::milliseconds timeout) {
+  /// With `servers`, waits until that many servers matched every endpoint (a ROS 2 service
+  /// with several servers is a broadcast: a request sent before a server matched is not its).
+  bool wait_for_action_server(std::chrono::milliseconds timeout, int servers = 1) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return changed_.wait_for(lock, timeout, [this] {
-      return send_goal_.ready() && cancel_goal_.ready() && get_result_.ready() &&
-             feedback_.count > 0 && status_.count > 0;
+    return changed_.wait_for(lock, timeout, [this, servers] {
+      return send_goal_.ready(servers) && cancel_goal_.ready(servers) &&
+             get_result_.ready(servers) && feedback_.count >= servers && status_.count >= servers;
     });
   }
 
@@ -184,6 +186,12 @@ class Ros2ActionClient {
   int foreign_replies() const {
     std::lock_guard<std::mutex> lock(mutex_);
     return send_goal_.foreign + cancel_goal_.foreign + get_result_.foreign;
+  }
+
+  /// Every send_goal reply this client took (one per goal when exactly one server answers).
+  int send_goal_replies() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return send_goal_.own;
   }
 
   /// The GUID of the writer of the last send_goal reply taken.
@@ -228,6 +236,7 @@ class Ros2ActionClient {
     ros_detail::Take<Response> replies;
     std::map<std::int64_t, Response> taken;  ///< This client's replies by sequence number.
     int foreign = 0;
+    int own = 0;
     eprosima::fastrtps::rtps::GUID_t last_replier;
 
     void make(Ros2ActionClient& client, const std::string& request_topic,
@@ -244,6 +253,7 @@ class Ros2ActionClient {
           return;
         }
         last_replier = info.sample_identity.writer_guid();
+        ++own;
         taken[sequence(related.sequence_number())] = std::move(response);
       };
       writer = client.make_writer<RequestType>(
@@ -253,7 +263,9 @@ class Ros2ActionClient {
       reader_guid = reader->guid();
     }
 
-    bool ready() const { return writer_matches.count > 0 && replies.count > 0; }
+    bool ready(int servers) const {
+      return writer_matches.count >= servers && replies.count >= servers;
+    }
 
     static std::int64_t sequence(const eprosima::fastrtps::rtps::SequenceNumber_t& number) {
       return (static_cast<std::int64_t>(number.high) << 32) | number.low;

@@ -249,6 +249,46 @@ TEST(Ros2ActionTest, CancelGoalCancelsWhatRos2SaysInOneQueueWithGraspgaClients) 
   EXPECT_EQ(ros.foreign_replies(), 0);
 }
 
+TEST(Ros2ActionTest, WithTwoServersEachRos2GoalIsAnsweredAndRunOnce) {
+  const int domain = 193;
+  testing::ServerProcess first(domain, {"--workers", "1"});
+  testing::ServerProcess second(domain, {"--workers", "1"});
+  client::Client graspga(domain);
+  ASSERT_TRUE(graspga.wait_for_server(15s));
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (graspga.servers().size() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(50ms);
+  ASSERT_EQ(graspga.servers().size(), 2u);
+  std::this_thread::sleep_for(1500ms);  // past each server's settling time (--unnamed-settle)
+  Ros2ActionClient ros(domain);
+  ASSERT_TRUE(ros.wait_for_action_server(15s, 2));  // docs/ros2.md, "Several servers"
+  const LoadedObject torus = object("torus", 300, 5);
+  std::vector<ros_wire::Uuid> ids;
+  for (std::uint8_t k = 0; k < 4; ++k) {
+    ids.push_back(random_uuid(static_cast<std::uint8_t>(30 + k)));
+    const auto reply = ros.send_goal(ros_goal(ids.back(), goal_for(torus, small_search(k))), 10s);
+    ASSERT_TRUE(reply.has_value() && reply->accepted());
+  }
+  for (const auto& id : ids) {
+    const auto result = ros.get_result(id, 30s);
+    ASSERT_TRUE(result.has_value());
+    EXPECT_EQ(result->status(), kSucceeded);
+  }
+  std::this_thread::sleep_for(300ms);  // a second server's late reply would have come by now
+  EXPECT_EQ(ros.send_goal_replies(), 4);
+  int accepted = 0, succeeded = 0;
+  for (const std::string& log : {first.log(), second.log()}) {
+    for (std::size_t at = log.find(" accepted: "); at != std::string::npos;
+         at = log.find(" accepted: ", at + 1))
+      ++accepted;
+    for (std::size_t at = log.find(" succeeded"); at != std::string::npos;
+         at = log.find(" succeeded", at + 1))
+      ++succeeded;
+  }
+  EXPECT_EQ(accepted, 4) << first.log() << second.log();
+  EXPECT_EQ(succeeded, 4);
+}
+
 /// Reads ros_discovery_info in the given layout, keeping the last sample of each participant.
 template <typename PubSubType, typename Info>
 class DiscoveryInfoReader : public eprosima::fastdds::dds::DataReaderListener {
