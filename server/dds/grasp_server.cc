@@ -121,13 +121,13 @@ class GraspServer::Impl {
                                options_.ros ? "/" : ""},
             &participants_)),
         id_(participant_id(participant_->guid_prefix())),
-        goal_listener_(
-            [this](wire_action::PlanGrasps_SendGoal_Request_&& goal, const fdds::SampleInfo& info) {
-              Stamp written;
-              written.sec(info.source_timestamp.seconds());
-              written.nanosec(info.source_timestamp.nanosec());
-              enqueue_incoming(IncomingGoal{std::move(goal), written, sender_of(info)});
-            }),
+        goal_listener_([this](wire_action::PlanGrasps_SendGoal_Request_&& goal,
+                              const fdds::SampleInfo& info) {
+          Stamp written;
+          written.sec(info.source_timestamp.seconds());
+          written.nanosec(info.source_timestamp.nanosec());
+          enqueue_incoming(IncomingGoal{std::move(goal), written, sender_of(info), std::nullopt});
+        }),
         cancel_listener_([this](wire::CancelRequest_&& cancel, const fdds::SampleInfo& info) {
           enqueue_incoming(IncomingCancel{std::move(cancel), sender_of(info)});
         }),
