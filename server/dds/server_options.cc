@@ -122,7 +122,8 @@ std::string server_usage() {
   return "Usage: graspga-server [options]\n\n"
          "Serves grasp planning as the DDS action graspga/plan_grasps until SIGINT/SIGTERM: on "
          "graspga's keyed\ntopics (docs/dds-contract.md) and as the ROS 2 action server "
-         "/graspga/plan_grasps\n(graspga_interfaces/action/PlanGrasps, docs/ros2.md).\nSeveral servers may share a domain and action: each goal runs on one "
+         "/graspga/plan_grasps\n(graspga_interfaces/action/PlanGrasps, docs/ros2.md).\nSeveral "
+         "servers may share a domain and action: each goal runs on one "
          "of them, and a lost\nserver's goals run again on another. SIGINT/SIGTERM stop accepting "
          "goals and hand the queued\nand running ones over to the other servers (or, with none, "
          "cancel them and publish their\nresults), then exit 0.\n\n" +
