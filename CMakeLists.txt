@@ -93,3 +93,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfig
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/cmake/graspgaConfigVersion.cmake
         DESTINATION ${GRASPGA_INSTALL_CMAKEDIR})
+include(cmake/GraspgaPackage.cmake)

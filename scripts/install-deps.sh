@@ -27,6 +27,7 @@ dev_packages=(
   cyclonedds-dev cyclonedds-tools
   chromium
   podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl
+  dpkg-dev file  # cpack's .deb: dpkg-shlibdeps for its Depends, file to find the ELF files
 )
 runtime_packages=(
   libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1 libgmp10 libmpfr6

@@ -3,8 +3,10 @@
 # talking DDS (UDPv4) over a private podman network; the viewer API reached from the host. Then a
 # fleet: three servers and a client that discover each other only through a Fast DDS Discovery
 # Server on a network where multicast is dropped, one server SIGKILLed in the middle of a burst.
+# Last, the Debian package (cpack) installed with apt in the bare base image plans a grasp there.
 #
-#   tests/containers/e2e.sh [BUILD_DIR]      (BUILD_DIR holds bin/graspga-offline for the check)
+#   tests/containers/e2e.sh [BUILD_DIR]      (BUILD_DIR: bin/graspga-offline for the checks, and
+#                                             CPackConfig.cmake for the .deb)
 #
 # No image registry is reachable here, so the base image debian:bookworm is made with
 # debootstrap (cached in $GRASPGA_CACHE, default /var/cache/graspga) and the Dockerfile is built
@@ -352,5 +354,48 @@ print(f"e2e: failover: its {len(lost)} goals accepted again by the survivors {mi
 PY
 failovers=$(cat "$work"/fleet/goal*.log | grep -c "failover" || true)
 echo "e2e: the clients reported $failovers failovers"
+
+# 5. The Debian package: cpack makes it from BUILD_DIR; in a container of the bare base image,
+# apt installs it with its Depends from Debian's mirror (the podman network reaches it; the
+# downloaded .debs are cached in $cache/apt-archives), then the installed graspga-server and
+# `graspga plan` plan a grasp there, to the offline run's grasps.
+version=$(sed -n 's/^set(CPACK_PACKAGE_VERSION "\(.*\)")$/\1/p' "$build_dir/CPackConfig.cmake")
+deb=graspga_${version}_amd64.deb
+step "cpack: $deb"
+cpack --config "$build_dir/CPackConfig.cmake" -B "$work/deb" > "$work/cpack.log" 2>&1 \
+  || { cat "$work/cpack.log"; echo "e2e: cpack failed"; exit 1; }
+[[ -f $work/deb/$deb ]] || { ls "$work/deb"; echo "e2e: cpack made no $deb"; exit 1; }
+echo "e2e: $deb: $(stat -c %s "$work/deb/$deb") bytes, Depends: $(dpkg-deb -f "$work/deb/$deb" Depends)"
+step "apt-get install ./$deb in the bare base image; graspga-server and graspga plan there"
+mkdir -p "$cache/apt-archives/partial" "$work/deb/out"
+cat > "$work/deb/check.sh" <<'CHECK'
+set -e
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq > /tmp/apt.log 2>&1 || { cat /tmp/apt.log; exit 10; }
+apt-get install -y -qq --no-install-recommends "./$1" >> /tmp/apt.log 2>&1 || { cat /tmp/apt.log; exit 11; }
+echo "installed: $(command -v graspga-server) $(command -v graspga) $(ls /usr/share/graspga/profiles | tr "\n" " ")"
+graspga-server --domain "$2" > /tmp/server.log 2>&1 &
+server=$!
+graspga plan duck --domain "$2" --points 300 --population 20 --generations 5 --seed 2 --server-timeout 30 \
+  --quiet --db /tmp/runs.sqlite --json /out/run.json || { cat /tmp/server.log; exit 12; }
+kill -TERM $server
+wait $server || { code=$?; cat /tmp/server.log; echo "graspga-server exited $code on SIGTERM"; exit 13; }
+CHECK
+containers+=("graspga-deb-$tag")
+podman run --name "graspga-deb-$tag" --network "$net" -w /tmp/deb -v "$work/deb:/tmp/deb:ro" \
+  -v "$work/deb/out:/out" -v "$cache/apt-archives:/var/cache/apt/archives" docker.io/library/debian:bookworm \
+  /bin/sh /tmp/deb/check.sh "$deb" $((domain + 100)) > "$work/deb.out" 2>&1 \
+  || { cat "$work/deb.out"; echo "e2e: the .deb did not install or plan in the base image"; exit 1; }
+cat "$work/deb.out"
+"$build_dir/bin/graspga-offline" --object duck --points 300 --population 20 --generations 5 --seed 2 \
+  --top-k 20 -q --json "$work/deb/offline.json" > "$work/offline.out" 2>&1 || { cat "$work/offline.out"; exit 1; }
+/usr/bin/python3 - "$work/deb/out/run.json" "$work/deb/offline.json" <<'PY'
+import json, sys
+installed, offline = (json.load(open(path)) for path in sys.argv[1:3])
+got = [(g["indices"], g["epsilon"]) for g in installed["grasps"]]
+assert got, "no force-closure grasp from the installed package"
+assert got == [(g["indices"], g["epsilon"]) for g in offline["grasps"]], "the installed package's grasps differ"
+print(f"e2e: the installed .deb planned {len(got)} grasps, as the offline run (best epsilon {got[0][1]:.6e})")
+PY
 step "passed"
 echo "e2e: 1 passed, 0 failed"
