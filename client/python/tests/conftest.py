@@ -17,8 +17,9 @@ BUILD = Path(os.environ.get("GRASPGA_BUILD_DIR", Path(__file__).resolve().parent
 SERVER_BIN = BUILD / "bin" / "graspga-server"
 VENV_CLI = Path(__file__).resolve().parents[3] / ".venv" / "bin" / "graspga"
 
-# Domains 170-229, distinct per test and per pytest process (CI may run suites side by side).
-_domains = itertools.count(170 + (os.getpid() % 6) * 10)
+# Domains 20-99, distinct per test and per pytest process (CI may run suites side by side); the
+# C++ suites use 100-199, and ctest runs this suite beside them.
+_domains = itertools.count((os.getpid() % 8) * 10)
 
 
 def cli_command() -> list[str]:
@@ -49,7 +50,7 @@ class Server:
 
 @pytest.fixture
 def domain() -> int:
-    return next(_domains) % 233
+    return 20 + next(_domains) % 80
 
 
 @pytest.fixture
