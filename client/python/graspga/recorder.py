@@ -99,6 +99,26 @@ MIGRATIONS: list[str] = [
     ALTER TABLE runs ADD COLUMN server_id TEXT;
     ALTER TABLE runs ADD COLUMN notes TEXT;
     """,
+    # 4: exports and batches. Each grasp's pose (graspga.run/1 grasps[].pose; NULL for grasps
+    # recorded before, whose exports compute it), the object's frame and length unit (NULL:
+    # unknown), and the ledger of `graspga batch`: a run that belongs to a batch names it and
+    # its item in the same transaction that records the run, so an item is done exactly when
+    # its run is recorded.
+    """
+    ALTER TABLE grasps ADD COLUMN pose TEXT;           -- JSON {"position", "orientation"}
+    ALTER TABLE runs ADD COLUMN object_frame_id TEXT;
+    ALTER TABLE runs ADD COLUMN object_unit TEXT;      -- m | mm
+    CREATE TABLE batches (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        created_at TEXT NOT NULL,
+        input TEXT NOT NULL,                           -- absolute path: directory or manifest
+        options TEXT NOT NULL,                         -- JSON: the command line's request fields
+        offline INTEGER NOT NULL
+    );
+    ALTER TABLE runs ADD COLUMN batch_id INTEGER REFERENCES batches(id);
+    ALTER TABLE runs ADD COLUMN batch_item TEXT;
+    CREATE UNIQUE INDEX runs_batch_item ON runs(batch_id, batch_item) WHERE batch_id IS NOT NULL;
+    """,
 ]
 
 #: SQL column types of the request fields' types.
@@ -219,6 +239,29 @@ class Recorder:
         """Records a run that is starting; returns its id. ``parameters`` holds the request fields
         by name (those a goal carries are stored; see :func:`graspga.fields.record_parameters`).
         Points are stored right away."""
+        with self._transaction():
+            return self._insert_run(
+                goal_id=goal_id,
+                origin=origin,
+                object_name=object_name,
+                object_source=object_source,
+                positions=positions,
+                normals=normals,
+                parameters=parameters,
+            )
+
+    def _insert_run(
+        self,
+        *,
+        goal_id: str | None,
+        origin: str,
+        object_name: str,
+        object_source: str,
+        positions: np.ndarray,
+        normals: np.ndarray | None,
+        parameters: Mapping[str, Any],
+        batch: tuple[int, str] | None = None,
+    ) -> int:
         positions = np.ascontiguousarray(positions, dtype="<f8").reshape(-1, 3)
         names = [entry["name"] for entry in fields.wire_fields()]
         columns = [
@@ -232,6 +275,8 @@ class Recorder:
             "num_points",
             "status",
             *names,
+            "batch_id",
+            "batch_item",
         ]
         values = [
             goal_id,
@@ -244,25 +289,25 @@ class Recorder:
             len(positions),
             "running",
             *(parameters.get(name) for name in names),
+            *(batch if batch is not None else (None, None)),
         ]
-        with self._transaction():
-            cursor = self._db.execute(
-                f"INSERT INTO runs ({', '.join(f'[{column}]' for column in columns)}) "
-                f"VALUES ({', '.join('?' for _ in columns)})",
-                values,
-            )
-            run_id = int(cursor.lastrowid)
-            self._db.execute(
-                "INSERT INTO points (run_id, count, positions, normals) VALUES (?, ?, ?, ?)",
-                (
-                    run_id,
-                    len(positions),
-                    positions.tobytes(),
-                    None
-                    if normals is None or len(normals) == 0
-                    else np.ascontiguousarray(normals, dtype="<f8").reshape(-1, 3).tobytes(),
-                ),
-            )
+        cursor = self._db.execute(
+            f"INSERT INTO runs ({', '.join(f'[{column}]' for column in columns)}) "
+            f"VALUES ({', '.join('?' for _ in columns)})",
+            values,
+        )
+        run_id = int(cursor.lastrowid)
+        self._db.execute(
+            "INSERT INTO points (run_id, count, positions, normals) VALUES (?, ?, ?, ?)",
+            (
+                run_id,
+                len(positions),
+                positions.tobytes(),
+                None
+                if normals is None or len(normals) == 0
+                else np.ascontiguousarray(normals, dtype="<f8").reshape(-1, 3).tobytes(),
+            ),
+        )
         return run_id
 
     def add_generation(self, run_id: int, generation: Mapping[str, Any]) -> None:
@@ -304,61 +349,135 @@ class Recorder:
         if status not in STATUSES:
             raise ValueError(f"unknown run status '{status}'")
         with self._transaction():
-            if record is not None:
-                for generation in record.get("generations", []):
-                    self._db.execute(
-                        "INSERT OR IGNORE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)",
-                        (
-                            run_id,
-                            generation["generation"],
-                            generation["evaluations"],
-                            generation["best_epsilon"],
-                            generation["mean_fitness"],
-                            generation["unique_force_closure"],
-                            json.dumps(generation["best_grasp"]),
-                        ),
-                    )
-                self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
-                for rank, grasp in enumerate(record.get("grasps", [])):
-                    self._db.execute(
-                        "INSERT INTO grasps VALUES (?, ?, ?, ?, ?, ?)",
-                        (
-                            run_id,
-                            rank,
-                            json.dumps(grasp["indices"]),
-                            json.dumps(grasp["contacts"]),
-                            json.dumps(grasp["normals"]),
-                            grasp["epsilon"],
-                        ),
-                    )
-                grasps = record.get("grasps", [])
-                generations = record.get("generations", [])
-                best = grasps[0]["epsilon"] if grasps else (generations[-1]["best_epsilon"] if generations else 0.0)
-                obj = record.get("object", {})
+            self._finish_rows(run_id, status, message, record, estimated_normals)
+
+    def record_run(
+        self,
+        record: Mapping[str, Any],
+        positions: np.ndarray,
+        normals: np.ndarray | None,
+        *,
+        origin: str,
+        status: str = "succeeded",
+        message: str = "",
+        goal_id: str | None = None,
+        estimated_normals: np.ndarray | None = None,
+        batch: tuple[int, str] | None = None,
+    ) -> int:
+        """Records a finished run from its graspga.run/1 ``record`` and points in one
+        transaction; with ``batch`` (batch id, item) the run is that item's entry in the batch
+        ledger, so the run and the item being done are one fact. Returns the run id.
+        :raises sqlite3.IntegrityError: if the batch already has a run for the item."""
+        if status not in STATUSES:
+            raise ValueError(f"unknown run status '{status}'")
+        with self._transaction():
+            run_id = self._insert_run(
+                goal_id=goal_id,
+                origin=origin,
+                object_name=record["object"]["name"],
+                object_source=record["object"].get("source", ""),
+                positions=np.asarray(positions, dtype=float),
+                normals=None if normals is None else np.asarray(normals, dtype=float),
+                parameters=fields.record_parameters(record),
+                batch=batch,
+            )
+            self._finish_rows(run_id, status, message, record, estimated_normals)
+        return run_id
+
+    def _finish_rows(
+        self,
+        run_id: int,
+        status: str,
+        message: str,
+        record: Mapping[str, Any] | None,
+        estimated_normals: np.ndarray | None,
+    ) -> None:
+        if record is not None:
+            for generation in record.get("generations", []):
                 self._db.execute(
-                    """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
-                           final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
-                           centroid = ?, torque_scale = ? WHERE id = ?""",
+                    "INSERT OR IGNORE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)",
                     (
-                        record.get("evaluations"),
-                        record.get("unique_force_closure"),
-                        record.get("final_population_force_closure"),
-                        best,
-                        record.get("elapsed_s"),
-                        json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
-                        obj.get("torque_scale"),
                         run_id,
+                        generation["generation"],
+                        generation["evaluations"],
+                        generation["best_epsilon"],
+                        generation["mean_fitness"],
+                        generation["unique_force_closure"],
+                        json.dumps(generation["best_grasp"]),
                     ),
                 )
-            if estimated_normals is not None and len(estimated_normals):
+            self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
+            for rank, grasp in enumerate(record.get("grasps", [])):
                 self._db.execute(
-                    "UPDATE points SET normals = ? WHERE run_id = ? AND normals IS NULL",
-                    (np.ascontiguousarray(estimated_normals, dtype="<f8").tobytes(), run_id),
+                    "INSERT INTO grasps (run_id, rank, indices, contacts, normals, epsilon, pose) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                    (
+                        run_id,
+                        rank,
+                        json.dumps(grasp["indices"]),
+                        json.dumps(grasp["contacts"]),
+                        json.dumps(grasp["normals"]),
+                        grasp["epsilon"],
+                        json.dumps(grasp["pose"]) if grasp.get("pose") is not None else None,
+                    ),
                 )
+            grasps = record.get("grasps", [])
+            generations = record.get("generations", [])
+            best = grasps[0]["epsilon"] if grasps else (generations[-1]["best_epsilon"] if generations else 0.0)
+            obj = record.get("object", {})
             self._db.execute(
-                "UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
-                (status, message, _now(), run_id),
+                """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
+                       final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
+                       centroid = ?, torque_scale = ?, object_frame_id = ?, object_unit = ? WHERE id = ?""",
+                (
+                    record.get("evaluations"),
+                    record.get("unique_force_closure"),
+                    record.get("final_population_force_closure"),
+                    best,
+                    record.get("elapsed_s"),
+                    json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
+                    obj.get("torque_scale"),
+                    obj.get("frame_id"),
+                    obj.get("unit"),
+                    run_id,
+                ),
             )
+        if estimated_normals is not None and len(estimated_normals):
+            self._db.execute(
+                "UPDATE points SET normals = ? WHERE run_id = ? AND normals IS NULL",
+                (np.ascontiguousarray(estimated_normals, dtype="<f8").tobytes(), run_id),
+            )
+        self._db.execute(
+            "UPDATE runs SET status = ?, message = ?, finished_at = ? WHERE id = ?",
+            (status, message, _now(), run_id),
+        )
+
+    # -- batches (graspga batch) ---------------------------------------------------------
+    def start_batch(self, input_path: str, options: Mapping[str, Any], offline: bool) -> int:
+        """A new batch of ``input_path`` (a directory or manifest) planned with the command
+        line's request fields ``options``; returns its id."""
+        with self._transaction():
+            cursor = self._db.execute(
+                "INSERT INTO batches (created_at, input, options, offline) VALUES (?, ?, ?, ?)",
+                (_now(), input_path, json.dumps(dict(options), sort_keys=True), int(offline)),
+            )
+        return int(cursor.lastrowid)
+
+    def latest_batch(self, input_path: str) -> dict[str, Any] | None:
+        """The newest batch of ``input_path``: id, created_at, input, options (dict), offline."""
+        row = self._db.execute(
+            "SELECT * FROM batches WHERE input = ? ORDER BY id DESC LIMIT 1", (input_path,)
+        ).fetchone()
+        if row is None:
+            return None
+        return {**dict(row), "options": json.loads(row["options"]), "offline": bool(row["offline"])}
+
+    def batch_runs(self, batch_id: int) -> dict[str, int]:
+        """The ledger of a batch: the run id of every item done, by item."""
+        rows = self._db.execute(
+            "SELECT batch_item, id FROM runs WHERE batch_id = ? ORDER BY id", (batch_id,)
+        ).fetchall()
+        return {row["batch_item"]: int(row["id"]) for row in rows}
 
     def add_note(self, run_id: int, note: str) -> None:
         """Appends a line to the run's notes (a failover, a resumed recording...)."""
@@ -455,6 +574,7 @@ class Recorder:
                 "contacts": json.loads(r["contacts"]),
                 "normals": json.loads(r["normals"]),
                 "epsilon": r["epsilon"],
+                **({"pose": json.loads(r["pose"])} if r["pose"] is not None else {}),
             }
             for r in rows
         ]
@@ -488,6 +608,12 @@ class Recorder:
                 "num_points": run["num_points"],
                 "centroid": run["centroid"],
                 "torque_scale": run["torque_scale"],
+                **{
+                    key: run[column]
+                    for key, column in (("frame_id", "object_frame_id"), ("unit", "object_unit"))
+                    if run[column] is not None
+                },
+                **groups.pop("object", {}),
             },
             **groups,
             "evaluations": run["evaluations"] or 0,
@@ -531,14 +657,12 @@ def import_record(
     message: str = "",
 ) -> int:
     """Records a finished run from its graspga.run/1 record and points in one go."""
-    run_id = recorder.start_run(
-        goal_id=goal_id,
+    return recorder.record_run(
+        record,
+        np.asarray(positions, dtype=float),
+        None if normals is None else np.asarray(normals, dtype=float),
         origin=origin,
-        object_name=record["object"]["name"],
-        object_source=record["object"].get("source", ""),
-        positions=np.asarray(positions, dtype=float),
-        normals=None if normals is None else np.asarray(normals, dtype=float),
-        parameters=fields.record_parameters(record),
+        goal_id=goal_id,
+        status=status,
+        message=message,
     )
-    recorder.finish_run(run_id, status, message, record)
-    return run_id
