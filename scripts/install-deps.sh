@@ -15,7 +15,7 @@ build_packages=(
   nlohmann-json3-dev libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-dev python3-venv python3-pip python3-setuptools python3-wheel
-  python3-pybind11 pybind11-dev python3-numpy python3-tqdm
+  python3-pybind11 pybind11-dev python3-numpy python3-tqdm python3-yaml
   nodejs
 )
 dev_packages=(

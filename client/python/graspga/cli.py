@@ -8,7 +8,6 @@ Exit codes: 0 success, 1 bad input or failure, 2 bad command line, 3 no server (
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import os
 import sys
@@ -351,25 +350,21 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_export(args: argparse.Namespace) -> int:
+    from .export import ExportError, export
+
     with _open_recorder(args) as recorder:
         record = recorder.run_record(recorder.find_run(args.run))
-    out = sys.stdout if args.output in (None, "-") else open(args.output, "w", newline="")
     try:
-        if args.format == "json":
-            out.write(json.dumps(record, indent=2) + "\n")
-        else:
-            writer = csv.writer(out)
-            writer.writerow(
-                ["rank", "i", "j", "k", "l", "epsilon"] + [f"{axis}{n}" for n in range(4) for axis in ("x", "y", "z")]
-            )
-            for rank, grasp in enumerate(record["grasps"], 1):
-                writer.writerow(
-                    [rank, *grasp["indices"], repr(grasp["epsilon"])]
-                    + [repr(v) for contact in grasp["contacts"] for v in contact]
-                )
-    finally:
-        if out is not sys.stdout:
-            out.close()
+        text = export(record, args.format)
+    except ExportError as error:
+        return _fail(str(error))
+    if args.output in (None, "-"):
+        sys.stdout.write(text)
+        return EXIT_OK
+    try:
+        Path(args.output).write_text(text, encoding="utf-8")
+    except OSError as error:
+        return _fail(f"cannot write '{args.output}': {error.strerror}")
     return EXIT_OK
 
 
@@ -503,9 +498,13 @@ def build_parser() -> argparse.ArgumentParser:
         _add_db(p)
         p.set_defaults(func=func)
 
-    export = sub.add_parser("export", help="export a recorded run as JSON (graspga.run/1) or CSV")
+    export = sub.add_parser(
+        "export",
+        help="export a recorded run: JSON (graspga.run/1), CSV, PLY of the contacts, or YAML "
+        "moveit_msgs/Grasp list (docs/run-schema.md, Exports)",
+    )
     export.add_argument("run", help="run id or goal id (prefix)")
-    export.add_argument("--format", choices=["json", "csv"], default="json")
+    export.add_argument("--format", choices=["json", "csv", "ply", "yaml"], default="json")
     export.add_argument("--output", "-o", help="file (default: standard output)")
     _add_db(export)
     export.set_defaults(func=cmd_export)
