@@ -368,6 +368,12 @@ def cmd_export(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_batch(args: argparse.Namespace) -> int:
+    from .batch import run_batch
+
+    return run_batch(args)
+
+
 def cmd_import(args: argparse.Namespace) -> int:
     """Records a graspga-offline run (its --json record and --points-out PLY) in the database."""
     import numpy as np
@@ -508,6 +514,18 @@ def build_parser() -> argparse.ArgumentParser:
     export.add_argument("--output", "-o", help="file (default: standard output)")
     _add_db(export)
     export.set_defaults(func=cmd_export)
+
+    batch = sub.add_parser(
+        "batch",
+        help="plan every object of a directory or manifest, N at a time, record each run, write JSONL; "
+        "resumable (exit 1 if some object failed)",
+    )
+    from .batch import add_arguments as add_batch_arguments
+
+    add_batch_arguments(batch)
+    _add_dds(batch)
+    _add_db(batch)
+    batch.set_defaults(func=cmd_batch)
 
     imported = sub.add_parser(
         "import", help="record a graspga-offline run: its --json record and the --points-out PLY of its points"
