@@ -256,6 +256,7 @@ def run_batch(args: argparse.Namespace) -> int:
 
     with Recorder(args.db) as recorder:
         batch = recorder.latest_batch(batch_input) if args.resume else None
+        options = json.loads(json.dumps(options))  # as stored: tuples fields as lists
         if batch is not None and (batch["options"] != options or batch["offline"] != args.offline):
             differences = [
                 f"{name} {batch['options'].get(name)} (now {options.get(name)})"

@@ -46,13 +46,19 @@ def fingers(record: Mapping[str, Any]) -> int:
     return int((record.get("hand") or {}).get("fingers", 4))
 
 
+def _object_member(record: Mapping[str, Any], name: str) -> Any:
+    """``object.<name>``; else the request field's group (``frame``) as the recorder may list it."""
+    value = (record.get("object") or {}).get(name)
+    return value if value is not None else (record.get("frame") or {}).get(name)
+
+
 def frame_id(record: Mapping[str, Any]) -> str:
-    return (record.get("object") or {}).get("frame_id") or DEFAULT_FRAME_ID
+    return _object_member(record, "frame_id") or DEFAULT_FRAME_ID
 
 
 def unit(record: Mapping[str, Any]) -> str | None:
     """``object.unit`` ("m" or "mm"), None when the record does not say."""
-    return (record.get("object") or {}).get("unit")
+    return _object_member(record, "unit")
 
 
 def grasp_pose(grasp: Mapping[str, Any]) -> dict[str, list[float]] | None:
