@@ -291,11 +291,13 @@ int run(const Options& options) {
         Random rng(options.seed + static_cast<std::uint64_t>(edges));
         std::vector<Grasp> grasps;
         for (int i = 0; i < counts.grasps; ++i) {
-          grasps.push_back(graspga::random_distinct_grasp(problem.size(), rng));
+          grasps.push_back(
+              graspga::random_distinct_grasp(graspga::kDefaultFingers, problem.size(), rng));
         }
         FastGraspEvaluator finder(problem);
         for (int found = 0; found < counts.closure;) {
-          const Grasp g = graspga::random_distinct_grasp(problem.size(), rng);
+          const Grasp g =
+              graspga::random_distinct_grasp(graspga::kDefaultFingers, problem.size(), rng);
           if (finder.force_closure(g)) {
             grasps.push_back(g);
             ++found;

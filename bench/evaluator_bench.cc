@@ -51,12 +51,13 @@ const Workload& workload(const std::string& object, int edges, QualityMetric met
   model.metric = metric;
   w.problem = std::make_unique<GraspProblem>(load_object(object, kPoints, sampling).points, model);
   Random rng(2);
-  for (int i = 0; i < kRandomGrasps; ++i) w.random.push_back(random_distinct_grasp(kPoints, rng));
+  for (int i = 0; i < kRandomGrasps; ++i)
+    w.random.push_back(random_distinct_grasp(graspga::kDefaultFingers, kPoints, rng));
   FastGraspEvaluator fast(*w.problem);
   // Fewer at m = 8, where the reference takes 3 ms a grasp and times them twice per fast run.
   const int closure_grasps = edges > 4 ? kClosureGrasps / 4 : kClosureGrasps;
   while (static_cast<int>(w.closure.size()) < closure_grasps) {
-    const Grasp g = random_distinct_grasp(kPoints, rng);
+    const Grasp g = random_distinct_grasp(graspga::kDefaultFingers, kPoints, rng);
     if (fast.force_closure(g)) w.closure.push_back(g);
   }
   return w;

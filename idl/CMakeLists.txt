@@ -5,6 +5,7 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(GRASPGA_IDL_FILES
   unique_identifier_msgs
   builtin_interfaces
+  geometry_msgs
   action_msgs
   graspga
   rmw_dds_common

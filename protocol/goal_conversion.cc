@@ -1,5 +1,6 @@
 #include "protocol/goal_conversion.h"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -51,19 +52,48 @@ std::vector<std::string> wire_parameter_paths() {
   return paths;
 }
 
+/// A tuples field's numbers, flat on the wire, as tuples of its arity.
+static FieldValue tuples_from_flat(const RequestField& field, const std::vector<double>& flat) {
+  const auto arity = static_cast<std::size_t>(field.arity);
+  if (flat.size() % arity != 0) {
+    throw FieldError(field.name, std::to_string(flat.size()) + " numbers, not a multiple of " +
+                                     std::to_string(arity) + " (" + field.syntax + " each)");
+  }
+  RealTuples tuples;
+  for (std::size_t i = 0; i < flat.size(); i += arity) {
+    tuples.emplace_back(flat.begin() + static_cast<std::ptrdiff_t>(i),
+                        flat.begin() + static_cast<std::ptrdiff_t>(i + arity));
+  }
+  return tuples;
+}
+
 PlanParameters parameters_from_goal(const wire_action::PlanGrasps_Goal_& goal) {
   PlanParameters parameters;
   for (const auto& [field, member] : wire_fields()) {
     FieldValue value = member->get(goal);
     const auto* text = std::get_if<std::string>(&value);
     if (text != nullptr && text->empty()) continue;  // the default
+    if (field->type == FieldType::kTuples) {
+      value = tuples_from_flat(*field, std::get<RealTuples>(value).front());
+    }
     set_field(parameters, *field, std::move(value));
   }
+  validate_plan_parameters(parameters);  // the limits set together
   return parameters;
 }
 
 void write_parameters(const PlanParameters& parameters, wire_action::PlanGrasps_Goal_& goal) {
-  for (const auto& [field, member] : wire_fields()) member->set(goal, field->get(parameters));
+  for (const auto& [field, member] : wire_fields()) {
+    FieldValue value = field->get(parameters);
+    if (field->type == FieldType::kTuples) {  // flat on the wire
+      std::vector<double> flat;
+      for (const auto& tuple : std::get<RealTuples>(value)) {
+        flat.insert(flat.end(), tuple.begin(), tuple.end());
+      }
+      value = RealTuples{std::move(flat)};
+    }
+    member->set(goal, value);
+  }
 }
 
 PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits) {
@@ -119,27 +149,63 @@ wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
 
 wire::Grasp_ to_wire_grasp(const GraspRecord& grasp) {
   wire::Grasp_ out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    out.indices()[i] = grasp.indices[i];
-    for (std::size_t k = 0; k < 3; ++k) {
-      out.contacts()[3 * i + k] = grasp.contacts[i][static_cast<Eigen::Index>(k)];
-      out.normals()[3 * i + k] = grasp.normals[i][static_cast<Eigen::Index>(k)];
+  for (std::size_t i = 0; i < grasp.indices.size(); ++i) {
+    out.indices().push_back(grasp.indices[i]);
+    for (Eigen::Index k = 0; k < 3; ++k) {
+      out.contacts().push_back(grasp.contacts[i][k]);
+      out.normals().push_back(grasp.normals[i][k]);
     }
   }
   out.epsilon(grasp.epsilon);
+  const Eigen::Vector3d& p = grasp.pose.position;
+  const Eigen::Quaterniond& q = grasp.pose.orientation;
+  out.pose().position().x(p.x());
+  out.pose().position().y(p.y());
+  out.pose().position().z(p.z());
+  out.pose().orientation().x(q.x());
+  out.pose().orientation().y(q.y());
+  out.pose().orientation().z(q.z());
+  out.pose().orientation().w(q.w());
   return out;
 }
 
+namespace {
+
+/// The D indices of a wire grasp. @throws std::invalid_argument unless 3 <= D <= 5.
+Grasp grasp_from_wire(const std::vector<std::int32_t>& indices, const char* what) {
+  if (indices.size() < static_cast<std::size_t>(kMinFingers) ||
+      indices.size() > static_cast<std::size_t>(kMaxFingers)) {
+    reject(std::string(what) + " has " + std::to_string(indices.size()) + " indices, not " +
+           std::to_string(kMinFingers) + " to " + std::to_string(kMaxFingers));
+  }
+  Grasp out = Grasp::zeros(static_cast<int>(indices.size()));
+  std::copy(indices.begin(), indices.end(), out.begin());
+  return out;
+}
+
+}  // namespace
+
 GraspRecord from_wire_grasp(const wire::Grasp_& grasp) {
   GraspRecord out;
-  for (std::size_t i = 0; i < 4; ++i) {
-    out.indices[i] = grasp.indices()[i];
-    out.contacts[i] = Eigen::Vector3d(grasp.contacts()[3 * i], grasp.contacts()[3 * i + 1],
-                                      grasp.contacts()[3 * i + 2]);
-    out.normals[i] = Eigen::Vector3d(grasp.normals()[3 * i], grasp.normals()[3 * i + 1],
-                                     grasp.normals()[3 * i + 2]);
+  out.indices = grasp_from_wire(grasp.indices(), "a grasp");
+  const std::size_t d = out.indices.size();
+  if (grasp.contacts().size() != 3 * d || grasp.normals().size() != 3 * d) {
+    reject("a grasp of " + std::to_string(d) + " indices has " +
+           std::to_string(grasp.contacts().size()) + " contact and " +
+           std::to_string(grasp.normals().size()) + " normal coordinates, not " +
+           std::to_string(3 * d));
+  }
+  for (std::size_t i = 0; i < d; ++i) {
+    out.contacts.emplace_back(grasp.contacts()[3 * i], grasp.contacts()[3 * i + 1],
+                              grasp.contacts()[3 * i + 2]);
+    out.normals.emplace_back(grasp.normals()[3 * i], grasp.normals()[3 * i + 1],
+                             grasp.normals()[3 * i + 2]);
   }
   out.epsilon = grasp.epsilon();
+  const auto& p = grasp.pose().position();
+  const auto& q = grasp.pose().orientation();
+  out.pose.position = Eigen::Vector3d(p.x(), p.y(), p.z());
+  out.pose.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
   return out;
 }
 
@@ -150,7 +216,7 @@ wire::GenerationStats_ to_wire_stats(const GenerationReport& report) {
   stats.best_epsilon(report.best_epsilon);
   stats.mean_fitness(report.mean_fitness);
   stats.unique_force_closure(static_cast<std::uint32_t>(report.unique_force_closure));
-  for (std::size_t i = 0; i < 4; ++i) stats.best_grasp()[i] = report.best_grasp[i];
+  stats.best_grasp(std::vector<std::int32_t>(report.best_grasp.begin(), report.best_grasp.end()));
   return stats;
 }
 
@@ -161,7 +227,7 @@ GenerationReport from_wire_stats(const wire::GenerationStats_& stats) {
   report.best_epsilon = stats.best_epsilon();
   report.mean_fitness = stats.mean_fitness();
   report.unique_force_closure = stats.unique_force_closure();
-  for (std::size_t i = 0; i < 4; ++i) report.best_grasp[i] = stats.best_grasp()[i];
+  report.best_grasp = grasp_from_wire(stats.best_grasp(), "a generation's best grasp");
   return report;
 }
 
@@ -212,6 +278,14 @@ RunRecord run_record_from_result(const GoalSummary& goal,
   for (const auto& stats : result.generations())
     record.generations.push_back(from_wire_stats(stats));
   for (const auto& grasp : result.grasps()) record.grasps.push_back(from_wire_grasp(grasp));
+  // What the result says of itself wins over a goal this client knows nothing of.
+  if (!record.grasps.empty())
+    record.parameters.search.fingers = record.grasps.front().indices.fingers();
+  if (!result.frame_id().empty()) {
+    set_field(record.parameters, *find_request_field("frame_id"), result.frame_id());
+  }
+  if (!result.unit().empty())
+    set_field(record.parameters, *find_request_field("unit"), result.unit());
   return record;
 }
 

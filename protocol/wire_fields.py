@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 GOAL_STRUCT = "PlanGrasps_Goal_"
-PARAMETER_GROUPS = ("contact_model", "search")
+PARAMETER_GROUPS = ("contact_model", "search", "hand", "frame")
 
 #: IDL scalar types a request field may have, with their C++ types.
 CPP_TYPES = {
@@ -32,6 +32,9 @@ CPP_TYPES = {
     "double": "double",
     "string": "std::string",
 }
+
+#: A sequence of reals holds a tuples field, flat: the protocol groups it by the field's arity.
+_REAL_SEQUENCE = re.compile(r"^sequence<double(?:,\s*\d+)?>$")
 
 _COMMENT = re.compile(r"//[^\n]*|/\*.*?\*/", re.S)
 _STRUCT = re.compile(r"struct\s+(\w+)\s*\{(.*?)\}\s*;", re.S)
@@ -64,10 +67,10 @@ def parameter_members(idl_text: str) -> list[tuple[str, str]]:
     for group in PARAMETER_GROUPS:
         struct_name = goal[group].split("::")[-1]
         for type_name, member in all_structs[struct_name]:
-            if type_name not in CPP_TYPES:
+            if type_name not in CPP_TYPES and not _REAL_SEQUENCE.match(type_name):
                 raise ValueError(
                     f"{group}.{member}: IDL type '{type_name}' cannot be a request "
-                    f"field (use one of {', '.join(CPP_TYPES)})"
+                    f"field (use one of {', '.join(CPP_TYPES)} or sequence<double>)"
                 )
             members.append((f"{group}.{member}", type_name))
     return members
@@ -77,8 +80,14 @@ def header(members: list[tuple[str, str]], source: str) -> str:
     rows = []
     for path, type_name in members:
         group, member = path.split(".")
-        cpp = CPP_TYPES[type_name]
-        if type_name == "string":
+        cpp = CPP_TYPES.get(type_name, "std::vector<double>")
+        if _REAL_SEQUENCE.match(type_name):  # all the numbers as one flat tuple
+            get = f"FieldValue(RealTuples{{g.{group}().{member}()}})"
+            set_ = (
+                f"const auto& t = std::get<RealTuples>(v); "
+                f"g.{group}().{member}(t.empty() ? std::vector<double>{{}} : t.front())"
+            )
+        elif type_name == "string":
             get = f"FieldValue(g.{group}().{member}())"
             set_ = f"g.{group}().{member}(std::get<std::string>(v))"
         elif type_name in ("float", "double"):
@@ -105,6 +114,7 @@ def header(members: list[tuple[str, str]], source: str) -> str:
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/plan_parameters.h"
 #include "graspga.h"

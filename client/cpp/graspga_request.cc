@@ -91,10 +91,10 @@ std::string usage() {
          line.request_fields_help();
 }
 
-std::string grasp_text(const std::array<std::int32_t, 4>& g) {
-  char text[64];
-  std::snprintf(text, sizeof text, "[%d %d %d %d]", g[0], g[1], g[2], g[3]);
-  return text;
+std::string grasp_text(const std::vector<std::int32_t>& indices) {
+  std::string text = "[";
+  for (const auto index : indices) text += (text.size() > 1 ? " " : "") + std::to_string(index);
+  return text + "]";
 }
 
 int run(const RequestOptions& options) {

@@ -64,6 +64,12 @@ std::string help_line(const std::string& left, const std::string& help) {
   return out + line + "\n";
 }
 
+std::string flag_of(const std::string& field_name) {
+  std::string flag = "--" + field_name;
+  for (char& c : flag) c = c == '_' ? '-' : c;
+  return flag;
+}
+
 std::string metavar(const RequestField& field) {
   switch (field.type) {
     case FieldType::kInteger:
@@ -75,6 +81,10 @@ std::string metavar(const RequestField& field) {
       for (const std::string& choice : field.choices) text += (text.empty() ? "" : "|") + choice;
       return text;
     }
+    case FieldType::kText:
+      return "NAME";
+    case FieldType::kTuples:
+      return field.syntax;
   }
   return "VALUE";
 }
@@ -143,7 +153,13 @@ void CommandLine::parse(const std::vector<std::string>& arguments,
       if (option != nullptr) {
         option->set(value);
       } else {
-        set_field(parameters, *field, parse_field_text(*field, value));
+        FieldValue parsed = parse_field_text(*field, value);
+        if (field->type == FieldType::kTuples) {  // a repeated flag adds a tuple
+          RealTuples tuples = std::get<RealTuples>(field->get(parameters));
+          for (auto& tuple : std::get<RealTuples>(parsed)) tuples.push_back(std::move(tuple));
+          parsed = std::move(tuples);
+        }
+        set_field(parameters, *field, std::move(parsed));
       }
     } catch (const UsageError&) {
       throw;
@@ -152,6 +168,11 @@ void CommandLine::parse(const std::vector<std::string>& arguments,
     } catch (const std::invalid_argument& error) {
       throw UsageError(name + ": " + error.what());
     }
+  }
+  try {
+    validate_plan_parameters(parameters);  // the limits set together
+  } catch (const FieldError& error) {
+    throw UsageError(flag_of(error.field()) + ": " + error.detail());
   }
 }
 
@@ -171,7 +192,10 @@ std::string CommandLine::request_fields_help() const {
   for (const RequestField& field : request_fields()) {
     if ((field.use & field_use_) == 0) continue;
     std::string help = field.help + " (default " + format_field_value(field.get(defaults));
-    if (field.type != FieldType::kChoice) help += "; " + field.range_text();
+    if (field.type != FieldType::kChoice && field.type != FieldType::kTuples) {
+      help += "; " + field.range_text();
+    }
+    if (field.type == FieldType::kTuples) help += field.max_items == 1 ? "" : "; repeatable";
     if (!field.unit.empty()) help += " " + field.unit;
     help += ")";
     for (const std::string& alias : field.aliases) {

@@ -11,7 +11,7 @@
 #include "app/offline_options.h"
 #include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "core/planner.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
 #include "io/run_json.h"
@@ -21,9 +21,9 @@ namespace {
 using graspga::GenerationReport;
 
 std::string format_grasp(const graspga::Grasp& grasp) {
-  char text[64];
-  std::snprintf(text, sizeof text, "[%d %d %d %d]", grasp[0], grasp[1], grasp[2], grasp[3]);
-  return text;
+  std::string text = "[";
+  for (const auto index : grasp) text += (text.size() > 1 ? " " : "") + std::to_string(index);
+  return text + "]";
 }
 
 void print_progress(const GenerationReport& g, int generations) {
@@ -48,15 +48,15 @@ int run(const graspga::OfflineOptions& options) {
 
   const graspga::PlanParameters& parameters = options.parameters;
   const graspga::GraspProblem problem(object.points, parameters.contact_model);
-  const auto evaluator = graspga::make_evaluator(problem, parameters.evaluator);
   graspga::Random search_rng(parameters.search.seed);
   const int generations = parameters.search.generations;
   const auto start = Clock::now();
-  const graspga::SearchResult result = graspga::run_search(
-      *evaluator, problem.points(), parameters.search, search_rng, [&](const GenerationReport& g) {
-        if (!options.quiet) print_progress(g, generations);
-        return true;
-      });
+  const graspga::SearchResult result =
+      graspga::plan_search(problem, parameters.search, parameters.hand, parameters.evaluator,
+                           search_rng, [&](const GenerationReport& g) {
+                             if (!options.quiet) print_progress(g, generations);
+                             return true;
+                           });
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
 
   // The summary goes where it does not mix with a JSON record on standard output.

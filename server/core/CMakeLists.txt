@@ -23,6 +23,9 @@ add_library(graspga_core
   run_record.cc
   search_progress.cc
   batch_evaluator.cc
+  grasp_pose.cc
+  hand_constraints.cc
+  planner.cc
 )
 target_include_directories(graspga_core PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(graspga_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE Qhull::qhull_r)

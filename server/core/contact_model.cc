@@ -89,8 +89,9 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> grasp_wrenches(const PointSet& points,
                                                         const ContactModel& model,
                                                         const Grasp& grasp) {
   const int m = model.cone_edges;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches(6, kFingers * m);
-  for (int i = 0; i < kFingers; ++i) {
+  const int fingers = grasp.fingers();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> wrenches(6, fingers * m);
+  for (int i = 0; i < fingers; ++i) {
     const auto index = grasp[static_cast<std::size_t>(i)];
     if (index < 0 || index >= points.size()) {
       throw std::out_of_range("grasp index " + std::to_string(index) + " is outside the " +
@@ -104,20 +105,28 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> grasp_wrenches(const PointSet& points,
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> minkowski_wrenches(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& primitive, int m) {
+  const auto contacts = static_cast<int>(primitive.cols() / m);
   const int choices = m + 1;
-  const int count = choices * choices * choices * choices;
+  Eigen::Index count = 1;
+  for (int c = 0; c < contacts; ++c) count *= choices;
   Eigen::Matrix<double, 6, Eigen::Dynamic> sums(6, count);
-  int column = 0;
-  // Choice 0 of a contact is the zero wrench, choice k > 0 its edge k - 1.
-  auto pick = [&](int contact, int choice) -> Eigen::Matrix<double, 6, 1> {
-    if (choice == 0) return Eigen::Matrix<double, 6, 1>::Zero();
-    return primitive.col(contact * m + choice - 1);
-  };
-  for (int a = 0; a < choices; ++a)
-    for (int b = 0; b < choices; ++b)
-      for (int c = 0; c < choices; ++c)
-        for (int d = 0; d < choices; ++d)
-          sums.col(column++) = pick(0, a) + pick(1, b) + pick(2, c) + pick(3, d);
+  // Column k spells its choices in base m + 1, contact 0 the most significant digit; choice 0
+  // of a contact is the zero wrench, choice j > 0 its edge j - 1.
+  for (Eigen::Index column = 0; column < count; ++column) {
+    std::array<int, kMaxFingers> choice{};
+    Eigen::Index rest = column;
+    for (int c = contacts - 1; c >= 0; --c) {
+      choice[static_cast<std::size_t>(c)] = static_cast<int>(rest % choices);
+      rest /= choices;
+    }
+    // Summed from contact 0 on, as the reference always has (the last bits are part of it).
+    Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+    for (int c = 0; c < contacts; ++c) {
+      const int j = choice[static_cast<std::size_t>(c)];
+      if (j > 0) sum += primitive.col(c * m + j - 1);
+    }
+    sums.col(column) = sum;
+  }
   return sums;
 }
 

@@ -10,21 +10,16 @@
 #include <string>
 #include <string_view>
 
+#include "core/grasp.h"
 #include "core/point_set.h"
 
 namespace graspga {
-
-/// Four indices into a PointSet: one contact per finger.
-using Grasp = std::array<std::int32_t, 4>;
-
-/// Number of fingers of every grasp.
-inline constexpr int kFingers = 4;
 
 /// Which Ferrari-Canny wrench set epsilon is measured on.
 enum class QualityMetric {
   kL1,    ///< Hull of the union of all contacts' edge wrenches (sum of normal forces <= 1).
   kLinf,  ///< Hull of the Minkowski sum over contacts of {0, edge wrenches} (each normal force
-          ///< <= 1), (m+1)^4 points, as GraspIt.
+          ///< <= 1), (m+1)^D points for D contacts, as GraspIt.
 };
 
 /// Names of the metrics, in enumerator order.
@@ -75,19 +70,19 @@ void contact_wrenches(const Eigen::Vector3d& position, const Eigen::Vector3d& no
                       const WrenchFrame& frame, const ContactModel& model,
                       Eigen::Ref<Eigen::Matrix<double, 6, Eigen::Dynamic>> wrenches);
 
-/// The 6 x 4m primitive wrenches of a grasp, contact i in columns [i m, (i + 1) m).
+/// The 6 x Dm primitive wrenches of a D-finger grasp, contact i in columns [i m, (i + 1) m).
 /// @throws std::out_of_range if an index is outside the point set.
 Eigen::Matrix<double, 6, Eigen::Dynamic> grasp_wrenches(const PointSet& points,
                                                         const WrenchFrame& frame,
                                                         const ContactModel& model,
                                                         const Grasp& grasp);
 
-/// The 6 x (m+1)^4 points of the L-infinity wrench set: every sum over the 4 contacts of one of
-/// {0, w_i1, ..., w_im}. @param[in] primitive  6 x 4m, as from grasp_wrenches().
+/// The 6 x (m+1)^D points of the L-infinity wrench set: every sum over the D contacts of one of
+/// {0, w_i1, ..., w_im}. @param[in] primitive  6 x Dm, as from grasp_wrenches().
 Eigen::Matrix<double, 6, Eigen::Dynamic> minkowski_wrenches(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& primitive, int m);
 
-/// True if two of the grasp's indices are equal (such a chromosome is not a 4-finger grasp).
+/// True if two of the grasp's indices are equal (such a chromosome is not a D-finger grasp).
 bool has_repeated_index(const Grasp& grasp);
 
 }  // namespace graspga

@@ -15,14 +15,14 @@ namespace graspga {
 namespace {
 
 /// The parent with one or two contacts moved to nearby points, each the less used of two
-/// uniform neighbours (all 4 stay distinct), or the parent itself when no move keeps them
+/// uniform neighbours (all D stay distinct), or the parent itself when no move keeps them
 /// distinct.
 Grasp neighbour_of(const Grasp& parent, NeighbourTable& neighbours, const std::vector<int>& usage,
                    Random& rng) {
   Grasp child = parent;
   const int moves = rng.flip(kExploreSecondMove) ? 2 : 1;
   for (int m = 0; m < moves; ++m) {
-    const std::size_t finger = rng.uniform_index(kFingers);
+    const std::size_t finger = rng.uniform_index(parent.size());
     for (int attempt = 0; attempt < 8; ++attempt) {
       const auto k = static_cast<std::size_t>(neighbours.k());
       std::int32_t to = neighbours.neighbour(child[finger], static_cast<int>(rng.uniform_index(k)));
@@ -87,14 +87,15 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
       bool is_fresh = false;
       for (int attempt = 0; attempt < kExploreAttempts && !is_fresh; ++attempt) {
         if (found.empty() || rng.flip(kExploreRandomShare)) {
-          candidate = random_distinct_grasp(num_points, rng);
+          candidate = random_distinct_grasp(parameters.fingers, num_points, rng);
         } else {
           candidate = neighbour_of(pick_parent(found, usage, rng), neighbours, usage, rng);
         }
         const Grasp key = ForceClosureArchive::canonical(candidate);
         is_fresh = !progress.seen(key) && this_generation.insert(key).second;
       }
-      if (!is_fresh) candidate = random_distinct_grasp(num_points, rng);  // tiny point sets
+      if (!is_fresh)
+        candidate = random_distinct_grasp(parameters.fingers, num_points, rng);  // tiny point sets
       block[i] = candidate;
       fresh[i] = is_fresh;
     }

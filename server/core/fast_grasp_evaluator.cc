@@ -55,7 +55,7 @@ FastGraspEvaluator::FastGraspEvaluator(const GraspProblem& problem,
                                        std::shared_ptr<const Table> table)
     : problem_(problem),
       table_(std::move(table)),
-      wrenches_(6, kFingers * table_->m),
+      wrenches_(6, kDefaultFingers * table_->m),
       reference_(std::make_unique<QhullGraspEvaluator>(problem)) {}
 
 FastGraspEvaluator::~FastGraspEvaluator() = default;
@@ -69,25 +69,29 @@ bool FastGraspEvaluator::cones_in_open_hemisphere(const Grasp& grasp) const {
   // cone (circumscribing its pyramid) in a . f <= 0, so (a, 0) separates all primitive wrenches.
   // Such an a exists iff one of these candidates works: the caps {a . n_c <= -s} are convex,
   // so their intersection, when not empty, holds a cap centre or a crossing of two cap circles.
-  Eigen::Vector3d n[kFingers];
-  for (int c = 0; c < kFingers; ++c) {
+  const int fingers = grasp.fingers();
+  Eigen::Vector3d n[kMaxFingers];
+  for (int c = 0; c < fingers; ++c) {
     n[c] = table_->unit_normals.col(grasp[static_cast<std::size_t>(c)]);
   }
   const double s = table_->cone_sine;
   const double bound = -(s + kConeSlack);
   const auto separates = [&](const Eigen::Vector3d& a) {
-    return a.dot(n[0]) <= bound && a.dot(n[1]) <= bound && a.dot(n[2]) <= bound &&
-           a.dot(n[3]) <= bound;
+    for (int c = 0; c < fingers; ++c) {
+      if (!(a.dot(n[c]) <= bound)) return false;
+    }
+    return true;
   };
-  const Eigen::Vector3d sum = n[0] + n[1] + n[2] + n[3];
+  Eigen::Vector3d sum = n[0];
+  for (int c = 1; c < fingers; ++c) sum += n[c];
   const double length = sum.norm();
   if (length > 0.0 && separates(-sum / length)) return true;
-  for (const auto& centre : n) {
-    if (separates(-centre)) return true;
+  for (int c = 0; c < fingers; ++c) {
+    if (separates(-n[c])) return true;
   }
   const double rim = s + 2.0 * kConeSlack;
-  for (int i = 0; i < kFingers; ++i) {
-    for (int j = i + 1; j < kFingers; ++j) {
+  for (int i = 0; i < fingers; ++i) {
+    for (int j = i + 1; j < fingers; ++j) {
       // a = alpha (n_i + n_j) + beta c, c the unit normal of both, a . n_i = a . n_j = -rim.
       const double cosine = n[i].dot(n[j]);
       const Eigen::Vector3d cross = n[i].cross(n[j]);
@@ -124,7 +128,9 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
   Grasp sorted = grasp;
   std::sort(sorted.begin(), sorted.end());
   const int m = table_->m;
-  for (int c = 0; c < kFingers; ++c) {
+  const int fingers = grasp.fingers();
+  if (wrenches_.cols() != fingers * m) wrenches_.resize(6, fingers * m);
+  for (int c = 0; c < fingers; ++c) {
     wrenches_.middleCols(c * m, m) =
         table_->edges.middleCols(sorted[static_cast<std::size_t>(c)] * m, m);
   }

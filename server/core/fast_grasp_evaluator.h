@@ -1,12 +1,12 @@
 #pragma once
 /// @file
 /// The exact fast evaluator: the same epsilon as QhullGraspEvaluator without building the hull.
-/// A grasp goes through (1) a friction-cone hemisphere test on the 4 normals, which rejects over
-/// half of random grasps in about a hundred flops; (2) OriginContainment (Wolfe) on the 4m
-/// primitive wrenches, which certifies "outside" or returns a simplex around the origin; (3) for
-/// epsilon, ExpandingPolytope from that simplex, on the primitive wrenches (L1) or on the
-/// Minkowski support function (L-infinity, without forming its (m+1)^4 points). Whatever a stage
-/// cannot certify goes to the Qhull reference, and is counted.
+/// A grasp goes through (1) a friction-cone hemisphere test on the D normals (D = 3, 4 or 5
+/// fingers), which rejects over half of random grasps in about a hundred flops; (2)
+/// OriginContainment (Wolfe) on the 4m primitive wrenches, which certifies "outside" or returns a
+/// simplex around the origin; (3) for epsilon, ExpandingPolytope from that simplex, on the
+/// primitive wrenches (L1) or on the Minkowski support function (L-infinity, without forming its
+/// (m+1)^D points). Whatever a stage cannot certify goes to the Qhull reference, and is counted.
 
 #include <cstdint>
 #include <memory>
@@ -42,7 +42,7 @@ class FastGraspEvaluator final : public GraspEvaluator {
   ~FastGraspEvaluator() override;
 
   /// Ferrari-Canny epsilon under the problem's metric; 0 if not force closure or an index
-  /// repeats. Bit-identical for every order of the same 4 indices.
+  /// repeats. Bit-identical for every order of the same indices.
   /// @throws std::out_of_range for an index outside the point set.
   double epsilon(const Grasp& grasp) override;
 

@@ -71,8 +71,11 @@ std::size_t ParentSelector::select(Random& rng) const {
 }
 
 void one_point_crossover(const Grasp& mom, const Grasp& dad, Grasp& sis, Grasp& bro, Random& rng) {
-  const auto cut = static_cast<std::size_t>(rng.uniform_int(0, kFingers));
-  for (std::size_t i = 0; i < static_cast<std::size_t>(kFingers); ++i) {
+  const int fingers = mom.fingers();
+  sis = Grasp::zeros(fingers);
+  bro = Grasp::zeros(fingers);
+  const auto cut = static_cast<std::size_t>(rng.uniform_int(0, fingers));
+  for (std::size_t i = 0; i < static_cast<std::size_t>(fingers); ++i) {
     sis[i] = i < cut ? mom[i] : dad[i];
     bro[i] = i < cut ? dad[i] : mom[i];
   }
@@ -82,10 +85,11 @@ int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& r
                   MutationScheme scheme) {
   if (pmut <= 0.0) return 0;
   const auto n = static_cast<std::size_t>(num_points);
-  const double expected = pmut * kFingers;
+  const int fingers = genome.fingers();
+  const double expected = pmut * fingers;
   if (expected < 1.0 || scheme == MutationScheme::kPerGene) {
     int flips = 0;
-    for (int i = kFingers - 1; i >= 0; --i) {  // GAlib walks the genes from the last
+    for (int i = fingers - 1; i >= 0; --i) {  // GAlib walks the genes from the last
       if (rng.flip(pmut)) {
         genome[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(rng.uniform_index(n));
         ++flips;
@@ -95,14 +99,14 @@ int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& r
   }
   const int flips = static_cast<int>(std::ceil(expected));
   for (int k = 0; k < flips; ++k) {
-    const std::size_t position = rng.uniform_index(kFingers);
+    const std::size_t position = rng.uniform_index(static_cast<std::size_t>(fingers));
     genome[position] = static_cast<std::int32_t>(rng.uniform_index(n));
   }
   return flips;
 }
 
-Grasp random_chromosome(Eigen::Index num_points, Random& rng) {
-  Grasp grasp;
+Grasp random_chromosome(int fingers, Eigen::Index num_points, Random& rng) {
+  Grasp grasp = Grasp::zeros(fingers);
   for (auto& gene : grasp)
     gene = static_cast<std::int32_t>(rng.uniform_index(static_cast<std::size_t>(num_points)));
   return grasp;
@@ -117,7 +121,9 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
 
   std::vector<Grasp> population(size);
   std::vector<double> score(size);
-  for (std::size_t i = 0; i < size; ++i) population[i] = random_chromosome(num_points, rng);
+  for (std::size_t i = 0; i < size; ++i) {
+    population[i] = random_chromosome(parameters.fingers, num_points, rng);
+  }
   progress.evaluate(population, score);
   bool go_on = progress.finish_generation(0, population, score);
 
@@ -147,7 +153,7 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
       const Grasp& mom = population[selector.select(rng)];
       const Grasp& dad = population[selector.select(rng)];
       if (rng.flip(parameters.crossover_probability)) {
-        Grasp unused;
+        Grasp unused = Grasp::zeros(parameters.fingers);
         one_point_crossover(mom, dad, offspring[i], unused, rng);
       } else {
         offspring[i] = rng.flip(0.5) ? mom : dad;

@@ -35,24 +35,26 @@ class ParentSelector {
   std::vector<std::size_t> by_rank_;  // kRankProportional: individuals, worst first.
 };
 
-/// One-point crossover of GAlib: a cut uniform in [0, 4] (both ends included); sis takes mom's
-/// genes before the cut and dad's from it, bro the reverse.
+/// One-point crossover of GAlib over D genes (D fingers, mom's and dad's alike): a cut uniform
+/// in [0, D] (both ends included); sis takes mom's genes before the cut and dad's from it, bro
+/// the reverse.
 void one_point_crossover(const Grasp& mom, const Grasp& dad, Grasp& sis, Grasp& bro, Random& rng);
 
-/// GAlib's FlipMutator for an allele array (MutationScheme::kGAlib): when pmut * 4 >= 1,
-/// ceil(pmut * 4) times a uniform position (with replacement) gets a uniform index in
-/// [0, num_points); otherwise each gene is replaced with probability pmut, as always with
+/// GAlib's FlipMutator for an allele array of D genes (MutationScheme::kGAlib): when
+/// pmut * D >= 1, ceil(pmut * D) times a uniform position (with replacement) gets a uniform index
+/// in [0, num_points); otherwise each gene is replaced with probability pmut, as always with
 /// MutationScheme::kPerGene. Returns the number of replacements made.
 int flip_mutation(Grasp& genome, double pmut, Eigen::Index num_points, Random& rng,
                   MutationScheme scheme = MutationScheme::kGAlib);
 
-/// A uniformly random chromosome (indices may repeat, as in GAlib's initializer).
-Grasp random_chromosome(Eigen::Index num_points, Random& rng);
+/// A uniformly random chromosome of `fingers` genes (indices may repeat, as in GAlib's
+/// initializer).
+Grasp random_chromosome(int fingers, Eigen::Index num_points, Random& rng);
 
 /// The simple GA: initial random population, then `generations` non-overlapping generations of
 /// select / cross over / mutate, with elitism (the old best replaces the new worst when better).
 /// Fitness is epsilon (0 when not force closure or an index repeats).
-/// @throws std::invalid_argument for invalid parameters or num_points < 4.
+/// @throws std::invalid_argument for invalid parameters or num_points < parameters.fingers.
 SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_points,
                                    const SearchParameters& parameters, Random& rng,
                                    const GenerationCallback& on_generation = {});

@@ -6,7 +6,8 @@ double MinkowskiSupport::support(const Wrench& direction, Wrench& point, std::in
   point.setZero();
   id = 0;
   double total = 0.0;
-  for (int c = 0; c < kFingers; ++c) {
+  const auto contacts = static_cast<int>(primitive_.cols() / m_);
+  for (int c = 0; c < contacts; ++c) {
     int best = -1;
     double value = 0.0;  // the zero wrench, kept on ties
     for (int j = 0; j < m_; ++j) {
@@ -27,7 +28,8 @@ double MinkowskiSupport::support(const Wrench& direction, Wrench& point, std::in
 
 std::int64_t MinkowskiSupport::id_of_primitive(int column) const {
   std::int64_t place = 1;
-  for (int c = column / m_; c < kFingers - 1; ++c) place *= m_ + 1;
+  const auto contacts = static_cast<int>(primitive_.cols() / m_);
+  for (int c = column / m_; c < contacts - 1; ++c) place *= m_ + 1;
   return (column % m_ + 1) * place;
 }
 

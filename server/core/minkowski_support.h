@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Support function of the L-infinity wrench set of a grasp, the Minkowski sum over its contacts
-/// of conv{0, w_c1, ..., w_cm}, without forming its (m+1)^4 points: the support of a sum is the
+/// of conv{0, w_c1, ..., w_cm}, without forming its (m+1)^D points: the support of a sum is the
 /// sum of the supports, and each contact's is max(0, max_j u . w_cj).
 
 #include <Eigen/Core>
@@ -11,7 +11,7 @@
 
 namespace graspga {
 
-/// The L-infinity wrench set of 4 contacts with m edges each. A point's id encodes its choice
+/// The L-infinity wrench set of D contacts with m edges each. A point's id encodes its choice
 /// per contact (0 for the zero wrench, j + 1 for edge j) as sum_c choice_c (m + 1)^(3 - c): its
 /// column in minkowski_wrenches().
 class MinkowskiSupport final : public SupportFunction {

@@ -45,6 +45,23 @@ class Row {
     field_.default_value = std::string(default_value);
     return *this;
   }
+  Row& text(std::string default_value, std::size_t max_length) {
+    field_.type = FieldType::kText;
+    field_.default_value = std::move(default_value);
+    field_.max_items = max_length;
+    return *this;
+  }
+  /// Tuples of `arity` reals, written "syntax" on a command line; none by default.
+  Row& tuples(int arity, std::string syntax, std::size_t max_items,
+              std::function<std::string(const std::vector<double>&)> check) {
+    field_.type = FieldType::kTuples;
+    field_.default_value = RealTuples{};
+    field_.arity = arity;
+    field_.syntax = std::move(syntax);
+    field_.max_items = max_items;
+    field_.check_tuple = std::move(check);
+    return *this;
+  }
   Row& unit(std::string unit) {
     field_.unit = std::move(unit);
     return *this;
@@ -67,6 +84,8 @@ class Row {
       using T = std::decay_t<decltype(member(p))>;
       if constexpr (std::is_enum_v<T>) {
         return choices.at(static_cast<std::size_t>(member(p)));
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        return member(p);
       } else if constexpr (std::is_floating_point_v<T>) {
         return static_cast<double>(member(p));
       } else {
@@ -80,6 +99,8 @@ class Row {
         for (std::size_t i = 0; i < choices.size(); ++i) {
           if (choices[i] == name) member(p) = static_cast<T>(i);
         }
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        member(p) = std::get<std::string>(value);
       } else if constexpr (std::is_floating_point_v<T>) {
         member(p) = static_cast<T>(std::get<double>(value));
       } else {
@@ -89,11 +110,95 @@ class Row {
     return field_;
   }
 
+  /// A kTuples field's accessors: `get` turns the members into tuples, `set` tuples into them.
+  RequestField bind_tuples(std::function<RealTuples(const PlanParameters&)> get,
+                           std::function<void(PlanParameters&, const RealTuples&)> set) {
+    field_.get = [get](const PlanParameters& p) -> FieldValue { return get(p); };
+    field_.set = [set](PlanParameters& p, const FieldValue& value) {
+      set(p, std::get<RealTuples>(value));
+    };
+    return field_;
+  }
+
  private:
   RequestField field_;
 };
 
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
+constexpr double kMaxLength = 1e9;
+constexpr std::size_t kMaxRegions = 64;
+
+std::string shortest(double value);
+
+/// Checks of one tuple: a direction that is not zero, a box with its corners in order, an
+/// approach angle in (0, 180].
+std::string nonzero_direction(const std::vector<double>& t, const char* what) {
+  return t[0] == 0.0 && t[1] == 0.0 && t[2] == 0.0 ? std::string(what) + " is zero" : "";
+}
+
+std::string ordered_box(const std::vector<double>& t) {
+  for (int axis = 0; axis < 3; ++axis) {
+    if (t[static_cast<std::size_t>(axis)] > t[static_cast<std::size_t>(axis + 3)]) {
+      const char name = "xyz"[axis];
+      return std::string(1, name) + "0 = " + shortest(t[static_cast<std::size_t>(axis)]) +
+             " is above " + name + "1 = " + shortest(t[static_cast<std::size_t>(axis + 3)]);
+    }
+  }
+  return "";
+}
+
+std::string approach_cone(const std::vector<double>& t) {
+  std::string problem = nonzero_direction(t, "the direction DX,DY,DZ");
+  if (problem.empty() && !(t[3] > 0.0 && t[3] <= 180.0)) {
+    problem = "the angle " + shortest(t[3]) + " deg is outside (0, 180]";
+  }
+  return problem;
+}
+
+RealTuples halfspace_tuples(const PlanParameters& p) {
+  RealTuples tuples;
+  for (const auto& h : p.hand.excluded_halfspaces) {
+    tuples.push_back({h.normal.x(), h.normal.y(), h.normal.z(), h.offset});
+  }
+  return tuples;
+}
+
+void set_halfspaces(PlanParameters& p, const RealTuples& tuples) {
+  p.hand.excluded_halfspaces.clear();
+  for (const auto& t : tuples) {
+    p.hand.excluded_halfspaces.push_back({Eigen::Vector3d(t[0], t[1], t[2]), t[3]});
+  }
+}
+
+RealTuples box_tuples(const PlanParameters& p) {
+  RealTuples tuples;
+  for (const auto& b : p.hand.excluded_boxes) {
+    tuples.push_back({b.min.x(), b.min.y(), b.min.z(), b.max.x(), b.max.y(), b.max.z()});
+  }
+  return tuples;
+}
+
+void set_boxes(PlanParameters& p, const RealTuples& tuples) {
+  p.hand.excluded_boxes.clear();
+  for (const auto& t : tuples) {
+    p.hand.excluded_boxes.push_back(
+        {Eigen::Vector3d(t[0], t[1], t[2]), Eigen::Vector3d(t[3], t[4], t[5])});
+  }
+}
+
+RealTuples approach_tuples(const PlanParameters& p) {
+  if (!p.hand.approach) return {};
+  const ApproachCone& a = *p.hand.approach;
+  return {{a.direction.x(), a.direction.y(), a.direction.z(), a.max_angle_deg}};
+}
+
+void set_approach(PlanParameters& p, const RealTuples& tuples) {
+  p.hand.approach.reset();
+  if (!tuples.empty()) {
+    const auto& t = tuples.front();
+    p.hand.approach = ApproachCone{Eigen::Vector3d(t[0], t[1], t[2]), t[3]};
+  }
+}
 
 // The table. Names are chosen once: they are the record's keys, the database's columns, the
 // Python and HTTP keys, and (with '-' for '_') the command-line flags.
@@ -154,6 +259,38 @@ std::vector<RequestField> make_table() {
           .wire("contact_model.metric")
           .choice(kQualityMetricNames, "L1")
           .bind([](auto& p) -> auto& { return p.contact_model.metric; }));
+  add(Row("fingers", "fingers of the hand: contacts per grasp (the paper's hand has 4)")
+          .wire("hand.fingers")
+          .integer(kDefaultFingers, kMinFingers, kMaxFingers)
+          .bind([](auto& p) -> auto& { return p.search.fingers; }));
+  add(Row("max_span", "largest distance between two contacts, in the object's unit; 0: no limit")
+          .wire("hand.max_span")
+          .real(0.0, 0.0, kMaxLength)
+          .bind([](auto& p) -> auto& { return p.hand.max_span; }));
+  add(Row("min_separation",
+          "smallest distance between two contacts, in the object's unit; 0: no limit")
+          .wire("hand.min_separation")
+          .real(0.0, 0.0, kMaxLength)
+          .bind([](auto& p) -> auto& { return p.hand.min_separation; }));
+  add(Row("exclude_halfspace",
+          "no contact at the points p with (NX,NY,NZ) . p > D, e.g. a table at height z0 is "
+          "0,0,-1,-z0; repeatable")
+          .wire("hand.exclude_halfspace")
+          .tuples(4, "NX,NY,NZ,D", kMaxRegions,
+                  [](const std::vector<double>& t) {
+                    return nonzero_direction(t, "the normal NX,NY,NZ");
+                  })
+          .bind_tuples(halfspace_tuples, set_halfspaces));
+  add(Row("exclude_box",
+          "no contact at the points inside the box [X0,X1] x [Y0,Y1] x [Z0,Z1]; repeatable")
+          .wire("hand.exclude_box")
+          .tuples(6, "X0,Y0,Z0,X1,Y1,Z1", kMaxRegions, ordered_box)
+          .bind_tuples(box_tuples, set_boxes));
+  add(Row("approach",
+          "contacts only where the inward normal is within DEG of the direction DX,DY,DZ")
+          .wire("hand.approach")
+          .tuples(4, "DX,DY,DZ,DEG", 1, approach_cone)
+          .bind_tuples(approach_tuples, set_approach));
   add(Row("top_k", "best distinct force-closure grasps reported")
           .wire("search.top_k")
           .integer(20, 0, 1'000'000)
@@ -170,6 +307,14 @@ std::vector<RequestField> make_table() {
           .alias("time_limit")
           .only(kUseService)
           .bind([](auto& p) -> auto& { return p.time_limit_s; }));
+  add(Row("frame_id", "the frame the object's points are given in (reported with every pose)")
+          .wire("frame.frame_id")
+          .text("object", 256)
+          .bind([](auto& p) -> auto& { return p.frame_id; }));
+  add(Row("unit", "length unit of the object's coordinates and of every length above")
+          .wire("frame.unit")
+          .choice(kLengthUnitNames, "m")
+          .bind([](auto& p) -> auto& { return p.unit; }));
   add(Row("points", "surface samples drawn from a mesh or built-in object (not point files)")
           .integer(1200, 4, 100'000'000)
           .only(kUseOffline | kUseService | kUseSampling)
@@ -232,6 +377,10 @@ std::string to_string(FieldType type) {
       return "real";
     case FieldType::kChoice:
       return "choice";
+    case FieldType::kText:
+      return "text";
+    case FieldType::kTuples:
+      return "tuples";
   }
   return "integer";
 }
@@ -244,6 +393,14 @@ std::string RequestField::flag() const {
 
 std::string RequestField::range_text() const {
   if (type == FieldType::kChoice) return join_choices(choices);
+  if (type == FieldType::kText) {
+    return "up to " + std::to_string(max_items) + " of A-Z a-z 0-9 _ / . -";
+  }
+  if (type == FieldType::kTuples) {
+    if (max_items == 1) return syntax + ", at most once";
+    return syntax + ", repeatable" +
+           (max_items > 0 ? " (at most " + std::to_string(max_items) + ")" : "");
+  }
   return std::string(min_open ? "(" : "[") + format_field_value(min) + ", " +
          format_field_value(max) + (max_open ? ")" : "]");
 }
@@ -307,6 +464,50 @@ FieldValue check_field_value(const RequestField& field, FieldValue value) {
       }
       throw fail("unknown value '" + *text + "' (expected " + join_choices(field.choices) + ")");
     }
+    case FieldType::kText: {
+      const auto* text = std::get_if<std::string>(&value);
+      if (text == nullptr) throw fail("expected a name, got " + format_field_value(value));
+      if (text->empty()) throw fail("is empty");
+      if (text->size() > field.max_items) {
+        throw fail("has " + std::to_string(text->size()) + " characters, more than " +
+                   std::to_string(field.max_items));
+      }
+      for (const char c : *text) {
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                        (c >= '0' && c <= '9') || c == '_' || c == '/' || c == '.' || c == '-';
+        if (!ok) {
+          throw fail("'" + *text + "' has the character '" + std::string(1, c) +
+                     "' (allowed: A-Z a-z 0-9 _ / . -)");
+        }
+      }
+      return value;
+    }
+    case FieldType::kTuples: {
+      const auto* tuples = std::get_if<RealTuples>(&value);
+      if (tuples == nullptr) {
+        throw fail("expected tuples " + field.syntax + ", got " + format_field_value(value));
+      }
+      if (field.max_items > 0 && tuples->size() > field.max_items) {
+        throw fail(std::to_string(tuples->size()) + " given, at most " +
+                   std::to_string(field.max_items) + " allowed");
+      }
+      for (std::size_t i = 0; i < tuples->size(); ++i) {
+        const std::vector<double>& t = (*tuples)[i];
+        const std::string which = tuples->size() == 1 ? "" : "#" + std::to_string(i + 1) + ": ";
+        if (t.size() != static_cast<std::size_t>(field.arity)) {
+          throw fail(which + "expected " + std::to_string(field.arity) + " numbers " +
+                     field.syntax + ", got " + std::to_string(t.size()));
+        }
+        for (const double x : t) {
+          if (!std::isfinite(x)) throw fail(which + "expected finite numbers, got " + shortest(x));
+        }
+        if (field.check_tuple) {
+          const std::string problem = field.check_tuple(t);
+          if (!problem.empty()) throw fail(which + problem);
+        }
+      }
+      return value;
+    }
   }
   return value;
 }
@@ -330,7 +531,27 @@ FieldValue parse_field_text(const RequestField& field, const std::string& text) 
       return check_field_value(field, parsed);
     }
     case FieldType::kChoice:
+    case FieldType::kText:
       return check_field_value(field, text);
+    case FieldType::kTuples: {
+      std::vector<double> tuple;
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t comma = text.find(',', start);
+        const std::string part = text.substr(start, comma - start);
+        errno = 0;
+        const double parsed = std::strtod(part.c_str(), &end);
+        if (part.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(parsed)) {
+          throw FieldError(field.name, "expected " + field.syntax + " (" +
+                                           std::to_string(field.arity) +
+                                           " numbers separated by commas), got '" + text + "'");
+        }
+        tuple.push_back(parsed);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+      return check_field_value(field, RealTuples{tuple});
+    }
   }
   return text;
 }
@@ -342,7 +563,21 @@ void set_field(PlanParameters& parameters, const RequestField& field, FieldValue
 std::string format_field_value(const FieldValue& value) {
   if (const auto* integer = std::get_if<std::int64_t>(&value)) return std::to_string(*integer);
   if (const auto* text = std::get_if<std::string>(&value)) return *text;
-  const double real = std::get<double>(value);
+  if (const auto* tuples = std::get_if<RealTuples>(&value)) {
+    if (tuples->empty()) return "none";
+    std::string out;
+    for (const auto& t : *tuples) {
+      if (!out.empty()) out += ";";
+      for (std::size_t i = 0; i < t.size(); ++i) out += (i ? "," : "") + shortest(t[i]);
+    }
+    return out;
+  }
+  return shortest(std::get<double>(value));
+}
+
+namespace {
+
+std::string shortest(double real) {
   char buffer[32];
   if (real == std::floor(real) && std::abs(real) < 1e15) {
     std::snprintf(buffer, sizeof buffer, "%.0f", real);  // 10, not 1e+01
@@ -355,9 +590,23 @@ std::string format_field_value(const FieldValue& value) {
   return buffer;
 }
 
+}  // namespace
+
+double metres_per_unit(LengthUnit unit) { return unit == LengthUnit::kMillimetre ? 1e-3 : 1.0; }
+
+std::string to_string(LengthUnit unit) {
+  return std::string(kLengthUnitNames[static_cast<std::size_t>(unit)]);
+}
+
 void validate_plan_parameters(const PlanParameters& parameters) {
   for (const RequestField& field : request_fields())
     check_field_value(field, field.get(parameters));
+  const HandConstraints& hand = parameters.hand;
+  if (hand.max_span > 0.0 && hand.min_separation > hand.max_span) {
+    throw FieldError("min_separation", shortest(hand.min_separation) + " is above max_span " +
+                                           shortest(hand.max_span) +
+                                           ": no two contacts could keep both");
+  }
 }
 
 }  // namespace graspga

@@ -17,9 +17,22 @@
 
 #include "core/contact_model.h"
 #include "core/evaluator_factory.h"
+#include "core/hand_constraints.h"
 #include "core/search_types.h"
 
 namespace graspga {
+
+/// The length unit of an object's coordinates (and of every length in a request about it).
+enum class LengthUnit { kMetre, kMillimetre };
+
+/// Names of the units, in enumerator order.
+inline constexpr std::array<std::string_view, 2> kLengthUnitNames = {"m", "mm"};
+
+/// Metres per unit: 1 or 0.001.
+double metres_per_unit(LengthUnit unit);
+
+/// "m" / "mm".
+std::string to_string(LengthUnit unit);
 
 /// What one planning request asks for, besides the object itself. Default-constructed, every
 /// member holds its field's default from request_fields().
@@ -28,6 +41,9 @@ struct PlanParameters {
 
   ContactModel contact_model;
   SearchParameters search;
+  HandConstraints hand;             ///< Limits of the hand and the scene (hand_constraints.h).
+  std::string frame_id = "object";  ///< The frame the object's points are given in.
+  LengthUnit unit = LengthUnit::kMetre;
   EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< Local to graspga-offline / plan_offline.
   std::int64_t points = 1200;  ///< Surface samples a client draws from a mesh or built-in object.
   std::int64_t top_k = 20;     ///< Best distinct force-closure grasps reported.
@@ -40,13 +56,19 @@ enum class FieldType {
   kInteger,  ///< Held as std::int64_t.
   kReal,     ///< Held as a finite double.
   kChoice,   ///< Held as the canonical spelling of one of `choices`.
+  kText,     ///< Held as a string of at most `max_items` characters of a frame id's alphabet.
+  kTuples,   ///< Held as RealTuples: tuples of `arity` finite reals, at most `max_items` of
+             ///< them (0: any number); a flag gives one tuple and may be repeated.
 };
 
-/// "integer", "real", "choice".
+/// "integer", "real", "choice", "text", "tuples".
 std::string to_string(FieldType type);
 
+/// A kTuples field's value: each tuple has the field's arity.
+using RealTuples = std::vector<std::vector<double>>;
+
 /// A field's value.
-using FieldValue = std::variant<std::int64_t, double, std::string>;
+using FieldValue = std::variant<std::int64_t, double, std::string, RealTuples>;
 
 /// Where a field is taken (bits of RequestField::use).
 enum FieldUse : unsigned {
@@ -70,13 +92,18 @@ struct RequestField {
   std::string help;
   std::vector<std::string> aliases;  ///< Older spellings still accepted (flags and keys).
   unsigned use = kUseOffline | kUseService;
+  int arity = 0;              ///< kTuples: reals per tuple.
+  std::size_t max_items = 0;  ///< kTuples: most tuples (0: any); kText: most characters.
+  std::string syntax;         ///< kTuples: one tuple as a flag takes it, "NX,NY,NZ,D".
+  /// kTuples: what is wrong with one tuple of the right arity and finite reals, or empty.
+  std::function<std::string(const std::vector<double>&)> check_tuple;
 
   std::function<FieldValue(const PlanParameters&)> get;
   std::function<void(PlanParameters&, const FieldValue&)> set;
 
   /// The command-line flag, "--" + name with '_' as '-'.
   std::string flag() const;
-  /// "[2, 1000000]", "(0, 90)", "ga, random or explore".
+  /// "[2, 1000000]", "(0, 90)", "ga, random or explore", "NX,NY,NZ,D, repeatable".
   std::string range_text() const;
 };
 
@@ -105,17 +132,20 @@ const RequestField* find_request_field(std::string_view name);
 ///         range or an unknown choice.
 FieldValue check_field_value(const RequestField& field, FieldValue value);
 
-/// Parses command-line text as the field's value and checks it.
+/// Parses command-line text as the field's value and checks it; for kTuples, one tuple
+/// ("0,0,-1,0.1"), returned as a value of one tuple.
 /// @throws FieldError "NAME: expected an integer, got 'TEXT'" and the like.
 FieldValue parse_field_text(const RequestField& field, const std::string& text);
 
 /// Sets a checked value. @throws FieldError as check_field_value().
 void set_field(PlanParameters& parameters, const RequestField& field, FieldValue value);
 
-/// Shortest text that reads back to the same value ("0.9", "100", "ga").
+/// Shortest text that reads back to the same value ("0.9", "100", "ga"); tuples as
+/// "0,0,-1,0.1;1,2,3,4", none as "none".
 std::string format_field_value(const FieldValue& value);
 
-/// Checks every field of `parameters` (e.g. after a caller set members directly).
+/// Checks every field of `parameters` (e.g. after a caller set members directly), and the
+/// limits fields set together (min_separation above max_span).
 /// @throws FieldError for the first field out of its range.
 void validate_plan_parameters(const PlanParameters& parameters);
 

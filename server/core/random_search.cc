@@ -6,8 +6,8 @@
 
 namespace graspga {
 
-Grasp random_distinct_grasp(Eigen::Index num_points, Random& rng) {
-  Grasp grasp;
+Grasp random_distinct_grasp(int fingers, Eigen::Index num_points, Random& rng) {
+  Grasp grasp = Grasp::zeros(fingers);
   const auto n = static_cast<std::size_t>(num_points);
   for (std::size_t i = 0; i < grasp.size(); ++i) {
     std::int32_t candidate;
@@ -31,7 +31,8 @@ SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_point
   bool go_on = true;
   int generation = 0;
   for (; go_on && generation <= parameters.generations; ++generation) {
-    for (std::size_t i = 0; i < size; ++i) block[i] = random_distinct_grasp(num_points, rng);
+    for (std::size_t i = 0; i < size; ++i)
+      block[i] = random_distinct_grasp(parameters.fingers, num_points, rng);
     progress.evaluate(block, fitness);
     go_on = progress.finish_generation(generation, block, fitness);
   }

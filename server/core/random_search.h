@@ -6,12 +6,12 @@
 
 namespace graspga {
 
-/// Four distinct uniform indices in [0, num_points). @pre num_points >= 4.
-Grasp random_distinct_grasp(Eigen::Index num_points, Random& rng);
+/// `fingers` distinct uniform indices in [0, num_points). @pre num_points >= fingers.
+Grasp random_distinct_grasp(int fingers, Eigen::Index num_points, Random& rng);
 
-/// Evaluates population x (generations + 1) random grasps of 4 distinct contacts, reported as
-/// generations + 1 blocks of `population` (block 0 is "generation 0").
-/// @throws std::invalid_argument for invalid parameters or num_points < 4.
+/// Evaluates population x (generations + 1) random grasps of D = parameters.fingers distinct
+/// contacts, reported as generations + 1 blocks of `population` (block 0 is "generation 0").
+/// @throws std::invalid_argument for invalid parameters or num_points < parameters.fingers.
 SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_points,
                                const SearchParameters& parameters, Random& rng,
                                const GenerationCallback& on_generation = {});

@@ -6,10 +6,11 @@ GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsi
   GraspRecord record;
   record.indices = grasp;
   record.epsilon = epsilon;
-  for (std::size_t i = 0; i < 4; ++i) {
-    record.contacts[i] = points.positions.col(grasp[i]);
-    record.normals[i] = points.normals.col(grasp[i]);
+  for (const auto index : grasp) {
+    record.contacts.push_back(points.positions.col(index));
+    record.normals.push_back(points.normals.col(index));
   }
+  record.pose = grasp_pose(record.contacts, record.normals);
   return record;
 }
 

@@ -10,18 +10,20 @@
 
 #include "core/archive.h"
 #include "core/contact_model.h"
+#include "core/grasp_pose.h"
 #include "core/plan_parameters.h"
 #include "core/point_set.h"
 #include "core/search_types.h"
 
 namespace graspga {
 
-/// A reported grasp with its contacts copied from the point set.
+/// A reported grasp with its contacts copied from the point set, and its pose.
 struct GraspRecord {
   Grasp indices{};
-  std::array<Eigen::Vector3d, 4> contacts;
-  std::array<Eigen::Vector3d, 4> normals;
+  std::vector<Eigen::Vector3d> contacts;  ///< One per finger, in the order of `indices`.
+  std::vector<Eigen::Vector3d> normals;   ///< Unit, inward.
   double epsilon = 0.0;
+  GraspPose pose;  ///< grasp_pose() of the contacts, in the object's frame and unit.
 };
 
 /// Everything a run record holds.
@@ -40,7 +42,7 @@ struct RunRecord {
   std::vector<GraspRecord> grasps;  ///< Best first.
 };
 
-/// A grasp with its contacts and normals looked up in `points`.
+/// A grasp with its contacts and normals looked up in `points`, and its pose.
 GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon);
 
 /// The best `top_k` grasps of an archive with their contacts looked up in `points`.

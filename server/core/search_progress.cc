@@ -66,9 +66,11 @@ int resolve_threads(int threads) {
 
 void validate_search_inputs(Eigen::Index num_points, const SearchParameters& parameters) {
   validate_search_parameters(parameters);
-  if (num_points < kMinimumPoints) {
-    throw std::invalid_argument("point set has " + std::to_string(num_points) +
-                                " points; a 4-finger grasp needs at least 4");
+  if (num_points < parameters.fingers) {
+    throw std::invalid_argument("point set has " + std::to_string(num_points) + " points; a " +
+                                std::to_string(parameters.fingers) +
+                                "-finger grasp needs at least " +
+                                std::to_string(parameters.fingers));
   }
 }
 

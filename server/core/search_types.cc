@@ -42,6 +42,11 @@ void validate_search_parameters(const SearchParameters& parameters) {
   }
   require_probability(parameters.crossover_probability, "crossover");
   require_probability(parameters.mutation_probability, "mutation");
+  if (parameters.fingers < kMinFingers || parameters.fingers > kMaxFingers) {
+    throw std::invalid_argument("fingers " + std::to_string(parameters.fingers) + " is outside [" +
+                                std::to_string(kMinFingers) + ", " + std::to_string(kMaxFingers) +
+                                "]");
+  }
   if (parameters.threads < 0 || parameters.threads > 1024) {
     throw std::invalid_argument("threads " + std::to_string(parameters.threads) +
                                 " is outside [0, 1024]");

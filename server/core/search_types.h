@@ -35,8 +35,9 @@ enum class SelectionScheme {
 
 /// How the GA mutates a child.
 enum class MutationScheme {
-  kGAlib,    ///< GAlib's allele flip mutator: ceil(pmut * 4) uniform positions (with replacement)
-             ///< get new indices when pmut * 4 >= 1, else per gene ("galib").
+  kGAlib,    ///< GAlib's allele flip mutator: ceil(pmut * D) uniform positions (with
+             ///< replacement) of the D genes get new indices when pmut * D >= 1, else per gene
+             ///< ("galib").
   kPerGene,  ///< The textbook reading: each gene independently with probability pmut ("gene").
 };
 
@@ -70,6 +71,8 @@ struct SearchParameters {
   bool elitism = true;
   /// Threads evaluating each generation (0: every core). Does not change the results.
   int threads = 1;
+  /// Fingers of every grasp: genes per chromosome (kMinFingers to kMaxFingers; the paper's 4).
+  int fingers = kDefaultFingers;
 
   /// Evaluation budget: population x (generations + 1), initial population included.
   std::int64_t evaluation_budget() const {
@@ -77,8 +80,8 @@ struct SearchParameters {
   }
 };
 
-/// @throws std::invalid_argument for population < 2, generations < 1, probabilities outside
-///         [0, 1] or not finite, or a scaling multiplier not > 1.
+/// @throws std::invalid_argument for population < 2, generations < 1, fingers outside [3, 5],
+///         probabilities outside [0, 1] or not finite, or a scaling multiplier not > 1.
 void validate_search_parameters(const SearchParameters& parameters);
 
 /// Progress after one generation (generation 0 is the initial population). For random search a

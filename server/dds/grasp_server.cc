@@ -21,7 +21,7 @@
 
 #include "action_msgsPubSubTypes.h"
 #include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "core/planner.h"
 #include "graspgaPubSubTypes.h"
 #include "io/normal_estimation.h"
 #include "protocol/action_topics.h"
@@ -1112,7 +1112,6 @@ class GraspServer::Impl {
       PointSet points = request.points;
       if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
       const GraspProblem problem(std::move(points), parameters.contact_model);
-      const auto evaluator = make_evaluator(problem, options_.evaluator);
       Random rng(search.seed);
       bool timed_out = false;
       wire_action::PlanGrasps_FeedbackMessage_ feedback;
@@ -1125,8 +1124,9 @@ class GraspServer::Impl {
       const SearchResult result =
           goal.cancel_requested
               ? SearchResult{}
-              : run_search(
-                    *evaluator, problem.points(), search, rng, [&](const GenerationReport& report) {
+              : plan_search(
+                    problem, search, parameters.hand, options_.evaluator, rng,
+                    [&](const GenerationReport& report) {
                       bool go_on = true;
                       if (goal.cancel_requested) go_on = false;
                       if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
@@ -1143,6 +1143,8 @@ class GraspServer::Impl {
           make_run_record(request.object_name, request.object_source, problem.points(),
                           problem.frame(), parameters, result, elapsed());
       auto& out = message.result();
+      out.frame_id(parameters.frame_id);
+      out.unit(to_string(parameters.unit));
       for (const GraspRecord& grasp : record.grasps) out.grasps().push_back(to_wire_grasp(grasp));
       for (const GenerationReport& g : record.generations)
         out.generations().push_back(to_wire_stats(g));

@@ -14,7 +14,16 @@ namespace {
 
 nlohmann::json vector3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
-nlohmann::json indices(const Grasp& grasp) { return {grasp[0], grasp[1], grasp[2], grasp[3]}; }
+nlohmann::json indices(const Grasp& grasp) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto index : grasp) out.push_back(index);
+  return out;
+}
+
+nlohmann::json pose_json(const GraspPose& pose) {
+  const Eigen::Quaterniond& q = pose.orientation;
+  return {{"position", vector3(pose.position)}, {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
+}
 
 // Reads members of a parsed record, naming the path of whatever is wrong.
 class RecordReader {
@@ -85,10 +94,11 @@ class RecordReader {
             real(value[2], path + "[2]")};
   }
 
-  Grasp indices(const nlohmann::json& value, const std::string& path, std::int64_t points) const {
-    array(value, path, 4);
-    Grasp grasp{};
-    for (std::size_t i = 0; i < 4; ++i) {
+  Grasp indices(const nlohmann::json& value, const std::string& path, std::int64_t points,
+                int fingers) const {
+    array(value, path, static_cast<std::size_t>(fingers));
+    Grasp grasp = Grasp::zeros(fingers);
+    for (std::size_t i = 0; i < grasp.size(); ++i) {
       grasp[i] = static_cast<int>(integer(value[i], path + "[" + std::to_string(i) + "]", 0,
                                           std::max<std::int64_t>(points - 1, 0)));
     }
@@ -157,6 +167,19 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
                            std::numeric_limits<std::int64_t>::max());
     } else if (field.type == FieldType::kReal) {
       given = read.real(*value, path);
+    } else if (field.type == FieldType::kTuples) {
+      RealTuples tuples;
+      read.array(*value, path);
+      for (std::size_t t = 0; t < value->size(); ++t) {
+        const std::string at = RecordReader::at(path, t);
+        const auto& tuple = read.array((*value)[t], at, static_cast<std::size_t>(field.arity));
+        std::vector<double> numbers;
+        for (std::size_t i = 0; i < tuple.size(); ++i) {
+          numbers.push_back(read.real(tuple[i], RecordReader::at(at, i)));
+        }
+        tuples.push_back(std::move(numbers));
+      }
+      given = std::move(tuples);
     } else {
       given = read.text(*value, path);
     }
@@ -166,6 +189,12 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
       read.fail(path, error.detail());
     }
   }
+  try {
+    validate_plan_parameters(record.parameters);
+  } catch (const FieldError& error) {
+    read.fail(error.field(), error.detail());
+  }
+  const int fingers = record.parameters.search.fingers;
   record.evaluations = read.integer(read.member(run, "", "evaluations"), "evaluations", 0,
                                     std::numeric_limits<std::int64_t>::max());
   record.unique_force_closure = static_cast<std::size_t>(
@@ -197,7 +226,7 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
         read.integer(read.member(entry, path, "unique_force_closure"),
                      path + ".unique_force_closure", 0, std::numeric_limits<std::int64_t>::max()));
     report.best_grasp =
-        read.indices(read.member(entry, path, "best_grasp"), path + ".best_grasp", points);
+        read.indices(read.member(entry, path, "best_grasp"), path + ".best_grasp", points, fingers);
     record.generations.push_back(report);
   }
 
@@ -207,14 +236,21 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
     const std::string path = RecordReader::at("grasps", k);
     const auto& entry = read.object(grasps[k], path);
     GraspRecord grasp;
-    grasp.indices = read.indices(read.member(entry, path, "indices"), path + ".indices", points);
-    const auto& contacts = read.array(read.member(entry, path, "contacts"), path + ".contacts", 4);
-    const auto& normals = read.array(read.member(entry, path, "normals"), path + ".normals", 4);
-    for (std::size_t i = 0; i < 4; ++i) {
-      grasp.contacts[i] = read.vector3(contacts[i], RecordReader::at(path + ".contacts", i));
-      grasp.normals[i] = read.vector3(normals[i], RecordReader::at(path + ".normals", i));
+    grasp.indices =
+        read.indices(read.member(entry, path, "indices"), path + ".indices", points, fingers);
+    const auto d = static_cast<std::size_t>(fingers);
+    const auto& contacts = read.array(read.member(entry, path, "contacts"), path + ".contacts", d);
+    const auto& normals = read.array(read.member(entry, path, "normals"), path + ".normals", d);
+    for (std::size_t i = 0; i < d; ++i) {
+      grasp.contacts.push_back(read.vector3(contacts[i], RecordReader::at(path + ".contacts", i)));
+      grasp.normals.push_back(read.vector3(normals[i], RecordReader::at(path + ".normals", i)));
     }
     grasp.epsilon = read.real(read.member(entry, path, "epsilon"), path + ".epsilon");
+    try {  // derived from the contacts; records before the pose existed have none
+      grasp.pose = grasp_pose(grasp.contacts, grasp.normals);
+    } catch (const std::invalid_argument& error) {
+      read.fail(path + ".contacts", error.what());
+    }
     record.grasps.push_back(grasp);
   }
   return record;
@@ -253,14 +289,15 @@ nlohmann::json run_to_json(const RunRecord& record) {
   for (const GraspRecord& grasp : record.grasps) {
     nlohmann::json contacts = nlohmann::json::array();
     nlohmann::json normals = nlohmann::json::array();
-    for (std::size_t i = 0; i < 4; ++i) {
+    for (std::size_t i = 0; i < grasp.contacts.size(); ++i) {
       contacts.push_back(vector3(grasp.contacts[i]));
       normals.push_back(vector3(grasp.normals[i]));
     }
     grasps.push_back({{"indices", indices(grasp.indices)},
                       {"contacts", std::move(contacts)},
                       {"normals", std::move(normals)},
-                      {"epsilon", grasp.epsilon}});
+                      {"epsilon", grasp.epsilon},
+                      {"pose", pose_json(grasp.pose)}});
   }
   run["grasps"] = std::move(grasps);
   return run;

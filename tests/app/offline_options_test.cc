@@ -136,10 +136,56 @@ TEST(OfflineOptionsTest, EveryOfflineFieldOfTheTableIsAnOption) {
     if (field.min_open && field.max_open) {
       sample = (std::get<double>(field.min) + std::get<double>(field.max)) / 2;
     }
+    if (field.type == FieldType::kText) sample = std::string("base_link");
+    if (field.type == FieldType::kTuples) {
+      // A valid tuple of each arity: a direction and a number, or a box.
+      sample = RealTuples{field.arity == 6 ? std::vector<double>{0, 0, 0, 1, 1, 1}
+                                           : std::vector<double>{0, 0, -1, 45}};
+    }
+    if (field.name == "max_span" || field.name == "min_separation") sample = 0.5;
     const std::string value = format_field_value(sample);
     const OfflineOptions o = parse_offline_options({field.flag(), value});
     EXPECT_EQ(format_field_value(field.get(o.parameters)), value) << field.name;
   }
+}
+
+TEST(OfflineOptionsTest, RepeatedRegionFlagsAddRegionsAndLimitsAreCheckedTogether) {
+  const OfflineOptions o = parse_offline_options(
+      {"--exclude-halfspace", "0,0,-1,-0.02", "--exclude-halfspace=1,0,0,0.5", "--exclude-box",
+       "0,0,0,1,1,1", "--approach", "0,0,-1,60", "--fingers", "3", "--max-span", "0.1"});
+  ASSERT_EQ(o.parameters.hand.excluded_halfspaces.size(), 2u);
+  EXPECT_EQ(o.parameters.hand.excluded_halfspaces[1].normal, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(o.parameters.hand.excluded_halfspaces[0].offset, -0.02);
+  ASSERT_EQ(o.parameters.hand.excluded_boxes.size(), 1u);
+  ASSERT_TRUE(o.parameters.hand.approach.has_value());
+  EXPECT_EQ(o.parameters.hand.approach->max_angle_deg, 60.0);
+  EXPECT_EQ(o.parameters.search.fingers, 3);
+
+  const auto message = [](std::vector<std::string> args) {
+    try {
+      parse_offline_options(args);
+    } catch (const UsageError& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(message({"--approach", "0,0,-1,60", "--approach", "1,0,0,30"}),
+            "--approach: 2 given, at most 1 allowed");
+  EXPECT_EQ(message({"--exclude-box", "1,0,0,0,1,1"}), "--exclude-box: x0 = 1 is above x1 = 0");
+  EXPECT_EQ(message({"--exclude-halfspace", "0,0,0,1"}),
+            "--exclude-halfspace: the normal NX,NY,NZ is zero");
+  EXPECT_EQ(message({"--exclude-halfspace", "0,0,1"}),
+            "--exclude-halfspace: expected 4 numbers NX,NY,NZ,D, got 3");
+  EXPECT_EQ(message({"--exclude-halfspace", "0,0,x,1"}),
+            "--exclude-halfspace: expected NX,NY,NZ,D (4 numbers separated by commas), got "
+            "'0,0,x,1'");
+  EXPECT_EQ(message({"--approach", "0,0,1,0"}), "--approach: the angle 0 deg is outside (0, 180]");
+  EXPECT_EQ(message({"--fingers", "6"}), "--fingers: 6 is outside [3, 5]");
+  EXPECT_EQ(message({"--min-separation", "0.2", "--max-span", "0.1"}),
+            "--min-separation: 0.2 is above max_span 0.1: no two contacts could keep both");
+  EXPECT_EQ(message({"--frame-id", "base link"}),
+            "--frame-id: 'base link' has the character ' ' (allowed: A-Z a-z 0-9 _ / . -)");
+  EXPECT_EQ(message({"--unit", "cm"}), "--unit: unknown value 'cm' (expected m or mm)");
 }
 
 }  // namespace

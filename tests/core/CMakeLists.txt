@@ -17,4 +17,7 @@ graspga_test_binary(core_tests LABEL unit
     point_neighbours_test.cc
     explore_search_test.cc
     batch_evaluator_test.cc
+    grasp_pose_test.cc
+    hand_constraints_test.cc
+    planner_test.cc
   LIBS graspga_core)

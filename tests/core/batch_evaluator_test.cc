@@ -15,7 +15,8 @@ TEST(BatchEvaluatorTest, AgreesWithOneThreadInOrder) {
   QhullGraspEvaluator reference(problem);
   Random rng(5);
   std::vector<Grasp> grasps;
-  for (int i = 0; i < 300; ++i) grasps.push_back(random_distinct_grasp(problem.size(), rng));
+  for (int i = 0; i < 300; ++i)
+    grasps.push_back(random_distinct_grasp(kDefaultFingers, problem.size(), rng));
   std::vector<double> expected(grasps.size());
   for (std::size_t i = 0; i < grasps.size(); ++i) expected[i] = reference.epsilon(grasps[i]);
   for (int threads : {1, 2, 3, 8}) {

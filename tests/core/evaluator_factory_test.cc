@@ -33,7 +33,7 @@ TEST(EvaluatorFactoryTest, MakesEvaluatorsOfEachKindThatAgree) {
   Random rng(3);
   int closure = 0;
   for (int trial = 0; trial < 300; ++trial) {
-    const Grasp g = random_distinct_grasp(problem.size(), rng);
+    const Grasp g = random_distinct_grasp(kDefaultFingers, problem.size(), rng);
     const double reference = qhull->epsilon(g);
     closure += reference > 0.0;
     EXPECT_NEAR(fast->epsilon(g), reference, 1e-9 * reference);

@@ -70,10 +70,11 @@ std::vector<double> reference_epsilons(QhullGraspEvaluator& reference,
   return epsilons;
 }
 
-std::vector<Grasp> random_grasps(Eigen::Index num_points, int count, std::uint64_t seed) {
+std::vector<Grasp> random_grasps(Eigen::Index num_points, int count, std::uint64_t seed,
+                                 int fingers = kDefaultFingers) {
   Random rng(seed);
   std::vector<Grasp> grasps;
-  for (int i = 0; i < count; ++i) grasps.push_back(random_distinct_grasp(num_points, rng));
+  for (int i = 0; i < count; ++i) grasps.push_back(random_distinct_grasp(fingers, num_points, rng));
   return grasps;
 }
 
@@ -96,6 +97,8 @@ struct RandomCase {
   std::string object;
   int edges;
   int grasps;
+  int fingers = kDefaultFingers;
+  double half_angle = 10.0;
 };
 
 class RandomGraspAgreement : public ::testing::TestWithParam<RandomCase> {};
@@ -109,12 +112,27 @@ INSTANTIATE_TEST_SUITE_P(
                       RandomCase{"sphere", 8, 1000}, RandomCase{"flat", 8, 1000}),
     [](const auto& info) { return info.param.object + "_m" + std::to_string(info.param.edges); });
 
+// 3- and 5-finger hands: the same exactness (8,300 grasps; 3 fingers are force closure less
+// often, so with a wider cone, 5 more).
+INSTANTIATE_TEST_SUITE_P(Fingers, RandomGraspAgreement,
+                         ::testing::Values(RandomCase{"ellipsoid", 4, 3000, 3, 20.0},
+                                           RandomCase{"sphere", 8, 1500, 3, 20.0},
+                                           RandomCase{"flat", 4, 3000, 3, 30.0},
+                                           RandomCase{"ellipsoid", 4, 1500, 5},
+                                           RandomCase{"sphere", 8, 800, 5},
+                                           RandomCase{"flat", 4, 500, 5}),
+                         [](const auto& info) {
+                           return info.param.object + "_m" + std::to_string(info.param.edges) +
+                                  "_d" + std::to_string(info.param.fingers);
+                         });
+
 TEST_P(RandomGraspAgreement, EpsilonAndVerdictEqualTheQhullReference) {
   const RandomCase& c = GetParam();
-  const GraspProblem problem(named_points(c.object), model_with(c.edges));
+  const GraspProblem problem(named_points(c.object),
+                             model_with(c.edges, QualityMetric::kL1, c.half_angle));
   QhullGraspEvaluator reference(problem);
   FastGraspEvaluator fast(problem);
-  const auto grasps = random_grasps(problem.size(), c.grasps, 100 + c.edges);
+  const auto grasps = random_grasps(problem.size(), c.grasps, 100 + c.edges, c.fingers);
   const Agreement a = compare(fast, grasps, reference_epsilons(reference, grasps), c.object);
   EXPECT_GT(a.force_closure, c.grasps / 100);
   EXPECT_LE(a.boundary_mismatches, c.grasps / 1000);
@@ -176,7 +194,7 @@ TEST(FastGraspEvaluatorTest, AgreesNearTheForceClosureBoundary) {
     int found = 0;
     int positive = 0;
     while (found < 8) {
-      const Grasp g = random_distinct_grasp(problem.size(), rng);
+      const Grasp g = random_distinct_grasp(kDefaultFingers, problem.size(), rng);
       if (!finder.force_closure(g)) continue;
       const GraspProblem frictionless(points, model_with(edges, QualityMetric::kL1, 0.5));
       if (FastGraspEvaluator(frictionless).force_closure(g)) continue;
@@ -217,7 +235,7 @@ TEST(FastGraspEvaluatorTest, LinfAgreesOnAThousandGrasps) {
   auto grasps = random_grasps(points.size(), 940, 31);
   Random rng(32);
   for (int found = 0; found < 60;) {
-    const Grasp g = random_distinct_grasp(points.size(), rng);
+    const Grasp g = random_distinct_grasp(kDefaultFingers, points.size(), rng);
     if (fast_l1.force_closure(g)) {
       grasps.push_back(g);
       ++found;
@@ -248,6 +266,33 @@ TEST(FastGraspEvaluatorTest, LinfAgreesOnAThousandGrasps) {
   EXPECT_EQ(fast_linf.counters().fallbacks, 0);
 }
 
+TEST(FastGraspEvaluatorTest, LinfAgreesForThreeAndFiveFingers) {
+  // (m+1)^D reference points: 64 for D = 3, 1024 for D = 5 with m = 3. Force-closure grasps
+  // only (found with the L1 fast test), so that every check compares two epsilons.
+  const int edges = 3;
+  const PointSet points = testing::ellipsoid_points(300, 1.5, 1.0, 0.7, 43);
+  const GraspProblem l1(points, model_with(edges, QualityMetric::kL1, 20.0));
+  const GraspProblem linf(points, model_with(edges, QualityMetric::kLinf, 20.0));
+  FastGraspEvaluator fast_l1(l1), fast_linf(linf);
+  QhullGraspEvaluator reference_linf(linf);
+  for (const int fingers : {3, 5}) {
+    Random rng(static_cast<std::uint64_t>(50 + fingers));
+    double max_relative = 0.0;
+    for (int found = 0; found < (fingers == 3 ? 40 : 8);) {
+      const Grasp g = random_distinct_grasp(fingers, points.size(), rng);
+      if (!fast_l1.force_closure(g)) continue;
+      ++found;
+      const double eps = fast_linf.epsilon(g);
+      const double ref = reference_linf.epsilon(g);
+      ASSERT_GT(ref, 0.0) << fingers;
+      EXPECT_NEAR(eps, ref, kRelative * ref + kAbsolute) << fingers;
+      max_relative = std::max(max_relative, std::abs(eps - ref) / ref);
+    }
+    EXPECT_LE(max_relative, kRelative) << fingers;
+  }
+  EXPECT_EQ(fast_linf.counters().fallbacks, 0);
+}
+
 TEST(FastGraspEvaluatorTest, DegenerateGraspsGiveZeroAndNeverCrash) {
   const GraspProblem problem(named_points("ellipsoid"), model_with(8));
   FastGraspEvaluator fast(problem);
@@ -255,7 +300,7 @@ TEST(FastGraspEvaluatorTest, DegenerateGraspsGiveZeroAndNeverCrash) {
   Random rng(4);
   int checked = 0;
   while (checked < 20) {
-    const Grasp g = random_distinct_grasp(problem.size(), rng);
+    const Grasp g = random_distinct_grasp(kDefaultFingers, problem.size(), rng);
     if (!fast.force_closure(g)) continue;
     ++checked;
     for (const Grasp& repeated : {Grasp{g[0], g[1], g[2], g[0]}, Grasp{g[0], g[1], g[0], g[1]},
@@ -344,7 +389,7 @@ TEST(FastGraspEvaluatorTest, EpsilonIsExactlyInvariantUnderPermutation) {
   Random rng(16);
   int checked = 0;
   while (checked < 30) {
-    Grasp g = random_distinct_grasp(problem.size(), rng);
+    Grasp g = random_distinct_grasp(kDefaultFingers, problem.size(), rng);
     const double epsilon = fast.epsilon(g);
     if (epsilon == 0.0) continue;
     ++checked;

@@ -23,7 +23,7 @@ std::vector<Grasp> force_closure_grasps(const GraspProblem& problem, std::size_t
   Random rng(seed);
   std::vector<Grasp> found;
   for (int trial = 0; trial < 20000 && found.size() < wanted; ++trial) {
-    const Grasp grasp = random_distinct_grasp(problem.size(), rng);
+    const Grasp grasp = random_distinct_grasp(kDefaultFingers, problem.size(), rng);
     if (evaluator.epsilon(grasp) > 0.0) found.push_back(grasp);
   }
   return found;
@@ -105,7 +105,7 @@ TEST(GraspEvaluatorFrictionless, ContactsOnASphereWithoutFrictionAreNeverForceCl
   QhullGraspEvaluator evaluator(problem);
   Random rng(5);
   for (int trial = 0; trial < 300; ++trial) {
-    EXPECT_EQ(evaluator.epsilon(random_distinct_grasp(problem.size(), rng)), 0.0);
+    EXPECT_EQ(evaluator.epsilon(random_distinct_grasp(kDefaultFingers, problem.size(), rng)), 0.0);
   }
 }
 
@@ -136,7 +136,7 @@ TEST_F(GraspEvaluatorTest, EpsilonGrowsWithFrictionAndWithConeEdges) {
   Random rng(4);
   int force_closure = 0;
   for (int trial = 0; trial < 400; ++trial) {
-    const Grasp g = random_distinct_grasp(points_.size(), rng);
+    const Grasp g = random_distinct_grasp(kDefaultFingers, points_.size(), rng);
     const double eps = e_low.epsilon(g);
     force_closure += eps > 0.0;
     EXPECT_GE(e_high.epsilon(g), eps - 1e-13) << "friction 20 deg below 10 deg";
@@ -155,7 +155,8 @@ TEST_F(GraspEvaluatorTest, L1NeverExceedsLinf) {
   ASSERT_EQ(found.size(), 15u);
   Random rng(6);
   std::vector<Grasp> grasps = found;
-  for (int k = 0; k < 15; ++k) grasps.push_back(random_distinct_grasp(points_.size(), rng));
+  for (int k = 0; k < 15; ++k)
+    grasps.push_back(random_distinct_grasp(kDefaultFingers, points_.size(), rng));
   for (const Grasp& g : grasps) {
     const double a = e_l1.epsilon(g);
     const double b = e_linf.epsilon(g);

@@ -16,7 +16,7 @@ using ::testing::ThrowsMessage;
 TEST(RandomSearchTest, DrawsFourDistinctIndicesInRange) {
   Random rng(1);
   for (int k = 0; k < 10000; ++k) {
-    const Grasp g = random_distinct_grasp(5, rng);
+    const Grasp g = random_distinct_grasp(kDefaultFingers, 5, rng);
     EXPECT_EQ(std::set<int>(g.begin(), g.end()).size(), 4u);
     for (auto i : g) EXPECT_TRUE(i >= 0 && i < 5);
   }

@@ -344,6 +344,9 @@ static Uuid send_goal(Client* c, const GoalSpec* spec) {
   search->feedback_every = spec->feedback_every;
   search->time_limit_s = spec->time_limit_s;
   search->mutation_scheme = "galib";
+  request.goal.hand.fingers = 4;  // no limits: zero lengths and empty sequences
+  request.goal.frame.frame_id = "object";
+  request.goal.frame.unit = "m";
   const dds_return_t rc = dds_write(c->goal_writer, &request);
   free(positions);
   free(normals);

@@ -30,11 +30,18 @@ std::chrono::milliseconds millis(double seconds) {
 py::dict grasp_dict(const ::graspga_interfaces::msg::dds_::Grasp_& grasp) {
   const GraspRecord record = dds::from_wire_grasp(grasp);
   py::dict out;
-  out["indices"] =
-      py::make_tuple(record.indices[0], record.indices[1], record.indices[2], record.indices[3]);
+  py::tuple indices(record.indices.size());
+  for (std::size_t i = 0; i < record.indices.size(); ++i) indices[i] = record.indices[i];
+  out["indices"] = indices;
   out["contacts"] = to_array(std::vector<double>(grasp.contacts().begin(), grasp.contacts().end()));
   out["normals"] = to_array(std::vector<double>(grasp.normals().begin(), grasp.normals().end()));
   out["epsilon"] = record.epsilon;
+  const Eigen::Quaterniond& q = record.pose.orientation;
+  py::dict pose;
+  pose["position"] =
+      py::make_tuple(record.pose.position.x(), record.pose.position.y(), record.pose.position.z());
+  pose["orientation"] = py::make_tuple(q.x(), q.y(), q.z(), q.w());
+  out["pose"] = pose;
   return out;
 }
 

@@ -8,8 +8,9 @@
 #include "bindings.h"
 #include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
+#include "core/grasp_pose.h"
 #include "core/plan_parameters.h"
-#include "core/search.h"
+#include "core/planner.h"
 #include "io/run_json.h"
 #include "numpy_eigen.h"
 
@@ -36,9 +37,10 @@ void bind_core(py::module_& m) {
          double half_angle, int cone_edges, const std::string& metric, const std::string& kind) {
         PointSet set{to_matrix(positions, "positions"), to_matrix(normals, "normals")};
         set.normals = normalized_normals(set.normals, "normals");
-        if (grasps.ndim() != 2 || grasps.shape(1) != 4) {
-          throw std::invalid_argument("grasps must have shape (K, 4)");
+        if (grasps.ndim() != 2 || grasps.shape(1) < kMinFingers || grasps.shape(1) > kMaxFingers) {
+          throw std::invalid_argument("grasps must have shape (K, D) with D fingers, 3 <= D <= 5");
         }
+        const auto fingers = static_cast<int>(grasps.shape(1));
         const GraspProblem problem(std::move(set), contact_model(half_angle, cone_edges, metric));
         py::array_t<double> out(grasps.shape(0));
         auto result = out.mutable_unchecked<1>();
@@ -46,10 +48,15 @@ void bind_core(py::module_& m) {
         {
           py::gil_scoped_release release;
           const auto evaluator = make_evaluator(problem, parse_evaluator_kind(kind));
+          Grasp grasp = Grasp::zeros(fingers);
           for (py::ssize_t k = 0; k < grasps.shape(0); ++k) {
-            result(k) = evaluator->epsilon(
-                {static_cast<std::int32_t>(g(k, 0)), static_cast<std::int32_t>(g(k, 1)),
-                 static_cast<std::int32_t>(g(k, 2)), static_cast<std::int32_t>(g(k, 3))});
+            for (int f = 0; f < fingers; ++f) {
+              const std::int64_t index = g(k, f);
+              // Out of int32: outside every point set; the evaluator names it.
+              grasp[static_cast<std::size_t>(f)] =
+                  index < 0 || index > INT32_MAX ? -1 : static_cast<std::int32_t>(index);
+            }
+            result(k) = evaluator->epsilon(grasp);
           }
         }
         return out;
@@ -57,9 +64,28 @@ void bind_core(py::module_& m) {
       py::arg("positions"), py::arg("normals"), py::arg("grasps"),
       py::arg("friction_half_angle_deg") = 10.0, py::arg("cone_edges") = 8,
       py::arg("metric") = "L1", py::arg("evaluator") = "fast",
-      R"(Ferrari-Canny epsilon of each grasp (K, 4) of indices into the points; 0 where a grasp is
+      R"(Ferrari-Canny epsilon of each grasp (K, D) of indices into the points (D = 3, 4 or 5
+fingers); 0 where a grasp is
 not force closure (docs/contact-model.md). Raises ValueError for bad inputs, IndexError for an
 index outside the points.)");
+
+  m.def(
+      "grasp_pose",
+      [](const py::object& contacts, const py::object& normals) {
+        const Eigen::Matrix3Xd c = to_matrix(contacts, "contacts");
+        const Eigen::Matrix3Xd n = to_matrix(normals, "normals");
+        std::vector<Eigen::Vector3d> cs, ns;
+        for (Eigen::Index i = 0; i < c.cols(); ++i) cs.push_back(c.col(i));
+        for (Eigen::Index i = 0; i < n.cols(); ++i) ns.push_back(n.col(i));
+        const GraspPose pose = grasp_pose(cs, ns);
+        const Eigen::Quaterniond& q = pose.orientation;
+        return py::make_tuple(
+            py::make_tuple(pose.position.x(), pose.position.y(), pose.position.z()),
+            py::make_tuple(q.x(), q.y(), q.z(), q.w()));
+      },
+      py::arg("contacts"), py::arg("normals"),
+      R"(The pose of a grasp's contacts (D, 3) with their inward normals (D, 3), listed in ascending
+point index: ((x, y, z), (qx, qy, qz, qw)), the rule of docs/contact-model.md, "Grasp pose".)");
 
   m.def(
       "plan_offline",
@@ -69,27 +95,28 @@ index outside the points.)");
         set.normals = normalized_normals(set.normals, "normals");
         const PlanParameters parameters = parameters_from_options(options, kUseOffline, "plan");
         const GraspProblem problem(std::move(set), parameters.contact_model);
-        const auto evaluator = make_evaluator(problem, parameters.evaluator);
         Random rng(parameters.search.seed);
         const auto start = std::chrono::steady_clock::now();
         SearchResult result;
         {
           py::gil_scoped_release release;
-          result = run_search(
-              *evaluator, problem.points(), parameters.search, rng, [&](const GenerationReport& g) {
-                if (on_generation.is_none()) return true;
-                py::gil_scoped_acquire acquire;
-                py::dict report;
-                report["generation"] = g.generation;
-                report["evaluations"] = g.evaluations;
-                report["best_epsilon"] = g.best_epsilon;
-                report["mean_fitness"] = g.mean_fitness;
-                report["unique_force_closure"] = g.unique_force_closure;
-                report["best_grasp"] = py::make_tuple(g.best_grasp[0], g.best_grasp[1],
-                                                      g.best_grasp[2], g.best_grasp[3]);
-                const py::object go_on = on_generation(report);
-                return go_on.is_none() || go_on.cast<bool>();
-              });
+          result = plan_search(problem, parameters.search, parameters.hand, parameters.evaluator,
+                               rng, [&](const GenerationReport& g) {
+                                 if (on_generation.is_none()) return true;
+                                 py::gil_scoped_acquire acquire;
+                                 py::dict report;
+                                 report["generation"] = g.generation;
+                                 report["evaluations"] = g.evaluations;
+                                 report["best_epsilon"] = g.best_epsilon;
+                                 report["mean_fitness"] = g.mean_fitness;
+                                 report["unique_force_closure"] = g.unique_force_closure;
+                                 py::tuple best(g.best_grasp.size());
+                                 for (std::size_t i = 0; i < g.best_grasp.size(); ++i)
+                                   best[i] = g.best_grasp[i];
+                                 report["best_grasp"] = best;
+                                 const py::object go_on = on_generation(report);
+                                 return go_on.is_none() || go_on.cast<bool>();
+                               });
         }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

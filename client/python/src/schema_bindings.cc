@@ -36,8 +36,33 @@ FieldValue field_from_python(const RequestField& field, const py::handle& value)
     return real;
   }
   if (py::isinstance<py::str>(value)) return value.cast<std::string>();
-  throw FieldError(field.name, "expected an integer, a number or a name, got " +
-                                   std::string(py::str(py::repr(value))));
+  if (field.type == FieldType::kTuples && py::isinstance<py::sequence>(value)) {
+    // A list of tuples, [(0, 0, -1, 0.1), ...]; each number an int or a float.
+    RealTuples tuples;
+    for (const py::handle tuple : value.cast<py::sequence>()) {
+      if (!py::isinstance<py::sequence>(tuple) || py::isinstance<py::str>(tuple)) {
+        throw FieldError(field.name, "expected a list of " + field.syntax + " tuples, got " +
+                                         std::string(py::str(py::repr(value))));
+      }
+      std::vector<double> numbers;
+      for (const py::handle number : tuple.cast<py::sequence>()) {
+        if (py::isinstance<py::bool_>(number) ||
+            !(py::isinstance<py::int_>(number) || py::isinstance<py::float_>(number) ||
+              PyNumber_Check(number.ptr()))) {
+          throw FieldError(field.name, "expected numbers " + field.syntax + ", got " +
+                                           std::string(py::str(py::repr(tuple))));
+        }
+        numbers.push_back(number.cast<double>());
+      }
+      tuples.push_back(std::move(numbers));
+    }
+    return tuples;
+  }
+  throw FieldError(field.name, field.type == FieldType::kTuples
+                                   ? "expected a list of " + field.syntax + " tuples, got " +
+                                         std::string(py::str(py::repr(value)))
+                                   : "expected an integer, a number or a name, got " +
+                                         std::string(py::str(py::repr(value))));
 }
 
 PlanParameters parameters_from_options(const py::dict& options, unsigned use, const char* what) {
@@ -71,7 +96,7 @@ py::dict field_dict(const RequestField& field) {
   out["wire"] = field.wire.empty() ? py::object(py::none()) : py::object(py::str(field.wire));
   out["type"] = to_string(field.type);
   out["default"] = field_to_python(field.get(defaults));
-  const bool numeric = field.type != FieldType::kChoice;
+  const bool numeric = field.type == FieldType::kInteger || field.type == FieldType::kReal;
   out["min"] = numeric ? field_to_python(field.min) : py::object(py::none());
   out["max"] = numeric ? field_to_python(field.max) : py::object(py::none());
   out["min_open"] = field.min_open;
@@ -80,6 +105,9 @@ py::dict field_dict(const RequestField& field) {
   out["unit"] = field.unit;
   out["help"] = field.help;
   out["aliases"] = field.aliases;
+  out["arity"] = field.arity;          // tuples: numbers per tuple
+  out["max_items"] = field.max_items;  // tuples: most tuples (0: any); text: most characters
+  out["syntax"] = field.syntax;        // tuples: one tuple as a flag takes it
   out["offline"] = (field.use & kUseOffline) != 0;
   out["service"] = (field.use & kUseService) != 0;
   out["sampling"] = (field.use & kUseSampling) != 0;
@@ -103,8 +131,10 @@ void bind_schema(py::module_& m) {
         return fields;
       },
       R"(Every request field, in order: name, flag, wire ("group.member" of the goal, or None),
-type (integer, real, choice), default, min, max, min_open, max_open, choices, unit, help,
-aliases, and where it is taken: offline, service, sampling (a parameter of drawing the points).)");
+type (integer, real, choice, text, tuples), default, min, max, min_open, max_open, choices,
+unit, help, aliases, arity, max_items and syntax (tuples: numbers per tuple, most tuples, one
+tuple as a flag takes it, "NX,NY,NZ,D"; text: most characters), and where it is taken: offline,
+service, sampling (a parameter of drawing the points).)");
   m.def(
       "check_field",
       [](const std::string& name, const py::object& value) {
