@@ -14,7 +14,7 @@ import numpy as np
 
 FORMATS = ("json", "csv", "ply", "yaml")
 
-#: The frame a record names when it has no ``object.frame_id`` (records before it existed).
+#: The frame a record names when it has no ``frame.frame_id`` (records before it existed).
 DEFAULT_FRAME_ID = "object"
 
 #: The rank colour ramp of PLY exports: the best grasp's colour, then the worst's (RGB); ranks in
@@ -22,7 +22,7 @@ DEFAULT_FRAME_ID = "object"
 BEST_COLOUR = (0, 255, 0)
 WORST_COLOUR = (255, 0, 0)
 
-#: Length units of ``object.unit`` and their factor to metres (ROS, REP 103).
+#: Length units of ``frame.unit`` and their factor to metres (ROS, REP 103).
 METRES_PER_UNIT = {"m": 1.0, "mm": 0.001}
 
 
@@ -46,19 +46,14 @@ def fingers(record: Mapping[str, Any]) -> int:
     return int((record.get("hand") or {}).get("fingers", 4))
 
 
-def _object_member(record: Mapping[str, Any], name: str) -> Any:
-    """``object.<name>``; else the request field's group (``frame``) as the recorder may list it."""
-    value = (record.get("object") or {}).get(name)
-    return value if value is not None else (record.get("frame") or {}).get(name)
-
-
 def frame_id(record: Mapping[str, Any]) -> str:
-    return _object_member(record, "frame_id") or DEFAULT_FRAME_ID
+    """``frame.frame_id``; :data:`DEFAULT_FRAME_ID` when the record does not say."""
+    return (record.get("frame") or {}).get("frame_id") or DEFAULT_FRAME_ID
 
 
 def unit(record: Mapping[str, Any]) -> str | None:
-    """``object.unit`` ("m" or "mm"), None when the record does not say."""
-    return _object_member(record, "unit")
+    """``frame.unit`` ("m" or "mm"), None when the record does not say."""
+    return (record.get("frame") or {}).get("unit")
 
 
 def grasp_pose(grasp: Mapping[str, Any]) -> dict[str, list[float]] | None:

@@ -99,20 +99,32 @@ MIGRATIONS: list[str] = [
     ALTER TABLE runs ADD COLUMN server_id TEXT;
     ALTER TABLE runs ADD COLUMN notes TEXT;
     """,
-    # 4: exports and batches. Each grasp's pose (graspga.run/1 grasps[].pose; NULL for grasps
-    # recorded before, whose exports compute it), the object's frame and length unit (NULL:
-    # unknown), and the ledger of `graspga batch`: a run that belongs to a batch names it and
-    # its item in the same transaction that records the run, so an item is done exactly when
-    # its run is recorded.
+    # 4: the hand, the frame, exports and batches. The request fields of issue #17 get their
+    # columns here (not from _add_field_columns) so that runs recorded before them can say what
+    # they were: 4 fingers, no span or separation limit, no excluded region, no approach cone;
+    # their frame and unit were not recorded (NULL: unknown). From here on a grasp's indices,
+    # contacts and normals (and a generation's best_grasp) have D = fingers entries, not 4.
+    # Each grasp's pose (graspga.run/1 grasps[].pose; NULL for grasps recorded before, whose
+    # exports compute it).
+    # The ledger of `graspga batch`: a run that belongs to a batch names it and its item in the
+    # same transaction that records the run, so an item is done exactly when its run is recorded.
     """
-    ALTER TABLE grasps ADD COLUMN pose TEXT;           -- JSON {"position", "orientation"}
-    ALTER TABLE runs ADD COLUMN object_frame_id TEXT;
-    ALTER TABLE runs ADD COLUMN object_unit TEXT;      -- m | mm
+    ALTER TABLE runs ADD COLUMN fingers INTEGER;
+    ALTER TABLE runs ADD COLUMN max_span REAL;
+    ALTER TABLE runs ADD COLUMN min_separation REAL;
+    ALTER TABLE runs ADD COLUMN exclude_halfspace TEXT;  -- JSON [[nx, ny, nz, d], ...]
+    ALTER TABLE runs ADD COLUMN exclude_box TEXT;        -- JSON [[x0, y0, z0, x1, y1, z1], ...]
+    ALTER TABLE runs ADD COLUMN approach TEXT;           -- JSON [] or [[dx, dy, dz, deg]]
+    UPDATE runs SET fingers = 4, max_span = 0, min_separation = 0,
+        exclude_halfspace = '[]', exclude_box = '[]', approach = '[]';
+    ALTER TABLE runs ADD COLUMN frame_id TEXT;
+    ALTER TABLE runs ADD COLUMN unit TEXT;               -- m | mm
+    ALTER TABLE grasps ADD COLUMN pose TEXT;             -- JSON {"position", "orientation"}
     CREATE TABLE batches (
         id INTEGER PRIMARY KEY AUTOINCREMENT,
         created_at TEXT NOT NULL,
-        input TEXT NOT NULL,                           -- absolute path: directory or manifest
-        options TEXT NOT NULL,                         -- JSON: the command line's request fields
+        input TEXT NOT NULL,                             -- absolute path: directory or manifest
+        options TEXT NOT NULL,                           -- JSON: the command line's request fields
         offline INTEGER NOT NULL
     );
     ALTER TABLE runs ADD COLUMN batch_id INTEGER REFERENCES batches(id);
@@ -121,8 +133,19 @@ MIGRATIONS: list[str] = [
     """,
 ]
 
-#: SQL column types of the request fields' types.
-_COLUMN_TYPES = {"integer": "INTEGER", "real": "REAL", "choice": "TEXT"}
+#: SQL column types of the request fields' types; a tuples field is stored as JSON text.
+_COLUMN_TYPES = {"integer": "INTEGER", "real": "REAL", "choice": "TEXT", "text": "TEXT", "tuples": "TEXT"}
+
+
+def _tuples_names() -> list[str]:
+    return [entry["name"] for entry in fields.wire_fields() if entry["type"] == "tuples"]
+
+
+def _column_value(name: str, value: Any) -> Any:
+    """A request field's value as its column holds it (tuples: JSON lists of floats)."""
+    if value is None or name not in _tuples_names():
+        return value
+    return json.dumps([[float(x) for x in item] for item in value])
 
 
 def _statements(script: str) -> list[str]:
@@ -288,7 +311,7 @@ class Recorder:
             object_source,
             len(positions),
             "running",
-            *(parameters.get(name) for name in names),
+            *(_column_value(name, parameters.get(name)) for name in names),
             *(batch if batch is not None else (None, None)),
         ]
         cursor = self._db.execute(
@@ -428,7 +451,7 @@ class Recorder:
             self._db.execute(
                 """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
                        final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
-                       centroid = ?, torque_scale = ?, object_frame_id = ?, object_unit = ? WHERE id = ?""",
+                       centroid = ?, torque_scale = ? WHERE id = ?""",
                 (
                     record.get("evaluations"),
                     record.get("unique_force_closure"),
@@ -437,8 +460,6 @@ class Recorder:
                     record.get("elapsed_s"),
                     json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
                     obj.get("torque_scale"),
-                    obj.get("frame_id"),
-                    obj.get("unit"),
                     run_id,
                 ),
             )
@@ -589,7 +610,9 @@ class Recorder:
         return positions, normals
 
     def run_record(self, run_id: int) -> dict[str, Any]:
-        """The run as a ``graspga.run/1`` record (plus id, status and message)."""
+        """The run as a ``graspga.run/1`` record (plus id, status and message), shaped as C++
+        writes it: every wire field under the group of its wire path (``search``,
+        ``contact_model``, ``hand``, ``frame``)."""
         run = self.get_run(run_id)
         groups: dict[str, dict[str, Any]] = {}
         for entry in fields.wire_fields():
@@ -608,12 +631,6 @@ class Recorder:
                 "num_points": run["num_points"],
                 "centroid": run["centroid"],
                 "torque_scale": run["torque_scale"],
-                **{
-                    key: run[column]
-                    for key, column in (("frame_id", "object_frame_id"), ("unit", "object_unit"))
-                    if run[column] is not None
-                },
-                **groups.pop("object", {}),
             },
             **groups,
             "evaluations": run["evaluations"] or 0,
@@ -629,6 +646,8 @@ class Recorder:
     def _run_row(row: sqlite3.Row) -> dict[str, Any]:
         run = dict(row)
         run["centroid"] = json.loads(run["centroid"]) if run["centroid"] else None
+        for name in _tuples_names():
+            run[name] = json.loads(run[name]) if run[name] is not None else None
         return run
 
     # -- plumbing ------------------------------------------------------------------------

@@ -75,6 +75,41 @@ def test_client_plan_streams_feedback(server):
     assert [g["epsilon"] for g in run.grasps] == [g["epsilon"] for g in offline.grasps]
 
 
+def test_a_three_finger_constrained_run_is_recorded_as_cpp_writes_it(server, tmp_path):
+    """Fingers, an excluded half-space and a frame travel to the server, come back in feedback
+    (3 indices and a pose) and in the record, and the recorder gives the same record back."""
+    duck = graspga.load_object("duck", 400, seed=3)
+    options = dict(
+        seed=3,
+        population=30,
+        generations=15,
+        fingers=3,
+        friction_half_angle_deg=20,  # 3 contacts at 10 degrees rarely close the duck
+        exclude_halfspace=[(0, 0, -1, 0.1), [1, 0, 0, 0.5]],
+        frame_id="duck_link",
+        unit="mm",
+    )
+    feedback = []
+    with graspga.Client(server.domain) as client, graspga.Recorder(tmp_path / "runs.sqlite") as recorder:
+        run = client.plan(
+            duck.positions, duck.normals, name="duck", on_feedback=feedback.append, recorder=recorder, **options
+        )
+        recorded = recorder.run_record(recorder.find_run(run.goal_id))
+    assert run.status == "succeeded" and run.grasps
+    best = feedback[-1]["best_grasp"]
+    assert len(best["indices"]) == 3 and best["contacts"].shape == (3, 3) and len(best["pose"]["orientation"]) == 4
+    assert run.record["hand"]["fingers"] == 3
+    assert run.record["hand"]["exclude_halfspace"] == [[0.0, 0.0, -1.0, 0.1], [1.0, 0.0, 0.0, 0.5]]
+    assert run.record["frame"] == {"frame_id": "duck_link", "unit": "mm"}
+    for grasp in run.grasps:
+        assert len(grasp["indices"]) == 3 and np.asarray(grasp["contacts"]).shape == (3, 3)
+        assert all(-contact[2] <= 0.1 and contact[0] <= 0.5 for contact in grasp["contacts"])
+    for key in ("object", "search", "contact_model", "hand", "frame", "grasps", "generations"):
+        assert recorded[key] == run.record[key], key
+    offline = graspga.plan_offline(duck.positions, duck.normals, **options)
+    assert [g["indices"] for g in offline.grasps] == [g["indices"] for g in run.grasps]
+
+
 def test_waits_release_the_gil(server):
     """A Python thread keeps running while the binding waits in C++ (here for a long goal)."""
     ticks = []
@@ -126,7 +161,7 @@ def test_server_that_never_answers_raises_server_not_found(domain):
 
 def test_recorder_schema_is_versioned(tmp_path):
     with graspga.Recorder(tmp_path / "r.sqlite") as recorder:
-        assert recorder.schema_version == 3
+        assert recorder.schema_version == 4
     (tmp_path / "junk.sqlite").write_text("not a database")
     with pytest.raises(graspga.RecorderError, match="is not a graspga run database"):
         graspga.Recorder(tmp_path / "junk.sqlite")

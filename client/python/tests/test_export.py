@@ -18,32 +18,28 @@ from graspga import _native, export
 from graspga.recorder import Recorder, import_record
 
 
-def _pose(grasp: dict, k: int) -> dict:
-    """A made-up but well-formed pose: the contacts' centre, a unit quaternion."""
-    quaternion = np.array([0.1 * k, -0.2, 0.3 + k, 0.9])
-    quaternion /= np.linalg.norm(quaternion)
-    return {
-        "position": [float(v) for v in np.mean(grasp["contacts"], axis=0)],
-        "orientation": [float(v) for v in quaternion],
-    }
-
-
 def _recorded(db, top_k: int = 6, unit: str | None = "mm", poses: bool = True, fingers: int = 4, frame="part_frame"):
-    """A real offline run, recorded; poses, frame and unit added as the C++ side writes them
-    (None: left out, as in records from before). Returns (run id, the recorded record)."""
+    """A real offline run of ``fingers`` fingers in ``frame`` and ``unit``, recorded; frame,
+    unit or poses None / False: left out, as in records from before them. Returns (run id, the
+    recorded record)."""
     cube = graspga.load_object("ellipsoid42", 200, seed=4)
     record = graspga.plan_offline(
-        cube.positions, cube.normals, seed=4, population=20, generations=8, top_k=top_k
+        cube.positions,
+        cube.normals,
+        seed=4,
+        population=20,
+        generations=8,
+        top_k=top_k,
+        fingers=fingers,
+        friction_half_angle_deg=20,  # 3 fingers need more friction for force closure
+        frame_id=frame or "object",
+        unit=unit or "m",
     ).record
-    if frame is not None:
-        record["object"]["frame_id"] = frame
-    if unit is not None:
-        record["object"]["unit"] = unit
-    for k, grasp in enumerate(record["grasps"]):
-        for key in ("indices", "contacts", "normals"):
-            grasp[key] = (grasp[key] * 2)[:fingers]
-        if poses:
-            grasp["pose"] = _pose(grasp, k)
+    if frame is None and unit is None:
+        del record["frame"]
+    if not poses:
+        for grasp in record["grasps"]:
+            del grasp["pose"]
     with Recorder(db) as recorder:
         run_id = import_record(recorder, record, cube.positions, cube.normals)
         return run_id, recorder.run_record(run_id)
@@ -63,8 +59,10 @@ def _export(db, run_id, fmt, tmp_path=None) -> str:
 
 def test_recorder_keeps_pose_frame_and_unit(db):
     run_id, record = _recorded(db)
-    assert record["object"]["frame_id"] == "part_frame" and record["object"]["unit"] == "mm"
-    assert all(grasp["pose"] == _pose(grasp, k) for k, grasp in enumerate(record["grasps"]))
+    assert record["frame"] == {"frame_id": "part_frame", "unit": "mm"}
+    for grasp in record["grasps"]:
+        position, orientation = _native.grasp_pose(np.array(grasp["contacts"]), np.array(grasp["normals"]))
+        assert grasp["pose"] == {"position": list(position), "orientation": list(orientation)}
 
 
 def test_json_is_the_run_record(db, tmp_path):
@@ -197,5 +195,5 @@ def test_a_version_3_database_is_upgraded_in_place(tmp_path):
     run_id, record = _recorded(path, poses=False, unit=None, frame=None)
     with Recorder(path) as recorder:
         assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 4
-    assert "pose" not in record["grasps"][0] and "unit" not in record["object"]
+    assert "pose" not in record["grasps"][0] and record["frame"] == {"frame_id": None, "unit": None}
     assert len(list(csv.DictReader(io.StringIO(_export(path, run_id, "csv"))))) == len(record["grasps"])
