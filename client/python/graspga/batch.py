@@ -23,7 +23,7 @@ from multiprocessing import get_context
 from pathlib import Path
 from typing import Any, Mapping
 
-from . import _native, fields
+from . import fields
 
 #: Suffixes of the files a directory batch takes: point files (PLY, text) and the mesh formats
 #: assimp reads that are common for parts and scans. Other files are left out (and counted).
@@ -105,7 +105,7 @@ def manifest_items(manifest: Path, taken: set[str]) -> list[Item]:
             if not text:
                 continue
             try:
-                item.overrides[name] = _native.parse_field(name, text)
+                item.overrides[name] = fields.parse_text(name, text)  # tuples: ';' between
             except ValueError as error:
                 item.error = f"manifest line {number}: {error}"
         items.append(item)

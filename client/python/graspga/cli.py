@@ -335,12 +335,14 @@ def cmd_show(args: argparse.Namespace) -> int:
     print(f"object {record['object']['name']} ({record['object']['source']}), {record['object']['num_points']} points")
     from . import fields
 
-    for group in ("search", "contact_model"):
-        fields = [e for e in fields.wire_fields() if fields.record_group(e) == group]
-        values = ", ".join(
-            f"{e['name']} {record[group].get(e['name'])}{(' ' + e['unit']) if e['unit'] else ''}" for e in fields
-        )
-        print(f"{group.replace('_', ' ')}: {values}")
+    groups: dict[str, list[str]] = {}
+    for entry in fields.wire_fields():
+        value = record[fields.record_group(entry)].get(entry["name"])
+        text = "unknown" if value is None else fields.value_text(entry, value)
+        unit = f" {entry['unit']}" if entry["unit"] and value is not None else ""
+        groups.setdefault(fields.record_group(entry), []).append(f"{entry['name']} {text}{unit}")
+    for group, values in groups.items():
+        print(f"{group.replace('_', ' ')}: {', '.join(values)}")
     print(
         f"{record['evaluations']} evaluations, {record['unique_force_closure']} unique force-closure grasps, "
         f"{len(record['generations'])} generations recorded"

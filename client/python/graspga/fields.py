@@ -21,8 +21,10 @@ def _fields() -> tuple[dict[str, Any], ...]:
 
 
 def schema() -> list[dict[str, Any]]:
-    """Every request field, in order (a fresh copy): name, flag, wire, type, default, min, max,
-    min_open, max_open, choices, unit, help, aliases, offline, service, sampling."""
+    """Every request field, in order (a fresh copy): name, flag, wire, type (integer, real,
+    choice, text, tuples), default, min, max, min_open, max_open, choices, unit, help, aliases,
+    arity, max_items, syntax (tuples: numbers per tuple, most tuples, one tuple's flag text;
+    text: most characters), offline, service, sampling."""
     return [dict(field) for field in _fields()]
 
 
@@ -50,7 +52,8 @@ def check(name: str, value: Any) -> Any:
 
 
 def record_group(entry: Mapping[str, Any]) -> str:
-    """The run record's object that holds a wire field ("search", "contact_model")."""
+    """The run record's object that holds a wire field ("search", "contact_model", "hand",
+    "frame"): the group of its wire path."""
     return entry["wire"].split(".")[0]
 
 
@@ -64,9 +67,54 @@ def record_parameters(record: Mapping[str, Any]) -> dict[str, Any]:
     return values
 
 
+#: The characters a text field takes (plan_parameters.cc checks them; its message names them too).
+TEXT_ALPHABET = "A-Z a-z 0-9 _ / . -"
+
+
+def parse_text(name: str, text: str) -> Any:
+    """A value from text, as a flag takes it, except that a tuples field takes every tuple at
+    once, separated by ``;`` ("0,0,-1,0.1;1,2,3,4"), as a manifest cell or a form gives them.
+    :raises ValueError: "NAME: ..." """
+    entry = field(name)
+    if entry["type"] != "tuples":
+        return _native.parse_field(name, text)
+    tuples = []
+    for part in text.split(";"):
+        if part.strip():
+            tuples += _native.parse_field(name, part.strip())
+    return _native.check_field(name, tuples)
+
+
+def value_text(entry: Mapping[str, Any], value: Any) -> str:
+    """A value as a person reads it: tuples as ``NX,NY,NZ,D;...`` (``none`` when there is none)."""
+    if entry["type"] == "tuples":
+        return ";".join(",".join(_number(float(x)) for x in item) for item in value) or "none"
+    return _number(value)
+
+
+def command_line(options: Mapping[str, Any]) -> list[str]:
+    """The arguments that give ``options`` (request fields by name or alias) to the command line
+    of graspga-offline, graspga-request or ``graspga plan``: a tuples field as one flag per
+    tuple (none for an empty list). A value that starts with ``-`` is joined to its flag
+    (``--approach=-1,0,0,30``), or argparse would take it for an option."""
+    args = []
+    for name, value in options.items():
+        entry = field(name)
+        items = [[item] for item in value] if entry["type"] == "tuples" else [value]
+        for item in items:
+            text = repr(item) if isinstance(item, float) else value_text(entry, item)
+            args += [f"{entry['flag']}={text}"] if text.startswith("-") else [entry["flag"], text]
+    return args
+
+
 def range_text(entry: Mapping[str, Any]) -> str:
     if entry["type"] == "choice":
         return ", ".join(entry["choices"])
+    if entry["type"] == "tuples":
+        most = f"at most {entry['max_items']}" if entry["max_items"] else "any number"
+        return f"{most} of {entry['syntax']}"
+    if entry["type"] == "text":
+        return f"1 to {entry['max_items']} characters, each {TEXT_ALPHABET}"
     low = "(" if entry["min_open"] else "["
     high = ")" if entry["max_open"] else "]"
     return f"{low}{_number(entry['min'])}, {_number(entry['max'])}{high}"
@@ -79,17 +127,22 @@ def _number(value: Any) -> str:
     return str(value)
 
 
+_METAVARS = {"integer": "N", "real": "X", "text": "TEXT"}
+
+
 def add_arguments(parser: argparse.ArgumentParser, fields: Iterable[Mapping[str, Any]]) -> None:
     """One option per field (``--name-with-dashes`` and its aliases), parsed and checked by the
-    table; the values land under the field's name. Defaults are left to the table (None)."""
+    table; the values land under the field's name. A tuples field's flag is repeatable: each
+    one gives a tuple. Defaults are left to the table (None)."""
     group = parser.add_argument_group("request fields (graspga schema)")
     for entry in fields:
         flags = [entry["flag"]] + ["--" + alias.replace("_", "-") for alias in entry["aliases"]]
-        metavar = (
-            "|".join(entry["choices"]) if entry["type"] == "choice" else ("N" if entry["type"] == "integer" else "X")
-        )
+        if entry["type"] == "choice":
+            metavar = "|".join(entry["choices"])
+        else:
+            metavar = entry["syntax"] or _METAVARS[entry["type"]]
         unit = f" {entry['unit']}" if entry["unit"] else ""
-        help_text = f"{entry['help']} (default {_number(entry['default'])}{unit}; {range_text(entry)})"
+        help_text = f"{entry['help']} (default {value_text(entry, entry['default'])}{unit}; {range_text(entry)})"
         group.add_argument(
             *flags,
             dest=entry["name"],
@@ -97,7 +150,20 @@ def add_arguments(parser: argparse.ArgumentParser, fields: Iterable[Mapping[str,
             type=_parser(entry["name"]),
             default=None,
             help=help_text.replace("%", "%%"),
+            **({"action": _AppendTuple} if entry["type"] == "tuples" else {}),
         )
+
+
+class _AppendTuple(argparse.Action):
+    """A tuples field's flag: each occurrence appends its tuple, and the list is checked as a
+    whole (at most max_items of them)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        tuples = (getattr(namespace, self.dest, None) or []) + list(values)
+        try:
+            setattr(namespace, self.dest, _native.check_field(self.dest, tuples))
+        except ValueError as error:
+            raise argparse.ArgumentError(self, str(error).split(": ", 1)[-1]) from None
 
 
 def _parser(name: str):
@@ -135,7 +201,7 @@ def text_table() -> str:
             (
                 entry["name"],
                 entry["type"],
-                f"{_number(entry['default'])}{unit}",
+                f"{value_text(entry, entry['default'])}{unit}",
                 range_text(entry),
                 entry["wire"] or "-",
                 entry["help"],
@@ -157,9 +223,10 @@ def markdown_table() -> str:
         where = [label for key, label in (("offline", "offline"), ("service", "service")) if entry[key]]
         aliases = "".join(f" (alias `{alias}`)" for alias in entry["aliases"])
         wire = f"`{entry['wire']}`" if entry["wire"] else "-"
+        default = "-" if entry["default"] == [] else f"`{value_text(entry, entry['default'])}`"
         lines.append(
             f"| `{entry['name']}`{aliases} | {wire} | "
-            f"{entry['type']} | `{_number(entry['default'])}` | {range_text(entry)} | {entry['unit'] or '-'} | "
+            f"{entry['type']} | {default} | {range_text(entry)} | {entry['unit'] or '-'} | "
             f"{', '.join(where)} | {entry['help']} |"
         )
     return "\n".join(lines)

@@ -43,10 +43,7 @@ def offline_args(object_name: str = "duck", **options) -> list[str]:
     """graspga-offline's command line: request fields by name or alias (graspga.schema)."""
     from graspga import fields
 
-    args = ["--object", object_name]
-    for name, value in {**TEST_DEFAULTS, **options}.items():
-        args += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
-    return args
+    return ["--object", object_name, *fields.command_line({**TEST_DEFAULTS, **options})]
 
 
 def offline_run(object_name: str = "duck", **options) -> tuple[dict, list, list]:

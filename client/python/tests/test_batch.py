@@ -22,10 +22,7 @@ pytestmark = pytest.mark.skipif(not OFFLINE.is_file(), reason=f"{OFFLINE} is not
 def _flags(**options) -> list[str]:
     from graspga import fields
 
-    args = []
-    for name, value in {**PLAN, **options}.items():
-        args += [fields.field(name)["flag"], str(value)]
-    return args
+    return fields.command_line({**PLAN, **options})
 
 
 def _box_obj(size: tuple[float, float, float]) -> str:
@@ -179,6 +176,36 @@ def test_manifest_overrides_and_errors(tmp_path, db):
     other = [str(tmp_path / "meshes"), "--offline", "--db", str(db), "--out", str(tmp_path / "dir.jsonl")]
     changed = run_cli("batch", *other, "--resume", "-q", *_flags(generations=5))
     assert changed.returncode == 0 and "no earlier batch" in changed.stderr  # another input: a new batch
+
+
+def test_manifest_cells_give_tuples_text_and_fingers(tmp_path, db):
+    """A tuples cell holds every tuple, separated by ';'; a bad one names its line and field."""
+    names = _meshes(tmp_path / "meshes", 2)
+    manifest = tmp_path / "jobs.csv"
+    manifest.write_text(
+        "path,fingers,exclude_halfspace,frame_id,half_angle\n"
+        f'meshes/{names[0]},3,"0,0,-1,-0.2;-1,0,0,-0.1",part_a,25\n'
+        f'meshes/{names[1]},,"0,0,-1",,\n'
+    )
+    out = tmp_path / "jobs.jsonl"
+    result = run_cli(
+        "batch", str(manifest), "--offline", "--db", str(db), "--out", str(out), "-q", *_flags(generations=20)
+    )
+    assert result.returncode == 1, result.stderr
+    assert "manifest line 3: exclude_halfspace: expected 4 numbers NX,NY,NZ,D, got 3" in result.stderr
+    (line,) = _lines(out)
+    assert line["hand"]["fingers"] == 3 and line["frame"]["frame_id"] == "part_a"
+    assert line["hand"]["exclude_halfspace"] == [[0.0, 0.0, -1.0, -0.2], [-1.0, 0.0, 0.0, -0.1]]
+    assert all(len(grasp["indices"]) == 3 for grasp in line["grasps"])
+    _same_as_offline(
+        line,
+        tmp_path / "meshes" / names[0],
+        generations=20,
+        fingers=3,
+        exclude_halfspace=[[0, 0, -1, -0.2], [-1, 0, 0, -0.1]],
+        frame_id="part_a",
+        friction_half_angle_deg=25,
+    )
 
 
 def test_resume_with_other_flags_is_refused(tmp_path, db):

@@ -51,7 +51,7 @@ def test_plan_records_the_run_and_export_matches_the_json(server, db, tmp_path):
     listing = run_cli("runs", "--db", str(db)).stdout
     assert "torus" in listing and "succeeded" in listing
     csv = run_cli("export", "1", "--format", "csv", "--db", str(db)).stdout.splitlines()
-    assert csv[0].startswith("rank,i,j,k,l,epsilon")
+    assert csv[0].startswith("rank,epsilon,index_0,contact_0_x") and "index_3" in csv[0] and "index_4" not in csv[0]
     assert len(csv) == 1 + len(record["grasps"])
     assert "unique force-closure grasps" in run_cli("show", "1", "--db", str(db)).stdout
     assert run_cli("delete", "1", "--db", str(db)).returncode == 0
@@ -197,6 +197,10 @@ def test_two_concurrent_plans_record_into_one_database(server, db):
         (["plan", "duck", "--metric", "l2"], 2, "--metric: unknown value 'l2' (expected L1 or Linf)"),
         (["plan", "duck", "--mutation-scheme", "swap"], 2, "unknown value 'swap' (expected galib or gene)"),
         (["plan", "duck", "--threads", "2"], 2, "unrecognized arguments: --threads"),  # offline only
+        (["plan", "duck", "--fingers", "6"], 2, "argument --fingers: 6 is outside [3, 5]"),
+        (["plan", "duck", "--approach", "0,0,1"], 2, "argument --approach: expected 4 numbers DX,DY,DZ,DEG, got 3"),
+        (["plan", "duck", "--approach", "0,0,1,9", "--approach", "1,0,0,9"], 2, "--approach: 2 given, at most 1"),
+        (["plan", "duck", "--frame-id", "a b"], 2, "argument --frame-id: 'a b' has the character ' '"),
         (["plan", "duck", "--domain", "999"], 2, "--domain: domain id '999' is not an integer in [0, 232]"),
         (["show", "42"], 1, "no run 42"),
     ],
@@ -331,6 +335,34 @@ def test_plan_records_the_mutation_scheme_it_sent(server, db):
     assert [g["indices"] for g in record["grasps"]] == [g["indices"] for g in offline.grasps]
     galib = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
     assert [g["indices"] for g in galib.grasps] != [g["indices"] for g in offline.grasps]
+
+
+def test_plan_sends_the_hand_and_frame_and_records_them(server, db):
+    """A 3-finger plan with two excluded half-spaces (a repeated flag, one starting with '-')
+    and a frame: the server plans what graspga-offline plans, and show / export say so."""
+    flags = ["--fingers", "3", "--half-angle", "20", "--exclude-halfspace", "0,0,-1,0.3"]
+    flags += ["--exclude-halfspace=-1,0,0,0.5", "--frame-id", "torus_link", "--unit", "mm"]
+    run = run_cli("plan", "torus", *SMALL, *flags, "--domain", str(server.domain), "--db", str(db), "--json", "-", "-q")
+    assert run.returncode == 0, run.stderr
+    record = json.loads(run.stdout[run.stdout.index("{") :])
+    assert record["hand"]["fingers"] == 3
+    assert record["hand"]["exclude_halfspace"] == [[0.0, 0.0, -1.0, 0.3], [-1.0, 0.0, 0.0, 0.5]]
+    assert record["frame"] == {"frame_id": "torus_link", "unit": "mm"}
+    assert record["grasps"] and all(len(grasp["indices"]) == 3 for grasp in record["grasps"])
+    offline = subprocess.run(
+        [str(OFFLINE), "--object", "torus", *SMALL, *flags, "--quiet", "--json", "-"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert offline.returncode == 0, offline.stderr
+    assert json.loads(offline.stdout)["grasps"] == record["grasps"]
+    exported = json.loads(run_cli("export", "1", "--db", str(db)).stdout)
+    for key in ("hand", "frame", "grasps"):
+        assert exported[key] == record[key], key
+    shown = run_cli("show", "1", "--db", str(db)).stdout
+    assert "hand: fingers 3, " in shown and "exclude_halfspace 0,0,-1,0.3;-1,0,0,0.5" in shown
+    assert "frame: frame_id torus_link, unit mm" in shown
 
 
 def test_schema_command_lists_every_field(db):

@@ -385,6 +385,13 @@ GOOD = {
         ({"cone_edges": 65}, "cone_edges"),
         ({"metric": "l2"}, "metric"),
         ({"colour": "red"}, "colour"),
+        ({"fingers": 6}, "fingers"),
+        ({"exclude_halfspace": [[0, 0, -1]]}, "exclude_halfspace"),
+        ({"exclude_halfspace": "0,0,-1,0.1"}, "exclude_halfspace"),  # a list of tuples, not flag text
+        ({"approach": [[0, 0, 1, 30], [1, 0, 0, 30]]}, "approach"),
+        ({"frame_id": "base link"}, "frame_id"),
+        ({"frame_id": ""}, "frame_id"),
+        ({"unit": "inch"}, "unit"),
     ],
 )
 def test_start_validates_every_field(serve, change, field, tmp_path):
@@ -419,6 +426,43 @@ def test_schema_lists_every_field_a_run_takes(serve):
     population = answer["fields"][names.index("population")]
     assert (population["default"], population["min"], population["max"]) == (100, 2, 1_000_000)
     assert "mutation_scheme" in names and "threads" not in names  # threads: offline only
+    halfspace = answer["fields"][names.index("exclude_halfspace")]
+    assert (halfspace["type"], halfspace["default"], halfspace["arity"], halfspace["syntax"]) == (
+        "tuples",
+        [],
+        4,
+        "NX,NY,NZ,D",
+    )
+    frame_id = answer["fields"][names.index("frame_id")]
+    assert (frame_id["type"], frame_id["default"], frame_id["max_items"]) == ("text", "object", 256)
+
+
+def test_start_passes_tuples_and_text_as_the_cli_takes_them(serve, db, tmp_path):
+    """Each tuple becomes one flag (joined to it when it starts with '-'), and the recorded run
+    holds the lists and the frame as C++ writes them."""
+    api = serve()
+    constraints = {"exclude_halfspace": [[0, 0, -1, 0.3], [-1, 0, 0, 0.5]], "approach": [[0, 0, 1, 120]]}
+    status, answer = api.json(
+        "POST",
+        "/api/runs",
+        {"object": "duck", "points": 300, "population": 20, "generations": 3, "fingers": 3, "frame_id": "duck/base"}
+        | constraints,
+    )
+    assert status == 202, answer
+    argv = wait_for(lambda: argv_log(tmp_path), "the plan command")[0]
+    assert argv[argv.index("--fingers") + 1] == "3" and argv[argv.index("--frame-id") + 1] == "duck/base"
+    assert argv[argv.index("--exclude-halfspace") + 1] == "0,0,-1,0.3"
+    assert "--exclude-halfspace=-1,0,0,0.5" in argv and argv[argv.index("--approach") + 1] == "0,0,1,120"
+    goal = wait_for(lambda: (g := api.get(f"/api/goals/{answer['goal_id']}")) and not g["running"] and g, "the exit")
+    assert goal["returncode"] == 0, goal["stderr"]
+    row = run_with_goal(api, answer["goal_id"])
+    assert row["exclude_halfspace"] == constraints["exclude_halfspace"] and row["fingers"] == 3
+    record = api.get(f"/api/runs/{row['id']}")
+    assert record["hand"]["exclude_halfspace"] == constraints["exclude_halfspace"]
+    assert record["hand"]["approach"] == constraints["approach"] and record["hand"]["fingers"] == 3
+    assert record["frame"] == {"frame_id": "duck/base", "unit": "m"}
+    assert all(len(grasp["indices"]) == 3 and "pose" in grasp for grasp in record["grasps"])
+    assert all(len(generation["best_grasp"]) == 3 for generation in record["generations"])
 
 
 def test_start_takes_aliases_and_canonical_choices(serve, tmp_path):

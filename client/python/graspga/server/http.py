@@ -214,9 +214,7 @@ class _Launcher:
 
     def command(self, goal_id: str, params: Mapping[str, Any]) -> list[str]:
         command = [*self.plan_command, "plan", params["object"], "--db", str(self.db_path), "--goal-id", goal_id]
-        for name, value in params.items():
-            if name != "object":
-                command += [fields.field(name)["flag"], repr(value) if isinstance(value, float) else str(value)]
+        command += fields.command_line({name: value for name, value in params.items() if name != "object"})
         dds = ["--domain", str(self.domain), "--action-name", self.action_name, *self.security_args]
         return command + dds + ["--quiet"]
 
