@@ -47,7 +47,7 @@ const state = {
 /** Scene state for tests and the curious (see web/README.md). */
 const debug = {
   webgl: false, rendered: false, frames: 0, runId: null, status: null, live: false,
-  pointCount: 0, contactCount: 0, generation: null, view: null, grasp: null,
+  pointCount: 0, contactCount: 0, poseShown: false, generation: null, view: null, grasp: null,
   chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null, servers: 0,
   formFields: null, // names of the start form's controls once built from /api/schema
 };
@@ -173,7 +173,7 @@ async function selectRun(id) {
   stopPlaying();
   Object.assign(state, { runId: id, record: null, points: null, view: null, follow: true });
   Object.assign(debug, { runId: id, rendered: false, live: false, status: null, pointCount: 0,
-    contactCount: 0, grasp: null, generation: null, view: null });
+    contactCount: 0, poseShown: false, grasp: null, generation: null, view: null });
   delete viewElement.dataset.rendered;
   renderRunList();
   if (id === null) {
@@ -312,9 +312,10 @@ function renderGrasp() {
   if (scene && state.record) {
     scene.setGrasp(grasp, { halfAngleDeg: model.friction_half_angle_deg, coneEdges: model.cone_edges });
     debug.contactCount = scene.contactCount;
+    debug.poseShown = scene.poseShown;
   }
   debug.grasp = grasp && { indices: grasp.indices, epsilon: grasp.epsilon, rank: grasp.rank,
-    generation: grasp.generation };
+    generation: grasp.generation, pose: grasp.pose };
   debug.view = state.view?.kind ?? null;
   debug.generation = sliderGeneration();
   renderCaption(grasp);
@@ -345,9 +346,14 @@ function renderCaption(grasp) {
     el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
     el('div', { className: 'sub', textContent: `μ = tan ${halfAngle}° = ` +
       `${T.frictionCoefficient(halfAngle).toFixed(3)} · ${cones} · ${model.metric}` }));
-  legend.replaceChildren(...(grasp?.indices ?? []).map((index, i) => el('span', {},
-    el('span', { className: 'swatch', style: `background:${T.CONTACT_COLORS[i]}` }),
-    `point ${index}`)));
+  const contacts = (grasp?.indices ?? []).map((index, i) => el('span', {},
+    el('span', { className: 'swatch', style: `background:${T.contactColor(i)}` }),
+    `point ${index}`));
+  const pose = grasp?.pose && scene?.poseShown ? [el('span', { className: 'pose-key',
+    title: `grasp pose in ${T.frameText(record)}: position ${grasp.pose.position.map((v) => v.toFixed(3)).join(', ')}` },
+  ...['x', 'y', 'z'].map((axis, k) => el('span', { className: 'axis', textContent: axis,
+    style: `color:${T.AXIS_COLORS[k]}` })), ' pose')] : [];
+  legend.replaceChildren(...contacts, ...pose);
 }
 
 function renderInfo() {
@@ -367,6 +373,8 @@ function renderInfo() {
     ['Search', `${search.population ?? '—'} × ${search.generations ?? '—'} generations`],
     ['Friction', `${model.friction_half_angle_deg}° (μ ${T.frictionCoefficient(model.friction_half_angle_deg).toFixed(3)}), ${model.cone_edges ?? '—'} edges`],
     ['Metric', model.metric ?? '—'],
+    ['Hand', T.handText(record)],
+    ['Frame', T.frameText(record)],
     ['Status', record.message ? `${record.status}: ${record.message}` : record.status],
     ['Evaluations', record.evaluations],
     ['Unique FC', record.unique_force_closure],
@@ -511,7 +519,8 @@ const formControl = (name) => {
   return control instanceof Element ? control : null;
 };
 
-/** One labelled control from a T.formFields entry. */
+/** One labelled control from a T.formFields entry. A text or tuples control is checked as it
+ * is typed: a bad value is marked and its message shown, before any Start. */
 function fieldControl(field) {
   const control = field.kind === 'select'
     ? el('select', { name: field.name }, ...field.options.map((value) => el('option', { value,
@@ -522,8 +531,22 @@ function fieldControl(field) {
     if (field.min !== null) control.min = String(field.min);
     if (field.max !== null) control.max = String(field.max);
   }
+  if (field.kind === 'tuples') {
+    Object.assign(control, { placeholder: field.placeholder, spellcheck: false, autocomplete: 'off' });
+  }
+  if (field.maxLength) control.maxLength = field.maxLength;
   control.value = field.default;
-  return el('label', { title: field.title }, `${field.label} `, control);
+  if (field.kind === 'tuples' || field.kind === 'text') {
+    control.addEventListener('input', () => {
+      const error = T.fieldError(field.name, control.value, state.schema);
+      control.classList.toggle('invalid', error !== null);
+      control.setAttribute('aria-invalid', String(error !== null));
+      if (error) setMessage(error, true);
+      else if ($('#start-message').classList.contains('error')) setMessage('');
+    });
+  }
+  return el('label', { title: field.title, className: field.kind === 'tuples' ? 'wide' : '' },
+    `${field.label} `, control);
 }
 
 /** Builds the start form from GET /api/schema; until that answers (it is retried with the

@@ -1,10 +1,11 @@
 // The 3D view: the run's point cloud (BufferGeometry + PointsMaterial, as three.js's
-// webgl_buffergeometry_points), optional normals, and one grasp: four contacts with their inward
-// normals and friction cones. Frames are drawn on demand (orbit, resize, data), not in a loop.
+// webgl_buffergeometry_points), optional normals, and one grasp: its 3 to 5 contacts with their
+// inward normals and friction cones, and its pose as an RGB axis triad. Frames are drawn on
+// demand (orbit, resize, data), not in a loop.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { boundingSphere, CONTACT_COLORS, frictionCone } from './transforms.js';
+import { AXIS_COLORS, boundingSphere, contactColor, frictionCone, poseAxes } from './transforms.js';
 
 export const BACKGROUND = 0x1b1d21;
 
@@ -98,6 +99,7 @@ export class GraspScene {
       opacity: 0.55 });
     this.sphere = { center: [0, 0, 0], radius: 1 };
     this.contactCount = 0;
+    this.poseShown = false;
     this.showCones = true;
 
     this.pending = false;
@@ -195,11 +197,12 @@ export class GraspScene {
     this.requestRender();
   }
 
-  /** Shows one grasp: `contacts` and inward unit `normals` (4 x [x, y, z]; normals may be null),
-   * with friction cones of the run's half-angle as pyramids of `coneEdges` edges (smooth cones
-   * when coneEdges is null). Redraws only when something changed. */
+  /** Shows one grasp: `contacts` and inward unit `normals` (D x [x, y, z], D = 3 to 5; normals
+   * may be null), with friction cones of the run's half-angle as pyramids of `coneEdges` edges
+   * (smooth cones when coneEdges is null), and its `pose` (null: none) as a triad of x (red),
+   * y (green) and z (blue) axes. Redraws only when something changed. */
   setGrasp(grasp, { halfAngleDeg, coneEdges }) {
-    const key = JSON.stringify([grasp?.contacts, grasp?.normals, halfAngleDeg, coneEdges,
+    const key = JSON.stringify([grasp?.contacts, grasp?.normals, grasp?.pose, halfAngleDeg, coneEdges,
       this.sphere]);
     if (key === this.graspKey) return;
     this.graspKey = key;
@@ -221,6 +224,13 @@ export class GraspScene {
           this.grasp.add(this.cone(contact, normal, look, halfAngleDeg, coneEdges, length));
         }
       });
+      const axes = poseAxes(grasp.pose, length * 0.8);
+      for (const [k, axis] of axes.entries()) {
+        const arrow = this.arrow(axis.from, axis.direction, this.axisLook(k), length * 0.8);
+        arrow.traverse((part) => { part.renderOrder = 1; }); // after the cloud, over it
+        this.grasp.add(arrow);
+      }
+      this.poseShown = axes.length === 3;
     }
     this.requestRender();
   }
@@ -229,13 +239,27 @@ export class GraspScene {
     disposeGeometries(this.grasp);
     this.grasp.clear();
     this.contactCount = 0;
+    this.poseShown = false;
+  }
+
+  /** The materials of pose axis k (x, y, z), made once; drawn over the cloud so the triad at
+   * the contacts' centre stays visible inside the object. */
+  axisLook(k) {
+    this.axisLooks ??= AXIS_COLORS.map((hex) => {
+      const color = new THREE.Color(hex);
+      return {
+        solid: new THREE.MeshBasicMaterial({ color, depthTest: false }),
+        line: new THREE.LineBasicMaterial({ color, depthTest: false }),
+      };
+    });
+    return this.axisLooks[k];
   }
 
   /** The materials of contact i, made once. */
   look(i) {
     this.looks ??= [];
     if (!this.looks[i]) {
-      const color = new THREE.Color(CONTACT_COLORS[i % CONTACT_COLORS.length]);
+      const color = new THREE.Color(contactColor(i));
       this.looks[i] = {
         solid: new THREE.MeshStandardMaterial({ color, roughness: 0.45, emissive: color,
           emissiveIntensity: 0.25 }),

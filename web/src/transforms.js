@@ -1,8 +1,15 @@
 // Pure data transforms: API JSON (graspga.run/1 records, run rows, points) -> what the scene,
 // the charts and the lists draw. No DOM and no three.js here, so node --test covers it all.
 
-/** Contact colors, in the order of a grasp's four contacts (lists and 3D view agree). */
-export const CONTACT_COLORS = ['#ff6b6b', '#ffd166', '#3ddc97', '#4cc9f0'];
+/** Contact colors, in the order of a grasp's contacts (3 to 5 of them: hand.fingers); the
+ * lists and the 3D view agree. */
+export const CONTACT_COLORS = ['#ff6b6b', '#ffd166', '#3ddc97', '#4cc9f0', '#c77dff'];
+
+/** The color of contact i. */
+export const contactColor = (i) => CONTACT_COLORS[i % CONTACT_COLORS.length];
+
+/** The colors of a pose's x, y and z axes (RGB, as every robotics viewer draws frames). */
+export const AXIS_COLORS = ['#ff3b30', '#34c759', '#0a84ff'];
 
 // -- run list ------------------------------------------------------------------------------
 
@@ -159,12 +166,64 @@ export function frictionCone(contact, normal, halfAngleDeg, coneEdgeCount, lengt
 
 // -- grasps and generations ---------------------------------------------------------------------
 
-/** The `rank`-th best grasp of a record, or null. */
+/** The `rank`-th best grasp of a record, or null; `pose` is null for grasps recorded before
+ * poses. */
 export function graspOfRank(record, rank) {
   const grasp = record?.grasps?.[rank];
   if (!grasp) return null;
   return { indices: grasp.indices, contacts: grasp.contacts, normals: grasp.normals,
-    epsilon: grasp.epsilon, rank, generation: null };
+    epsilon: grasp.epsilon, pose: grasp.pose ?? null, rank, generation: null };
+}
+
+/** The axes of a pose ({position, orientation: [qx, qy, qz, qw]}) to draw as a triad: for x,
+ * y and z, `from` the position `to` position + length * the rotated unit axis, with its color.
+ * Empty for a missing or malformed pose. */
+export function poseAxes(pose, length) {
+  const position = pose?.position;
+  const q = pose?.orientation;
+  const finite = (v, n) => Array.isArray(v) && v.length === n && v.every(Number.isFinite);
+  if (!finite(position, 3) || !finite(q, 4)) return [];
+  const scale = Math.hypot(...q);
+  if (!(scale > 0)) return [];
+  const [x, y, z, w] = q.map((v) => v / scale);
+  // The columns of the rotation matrix of the unit quaternion (x, y, z, w).
+  const columns = [
+    [1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)],
+    [2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)],
+    [2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)],
+  ];
+  return columns.map((axis, k) => ({
+    axis: 'xyz'[k],
+    color: AXIS_COLORS[k],
+    direction: axis,
+    from: [...position],
+    to: [0, 1, 2].map((i) => position[i] + length * axis[i]),
+  }));
+}
+
+/** The hand of a record for the run info: "3 fingers · span <= 0.2 · 2 excluded half-spaces
+ * · 1 excluded box · approach within 30° of (0, 0, 1)"; "4 fingers" when there are no limits. */
+export function handText(record) {
+  const hand = record?.hand;
+  if (!hand) return '4 fingers';
+  const unit = record.frame?.unit ? ` ${record.frame.unit}` : '';
+  const count = (n, one, many) => `${n} ${n === 1 ? one : many}`;
+  const parts = [count(hand.fingers ?? 4, 'finger', 'fingers')];
+  if (hand.max_span > 0) parts.push(`span ≤ ${hand.max_span}${unit}`);
+  if (hand.min_separation > 0) parts.push(`separation ≥ ${hand.min_separation}${unit}`);
+  if (hand.exclude_halfspace?.length) {
+    parts.push(`${count(hand.exclude_halfspace.length, 'excluded half-space', 'excluded half-spaces')}`);
+  }
+  if (hand.exclude_box?.length) parts.push(count(hand.exclude_box.length, 'excluded box', 'excluded boxes'));
+  for (const [dx, dy, dz, deg] of hand.approach ?? []) parts.push(`approach within ${deg}° of (${dx}, ${dy}, ${dz})`);
+  return parts.join(' · ');
+}
+
+/** The frame of a record for the run info: "base_link · mm"; "unknown" parts for runs
+ * recorded before frames. */
+export function frameText(record) {
+  const frame = record?.frame ?? {};
+  return `${frame.frame_id ?? 'unknown frame'} · ${frame.unit ?? 'unknown unit'}`;
 }
 
 /** Generation g's best grasp so far, with contacts and normals looked up in the points. */
@@ -179,6 +238,7 @@ export function graspOfGeneration(record, points, g) {
     contacts: indices.map((i) => at(points.positions, i)),
     normals: points.normals ? indices.map((i) => at(points.normals, i)) : null,
     epsilon: generation.best_epsilon,
+    pose: null, // generations record the best grasp's indices only
     rank: null,
     generation: g,
   };
@@ -232,8 +292,11 @@ export function niceTicks(min, max, count = 5) {
 // -- start form (built from GET /api/schema) ----------------------------------------------------
 //
 // The schema is {objects: [name, ...], fields: [{name, type, default, min, max, min_open,
-// max_open, choices, unit, help, ...}, ...]}: exactly what POST /api/runs takes besides the
-// object. Nothing here names a field, so a new row in the server's table is a new control.
+// max_open, choices, unit, help, arity, max_items, syntax, ...}, ...]}: exactly what POST
+// /api/runs takes besides the object. Nothing here names a field, so a new row in the server's
+// table is a new control. Types: choice, integer, real, text (a string of at most max_items
+// characters) and tuples (a list of tuples of `arity` numbers, at most max_items of them; typed
+// as the flag text `syntax`, tuples separated by ';').
 
 const NUMBER_TEXT = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
@@ -251,6 +314,9 @@ function checkSchema(schema) {
     if (typeof field?.name !== 'string' || field.name === '') throw new Error('schema: a field has no name');
     if (field.type === 'choice' && !Array.isArray(field.choices)) {
       throw new Error(`schema: ${field.name} has no choices`);
+    }
+    if (field.type === 'tuples' && !(Number.isInteger(field.arity) && field.arity > 0)) {
+      throw new Error(`schema: ${field.name} has no arity`);
     }
   }
 }
@@ -288,13 +354,61 @@ export function rangeText(field) {
     `${maxOpen || max === Infinity ? ')' : ']'}`;
 }
 
+/** "at most 64 tuples", "at most 1 tuple", "any number of tuples". */
+function tupleCountText(field) {
+  const most = field.max_items;
+  return Number.isInteger(most) && most > 0 ? `at most ${most} tuple${most === 1 ? '' : 's'}`
+    : 'any number of tuples';
+}
+
+/** The syntax of one tuple: the schema's, else "X1,...,Xn". */
+const tupleSyntax = (field) => field.syntax ||
+  Array.from({ length: field.arity }, (_, k) => `X${k + 1}`).join(',');
+
 /** What a field takes, for messages: "an integer in [2, 1000000]", "a number in (0, 90) deg". */
 function expectedText(field) {
   const unit = field.unit ? ` ${field.unit}` : '';
   if (field.type === 'choice') return `one of ${rangeText(field)}`;
   if (field.type === 'integer') return `an integer in ${rangeText(field)}${unit}`;
   if (field.type === 'real') return `a number in ${rangeText(field)}${unit}`;
+  if (field.type === 'text') {
+    return Number.isInteger(field.max_items) && field.max_items > 0
+      ? `1 to ${field.max_items} characters` : 'some text';
+  }
+  if (field.type === 'tuples') {
+    return `tuples ${tupleSyntax(field)} separated by ';' (${tupleCountText(field)}; empty: none)`;
+  }
   return `a ${field.type ?? 'value'}`;
+}
+
+/** A tuples value as the form shows it: "0,0,-1,0.1;1,0,0,0.5" ('' for none). */
+export function tuplesText(tuples) {
+  return Array.isArray(tuples) ? tuples.map((tuple) => tuple.join(',')).join(';') : '';
+}
+
+/** Form text -> {value: [[numbers], ...]} or {error} for a tuples field: tuples separated by
+ * ';', numbers by ',' (spaces anywhere); empty text is no tuple. */
+export function parseTuples(field, text) {
+  const parts = String(text ?? '').split(';').map((part) => part.trim()).filter(Boolean);
+  const syntax = tupleSyntax(field);
+  const value = [];
+  for (const [k, part] of parts.entries()) {
+    const cells = part.split(',').map((cell) => cell.trim());
+    const where = parts.length > 1 ? `tuple ${k + 1} ('${part}')` : `'${part}'`;
+    if (cells.length !== field.arity) {
+      return { error: `${field.name}: ${where} has ${cells.length} number${cells.length === 1 ? '' : 's'}, ` +
+        `expected ${field.arity} (${syntax}); separate tuples with ';'` };
+    }
+    const bad = cells.find((cell) => !NUMBER_TEXT.test(cell) || !Number.isFinite(Number(cell)));
+    if (bad !== undefined) {
+      return { error: `${field.name}: ${where}: '${bad}' is not a number (expected ${syntax})` };
+    }
+    value.push(cells.map(Number));
+  }
+  if (Number.isInteger(field.max_items) && field.max_items > 0 && value.length > field.max_items) {
+    return { error: `${field.name}: ${value.length} tuples given, ${tupleCountText(field)}` };
+  }
+  return { value };
 }
 
 /** A readable label from a field's name: "friction_half_angle_deg" with unit "deg" ->
@@ -309,12 +423,15 @@ export function fieldLabel(name, unit = '') {
 
 /** The start form's controls from /api/schema: the object, then one per field, in order.
  * kind is 'select' (options: the values), 'number' (step '1' or 'any', min / max for the input,
- * null when unbounded) or 'text' (a type this page does not know: sent as typed); `default` is
- * the control's initial value as text; `title` is help, range, unit and default.
+ * null when unbounded), 'text' (a text field, maxLength its max_items, or a type this page does
+ * not know: sent as typed) or 'tuples' (a text input of tuples separated by ';', placeholder the
+ * tuple syntax); `default` is the control's initial value as text; `title` is help, range, unit
+ * and default.
  * @throws Error for a schema without objects or fields. */
 export function formFields(schema) {
   return parameterFields(schema).map((field) => {
-    const initial = field.default === null || field.default === undefined ? '' : String(field.default);
+    const initial = field.type === 'tuples' ? tuplesText(field.default)
+      : field.default === null || field.default === undefined ? '' : String(field.default);
     const defaultText = field.required || initial === '' ? ''
       : `; default ${initial}${field.unit ? ` ${field.unit}` : ''}`;
     const control = {
@@ -334,41 +451,65 @@ export function formFields(schema) {
       const { min, max } = fieldBounds(field);
       Object.assign(control, { kind: 'number', step: field.type === 'integer' ? '1' : 'any',
         min: Number.isFinite(min) ? min : null, max: Number.isFinite(max) ? max : null });
+    } else if (field.type === 'text' && Number.isInteger(field.max_items) && field.max_items > 0) {
+      control.maxLength = field.max_items;
+    } else if (field.type === 'tuples') {
+      const syntax = tupleSyntax(field);
+      Object.assign(control, { kind: 'tuples',
+        placeholder: field.max_items === 1 ? syntax : `${syntax}; ${syntax}; …` });
     }
     return control;
   });
 }
 
-/** One form string as the field's value, or undefined if the field does not take it. */
+/** One form string as the field's value ({value}), or {error} if the field does not take it. */
 function fieldValue(field, text) {
+  const refused = { error: `${field.name}: expected ${expectedText(field)}` };
+  if (field.type === 'tuples') return parseTuples(field, text);
+  if (field.type === 'text') {
+    const most = Number.isInteger(field.max_items) && field.max_items > 0 ? field.max_items : Infinity;
+    return text !== '' && text.length <= most ? { value: text } : refused;
+  }
   if (field.type === 'choice') {
     const lower = text.toLowerCase();
-    return field.choices.some((choice) => String(choice).toLowerCase() === lower) ? text : undefined;
+    return field.choices.some((choice) => String(choice).toLowerCase() === lower) ? { value: text } : refused;
   }
-  if (field.type !== 'integer' && field.type !== 'real') return text;
-  if (!NUMBER_TEXT.test(text)) return undefined;
+  if (field.type !== 'integer' && field.type !== 'real') return { value: text };
+  if (!NUMBER_TEXT.test(text)) return refused;
   const value = Number(text);
-  if (!Number.isFinite(value) || (field.type === 'integer' && !Number.isSafeInteger(value))) return undefined;
+  if (!Number.isFinite(value) || (field.type === 'integer' && !Number.isSafeInteger(value))) return refused;
   const { min, max, minOpen, maxOpen } = fieldBounds(field);
   const inside = (minOpen ? value > min : value >= min) && (maxOpen ? value < max : value <= max);
-  return inside ? value : undefined;
+  return inside ? { value } : refused;
 }
+
+/** Whether a field's form text is good: null, or the message startParameters would give. */
+export function fieldError(name, text, schema) {
+  const field = parameterFields(schema).find((entry) => entry.name === name);
+  if (!field) return null;
+  const trimmed = String(text ?? '').trim();
+  if (!KNOWN_TYPES.includes(field.type) && trimmed === '') return null;
+  return fieldValue(field, trimmed).error ?? null;
+}
+
+/** The types this page checks; a field of another type is sent as typed (empty: left out). */
+const KNOWN_TYPES = ['choice', 'integer', 'real', 'text', 'tuples'];
 
 /** Form values (strings by field name) -> the POST /api/runs body, or {error, field} for the
  * first bad one (in schema order). Numbers become numbers, choices stay as given (the server
- * matches them ignoring case). A field missing from `values` (undefined) is left out, so the
- * server's default applies, except the object; an empty string is an error for objects, choices
- * and numbers. Names that are not in the schema are not sent. */
+ * matches them ignoring case), tuples become lists of lists of numbers ([] for empty text). A
+ * field missing from `values` (undefined) is left out, so the server's default applies, except
+ * the object; an empty string is an error for objects, choices, numbers and text. Names that
+ * are not in the schema are not sent. */
 export function startParameters(values, schema) {
   const body = {};
   for (const field of parameterFields(schema)) {
     const raw = values?.[field.name];
     if ((raw === undefined || raw === null) && !field.required) continue;
     const text = String(raw ?? '').trim();
-    const known = field.type === 'choice' || field.type === 'integer' || field.type === 'real';
-    if (!known && text === '') continue;
-    const value = fieldValue(field, text);
-    if (value === undefined) return { error: `${field.name}: expected ${expectedText(field)}`, field: field.name };
+    if (!KNOWN_TYPES.includes(field.type) && text === '') continue;
+    const { value, error } = fieldValue(field, text);
+    if (error) return { error, field: field.name };
     body[field.name] = value;
   }
   return { body };

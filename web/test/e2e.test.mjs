@@ -109,7 +109,8 @@ const formReady = (page) => waitState(page, () => window.__graspga.formFields !=
 const formControls = (page) => page.$eval('#start-form', (form) => [...form.elements]
   .filter((node) => node.tagName !== 'BUTTON' && node.tagName !== 'FIELDSET')
   .map((node) => ({ name: node.name, tag: node.tagName, type: node.type, value: node.value,
-    step: node.step ?? '', disabled: node.disabled,
+    step: node.step ?? '', disabled: node.disabled, placeholder: node.placeholder ?? '',
+    maxLength: node.maxLength ?? -1,
     options: node.tagName === 'SELECT' ? [...node.options].map((option) => option.value) : null })));
 
 let main;
@@ -157,14 +158,15 @@ test("the API still answers with the fields of transforms.test.js's fixture", as
   const hint = 'recapture with test/fixtures/capture.py';
   assert.deepEqual(keys(rows[0]), keys(fixture.run_row), hint);
   assert.deepEqual(keys(points), keys(fixture.points), hint);
-  for (const part of [null, 'object', 'contact_model', 'search']) {
+  for (const part of [null, 'object', 'contact_model', 'search', 'hand', 'frame']) {
     assert.deepEqual(keys(part ? record[part] : record), keys(part ? fixture.record[part] : fixture.record), hint);
   }
   assert.deepEqual(keys(record.generations[0]), keys(fixture.record.generations[0]), hint);
   assert.deepEqual(keys(record.grasps[0]), keys(fixture.record.grasps[0]), hint);
+  assert.deepEqual(keys(record.grasps[0].pose), keys(fixture.record.grasps[0].pose), hint);
 
   // GET /api/schema: the same keys as fixtures/api-schema.json (its fields may differ: the form
-  // follows them), and only field types the form draws as selects and number inputs.
+  // follows them), and only field types the form draws as selects, number and text inputs.
   const schemaFixture = JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', 'api-schema.json')));
   const schema = await getJson(main, '/api/schema');
   const schemaHint = 'update test/fixtures/api-schema.json and transforms.js';
@@ -172,8 +174,8 @@ test("the API still answers with the fields of transforms.test.js's fixture", as
   assert.ok(schema.objects.includes('duck') && schema.objects.includes('torus'), `objects: ${schema.objects}`);
   for (const field of schema.fields) {
     assert.deepEqual(keys(field), keys(schemaFixture.fields[0]), `${field.name}: ${schemaHint}`);
-    assert.ok(['integer', 'real', 'choice'].includes(field.type),
-      `${field.name}: type ${field.type} would be a plain text input (${schemaHint})`);
+    assert.ok(['integer', 'real', 'choice', 'text', 'tuples'].includes(field.type),
+      `${field.name}: type ${field.type} would be an unchecked text input (${schemaHint})`);
   }
 });
 
@@ -194,6 +196,14 @@ test('the start form has one control per /api/schema field, and no other', async
       assert.equal(control.tag, 'SELECT', `${field.name}: not a select`);
       assert.deepEqual(control.options, field.choices, `${field.name}: options are not its choices`);
       assert.equal(control.value, field.default, `${field.name}: not its default`);
+    } else if (field.type === 'text') {
+      assert.equal(control.type, 'text', `${field.name}: not a text input`);
+      assert.equal(control.value, field.default, `${field.name}: not its default`);
+      assert.equal(control.maxLength, field.max_items, `${field.name}: maxLength`);
+    } else if (field.type === 'tuples') {
+      assert.equal(control.type, 'text', `${field.name}: not a text input`);
+      assert.equal(control.value, '', `${field.name}: its default is no tuple`);
+      assert.ok(control.placeholder.startsWith(field.syntax), `${field.name}: placeholder ${control.placeholder}`);
     } else {
       assert.equal(control.type, 'number', `${field.name}: not a number input`);
       assert.equal(control.step, field.type === 'integer' ? '1' : 'any', `${field.name}: step`);
@@ -351,9 +361,10 @@ test('a run started from the page completes', { timeout: 45000 }, async () => {
   const { id, body } = await startFromPage(page, { object: 'torus', method: 'random', points: '300',
     population: '20', generations: '6', seed: '5', friction_half_angle_deg: '12', cone_edges: '6',
     metric: 'Linf' });
-  // Every schema field is posted by its name, numbers as JSON numbers.
+  // Every schema field is posted by its name, numbers as JSON numbers, tuples as lists.
   assert.deepEqual(Object.keys(body).sort(), ['object', ...schema.fields.map((f) => f.name)].sort());
   assert.equal(body.population, 20);
+  assert.deepEqual([body.fingers, body.exclude_halfspace, body.frame_id], [4, [], 'object']);
   assert.equal(body.friction_half_angle_deg, 12);
   assert.equal(body.metric, 'Linf');
   assert.match(await page.locator('#start-message').textContent(), new RegExp(`Started run #${id}`));
@@ -371,6 +382,63 @@ test('a run started from the page completes', { timeout: 45000 }, async () => {
   await screenshot(page, '07-started-from-page');
   assert.deepEqual(errors, []);
 });
+
+test('a 3-finger run with an excluded half-space, started from the form, shows 3 contacts and the pose',
+  { timeout: 45000 }, async () => {
+    const { page, errors } = browser;
+    await formReady(page);
+    // A tuple of the wrong length is refused as it is typed and when Start is pressed.
+    const halfspace = page.locator('#start-form [name="exclude_halfspace"]');
+    await halfspace.fill('0,0,-1');
+    assert.match(await page.locator('#start-message').textContent(),
+      /^exclude_halfspace: '0,0,-1' has 3 numbers, expected 4 \(NX,NY,NZ,D\)/);
+    assert.equal(await halfspace.getAttribute('aria-invalid'), 'true');
+    await page.click('#start-button');
+    assert.equal(await page.evaluate(() => document.activeElement?.name), 'exclude_halfspace');
+    const { id, body } = await startFromPage(page, { object: 'duck', method: 'ga', points: '300',
+      population: '20', generations: '8', seed: '1', friction_half_angle_deg: '20', cone_edges: '8',
+      metric: 'L1', mutation_scheme: 'galib', fingers: '3', exclude_halfspace: ' 0,0,-1,0.3 ',
+      frame_id: 'duck_base', unit: 'mm' });
+    assert.equal(await halfspace.getAttribute('aria-invalid'), 'false');
+    assert.deepEqual([body.fingers, body.exclude_halfspace, body.approach, body.frame_id, body.unit],
+      [3, [[0, 0, -1, 0.3]], [], 'duck_base', 'mm']);
+    await waitState(page, () => window.__graspga.status === 'succeeded' && !window.__graspga.live);
+    const record = await getJson(main, `/api/runs/${id}`);
+    assert.equal(record.hand.fingers, 3);
+    assert.deepEqual(record.hand.exclude_halfspace, [[0, 0, -1, 0.3]]);
+    assert.deepEqual(record.frame, { frame_id: 'duck_base', unit: 'mm' });
+    assert.ok(record.grasps.length > 0, 'the run found no grasp');
+    for (const grasp of record.grasps) {
+      assert.equal(grasp.indices.length, 3);
+      assert.ok(grasp.contacts.every((p) => -p[2] <= 0.3), 'a contact in the excluded half-space');
+    }
+    const shown = await state(page);
+    assert.equal(shown.view, 'grasp');
+    assert.equal(shown.contactCount, 3);
+    assert.deepEqual(shown.grasp.indices, record.grasps[0].indices);
+    assert.deepEqual(shown.grasp.pose, record.grasps[0].pose);
+    assert.equal(shown.poseShown, true);
+    const info = await page.locator('#run-info').textContent();
+    assert.match(info, /Hand3 fingers · 1 excluded half-space/);
+    assert.match(info, /Frameduck_base · mm/);
+    assert.match(await page.locator('#view-legend').textContent(), /point \d+.*point \d+.*point \d+\s*xyz pose$/);
+    assert.equal(await page.locator('#view-legend .swatch').count(), 3);
+    await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+    const view = await screenshot(page, '07-three-fingers-pose', '#view');
+    for (const [name, color] of [['x', [0xff, 0x3b, 0x30]], ['y', [0x34, 0xc7, 0x59]], ['z', [0x0a, 0x84, 0xff]]]) {
+      const axis = countPixels(view, color, 40);
+      assert.ok(axis.matching > 5, `the pose's ${name} axis is not visible (${axis.matching} pixels)`);
+    }
+    await page.click('#grasp-list li[data-rank="1"]');
+    const second = await state(page);
+    assert.deepEqual(second.grasp.pose, record.grasps[1].pose);
+    assert.equal(second.contactCount, 3);
+    // A generation records indices only: 3 contacts, no pose.
+    await page.locator('#generation-slider').fill('0');
+    const generation = await state(page);
+    assert.deepEqual([generation.view, generation.contactCount, generation.poseShown], ['generation', 3, false]);
+    assert.deepEqual(errors, []);
+  });
 
 test('a running run is canceled from the page', { timeout: 45000 }, async () => {
   const { page, errors } = browser;

@@ -138,12 +138,66 @@ describe('points and grasps', () => {
     assert.deepEqual(T.boundingSphere(new Float32Array(0)), { center: [0, 0, 0], radius: 1 });
   });
 
-  test('a top grasp is shown with its recorded contacts and normals', () => {
+  test('a top grasp is shown with its recorded contacts, normals and pose', () => {
     const grasp = T.graspOfRank(record, 0);
     assert.deepEqual(grasp.indices, record.grasps[0].indices);
     assert.deepEqual(grasp.contacts, record.grasps[0].contacts);
     assert.equal(grasp.epsilon, record.grasps[0].epsilon);
+    assert.deepEqual(grasp.pose, record.grasps[0].pose);
     assert.equal(T.graspOfRank(record, record.grasps.length), null);
+    const old = { ...record, grasps: record.grasps.map(({ pose, ...rest }) => rest) };
+    assert.equal(T.graspOfRank(old, 0).pose, null, 'grasps recorded before poses have none');
+  });
+
+  test('a pose is drawn as x, y, z axes: the columns of its rotation, from its position', () => {
+    const { pose } = record.grasps[0];
+    const axes = T.poseAxes(pose, 0.5);
+    assert.deepEqual(axes.map((a) => [a.axis, a.color]), [['x', '#ff3b30'], ['y', '#34c759'], ['z', '#0a84ff']]);
+    for (const [k, axis] of axes.entries()) {
+      assert.deepEqual(axis.from, pose.position);
+      close(norm(axis.direction), 1, 1e-12);
+      closeVector(sub(axis.to, axis.from), axis.direction.map((v) => 0.5 * v), 1e-12);
+      for (const other of axes.slice(k + 1)) close(dot(axis.direction, other.direction), 0, 1e-12);
+    }
+    // Right-handed: x cross y is z.
+    const [x, y, z] = axes.map((a) => a.direction);
+    closeVector([x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]], z, 1e-12);
+    // A quarter turn about z takes x to y and y to -x.
+    const quarter = T.poseAxes({ position: [1, 2, 3], orientation: [0, 0, Math.SQRT1_2, Math.SQRT1_2] }, 1);
+    closeVector(quarter[0].direction, [0, 1, 0], 1e-15);
+    closeVector(quarter[1].direction, [-1, 0, 0], 1e-15);
+    closeVector(quarter[2].to, [1, 2, 4], 1e-15);
+    assert.deepEqual(T.poseAxes(null, 1), []);
+    assert.deepEqual(T.poseAxes({ position: [0, 0, 0], orientation: [0, 0, 0, 0] }, 1), []);
+    assert.deepEqual(T.poseAxes({ position: [0, 0], orientation: [0, 0, 0, 1] }, 1), []);
+  });
+
+  test('grasps of 3 and 5 fingers: every contact looked up, a color each', () => {
+    const arrays = T.pointArrays(points);
+    for (const indices of [[0, 5, 9], [1, 2, 3, 4, 5]]) {
+      const run = { ...record, generations: [{ ...record.generations[0], best_grasp: indices }] };
+      const grasp = T.graspOfGeneration(run, arrays, 0);
+      assert.equal(grasp.contacts.length, indices.length);
+      assert.equal(grasp.normals.length, indices.length);
+      assert.equal(grasp.pose, null, 'generations record no pose');
+    }
+    const colors = [0, 1, 2, 3, 4].map(T.contactColor);
+    assert.equal(new Set(colors).size, 5, 'five fingers, five colors');
+    assert.equal(T.contactColor(0), '#ff6b6b');
+  });
+
+  test('the run info tells the hand and the frame', () => {
+    assert.equal(T.handText(record), '4 fingers');
+    assert.equal(T.frameText(record), 'object · m');
+    const constrained = { ...record, frame: { frame_id: 'base_link', unit: 'mm' },
+      hand: { ...record.hand, fingers: 3, max_span: 80, exclude_halfspace: [[0, 0, -1, 0.1], [1, 0, 0, 2]],
+        exclude_box: [[0, 0, 0, 1, 1, 1]], approach: [[0, 0, 1, 30]] } };
+    assert.equal(T.handText(constrained), '3 fingers · span ≤ 80 mm · 2 excluded half-spaces · ' +
+      '1 excluded box · approach within 30° of (0, 0, 1)');
+    assert.equal(T.frameText(constrained), 'base_link · mm');
+    const old = { ...record, frame: { frame_id: null, unit: null } };
+    assert.equal(T.frameText(old), 'unknown frame · unknown unit');
+    assert.equal(T.handText({ ...record, hand: undefined }), '4 fingers');
   });
 
   test("a generation's best grasp is looked up in the points", () => {
@@ -309,8 +363,59 @@ describe('start form from /api/schema (fixtures/api-schema.json)', () => {
     const answer = T.startParameters(defaults(T.formFields(schema)), schema);
     assert.deepEqual(answer, { body: { object: 'duck', method: 'ga', seed: 1, population: 100,
       generations: 100, crossover_probability: 0.9, mutation_probability: 0.48, selection: 'paper',
-      mutation_scheme: 'galib', friction_half_angle_deg: 10, cone_edges: 8, metric: 'L1', top_k: 20,
-      feedback_every: 1, time_limit_s: 0, points: 1200 } });
+      mutation_scheme: 'galib', friction_half_angle_deg: 10, cone_edges: 8, metric: 'L1', fingers: 4,
+      max_span: 0, min_separation: 0, exclude_halfspace: [], exclude_box: [], approach: [], top_k: 20,
+      feedback_every: 1, time_limit_s: 0, frame_id: 'object', unit: 'm', points: 1200 } });
+  });
+
+  test('tuples fields are text inputs of tuples separated by ";", sent as lists of numbers', () => {
+    const fields = T.formFields(schema);
+    const halfspace = byName(fields, 'exclude_halfspace');
+    assert.deepEqual([halfspace.label, halfspace.kind, halfspace.default, halfspace.placeholder],
+      ['Exclude halfspace', 'tuples', '', 'NX,NY,NZ,D; NX,NY,NZ,D; …']);
+    assert.match(halfspace.title, /^no contact at the points p/);
+    assert.match(halfspace.title, /tuples NX,NY,NZ,D separated by ';' \(at most 64 tuples; empty: none\)$/);
+    assert.equal(byName(fields, 'approach').placeholder, 'DX,DY,DZ,DEG', 'one tuple at most: no ";" hint');
+    const values = defaults(fields);
+    const body = (extra) => T.startParameters({ ...values, ...extra }, schema);
+    assert.deepEqual(body({ exclude_halfspace: ' 0, 0,-1,0.1 ;1,0,0,2.5e-1; ' }).body.exclude_halfspace,
+      [[0, 0, -1, 0.1], [1, 0, 0, 0.25]]);
+    assert.deepEqual(body({ exclude_box: '-1,-1,-1,1,1,1' }).body.exclude_box, [[-1, -1, -1, 1, 1, 1]]);
+    for (const [field, text, message] of [
+      ['exclude_halfspace', '0,0,-1', "exclude_halfspace: '0,0,-1' has 3 numbers, expected 4 (NX,NY,NZ,D); " +
+        "separate tuples with ';'"],
+      ['exclude_halfspace', '0,0,-1,0.1;1,0,0', "exclude_halfspace: tuple 2 ('1,0,0') has 3 numbers, expected 4 " +
+        "(NX,NY,NZ,D); separate tuples with ';'"],
+      ['exclude_halfspace', '0,0,-1,0.1,1,0,0,2', "exclude_halfspace: '0,0,-1,0.1,1,0,0,2' has 8 numbers, " +
+        "expected 4 (NX,NY,NZ,D); separate tuples with ';'"],
+      ['exclude_box', '0,0,0,1,1,z', "exclude_box: '0,0,0,1,1,z': 'z' is not a number (expected X0,Y0,Z0,X1,Y1,Z1)"],
+      ['approach', '0,0,1,,', "approach: '0,0,1,,' has 5 numbers, expected 4 (DX,DY,DZ,DEG); separate tuples with ';'"],
+      ['approach', '0,0,1,30;1,0,0,30', 'approach: 2 tuples given, at most 1 tuple'],
+      ['approach', '0,0,1,Infinity', "approach: '0,0,1,Infinity': 'Infinity' is not a number (expected DX,DY,DZ,DEG)"],
+    ]) {
+      assert.deepEqual(body({ [field]: text }), { error: message, field }, `${field}=${text}`);
+      assert.equal(T.fieldError(field, text, schema), message, 'checked as typed too');
+    }
+    assert.equal(T.fieldError('exclude_halfspace', '0,0,-1,0.1', schema), null);
+    assert.equal(T.fieldError('exclude_halfspace', '', schema), null, 'empty: no tuple');
+    assert.deepEqual(T.tuplesText([[0, 0, -1, 0.1], [1, 2, 3, 4]]), '0,0,-1,0.1;1,2,3,4');
+  });
+
+  test('text fields are text inputs of at most max_items characters; fingers is a number', () => {
+    const fields = T.formFields(schema);
+    const frame = byName(fields, 'frame_id');
+    assert.deepEqual([frame.label, frame.kind, frame.default, frame.maxLength], ['Frame id', 'text', 'object', 256]);
+    assert.match(frame.title, /1 to 256 characters; default object$/);
+    const fingers = byName(fields, 'fingers');
+    assert.deepEqual([fingers.kind, fingers.step, fingers.min, fingers.max, fingers.default], ['number', '1', 3, 5, '4']);
+    const values = defaults(fields);
+    assert.equal(T.startParameters({ ...values, frame_id: ' base_link ' }, schema).body.frame_id, 'base_link');
+    assert.deepEqual(T.startParameters({ ...values, frame_id: '' }, schema),
+      { error: 'frame_id: expected 1 to 256 characters', field: 'frame_id' });
+    assert.deepEqual(T.startParameters({ ...values, frame_id: 'x'.repeat(257) }, schema),
+      { error: 'frame_id: expected 1 to 256 characters', field: 'frame_id' });
+    assert.deepEqual(T.startParameters({ ...values, fingers: '6' }, schema),
+      { error: 'fingers: expected an integer in [3, 5]', field: 'fingers' });
   });
 
   test('a bad value names its field and what it takes', () => {
@@ -372,7 +477,7 @@ describe('start form from /api/schema (fixtures/api-schema.json)', () => {
         max_open: true, choices: [], unit: '', help: 'restart a stalled population', aliases: [] },
       { name: 'jitter_mm', type: 'real', default: 0.5, min: 0, max: null, min_open: true, max_open: false,
         choices: [], unit: 'mm', help: '', aliases: [] },
-      { name: 'tag', type: 'text', default: null, help: 'a type this page does not know' }] };
+      { name: 'tag', type: 'colour', default: null, help: 'a type this page does not know' }] };
     const fields = T.formFields(grown);
     const restart = byName(fields, 'restart_after_generations');
     assert.deepEqual([restart.label, restart.kind, restart.min, restart.max, restart.default],
@@ -398,14 +503,19 @@ describe('start form from /api/schema (fixtures/api-schema.json)', () => {
     assert.throws(() => T.formFields({ objects: [], fields: [{ type: 'integer' }] }), /a field has no name/);
     assert.throws(() => T.startParameters({ object: 'duck' }, { fields: [] }), /schema: expected/);
     assert.throws(() => T.formFields({ objects: [], fields: [{ name: 'm', type: 'choice' }] }), /m has no choices/);
+    assert.throws(() => T.formFields({ objects: [], fields: [{ name: 't', type: 'tuples' }] }), /t has no arity/);
   });
 });
 
 test('the fixture is a graspga.run/1 record as the server sends it', () => {
   assert.equal(record.schema, 'graspga.run/1');
-  for (const key of ['id', 'status', 'message', 'object', 'contact_model', 'search', 'generations', 'grasps']) {
+  for (const key of ['id', 'status', 'message', 'object', 'contact_model', 'search', 'hand', 'frame',
+    'generations', 'grasps']) {
     assert.ok(key in record, key);
   }
   assert.equal(points.count, record.object.num_points);
-  assert.ok(record.grasps.every((g) => g.indices.length === 4 && g.contacts.length === 4 && g.normals.length === 4));
+  const d = record.hand.fingers;
+  assert.ok(record.grasps.every((g) => g.indices.length === d && g.contacts.length === d && g.normals.length === d));
+  assert.ok(record.grasps.every((g) => g.pose.position.length === 3 && g.pose.orientation.length === 4));
+  assert.ok(record.generations.every((g) => g.best_grasp.length === d));
 });
