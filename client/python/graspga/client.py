@@ -56,9 +56,9 @@ def epsilon(
     evaluator: str = "fast",
     half_angle: float | None = None,
 ) -> np.ndarray:
-    """Ferrari-Canny epsilon of each grasp (K, 4); 0 where not force closure. ``evaluator``:
-    "fast" (exact) or "qhull" (the reference). ``half_angle`` is the older name of
-    ``friction_half_angle_deg``."""
+    """Ferrari-Canny epsilon of each grasp (K, D), D = 3 to 5 contact indices; 0 where not force
+    closure. ``evaluator``: "fast" (exact) or "qhull" (the reference). ``half_angle`` is the
+    older name of ``friction_half_angle_deg``."""
     angle = friction_half_angle_deg if half_angle is None else half_angle
     return _native.epsilon(positions, normals, np.atleast_2d(np.asarray(grasps)), angle, cone_edges, metric, evaluator)
 
@@ -78,7 +78,7 @@ class Run:
 
     @property
     def grasps(self) -> list[dict[str, Any]]:
-        """Distinct force-closure grasps, best first (indices, contacts, normals, epsilon)."""
+        """Distinct force-closure grasps, best first (indices, contacts, normals, epsilon, pose)."""
         return self.record.get("grasps", [])
 
     @property
@@ -94,7 +94,7 @@ class Run:
         return int(self.record.get("unique_force_closure", 0))
 
     def contacts(self, rank: int = 0) -> np.ndarray:
-        """The (4, 3) contact positions of the grasp of that rank."""
+        """The (D, 3) contact positions of the grasp of that rank (D: the run's fingers)."""
         return np.asarray(self.grasps[rank]["contacts"])
 
     def to_json(self) -> str:
