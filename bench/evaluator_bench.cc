@@ -1,6 +1,7 @@
 // graspga-evaluator-bench: cost of one grasp evaluation by the Qhull reference and by the fast
 // evaluator (its force-closure test alone, and epsilon), on random grasps of the built-in objects
-// (1200 points) with 4 and 8 cone edges, and on force-closure grasps (where epsilon costs most).
+// (1200 points) with 4 and 8 cone edges, and on force-closure grasps (where epsilon costs most);
+// 4-finger grasps, and on the duck 3- and 5-finger grasps too (benchmarks tagged /d3, /d5).
 // Every fast benchmark reports its speed-up over the reference measured in the same run, in
 // thread CPU time ("speedup"), and the grasps it sent to the reference ("fallbacks"). On
 // force-closure grasps (L1) the reference is timed on the same grasps right before and after the
@@ -39,9 +40,9 @@ struct Workload {
   }
 };
 
-const Workload& workload(const std::string& object, int edges, QualityMetric metric) {
-  static std::map<std::tuple<std::string, int, QualityMetric>, Workload> cache;
-  const auto key = std::make_tuple(object, edges, metric);
+const Workload& workload(const std::string& object, int edges, QualityMetric metric, int fingers) {
+  static std::map<std::tuple<std::string, int, QualityMetric, int>, Workload> cache;
+  const auto key = std::make_tuple(object, edges, metric, fingers);
   auto found = cache.find(key);
   if (found != cache.end()) return found->second;
   Workload& w = cache[key];
@@ -52,20 +53,21 @@ const Workload& workload(const std::string& object, int edges, QualityMetric met
   w.problem = std::make_unique<GraspProblem>(load_object(object, kPoints, sampling).points, model);
   Random rng(2);
   for (int i = 0; i < kRandomGrasps; ++i)
-    w.random.push_back(random_distinct_grasp(graspga::kDefaultFingers, kPoints, rng));
+    w.random.push_back(random_distinct_grasp(fingers, kPoints, rng));
   FastGraspEvaluator fast(*w.problem);
   // Fewer at m = 8, where the reference takes 3 ms a grasp and times them twice per fast run.
   const int closure_grasps = edges > 4 ? kClosureGrasps / 4 : kClosureGrasps;
   while (static_cast<int>(w.closure.size()) < closure_grasps) {
-    const Grasp g = random_distinct_grasp(graspga::kDefaultFingers, kPoints, rng);
+    const Grasp g = random_distinct_grasp(fingers, kPoints, rng);
     if (fast.force_closure(g)) w.closure.push_back(g);
   }
   return w;
 }
 
 /// Reference cost per grasp (ns) of each workload and grasp set, as last measured in this run.
-std::map<std::tuple<std::string, int, QualityMetric, GraspSet>, double>& reference_ns() {
-  static std::map<std::tuple<std::string, int, QualityMetric, GraspSet>, double> times;
+using ReferenceKey = std::tuple<std::string, int, QualityMetric, GraspSet, int>;
+std::map<ReferenceKey, double>& reference_ns() {
+  static std::map<ReferenceKey, double> times;
   return times;
 }
 
@@ -80,12 +82,13 @@ double cpu_ns() {
 /// The reference's cost on this set, measured now (outside any timed loop) if no Qhull
 /// benchmark of it has run yet; 0 where the reference is out of reach (L-infinity beyond m = 4:
 /// a hull of 6561 points).
-double reference_cost(const std::string& object, int edges, QualityMetric metric, GraspSet set) {
+double reference_cost(const std::string& object, int edges, QualityMetric metric, GraspSet set,
+                      int fingers) {
   if (metric == QualityMetric::kLinf && edges > 4) return 0.0;
   auto& times = reference_ns();
-  const auto key = std::make_tuple(object, edges, metric, set);
+  const auto key = std::make_tuple(object, edges, metric, set, fingers);
   if (times.count(key) == 0) {
-    const Workload& w = workload(object, edges, metric);
+    const Workload& w = workload(object, edges, metric, fingers);
     QhullGraspEvaluator reference(*w.problem);
     const int count = metric == QualityMetric::kL1 ? 200 : 3;
     const double start = cpu_ns();
@@ -98,8 +101,8 @@ double reference_cost(const std::string& object, int edges, QualityMetric metric
 }
 
 void qhull_epsilon(benchmark::State& state, const std::string& object, int edges,
-                   QualityMetric metric, GraspSet set) {
-  const Workload& w = workload(object, edges, metric);
+                   QualityMetric metric, GraspSet set, int fingers) {
+  const Workload& w = workload(object, edges, metric, fingers);
   const auto& grasps = w.grasps(set);
   QhullGraspEvaluator reference(*w.problem);
   std::size_t next = 0;
@@ -108,7 +111,7 @@ void qhull_epsilon(benchmark::State& state, const std::string& object, int edges
     benchmark::DoNotOptimize(reference.epsilon(grasps[next]));
     next = (next + 1) % grasps.size();
   }
-  reference_ns()[std::make_tuple(object, edges, metric, set)] =
+  reference_ns()[std::make_tuple(object, edges, metric, set, fingers)] =
       (cpu_ns() - start) / static_cast<double>(state.iterations());
   state.SetItemsProcessed(state.iterations());
 }
@@ -129,8 +132,8 @@ bool adjacent_reference(QualityMetric metric, GraspSet set) {
 }
 
 void fast_evaluation(benchmark::State& state, const std::string& object, int edges,
-                     QualityMetric metric, GraspSet set, bool test_only) {
-  const Workload& w = workload(object, edges, metric);
+                     QualityMetric metric, GraspSet set, bool test_only, int fingers) {
+  const Workload& w = workload(object, edges, metric, fingers);
   const bool adjacent = adjacent_reference(metric, set);
   const auto& grasps = w.grasps(set);
   const double before = adjacent ? reference_now(*w.problem, grasps) : 0.0;
@@ -150,7 +153,7 @@ void fast_evaluation(benchmark::State& state, const std::string& object, int edg
   }
   const double ns = (cpu_ns() - start) / static_cast<double>(state.iterations());
   const double reference = adjacent ? 0.5 * (before + reference_now(*w.problem, grasps))
-                                    : reference_cost(object, edges, metric, set);
+                                    : reference_cost(object, edges, metric, set, fingers);
   const FastEvaluatorCounters& c = fast.counters();
   state.SetItemsProcessed(state.iterations());
   if (reference > 0.0) state.counters["speedup"] = reference / ns;
@@ -171,19 +174,19 @@ void register_all() {
       const auto l1 = QualityMetric::kL1;
       // Qhull first, so the fast benchmarks after it compare with this run's reference.
       benchmark::RegisterBenchmark(("qhull_epsilon/random/" + tag).c_str(), qhull_epsilon, object,
-                                   edges, l1, GraspSet::kRandom)
+                                   edges, l1, GraspSet::kRandom, 4)
           ->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("qhull_epsilon/closure/" + tag).c_str(), qhull_epsilon, object,
-                                   edges, l1, GraspSet::kForceClosure)
+                                   edges, l1, GraspSet::kForceClosure, 4)
           ->Unit(benchmark::kMicrosecond);
       benchmark::RegisterBenchmark(("fast_force_closure/random/" + tag).c_str(), fast_evaluation,
-                                   object, edges, l1, GraspSet::kRandom, true)
+                                   object, edges, l1, GraspSet::kRandom, true, 4)
           ->Unit(benchmark::kNanosecond);
       benchmark::RegisterBenchmark(("fast_epsilon/random/" + tag).c_str(), fast_evaluation, object,
-                                   edges, l1, GraspSet::kRandom, false)
+                                   edges, l1, GraspSet::kRandom, false, 4)
           ->Unit(benchmark::kNanosecond);
       benchmark::RegisterBenchmark(("fast_epsilon/closure/" + tag).c_str(), fast_evaluation, object,
-                                   edges, l1, GraspSet::kForceClosure, false)
+                                   edges, l1, GraspSet::kForceClosure, false, 4)
           ->Unit(benchmark::kMicrosecond);
     }
   }
@@ -191,15 +194,37 @@ void register_all() {
   // evaluator never forms them (Minkowski support function).
   const auto linf = QualityMetric::kLinf;
   benchmark::RegisterBenchmark("qhull_epsilon/closure/duck/m4/linf", qhull_epsilon, "duck", 4, linf,
-                               GraspSet::kForceClosure)
+                               GraspSet::kForceClosure, 4)
       ->Unit(benchmark::kMillisecond)
       ->Iterations(8);
   benchmark::RegisterBenchmark("fast_epsilon/closure/duck/m4/linf", fast_evaluation, "duck", 4,
-                               linf, GraspSet::kForceClosure, false)
+                               linf, GraspSet::kForceClosure, false, 4)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("fast_epsilon/closure/duck/m8/linf", fast_evaluation, "duck", 8,
-                               linf, GraspSet::kForceClosure, false)
+                               linf, GraspSet::kForceClosure, false, 4)
       ->Unit(benchmark::kMicrosecond);
+  // Hands of 3 and 5 fingers (L1, the duck, m = 4 and 8): tagged /d3 and /d5.
+  for (const int fingers : {3, 5}) {
+    for (const int edges : {4, 8}) {
+      const std::string tag = "duck/m" + std::to_string(edges) + "/d" + std::to_string(fingers);
+      const auto l1 = QualityMetric::kL1;
+      benchmark::RegisterBenchmark(("qhull_epsilon/random/" + tag).c_str(), qhull_epsilon, "duck",
+                                   edges, l1, GraspSet::kRandom, fingers)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("qhull_epsilon/closure/" + tag).c_str(), qhull_epsilon, "duck",
+                                   edges, l1, GraspSet::kForceClosure, fingers)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("fast_force_closure/random/" + tag).c_str(), fast_evaluation,
+                                   "duck", edges, l1, GraspSet::kRandom, true, fingers)
+          ->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark(("fast_epsilon/random/" + tag).c_str(), fast_evaluation, "duck",
+                                   edges, l1, GraspSet::kRandom, false, fingers)
+          ->Unit(benchmark::kNanosecond);
+      benchmark::RegisterBenchmark(("fast_epsilon/closure/" + tag).c_str(), fast_evaluation, "duck",
+                                   edges, l1, GraspSet::kForceClosure, false, fingers)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
 }
 
 }  // namespace

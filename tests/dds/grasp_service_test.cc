@@ -129,6 +129,42 @@ TEST(GraspServiceTest, ExploreMethodRunsOverDdsAsOffline) {
   EXPECT_THAT(server.log(), HasSubstr("explore 50 x 10"));
 }
 
+TEST(GraspServiceTest, AThreeFingerHandOnATableRunsOverDdsAsOffline) {
+  const int domain = 117;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+  const LoadedObject duck = object("duck", 800, 5);
+  PlanParameters search = small_search(5, 40, 10);
+  search.search.fingers = 3;
+  search.contact_model.friction_half_angle_deg = 20.0;
+  // The duck stands on a table (its y is up): nothing within 0.05 of its lowest point.
+  const double floor = duck.points.positions.row(1).minCoeff() + 0.05;
+  search.hand.excluded_halfspaces.push_back({Eigen::Vector3d(0, -1, 0), -floor});
+  search.hand.max_span = 1.0;
+  search.frame_id = "table";
+  search.unit = LengthUnit::kMillimetre;
+  const auto handle = client.submit(goal_for(duck, search));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
+  const Finished run = finish(*handle);
+  ASSERT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+  const auto& got = run.result.result();
+  EXPECT_EQ(got.frame_id(), "table");
+  EXPECT_EQ(got.unit(), "mm");
+  const auto [offline, expected] = testing::plan_offline(duck, search);
+  ASSERT_GT(expected.size(), 0u);
+  ASSERT_EQ(got.grasps().size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    const GraspRecord record = dds::from_wire_grasp(got.grasps()[i]);
+    EXPECT_EQ(record.indices, expected[i].indices);
+    EXPECT_EQ(record.epsilon, expected[i].epsilon);
+    EXPECT_EQ(record.pose.position, expected[i].pose.position);
+    EXPECT_EQ(record.pose.orientation.coeffs(), expected[i].pose.orientation.coeffs());
+    EXPECT_EQ(constraint_violation(search.hand, duck.points, record.indices), "");
+  }
+  for (const auto& feedback : run.feedback) EXPECT_EQ(feedback.best_grasp().indices().size(), 3u);
+}
+
 TEST(GraspServiceTest, FourConcurrentClientsEachSeeOnlyTheirFeedback) {
   const int domain = 103;
   testing::ServerProcess server(domain, {"--workers", "2"});

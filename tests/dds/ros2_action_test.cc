@@ -159,6 +159,9 @@ TEST(Ros2ActionTest, TheDocumentedGoalSucceeds) {
   goal.search().mutation_probability(0.48);
   goal.search().top_k(3);
   goal.search().feedback_every(1);
+  goal.hand().fingers(4);  // numbers are taken as sent: a ROS 2 goal names its fingers
+  goal.frame().frame_id("cube6");
+  goal.frame().unit("m");
   const ros_wire::Uuid id = random_uuid(4);
   const auto accepted = ros.send_goal(ros_goal(id, goal), 10s);
   ASSERT_TRUE(accepted.has_value() && accepted->accepted()) << server.log();
@@ -166,7 +169,14 @@ TEST(Ros2ActionTest, TheDocumentedGoalSucceeds) {
   ASSERT_TRUE(result.has_value());
   EXPECT_EQ(result->status(), kSucceeded) << result->result().message();
   ASSERT_EQ(result->result().grasps().size(), 3u);
-  for (const auto& grasp : result->result().grasps()) EXPECT_NEAR(grasp.epsilon(), 0.1078613, 5e-8);
+  for (const auto& grasp : result->result().grasps()) {
+    EXPECT_NEAR(grasp.epsilon(), 0.1078613, 5e-8);
+    EXPECT_EQ(grasp.indices().size(), 4u);
+    const auto& q = grasp.pose().orientation();
+    EXPECT_NEAR(q.x() * q.x() + q.y() * q.y() + q.z() * q.z() + q.w() * q.w(), 1.0, 1e-12);
+  }
+  EXPECT_EQ(result->result().frame_id(), "cube6");
+  EXPECT_EQ(result->result().unit(), "m");
   ASSERT_TRUE(ros.wait_status(id, kSucceeded, 5s));
   EXPECT_EQ(ros.feedback(id).size(), 6u);  // generations 0 to 5
 }

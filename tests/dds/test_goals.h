@@ -9,6 +9,7 @@
 #include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
 #include "core/plan_parameters.h"
+#include "core/planner.h"
 #include "core/random.h"
 #include "core/search.h"
 #include "graspga_client.h"
@@ -49,9 +50,9 @@ struct OfflineRun {
 inline OfflineRun plan_offline(const LoadedObject& o, const PlanParameters& parameters,
                                std::size_t top_k = 10) {
   const GraspProblem problem(o.points, parameters.contact_model);
-  const auto evaluator = make_evaluator(problem, EvaluatorKind::kFast);
   Random rng(parameters.search.seed);
-  OfflineRun run{run_search(*evaluator, problem.size(), parameters.search, rng), {}};
+  OfflineRun run{
+      plan_search(problem, parameters.search, parameters.hand, EvaluatorKind::kFast, rng), {}};
   run.best = best_grasp_records(run.search.archive, problem.points(), top_k);
   return run;
 }

@@ -39,9 +39,10 @@ RunRecord sample_record() {
   GraspRecord grasp;
   grasp.indices = {4, 5, 6, 7};
   for (std::size_t i = 0; i < 4; ++i) {
-    grasp.contacts[i] = Eigen::Vector3d(0.1 * i, -1.0 / 7.0, 3.0);
-    grasp.normals[i] = Eigen::Vector3d(0, 0, -1);
+    grasp.contacts.emplace_back(0.1 * i, -1.0 / 7.0 + 0.01 * i * i, 3.0);
+    grasp.normals.emplace_back(0, 0, -1);
   }
+  grasp.pose = grasp_pose(grasp.contacts, grasp.normals);
   grasp.epsilon = 0.0123456789012345;
   record.grasps = {grasp};
   return record;
@@ -56,6 +57,44 @@ TEST(RunJsonTest, ReadsBackWhatItWritesBitForBit) {
   EXPECT_EQ(read.frame.centroid, record.frame.centroid);
   EXPECT_EQ(read.grasps[0].contacts[1], record.grasps[0].contacts[1]);
   EXPECT_EQ(read.parameters.search.seed, 12345678901234ULL);
+}
+
+TEST(RunJsonTest, ReadsBackThreeFingersConstraintsFrameAndPose) {
+  RunRecord record = sample_record();
+  PlanParameters& p = record.parameters;
+  p.search.fingers = 3;
+  p.hand.max_span = 0.25;
+  p.hand.excluded_halfspaces.push_back({Eigen::Vector3d(0, 0, -1), -0.02});
+  p.hand.excluded_boxes.push_back({Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 2, 3)});
+  p.hand.approach = ApproachCone{Eigen::Vector3d(0, 0, -1), 45};
+  p.frame_id = "table/part_7";
+  p.unit = LengthUnit::kMillimetre;
+  for (auto& g : record.generations) g.best_grasp = {1, 2, 3};
+  GraspRecord& grasp = record.grasps[0];
+  grasp.indices = {4, 5, 7};
+  grasp.contacts.pop_back();
+  grasp.normals.pop_back();
+  grasp.pose = grasp_pose(grasp.contacts, grasp.normals);
+  const std::string text = text_of(record);
+  const RunRecord read = run_from_json(text, "run");
+  EXPECT_EQ(run_to_json(read), run_to_json(record));
+  EXPECT_EQ(read.parameters.hand.excluded_boxes[0].max, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(read.parameters.frame_id, "table/part_7");
+  const nlohmann::json json = nlohmann::json::parse(text);
+  EXPECT_EQ(json["hand"]["exclude_halfspace"], nlohmann::json::parse("[[0.0, 0.0, -1.0, -0.02]]"));
+  EXPECT_EQ(json["frame"]["unit"], "mm");
+  EXPECT_EQ(json["grasps"][0]["pose"]["orientation"].size(), 4u);
+  // A grasp of 4 indices in a 3-finger record is named.
+  nlohmann::json wrong = json;
+  wrong["grasps"][0]["indices"].push_back(9);
+  EXPECT_THAT([&] { run_from_json(wrong.dump(), "run"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("grasps[0].indices: expected 3 elements, got 4")));
+  wrong = json;
+  wrong["hand"]["exclude_box"][0][3] = -1;
+  EXPECT_THAT(
+      [&] { run_from_json(wrong.dump(), "run"); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("hand.exclude_box: x0 = 0 is above x1 = -1")));
 }
 
 TEST(RunJsonTest, IgnoresUnknownMembersAndDefaultsAbsentOrNullFields) {

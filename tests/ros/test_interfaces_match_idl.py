@@ -1,6 +1,6 @@
 """The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, is idl/'s types
 field by field, and so are the ROS 2 messages the server speaks beside it (action_msgs,
-builtin_interfaces, unique_identifier_msgs, rmw_dds_common)."""
+builtin_interfaces, geometry_msgs, unique_identifier_msgs, rmw_dds_common)."""
 
 from pathlib import Path
 
@@ -19,11 +19,15 @@ ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "idl" / "ros" / "graspga_interfaces"
 
 # ROS 2's own definitions of the messages graspga's IDL mirrors, as in ros2/rcl_interfaces
-# (jazzy: builtin_interfaces, action_msgs), ros2/unique_identifier_msgs and
+# (jazzy: builtin_interfaces, action_msgs), ros2/common_interfaces (geometry_msgs),
+# ros2/unique_identifier_msgs and
 # ros2/rmw_dds_common (jazzy and humble; Gid grew from 16 to 24 bytes going back to Humble).
 UPSTREAM = [
     ("unique_identifier_msgs", "msg", "UUID", "uint8[16] uuid"),
     ("builtin_interfaces", "msg", "Time", "int32 sec\nuint32 nanosec"),
+    ("geometry_msgs", "msg", "Point", "float64 x\nfloat64 y\nfloat64 z"),
+    ("geometry_msgs", "msg", "Quaternion", "float64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1"),
+    ("geometry_msgs", "msg", "Pose", "Point position\nQuaternion orientation"),
     (
         "action_msgs",
         "msg",
@@ -74,8 +78,8 @@ def upstream_structs(definitions):
 def test_the_ros_package_is_the_idl_field_by_field():
     ros = structs_of_package(PACKAGE)
     assert differences(ros, parse_idl_directory(ROOT / "idl")) == []
-    # The action's eight structs and the five messages, nothing left out.
-    assert len(ros) == 13
+    # The action's eight structs and the seven messages, nothing left out.
+    assert len(ros) == 15
     assert "graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_" in ros
 
 

@@ -8,6 +8,7 @@ find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(unique_identifier_msgs REQUIRED)
 find_package(action_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ObjectPoints.msg"
@@ -15,8 +16,10 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/SearchParameters.msg"
   "msg/Grasp.msg"
   "msg/GenerationStats.msg"
+  "msg/HandConstraints.msg"
+  "msg/ObjectFrame.msg"
   "action/PlanGrasps.action"
-  DEPENDENCIES builtin_interfaces unique_identifier_msgs action_msgs)
+  DEPENDENCIES builtin_interfaces unique_identifier_msgs action_msgs geometry_msgs)
 
 ament_export_dependencies(rosidl_default_runtime)
 ament_package()

@@ -4,4 +4,4 @@ int64 evaluations
 float64 best_epsilon
 float64 mean_fitness
 uint32 unique_force_closure
-int32[4] best_grasp
+int32[<=5] best_grasp
