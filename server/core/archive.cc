@@ -4,17 +4,6 @@
 
 namespace graspga {
 
-Grasp ForceClosureArchive::canonical(Grasp grasp) {
-  std::sort(grasp.begin(), grasp.end());
-  return grasp;
-}
-
-std::size_t GraspHash::operator()(const Grasp& grasp) const {
-  std::uint64_t h = 0x9E3779B97F4A7C15ull;
-  for (auto index : grasp) h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
-  return static_cast<std::size_t>(h ^ (h >> 31));
-}
-
 bool ForceClosureArchive::add(const Grasp& grasp, double epsilon) {
   if (!(epsilon > 0.0)) return false;
   return epsilon_by_grasp_.emplace(canonical(grasp), epsilon).second;

@@ -16,10 +16,16 @@ struct ArchivedGrasp {
   double epsilon;  ///< > 0.
 };
 
-/// Hash of a grasp's 4 indices in their given order (callers canonicalize first when the order
-/// must not matter).
+/// Hash of a grasp's indices in their given order (callers canonicalize first when the order
+/// must not matter). Inline: the searches hash several grasps per evaluation.
 struct GraspHash {
-  std::size_t operator()(const Grasp& grasp) const;
+  std::size_t operator()(const Grasp& grasp) const {
+    std::uint64_t h = 0x9E3779B97F4A7C15ull ^ grasp.size();
+    for (auto index : grasp.slots()) {
+      h = (h ^ static_cast<std::uint32_t>(index)) * 0xBF58476D1CE4E5B9ull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
 };
 
 /// Distinct force-closure grasps keyed by their unordered index set: {3, 1, 2, 0} and
@@ -38,7 +44,7 @@ class ForceClosureArchive {
   std::vector<ArchivedGrasp> best(std::size_t k) const;
 
   /// The grasp as stored: its indices in ascending order.
-  static Grasp canonical(Grasp grasp);
+  static Grasp canonical(const Grasp& grasp) { return grasp.sorted(); }
 
  private:
   std::unordered_map<Grasp, double, GraspHash> epsilon_by_grasp_;

@@ -130,11 +130,4 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> minkowski_wrenches(
   return sums;
 }
 
-bool has_repeated_index(const Grasp& grasp) {
-  for (std::size_t i = 0; i < grasp.size(); ++i)
-    for (std::size_t j = i + 1; j < grasp.size(); ++j)
-      if (grasp[i] == grasp[j]) return true;
-  return false;
-}
-
 }  // namespace graspga

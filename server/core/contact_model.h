@@ -83,6 +83,6 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> minkowski_wrenches(
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& primitive, int m);
 
 /// True if two of the grasp's indices are equal (such a chromosome is not a D-finger grasp).
-bool has_repeated_index(const Grasp& grasp);
+inline bool has_repeated_index(const Grasp& grasp) { return grasp.repeats_an_index(); }
 
 }  // namespace graspga

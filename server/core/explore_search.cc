@@ -70,7 +70,8 @@ SearchResult run_explore_search(GraspEvaluator& evaluator, const Eigen::Matrix3X
   validate_search_inputs(num_points, parameters);
   NeighbourTable neighbours(positions, kExploreNeighbours);
   const auto size = static_cast<std::size_t>(parameters.population);
-  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads),
+                          parameters.evaluation_budget());
 
   std::vector<ArchivedGrasp> found;  // force-closure grasps so far, in the order found
   std::vector<int> usage(static_cast<std::size_t>(num_points), 0);  // found grasps per point

@@ -125,8 +125,7 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
   }
   // The contacts in ascending order, so that epsilon is a function of the unordered grasp to
   // the last bit (the searches compare fitness for exact ties).
-  Grasp sorted = grasp;
-  std::sort(sorted.begin(), sorted.end());
+  const Grasp sorted = grasp.sorted();
   const int m = table_->m;
   const int fingers = grasp.fingers();
   if (wrenches_.cols() != fingers * m) wrenches_.resize(6, fingers * m);

@@ -117,7 +117,8 @@ SearchResult run_genetic_algorithm(GraspEvaluator& evaluator, Eigen::Index num_p
                                    const GenerationCallback& on_generation) {
   validate_search_inputs(num_points, parameters);
   const auto size = static_cast<std::size_t>(parameters.population);
-  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads),
+                          parameters.evaluation_budget());
 
   std::vector<Grasp> population(size);
   std::vector<double> score(size);

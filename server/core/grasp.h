@@ -49,8 +49,47 @@ class Grasp {
   const_iterator begin() const { return indices_.data(); }
   const_iterator end() const { return indices_.data() + size_; }
 
+  /// The same indices in ascending order.
+  Grasp sorted() const {
+    Grasp out = *this;
+    switch (size_) {  // a fixed length lets the compiler unroll: searches sort every grasp
+      case 3:
+        sort_first<3>(out.indices_);
+        break;
+      case 4:
+        sort_first<4>(out.indices_);
+        break;
+      case 5:
+        sort_first<5>(out.indices_);
+        break;
+      default:
+        std::sort(out.begin(), out.end());
+    }
+    return out;
+  }
+  /// Whether two indices are equal (such a chromosome is not a D-finger grasp).
+  bool repeats_an_index() const {
+    switch (size_) {
+      case 3:
+        return repeats_in_first<3>(indices_);
+      case 4:
+        return repeats_in_first<4>(indices_);
+      case 5:
+        return repeats_in_first<5>(indices_);
+      default:
+        for (std::size_t i = 0; i < size_; ++i) {
+          for (std::size_t j = i + 1; j < size_; ++j) {
+            if (indices_[i] == indices_[j]) return true;
+          }
+        }
+        return false;
+    }
+  }
+  /// All kMaxFingers slots, the unused ones 0 (so hashing and comparing need no length).
+  const std::array<value_type, kMaxFingers>& slots() const { return indices_; }
+
   friend bool operator==(const Grasp& a, const Grasp& b) {
-    return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
+    return a.size_ == b.size_ && a.indices_ == b.indices_;  // unused slots are always 0
   }
   friend bool operator!=(const Grasp& a, const Grasp& b) { return !(a == b); }
   /// Lexicographic on the indices, a shorter grasp first when one is a prefix of the other.
@@ -59,7 +98,27 @@ class Grasp {
   }
 
  private:
-  std::array<value_type, kMaxFingers> indices_{};
+  using Slots = std::array<value_type, kMaxFingers>;
+
+  template <std::size_t D>
+  static void sort_first(Slots& a) {  // insertion sort of a[0, D)
+    for (std::size_t i = 1; i < D; ++i) {
+      const value_type v = a[i];
+      std::size_t j = i;
+      for (; j > 0 && a[j - 1] > v; --j) a[j] = a[j - 1];
+      a[j] = v;
+    }
+  }
+  template <std::size_t D>
+  static bool repeats_in_first(const Slots& a) {
+    bool repeated = false;
+    for (std::size_t i = 0; i < D; ++i) {
+      for (std::size_t j = i + 1; j < D; ++j) repeated |= a[i] == a[j];
+    }
+    return repeated;
+  }
+
+  Slots indices_{};  // beyond size_: 0
   std::uint8_t size_;
 };
 

@@ -274,15 +274,14 @@ std::vector<RequestField> make_table() {
           .bind([](auto& p) -> auto& { return p.hand.min_separation; }));
   add(Row("exclude_halfspace",
           "no contact at the points p with (NX,NY,NZ) . p > D, e.g. a table at height z0 is "
-          "0,0,-1,-z0; repeatable")
+          "0,0,-1,-z0")
           .wire("hand.exclude_halfspace")
           .tuples(4, "NX,NY,NZ,D", kMaxRegions,
                   [](const std::vector<double>& t) {
                     return nonzero_direction(t, "the normal NX,NY,NZ");
                   })
           .bind_tuples(halfspace_tuples, set_halfspaces));
-  add(Row("exclude_box",
-          "no contact at the points inside the box [X0,X1] x [Y0,Y1] x [Z0,Z1]; repeatable")
+  add(Row("exclude_box", "no contact at the points inside the box [X0,X1] x [Y0,Y1] x [Z0,Z1]")
           .wire("hand.exclude_box")
           .tuples(6, "X0,Y0,Z0,X1,Y1,Z1", kMaxRegions, ordered_box)
           .bind_tuples(box_tuples, set_boxes));

@@ -25,7 +25,8 @@ SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_point
                                const GenerationCallback& on_generation) {
   validate_search_inputs(num_points, parameters);
   const auto size = static_cast<std::size_t>(parameters.population);
-  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads));
+  SearchProgress progress(evaluator, on_generation, resolve_threads(parameters.threads),
+                          parameters.evaluation_budget());
   std::vector<Grasp> block(size);
   std::vector<double> fitness(size);
   bool go_on = true;

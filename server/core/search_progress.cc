@@ -9,8 +9,10 @@
 namespace graspga {
 
 SearchProgress::SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation,
-                               int threads)
-    : batch_(evaluator, threads), on_generation_(on_generation) {}
+                               int threads, std::int64_t budget)
+    : batch_(evaluator, threads), on_generation_(on_generation) {
+  cache_.reserve(static_cast<std::size_t>(std::clamp<std::int64_t>(budget, 0, 1 << 20)));
+}
 
 void SearchProgress::evaluate(const std::vector<Grasp>& members, std::vector<double>& fitness) {
   result_.evaluations += static_cast<std::int64_t>(members.size());

@@ -15,7 +15,10 @@ namespace graspga {
 
 class SearchProgress {
  public:
-  SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation, int threads);
+  /// @param budget  the evaluations the search will make: the cache of distinct grasps is sized
+  ///                 for that many up front (at most 2^20), so that it never rehashes mid-run.
+  SearchProgress(GraspEvaluator& evaluator, const GenerationCallback& on_generation, int threads,
+                 std::int64_t budget = 0);
 
   /// Fitness of each chromosome: epsilon, or 0 for a repeated index. Every member counts as an
   /// evaluation (the paper counts population x generations), but each distinct grasp (as an
