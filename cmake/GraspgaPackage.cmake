@@ -22,7 +22,7 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(python_version ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR})
 math(EXPR python_next_minor "${Python3_VERSION_MINOR} + 1")
 set(CPACK_DEBIAN_PACKAGE_DEPENDS
-    "python3 (>= ${python_version}~), python3 (<< ${Python3_VERSION_MAJOR}.${python_next_minor}~), python3-numpy, python3-tqdm, assimp-testmodels")
+    "python3 (>= ${python_version}~), python3 (<< ${Python3_VERSION_MAJOR}.${python_next_minor}~), python3-numpy, python3-tqdm, python3-yaml, assimp-testmodels")
 # What find_package(graspga) needs besides this package (the headers include theirs).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "libfastrtps-dev, libfastcdr-dev, libeigen3-dev, libqhull-dev, cmake, g++")

@@ -31,7 +31,7 @@ dev_packages=(
 )
 runtime_packages=(
   libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1 libgmp10 libmpfr6
-  python3 python3-venv python3-numpy python3-tqdm ca-certificates
+  python3 python3-venv python3-numpy python3-tqdm python3-yaml ca-certificates
   fastdds-tools
 )
 

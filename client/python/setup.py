@@ -24,6 +24,6 @@ setup(
     include_package_data=True,
     distclass=BinaryDistribution,
     python_requires=">=3.11",  # Debian bookworm's, as pyproject.toml targets
-    install_requires=[],  # numpy and tqdm come from Debian (python3-numpy, python3-tqdm)
+    install_requires=[],  # numpy, tqdm and yaml come from Debian (python3-numpy, python3-tqdm, python3-yaml)
     entry_points={"console_scripts": ["graspga = graspga.cli:main"]},
 )
