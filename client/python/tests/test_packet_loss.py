@@ -9,16 +9,14 @@ from conftest import Server
 
 import graspga
 
-DOMAIN = 159  # graspga's DDS test domains are 150-159; the Python ones share 159, one at a time
 
-
-def test_every_recorded_run_has_all_its_generations_at_30_percent_loss(monkeypatch, db, capsys):
+def test_every_recorded_run_has_all_its_generations_at_30_percent_loss(monkeypatch, db, capsys, domain):
     monkeypatch.setenv("GRASPGA_TEST_PACKET_LOSS", "30")
-    server = Server(DOMAIN, "--workers", "2")
+    server = Server(domain, "--workers", "2")
     torus = graspga.load_object("torus", points=300, seed=2)
     received = filled = 0
     try:
-        with graspga.Client(DOMAIN) as client, graspga.Recorder(db) as recorder:
+        with graspga.Client(domain) as client, graspga.Recorder(db) as recorder:
             client.require_server(20.0)
             for seed, every in [(s, 1) for s in range(1, 11)] + [(11, 3)]:
                 run = client.plan(
@@ -30,6 +28,9 @@ def test_every_recorded_run_has_all_its_generations_at_30_percent_loss(monkeypat
                     population=20,
                     generations=30,
                     feedback_every=every,
+                    # A lost datagram of the goal or of its acceptance waits for a heartbeat
+                    # round: 10 s (the default) was seen to pass without an answer.
+                    server_timeout=60.0,
                 )
                 assert run.status == "succeeded"
                 run_id = recorder.find_run(run.goal_id)
