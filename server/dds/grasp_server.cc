@@ -904,6 +904,10 @@ class GraspServer::Impl {
                      wire_action::PlanGrasps_ResultMessage_& result) {
     result.client_id().uuid(goal->client_id);
     result.server_id().uuid(id_);
+    // Logged before the result goes out: a client that holds a result can always find the line
+    // of the server that sent it, even when that server is killed the next instant.
+    log("goal " + to_string(goal->id) + " " + status_name(result.status()) + ": " +
+        result.result().message());
     write_result(writers_for_locked(goal->client_id).result, result);
     if (client_writers_.count(goal->client_id) || goal->via_ros) {
       // Kept while the client's own writer holds it, to move it if the client goes; and for
@@ -918,8 +922,6 @@ class GraspServer::Impl {
     goal->request = PlanRequest{};
     publish_status_locked();
     publish_state_locked();
-    log("goal " + to_string(goal->id) + " " + status_name(goal->status) + ": " +
-        result.result().message());
     if (auto waiting = result_waiters_.find(goal->id); waiting != result_waiters_.end()) {
       for (const auto& to : waiting->second) reply_result_locked(*goal, to);
       result_waiters_.erase(waiting);

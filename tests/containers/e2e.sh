@@ -320,9 +320,16 @@ assert len(exits) == len(goal_ids) and set(exits.values()) == {"0"}, f"not every
 where, lost, running = {}, [], []
 for n, goal in enumerate(goal_ids, 1):
     mine = [e for e in events if e[2] == goal]
-    done = [e for e in mine if e[3] == "succeeded"]
-    assert len(done) == 1, f"goal {n} ({goal}): {len(done)} succeeded lines: {mine}"
+    # A server logs a goal's end before it sends the result, so the server that answered has
+    # the line. The killed one may also have logged an end whose result never left it: then a
+    # survivor ran the goal again, and its line is the one that counts.
+    survived = [e for e in mine if e[3] == "succeeded" and e[1] != victim]
+    on_victim = [e for e in mine if e[3] == "succeeded" and e[1] == victim]
+    assert len(survived) <= 1 and len(on_victim) <= 1 and (survived or on_victim), (
+        f"goal {n} ({goal}): {len(survived) + len(on_victim)} succeeded lines: {mine}"
+    )
     assert not [e for e in mine if e[3] in ("canceled", "aborted")], f"goal {n} ({goal}) ended otherwise too: {mine}"
+    done = survived or on_victim
     at = where[goal] = done[0][1]
     ran = [e for e in mine if e[3] == "executing" and e[1] != victim]
     assert len(ran) == (at != victim), f"goal {n} ({goal}) did not start exactly once on the survivors: {mine}"
