@@ -72,12 +72,21 @@ LoadedObject from_point_file(const std::string& path, std::string name, std::str
   return object;
 }
 
+// The mesh of a built-in object, by one of builtin_object_names().
+TriangleMesh builtin_mesh(const std::string& name) {
+  if (name == "duck") return load_mesh(kDuckPath);
+  if (name == "ellipsoid42") return make_ellipsoid42();
+  return make_torus();
+}
+
 LoadedObject load_builtin(const std::string& name, Eigen::Index count, Random& rng) {
-  const std::string what = "object '" + name + "'";
-  const std::string source = "builtin:" + name;
-  if (name == "duck") return from_mesh(load_mesh(kDuckPath), name, source, count, rng, what);
-  if (name == "ellipsoid42") return from_mesh(make_ellipsoid42(), name, source, count, rng, what);
-  return from_mesh(make_torus(), name, source, count, rng, what);
+  return from_mesh(builtin_mesh(name), name, "builtin:" + name, count, rng,
+                   "object '" + name + "'");
+}
+
+bool is_builtin(const std::string& name) {
+  const auto names = builtin_object_names();
+  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
 std::string builtin_list() {
@@ -93,8 +102,7 @@ std::string builtin_list() {
 std::vector<std::string> builtin_object_names() { return {"duck", "ellipsoid42", "torus"}; }
 
 LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Random& rng) {
-  const auto names = builtin_object_names();
-  if (std::find(names.begin(), names.end(), name_or_path) != names.end()) {
+  if (is_builtin(name_or_path)) {
     LoadedObject object = load_builtin(name_or_path, count, rng);
     validate_point_set(object.points, "object '" + name_or_path + "'");
     return object;
@@ -123,6 +131,22 @@ LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Ra
   }
   validate_point_set(object.points, what);
   return object;
+}
+
+std::optional<TriangleMesh> load_object_surface(const std::string& source) {
+  const auto starts_with = [&](const char* prefix) { return source.rfind(prefix, 0) == 0; };
+  if (starts_with("builtin:")) {
+    const std::string name = source.substr(8);
+    if (!is_builtin(name)) {
+      throw std::invalid_argument("object source '" + source + "': no built-in object '" + name +
+                                  "' (" + builtin_list() + ")");
+    }
+    return builtin_mesh(name);
+  }
+  if (starts_with("mesh:")) return load_mesh(source.substr(5));
+  if (starts_with("points:")) return std::nullopt;
+  throw std::invalid_argument("object source '" + source +
+                              "': expected builtin:NAME, mesh:PATH or points:PATH");
 }
 
 }  // namespace graspga

@@ -3,11 +3,13 @@
 /// Turns an object name or file into the PointSet a grasp is planned on.
 
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/point_set.h"
 #include "core/random.h"
+#include "core/triangle_mesh.h"
 
 namespace graspga {
 
@@ -31,5 +33,13 @@ std::vector<std::string> builtin_object_names();
 /// @throws std::invalid_argument naming the file or object and the problem (missing file,
 ///         unreadable format, empty mesh, zero area, fewer than 4 points, NaN/inf, zero normals).
 LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Random& rng);
+
+/// The surface an object's points were sampled from, for drawing it: the mesh of a built-in
+/// object or of a mesh file, in the same frame and units as its points.
+/// @param source  a LoadedObject::source: "builtin:NAME", "mesh:PATH" or "points:PATH".
+/// @return the mesh; std::nullopt for a point file, which has no surface.
+/// @throws std::invalid_argument for a source of another form or an unknown built-in, and as
+///         load_mesh() does when the mesh file is gone or unreadable.
+std::optional<TriangleMesh> load_object_surface(const std::string& source);
 
 }  // namespace graspga

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -189,6 +191,62 @@ TEST_F(ObjectSourceTest, TextNormalsAreNormalized) {
   EXPECT_EQ(object.normals_origin, "file");
   EXPECT_EQ(object.points.normals.col(1), Eigen::Vector3d(0, -1, 0));
   EXPECT_EQ(object.points.normals.col(3), Eigen::Vector3d(1, 0, 0));
+}
+
+TEST_F(ObjectSourceTest, SurfaceOfABuiltinIsTheMeshItsPointsLieOn) {
+  for (const std::string& name : builtin_object_names()) {
+    const std::optional<TriangleMesh> surface = load_object_surface("builtin:" + name);
+    ASSERT_TRUE(surface.has_value()) << name;
+    EXPECT_GE(surface->faces.cols(), 42) << name;  // ellipsoid42 has 42
+    // Every sampled point lies on one of the surface's triangles: the same frame and units.
+    Random rng(6);
+    const LoadedObject object = load_object(name, 50, rng);
+    for (Eigen::Index i = 0; i < object.points.size(); ++i) {
+      const Eigen::Vector3d p = object.points.positions.col(i);
+      double nearest = INFINITY;
+      for (Eigen::Index f = 0; f < surface->faces.cols(); ++f) {
+        const Eigen::Vector3d a = surface->vertices.col(surface->faces(0, f));
+        const Eigen::Vector3d b = surface->vertices.col(surface->faces(1, f));
+        const Eigen::Vector3d c = surface->vertices.col(surface->faces(2, f));
+        const Eigen::Vector3d n = (b - a).cross(c - a);
+        if (n.norm() == 0.0) continue;
+        // Inside the triangle's prism: the barycentric signs agree.
+        const bool inside = (b - a).cross(p - a).dot(n) >= -1e-12 &&
+                            (c - b).cross(p - b).dot(n) >= -1e-12 &&
+                            (a - c).cross(p - c).dot(n) >= -1e-12;
+        if (inside) nearest = std::min(nearest, std::abs(n.normalized().dot(p - a)));
+      }
+      EXPECT_LT(nearest, 1e-9) << name << " point " << i;
+    }
+  }
+}
+
+TEST_F(ObjectSourceTest, SurfaceOfAMeshFileAndNoneOfAPointFile) {
+  const std::string mesh = write("tet.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                 "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  Random rng(7);
+  const LoadedObject tet = load_object(mesh, 20, rng);
+  const std::optional<TriangleMesh> surface = load_object_surface(tet.source);
+  ASSERT_TRUE(surface.has_value());
+  EXPECT_EQ(surface->faces.cols(), 4);
+  EXPECT_EQ(surface->vertices.cols(), 4);
+
+  const std::string cloud = (dir_ / "cloud.ply").string();
+  write_ply(cloud, testing::sphere_points(40, 5));
+  EXPECT_FALSE(load_object_surface(load_object(cloud, 0, rng).source).has_value());
+}
+
+TEST_F(ObjectSourceTest, SurfaceRejectsAnUnknownSource) {
+  EXPECT_THAT([] { load_object_surface("builtin:teapot"); },
+              ThrowsMessage<std::invalid_argument>(
+                  "object source 'builtin:teapot': no built-in object 'teapot' "
+                  "(duck, ellipsoid42, torus)"));
+  EXPECT_THAT([] { load_object_surface("/tmp/x.obj"); },
+              ThrowsMessage<std::invalid_argument>(
+                  "object source '/tmp/x.obj': expected builtin:NAME, mesh:PATH or points:PATH"));
+  EXPECT_THAT([this] { load_object_surface("mesh:" + (dir_ / "gone.obj").string()); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("gone.obj")));
 }
 
 TEST_F(ObjectSourceTest, RejectsUnknownName) {

@@ -1,6 +1,9 @@
 // Point-set sources: built-in objects, mesh and point files, normal estimation, PLY export.
 
+#include <algorithm>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "bindings.h"
 #include "io/normal_estimation.h"
@@ -37,6 +40,30 @@ points, area-weighted, inward normals) or a point file (PLY or text x y z [nx ny
 normals are estimated). The sampling is seeded exactly as graspga-offline's --seed.
 Returns a dict: name, source, normals_origin, positions (N, 3), normals (N, 3).
 Raises ValueError naming the problem.)");
+
+  m.def(
+      "object_surface",
+      [](const std::string& source) -> py::object {
+        std::optional<TriangleMesh> surface;
+        {
+          py::gil_scoped_release release;
+          surface = load_object_surface(source);
+        }
+        if (!surface) return py::none();
+        const auto& faces = surface->faces;
+        py::array_t<std::int32_t> face_array(
+            {static_cast<py::ssize_t>(faces.cols()), py::ssize_t{3}});
+        std::copy(faces.data(), faces.data() + faces.size(), face_array.mutable_data());
+        py::dict out;
+        out["vertices"] = to_array(surface->vertices);
+        out["faces"] = face_array;
+        return std::move(out);
+      },
+      py::arg("source"),
+      R"(The surface an object's points were sampled from, by the object's source as load_object
+returns it ("builtin:duck", "mesh:/path/file.obj"): a dict with vertices (V, 3) float64 and faces
+(F, 3) int32, in the frame and units of the points; None for a point file ("points:...").
+Raises ValueError for another source, or a mesh file that is gone or unreadable.)");
 
   m.def(
       "estimate_normals",
