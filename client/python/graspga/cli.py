@@ -445,6 +445,7 @@ def cmd_serve(args: argparse.Namespace) -> int:
         domain=args.domain,
         action_name=args.action_name,
         security=args.security,
+        data_dir=args.data_dir,
     )
     return EXIT_OK
 
@@ -541,6 +542,9 @@ def build_parser() -> argparse.ArgumentParser:
     _add_dds(monitor)
     monitor.add_argument("--db", help="record every goal into this database")
     monitor.add_argument(
+        "--json", action="store_true", help='print a JSON line {"servers", "goals": in flight} at each change'
+    )
+    monitor.add_argument(
         "--duration", type=_real_in(0, 1e9), default=0.0, help="stop after this many seconds (0: Ctrl-C)"
     )
     monitor.set_defaults(func=cmd_monitor)
@@ -551,6 +555,9 @@ def build_parser() -> argparse.ArgumentParser:
     serve.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
     serve.add_argument("--port", type=_int_in(0, 65535), default=8000)
     serve.add_argument("--web-root", help="built viewer directory (default: this build's web/dist)")
+    serve.add_argument(
+        "--data-dir", help="where objects uploaded in the viewer are kept (default: DB's stem + .objects beside it)"
+    )
     serve.set_defaults(func=cmd_serve)
 
     demo = sub.add_parser(

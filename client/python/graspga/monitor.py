@@ -58,7 +58,69 @@ def _table(goals: dict[str, _Tracked], servers: dict[str, dict[str, Any]] | None
     return "\n".join(lines)
 
 
+#: Goal statuses after which a goal is no longer in flight.
+TERMINAL = ("succeeded", "canceled", "aborted")
+#: --json: a snapshot at most this often while things change, and at least this often when not.
+JSON_MIN_INTERVAL_S = 0.25
+JSON_HEARTBEAT_S = 2.0
+
+
+def snapshot(goals: dict[str, _Tracked], servers: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """What ``--json`` prints: the live servers and every goal in flight."""
+    return {
+        "servers": sorted(servers.values(), key=lambda s: s["id"]),
+        "goals": [
+            {
+                "goal_id": t.goal_id,
+                "object": "" if t.name == "?" else t.name,
+                "method": "" if t.method == "?" else t.method,
+                "status": t.status,
+                "generation": t.generation,
+                "generations": t.generations,
+                "best_epsilon": t.best_epsilon,
+                "unique": t.unique,
+                "server": t.server,
+            }
+            for t in goals.values()
+            if t.status not in TERMINAL
+        ],
+    }
+
+
+def _monitor_json(observer: Any, deadline: float | None) -> int:
+    """One JSON line per change (at most every JSON_MIN_INTERVAL_S, at least every
+    JSON_HEARTBEAT_S): {"servers": [...], "goals": [...]}, as `graspga serve`'s /api/domain reads it.
+    Finished goals are dropped, so a long watch holds only what is in flight."""
+    goals: dict[str, _Tracked] = {}
+    servers: dict[str, dict[str, Any]] = {}
+    last_line, last_at, changed = "", 0.0, True
+    try:
+        while deadline is None or time.monotonic() < deadline:
+            event = observer.next(0.1)
+            if event is not None:
+                _apply(event, goals, servers, None)
+                changed = True
+            now = time.monotonic()
+            if (changed and now - last_at >= JSON_MIN_INTERVAL_S) or now - last_at >= JSON_HEARTBEAT_S:
+                line = json.dumps(snapshot(goals, servers), separators=(",", ":"))
+                if line != last_line or now - last_at >= JSON_HEARTBEAT_S:
+                    print(line, flush=True)
+                    last_line = line
+                last_at, changed = now, False
+                for goal_id in [g for g, t in goals.items() if t.status in TERMINAL]:
+                    del goals[goal_id]
+    except (KeyboardInterrupt, BrokenPipeError):
+        pass
+    return 0
+
+
 def monitor(args: argparse.Namespace) -> int:
+    if getattr(args, "json", False):
+        if args.db:
+            print("graspga monitor: --json does not record (--db); run a second monitor to record", file=sys.stderr)
+            return 2
+        observer = _native.Observer(args.domain, args.action_name, args.profile, args.security)
+        return _monitor_json(observer, time.monotonic() + args.duration if args.duration else None)
     recorder = None
     if args.db:
         from .recorder import Recorder

@@ -131,6 +131,25 @@ MIGRATIONS: list[str] = [
     ALTER TABLE runs ADD COLUMN batch_item TEXT;
     CREATE UNIQUE INDEX runs_batch_item ON runs(batch_id, batch_item) WHERE batch_id IS NOT NULL;
     """,
+    # 5: objects uploaded to `graspga serve`. The file itself is in the data directory beside the
+    # database (graspga.server.objects); the row says where, relative to it, and what the
+    # project's readers found in it. One row per content (sha256).
+    """
+    CREATE TABLE objects (
+        id INTEGER PRIMARY KEY AUTOINCREMENT,
+        created_at TEXT NOT NULL,
+        name TEXT NOT NULL,               -- the object's name: the stored file's stem
+        file_name TEXT NOT NULL,          -- the name it was uploaded under
+        path TEXT NOT NULL,               -- relative to the data directory
+        sha256 TEXT NOT NULL UNIQUE,
+        bytes INTEGER NOT NULL,
+        kind TEXT NOT NULL,               -- mesh | points
+        vertices INTEGER,                 -- a mesh's; NULL for points
+        faces INTEGER,
+        points INTEGER,                   -- a point file's; NULL for a mesh (sampled per run)
+        normals_origin TEXT NOT NULL
+    );
+    """,
 ]
 
 #: SQL column types of the request fields' types; a tuples field is stored as JSON text.
@@ -500,6 +519,50 @@ class Recorder:
         ).fetchall()
         return {row["batch_item"]: int(row["id"]) for row in rows}
 
+    # -- uploaded objects ---------------------------------------------------------------
+    _OBJECT_COLUMNS = (
+        "name",
+        "file_name",
+        "path",
+        "sha256",
+        "bytes",
+        "kind",
+        "vertices",
+        "faces",
+        "points",
+        "normals_origin",
+    )
+
+    def add_object(self, **entry: Any) -> tuple[int, bool]:
+        """Records an uploaded object (the columns of ``objects`` but id and created_at) unless
+        one of the same sha256 is there. Returns (its id, whether it is new)."""
+        with self._transaction():
+            row = self._db.execute("SELECT id FROM objects WHERE sha256 = ?", (entry["sha256"],)).fetchone()
+            if row is not None:
+                return int(row["id"]), False
+            columns = ", ".join(self._OBJECT_COLUMNS)
+            cursor = self._db.execute(
+                f"INSERT INTO objects (created_at, {columns}) VALUES (?{', ?' * len(self._OBJECT_COLUMNS)})",
+                (_now(), *(entry[name] for name in self._OBJECT_COLUMNS)),
+            )
+        return int(cursor.lastrowid), True
+
+    def find_object(self, sha256: str) -> dict[str, Any] | None:
+        """The uploaded object of this content, or None."""
+        row = self._db.execute("SELECT * FROM objects WHERE sha256 = ?", (sha256,)).fetchone()
+        return None if row is None else dict(row)
+
+    def get_object(self, object_id: int) -> dict[str, Any]:
+        """An uploaded object's row. :raises RecorderError: if there is none."""
+        row = self._db.execute("SELECT * FROM objects WHERE id = ?", (object_id,)).fetchone()
+        if row is None:
+            raise RecorderError(f"no uploaded object {object_id} in '{self.path}'")
+        return dict(row)
+
+    def list_objects(self) -> list[dict[str, Any]]:
+        """Every uploaded object, newest first."""
+        return [dict(row) for row in self._db.execute("SELECT * FROM objects ORDER BY id DESC")]
+
     def add_note(self, run_id: int, note: str) -> None:
         """Appends a line to the run's notes (a failover, a resumed recording...)."""
         with self._transaction():
@@ -572,6 +635,20 @@ class Recorder:
         if not rows:
             raise RecorderError(f"no run '{reference}' in '{self.path}'")
         raise RecorderError(f"'{reference}' matches {len(rows)} runs; give more of the goal id")
+
+    def find_goal_run(self, goal_id: str) -> dict[str, Any] | None:
+        """The run row of exactly this goal id, or None (not recorded yet)."""
+        row = self._db.execute("SELECT * FROM runs WHERE goal_id = ?", (goal_id,)).fetchone()
+        return None if row is None else self._run_row(row)
+
+    def last_generation(self, run_id: int) -> dict[str, Any] | None:
+        """The newest recorded generation of a run (as generations() lists it), or None."""
+        row = self._db.execute(
+            "SELECT generation, evaluations, best_epsilon, mean_fitness, unique_force_closure FROM generations "
+            "WHERE run_id = ? ORDER BY generation DESC LIMIT 1",
+            (run_id,),
+        ).fetchone()
+        return None if row is None else dict(row)
 
     def generations(self, run_id: int) -> list[dict[str, Any]]:
         rows = self._db.execute("SELECT * FROM generations WHERE run_id = ? ORDER BY generation", (run_id,))

@@ -76,3 +76,17 @@ def wait_until(predicate, timeout: float = 30.0, interval: float = 0.05) -> bool
             return True
         time.sleep(interval)
     return False
+
+
+def database_at_version(path: Path, version: int) -> Path:
+    """A run database as graspga wrote it at schema ``version`` (its first migrations only)."""
+    import sqlite3
+
+    from graspga import recorder
+
+    with sqlite3.connect(path) as connection:
+        for script in recorder.MIGRATIONS[:version]:
+            connection.executescript(script)
+        connection.execute("CREATE TABLE schema_version (version INTEGER NOT NULL)")
+        connection.execute("INSERT INTO schema_version VALUES (?)", (version,))
+    return path

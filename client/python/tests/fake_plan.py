@@ -8,8 +8,9 @@ canceled with the generations so far, exit status 5.
 
 Environment knobs: FAKE_PLAN_DELAY; FAKE_PLAN_EXIT=N makes `plan` fail at once with status N;
 FAKE_PING_EXIT=N is `ping`'s exit status (default 0, available; `ping --json` then lists one
-server); `runs --resume` does nothing; FAKE_PLAN_ARGV_LOG=FILE appends
-each command line as a JSON line.
+server); `monitor --json` prints that server and no goals every 0.2 s until SIGINT (or, with
+FAKE_PING_EXIT set, exits with it at once, as a monitor that cannot join the domain);
+`runs --resume` does nothing; FAKE_PLAN_ARGV_LOG=FILE appends each command line as a JSON line.
 """
 
 from __future__ import annotations
@@ -44,6 +45,11 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ping.add_argument("--security", default="")
     ping.add_argument("--server-timeout", type=float, default=1.0)
     ping.add_argument("--json", action="store_true")
+    monitor = commands.add_parser("monitor")
+    monitor.add_argument("--json", action="store_true")
+    monitor.add_argument("--domain", type=int, default=0)
+    monitor.add_argument("--action-name", default="graspga/plan_grasps")
+    monitor.add_argument("--security", default="")
     runs = commands.add_parser("runs")  # `graspga serve` resumes interrupted runs at start
     runs.add_argument("--resume", action="store_true")
     runs.add_argument("--limit", type=int)
@@ -108,6 +114,18 @@ def plan(args: argparse.Namespace) -> int:
     return 0
 
 
+def monitor() -> int:
+    if "FAKE_PING_EXIT" in os.environ:
+        print("fake_plan: cannot join the domain", file=sys.stderr)
+        return int(os.environ["FAKE_PING_EXIT"])
+    try:
+        while True:
+            print(json.dumps({"servers": [FAKE_SERVER], "goals": []}), flush=True)
+            time.sleep(0.2)
+    except (KeyboardInterrupt, BrokenPipeError):
+        return 0
+
+
 def main(argv: list[str]) -> int:
     args = parse(argv)
     log = os.environ.get("FAKE_PLAN_ARGV_LOG")
@@ -121,6 +139,8 @@ def main(argv: list[str]) -> int:
         return code
     if args.command == "runs":
         return 0
+    if args.command == "monitor":
+        return monitor()
     return plan(args)
 
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 import yaml
-from conftest import run_cli
+from conftest import database_at_version, run_cli
 
 import graspga
 from graspga import _native, export
@@ -182,18 +182,11 @@ def test_yaml_without_poses_says_why(db):
 
 def test_a_version_3_database_is_upgraded_in_place(tmp_path):
     """Databases from before poses and batches: migration 4 adds them; old rows export."""
-    import sqlite3
-
     from graspga import recorder as recorder_module
 
-    path = tmp_path / "old.sqlite"
-    with sqlite3.connect(path) as connection:
-        for script in recorder_module.MIGRATIONS[:3]:
-            connection.executescript(script)
-        connection.execute("CREATE TABLE schema_version (version INTEGER NOT NULL)")
-        connection.execute("INSERT INTO schema_version VALUES (3)")
+    path = database_at_version(tmp_path / "old.sqlite", 3)
     run_id, record = _recorded(path, poses=False, unit=None, frame=None)
     with Recorder(path) as recorder:
-        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 4
+        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 5
     assert "pose" not in record["grasps"][0] and record["frame"] == {"frame_id": None, "unit": None}
     assert len(list(csv.DictReader(io.StringIO(_export(path, run_id, "csv"))))) == len(record["grasps"])

@@ -17,8 +17,19 @@ API (JSON; errors are {"error": message} with a 4xx status, or 503 past HttpLimi
     GET  /api/schema                  {"objects", "fields"}: what POST /api/runs takes (graspga.schema)
     GET  /api/goals/<goal_id>         a run started here: {"goal_id", "running", "returncode",
                                       "stderr", "run_id"} (run_id null until it is recorded)
-    POST /api/runs                    {object, <request field>: value, ...} -> 202 {"goal_id"}
+    GET  /api/runs/<id>/surface       {"kind": "mesh" | "points" | "unavailable", "vertex_count",
+                                      "face_count", "vertices": [x, y, z, ...], "faces": [i, j, k, ...]}
+    GET  /api/runs/<id>/export?format=json|csv|ply|yaml
+                                      the bytes `graspga export --format F` prints, as a download
+    GET  /api/objects                 {"builtin", "uploaded": [entry, ...], "max_upload_bytes", "extensions"}
+    POST /api/objects?name=FILE       the file's bytes -> 201 entry (200 if already there); 400 with the
+                                      reader's message, 413 over the limit, 415 for an unknown type
+    GET  /api/domain                  the servers on the DDS domain and every goal in flight
+                                      (`graspga monitor --json`), the ones started here marked
+    POST /api/runs                    {object, <request field>: value, ...} -> 202 {"goal_id"};
+                                      object: a built-in name or upload:<id>
     POST /api/runs/<id>/cancel        SIGINT to the run's `graspga plan` -> 202, or 409
+    POST /api/goals/<goal_id>/cancel  the same by goal id, for a goal started here -> 202, or 409
 """
 
 from __future__ import annotations
@@ -40,10 +51,14 @@ from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any, Callable, Mapping
-from urllib.parse import unquote, urlsplit
+from urllib.parse import parse_qs, unquote, urlsplit
 
 from .. import _native, fields
+from ..export import FORMATS as EXPORT_FORMATS
+from ..export import ExportError, export
 from ..recorder import Recorder, RecorderError
+from .objects import EXTENSIONS, REFERENCE_PREFIX, ObjectStore, UploadError, default_data_dir
+from .objects import extension_of as objects_extension
 
 
 def _package_parent() -> Path:
@@ -75,6 +90,11 @@ PING_CACHE_S = 2.0  # /api/server runs `graspga ping` at most this often
 PING_TIMEOUT_S = 15.0
 MAX_RUNNING_LAUNCHES = 4  # concurrent `graspga plan` children (the machine has few cores)
 MAX_BODY_BYTES = 64 * 1024
+MAX_UPLOAD_BYTES = 64 * 1024 * 1024
+MAX_SURFACE_FACES = 2_000_000  # GET .../surface draws no bigger mesh
+SURFACE_CACHE = 8  # surfaces kept in memory, by object source
+DOMAIN_IDLE_S = 60.0  # the domain watcher stops when /api/domain is not asked for this long
+DOMAIN_RETRY_S = 5.0  # and is restarted no sooner than this after it failed
 
 
 @dataclasses.dataclass(frozen=True)
@@ -83,6 +103,8 @@ class HttpLimits:
     for a stalled request, 503 (with Retry-After) for a connection or an event stream too many."""
 
     max_body_bytes: int = MAX_BODY_BYTES
+    #: An uploaded object file (POST /api/objects).
+    max_upload_bytes: int = MAX_UPLOAD_BYTES
     #: A request's line, headers and body must each arrive within this (a socket timeout); a
     #: response no one reads fails after it too.
     request_timeout_s: float = 10.0
@@ -116,21 +138,30 @@ def plan_schema() -> dict[str, Any]:
     return {"objects": list(OBJECTS), "fields": fields.service_fields()}
 
 
-def validate_plan_request(body: Any) -> dict[str, Any]:
+def validate_plan_request(body: Any, resolve_upload: Callable[[str], str] | None = None) -> dict[str, Any]:
     """The parameters of a run to start: ``object`` and the given request fields by their names
-    (aliases accepted), checked by the table. :raises RequestError: (400) naming the first bad
-    field."""
+    (aliases accepted), checked by the table. ``resolve_upload`` turns ``upload:<id>`` into the
+    stored file's path (raising LookupError naming the problem); without it only built-in objects
+    are taken. :raises RequestError: (400) naming the first bad field."""
     if not isinstance(body, dict):
         raise RequestError(HTTPStatus.BAD_REQUEST, "the request body must be a JSON object")
     if "object" not in body:
         raise RequestError(HTTPStatus.BAD_REQUEST, "object: required", field="object")
-    if not isinstance(body["object"], str) or body["object"].lower() not in OBJECTS:
+    name = body["object"]
+    if isinstance(name, str) and resolve_upload is not None and name.startswith(REFERENCE_PREFIX):
+        try:
+            params: dict[str, Any] = {"object": resolve_upload(name)}
+        except LookupError as error:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"object: {error.args[0]}", field="object") from None
+    elif isinstance(name, str) and name.lower() in OBJECTS:
+        params = {"object": name.lower()}
+    else:
+        uploads = f" or {REFERENCE_PREFIX}<id> (GET /api/objects)" if resolve_upload is not None else ""
         raise RequestError(
             HTTPStatus.BAD_REQUEST,
-            f"object: expected one of {', '.join(OBJECTS)}, got " f"{json.dumps(body['object'])}",
+            f"object: expected one of {', '.join(OBJECTS)}{uploads}, got {json.dumps(name)}",
             field="object",
         )
-    params: dict[str, Any] = {"object": body["object"].lower()}
     names = [entry["name"] for entry in fields.service_fields()]
     for key, value in body.items():
         if key == "object":
@@ -229,16 +260,8 @@ class _Launcher:
                     f"{running} runs started here are still running; wait for one " "to finish or cancel it",
                 )
             try:
-                process = subprocess.Popen(
-                    command,
-                    stdin=subprocess.DEVNULL,
-                    stdout=subprocess.DEVNULL,
-                    stderr=subprocess.PIPE,
-                    text=True,
-                    errors="replace",
-                    env=_child_env(),
-                    start_new_session=True,
-                )  # a Ctrl-C meant for the server is not theirs
+                # A Ctrl-C meant for the server is not theirs: a session of their own.
+                process = subprocess.Popen(command, **_child_io(stdout=subprocess.DEVNULL, start_new_session=True))
             except OSError as error:
                 raise RequestError(HTTPStatus.INTERNAL_SERVER_ERROR, f"cannot start '{command[0]}': {error}") from None
             self._launches[goal_id] = _Launch(goal_id, command, process)
@@ -247,6 +270,10 @@ class _Launcher:
     def get(self, goal_id: str | None) -> _Launch | None:
         with self._lock:
             return self._launches.get(goal_id) if goal_id else None
+
+    def running(self) -> list[_Launch]:
+        with self._lock:
+            return [launch for launch in self._launches.values() if launch.running]
 
     def close(self) -> None:
         """Cancels every run still going (SIGINT, as Ctrl-C would) and waits for them."""
@@ -268,6 +295,14 @@ def _interrupt(process: subprocess.Popen) -> None:
         process.send_signal(signal.SIGINT)
     except ProcessLookupError:
         pass
+
+
+def _child_io(**options: Any) -> dict[str, Any]:
+    """subprocess options of every child: no standard input, text standard error read by this
+    server, the environment that imports this graspga; ``options`` add or override."""
+    return dict(
+        stdin=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, errors="replace", env=_child_env(), **options
+    )
 
 
 def _child_env() -> dict[str, str]:
@@ -295,16 +330,7 @@ class _Availability:
     def _ping(self) -> dict[str, Any]:
         answer = {"available": False, "domain": self.domain, "action_name": self.action_name, "servers": []}
         try:
-            done = subprocess.run(
-                self.command,
-                stdin=subprocess.DEVNULL,
-                stdout=subprocess.PIPE,
-                stderr=subprocess.PIPE,
-                text=True,
-                errors="replace",
-                env=_child_env(),
-                timeout=PING_TIMEOUT_S,
-            )
+            done = subprocess.run(self.command, **_child_io(stdout=subprocess.PIPE, timeout=PING_TIMEOUT_S))
         except (OSError, subprocess.TimeoutExpired) as error:
             return dict(answer, message=f"cannot ask for a planning service: {error}")
         if done.returncode == 0:
@@ -326,6 +352,128 @@ class _Availability:
         )
 
 
+class _DomainWatch:
+    """The live domain from a `graspga monitor --json` child: started by the first GET
+    /api/domain, stopped when no one has asked for DOMAIN_IDLE_S, restarted if it failed (no
+    sooner than DOMAIN_RETRY_S). The child prints a snapshot line {"servers", "goals"} whenever
+    something changed."""
+
+    def __init__(self, command: list[str], domain: int, action_name: str):
+        self.command, self.domain, self.action_name = command, domain, action_name
+        self._lock = threading.Lock()
+        self._process: subprocess.Popen | None = None
+        self._snapshot: dict[str, Any] = {"servers": [], "goals": []}
+        self._stderr: collections.deque[str] = collections.deque(maxlen=5)
+        self._asked = self._failed_at = 0.0
+        self._closed = False
+
+    def get(self) -> dict[str, Any]:
+        with self._lock:
+            self._asked = time.monotonic()
+            if self._process is None and not self._closed and self._asked - self._failed_at >= DOMAIN_RETRY_S:
+                self._start_locked()
+            watching = self._process is not None and self._process.poll() is None
+            message = "" if watching else ("; ".join(self._stderr) or "the domain watcher is not running")
+            return {"watching": watching, "message": message, **self._snapshot}
+
+    def _start_locked(self) -> None:
+        self._snapshot = {"servers": [], "goals": []}
+        try:
+            process = subprocess.Popen(self.command, **_child_io(stdout=subprocess.PIPE, start_new_session=True))
+        except OSError as error:
+            self._stderr.append(f"cannot start '{self.command[0]}': {error}")
+            self._failed_at = time.monotonic()
+            return
+        self._process = process
+        threading.Thread(target=self._read, args=(process,), name="domain watch", daemon=True).start()
+        threading.Thread(target=self._drain_stderr, args=(process,), daemon=True).start()
+
+    def _read(self, process: subprocess.Popen) -> None:
+        assert process.stdout is not None
+        for line in process.stdout:
+            try:
+                snapshot = json.loads(line)
+            except ValueError:
+                continue
+            with self._lock:
+                if self._process is process:
+                    self._snapshot = {"servers": snapshot.get("servers", []), "goals": snapshot.get("goals", [])}
+                idle = time.monotonic() - self._asked > DOMAIN_IDLE_S
+            if idle:
+                _interrupt(process)
+        process.wait()
+        with self._lock:
+            if self._process is process:
+                self._process = None
+                if process.returncode not in (0, -signal.SIGINT):
+                    self._failed_at = time.monotonic()
+                    self._stderr.append(f"`graspga monitor` exited with status {process.returncode}")
+
+    def _drain_stderr(self, process: subprocess.Popen) -> None:
+        assert process.stderr is not None
+        for line in process.stderr:
+            if line.strip() and not line.startswith("monitoring "):
+                with self._lock:
+                    self._stderr.append(line.strip())
+
+    def close(self) -> None:
+        with self._lock:
+            self._closed = True
+            process = self._process
+        if process is not None and process.poll() is None:
+            _interrupt(process)
+            try:
+                process.wait(CANCEL_GRACE_S)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+class _Surfaces:
+    """Object surfaces by source (``builtin:duck``, ``mesh:PATH``), the last few kept: a mesh is
+    read by assimp in a child process, which takes tens of milliseconds."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._cache: collections.OrderedDict[str, dict[str, Any]] = collections.OrderedDict()
+
+    def get(self, source: str) -> dict[str, Any]:
+        with self._lock:
+            if source in self._cache:
+                self._cache.move_to_end(source)
+                return self._cache[source]
+        answer = self._load(source)
+        with self._lock:
+            self._cache[source] = answer
+            while len(self._cache) > SURFACE_CACHE:
+                self._cache.popitem(last=False)
+        return answer
+
+    @staticmethod
+    def _load(source: str) -> dict[str, Any]:
+        empty = {"vertex_count": 0, "face_count": 0, "vertices": [], "faces": []}
+        try:
+            surface = _native.object_surface(source)
+        except (ValueError, RuntimeError) as error:
+            return {"kind": "unavailable", **empty, "message": f"the surface cannot be read: {error}"}
+        if surface is None:
+            return {"kind": "points", **empty, "message": "a point set: it has no surface"}
+        faces = len(surface["faces"])
+        if faces > MAX_SURFACE_FACES:
+            return {
+                "kind": "unavailable",
+                **empty,
+                "message": f"the surface has {faces} faces, more than the viewer draws ({MAX_SURFACE_FACES})",
+            }
+        return {
+            "kind": "mesh",
+            "vertex_count": len(surface["vertices"]),
+            "face_count": faces,
+            "vertices": surface["vertices"].ravel().tolist(),
+            "faces": surface["faces"].ravel().tolist(),
+        }
+
+
 # -- HTTP -------------------------------------------------------------------------------------
 class GraspgaHTTPServer(ThreadingHTTPServer):
     """The HTTP server with its database, viewer root, launcher and availability cache."""
@@ -342,6 +490,7 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         plan_command: list[str],
         security_args: list[str],
         limits: HttpLimits = HttpLimits(),
+        data_dir: Path | None = None,
     ):
         self.limits = limits
         self.connection_slots = threading.BoundedSemaphore(limits.max_connections)
@@ -370,6 +519,10 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
             domain,
             action_name,
         )
+        self.objects = ObjectStore(data_dir if data_dir is not None else default_data_dir(db_path))
+        self.surfaces = _Surfaces()
+        dds = ["--domain", str(domain), "--action-name", action_name, *security_args]
+        self.domain_watch = _DomainWatch([*plan_command, "monitor", "--json", *dds], domain, action_name)
         self.closing = threading.Event()
         self.loopback = _is_loopback(address[0])
 
@@ -405,6 +558,7 @@ class GraspgaHTTPServer(ThreadingHTTPServer):
         self.closing.set()
         super().server_close()
         self.launcher.close()
+        self.domain_watch.close()
         self.store.close()
 
 
@@ -424,10 +578,16 @@ _ROUTES: list[tuple[str, re.Pattern[str], str]] = [
     ("GET", re.compile(_RUN), "_run_record"),
     ("GET", re.compile(_RUN + "/points"), "_run_points"),
     ("GET", re.compile(_RUN + "/events"), "_run_events"),
+    ("GET", re.compile(_RUN + "/surface"), "_run_surface"),
+    ("GET", re.compile(_RUN + "/export"), "_run_export"),
     ("POST", re.compile(_RUN + "/cancel"), "_cancel_run"),
+    ("GET", re.compile(r"/api/objects"), "_list_objects"),
+    ("POST", re.compile(r"/api/objects"), "_upload_object"),
     ("GET", re.compile(r"/api/server"), "_server_status"),
+    ("GET", re.compile(r"/api/domain"), "_domain"),
     ("GET", re.compile(r"/api/schema"), "_schema"),
     ("GET", re.compile(r"/api/goals/([^/]+)"), "_goal_status"),
+    ("POST", re.compile(r"/api/goals/([^/]+)/cancel"), "_cancel_goal"),
 ]
 
 
@@ -476,6 +636,7 @@ class _Handler(BaseHTTPRequestHandler):
             if not target.path.startswith("/"):
                 raise RequestError(HTTPStatus.BAD_REQUEST, "the request path must start with '/'")
             if target.path == "/api" or target.path.startswith("/api/"):
+                self.query = parse_qs(target.query, keep_blank_values=True)
                 self._api(method, target.path)
             elif method == "GET":
                 self._static(target.path)
@@ -539,6 +700,161 @@ class _Handler(BaseHTTPRequestHandler):
                 "normals": None if normals is None else normals.ravel().tolist(),
             }
         )
+
+    def _run_surface(self, run: str) -> None:
+        row = self.server.store.run(self._run_id(run))
+        self._send_json(self.server.surfaces.get(row["object_source"] or ""))
+
+    def _run_export(self, run: str) -> None:
+        run_id = self._run_id(run)
+        self.server.store.run(run_id)
+        fmt = self._query_value("format", "json")
+        if fmt not in EXPORT_FORMATS:
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST,
+                f"format: expected one of {', '.join(EXPORT_FORMATS)}, got {json.dumps(fmt)}",
+                field="format",
+            )
+        record = self.server.store.read(lambda r: r.run_record(run_id))
+        try:
+            body = export(record, fmt).encode()  # what `graspga export` prints, byte for byte
+        except ExportError as error:
+            raise RequestError(HTTPStatus.CONFLICT, str(error)) from None
+        types = {
+            "json": "application/json",
+            "csv": "text/csv",
+            "ply": "application/octet-stream",
+            "yaml": "application/yaml",
+        }
+        self.send_response(HTTPStatus.OK)
+        self.send_header("Content-Type", types[fmt] + ("" if fmt == "ply" else "; charset=utf-8"))
+        self.send_header("Content-Length", str(len(body)))
+        self.send_header("Content-Disposition", f'attachment; filename="graspga-run-{run_id}.{fmt}"')
+        self.send_header("Cache-Control", "no-store")
+        self.send_header("X-Content-Type-Options", "nosniff")
+        self.end_headers()
+        self.wfile.write(body)
+
+    def _query_value(self, name: str, default: str) -> str:
+        values = self.query.get(name, [])
+        if len(values) > 1:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"{name}: given {len(values)} times", field=name)
+        return values[0] if values else default
+
+    # -- uploaded objects ---------------------------------------------------------------
+    def _list_objects(self) -> None:
+        objects = self.server.objects
+        self._send_json(
+            {
+                "builtin": list(OBJECTS),
+                "uploaded": self.server.store.read(objects.list),
+                "max_upload_bytes": self.server.limits.max_upload_bytes,
+                "extensions": list(EXTENSIONS),
+            }
+        )
+
+    def _upload_object(self) -> None:
+        self._check_origin()
+        file_name = self._query_value("name", "")
+        if not file_name.strip():
+            raise RequestError(
+                HTTPStatus.BAD_REQUEST, "name: required (the file's name, e.g. ?name=bunny.obj)", field="name"
+            )
+        if "\x00" in file_name or len(file_name) > 255:
+            raise RequestError(HTTPStatus.BAD_REQUEST, "name: at most 255 characters and no NUL", field="name")
+        try:
+            objects_extension(file_name)
+        except UploadError as error:
+            self.close_connection = True  # the body is not read
+            raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE, str(error), field="file") from None
+        data = self._read_body(self.server.limits.max_upload_bytes, "the file", "the upload limit of ")
+        try:
+            entry, new = self.server.store.read(lambda r: self.server.objects.save(r, file_name, data))
+        except UploadError as error:
+            raise RequestError(HTTPStatus.BAD_REQUEST, str(error), field="file") from None
+        self._send_json(entry, HTTPStatus.CREATED if new else HTTPStatus.OK)
+
+    def _read_body(self, limit: int, what: str, limit_name: str = "") -> bytes:
+        """The request body, at most ``limit`` bytes (413 past it, before reading any)."""
+        length = self.headers.get("Content-Length", "")
+        if not length.isascii() or not length.isdigit():
+            raise RequestError(HTTPStatus.LENGTH_REQUIRED, "Content-Length is required")
+        size = int(length)
+        if size > limit:
+            self.close_connection = True  # the body is not read
+            raise RequestError(
+                HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
+                f"{what} of {size} bytes is over {limit_name}{limit} bytes",
+            )
+        data = self.rfile.read(size)
+        if len(data) < size:
+            raise RequestError(HTTPStatus.BAD_REQUEST, f"the request body ended after {len(data)} of its {size} bytes")
+        return data
+
+    # -- the live domain ----------------------------------------------------------------
+    def _domain(self) -> None:
+        """The monitor's servers and goals in flight, with every goal started here that is still
+        running (from the run database, so it is there before the monitor sees it)."""
+        watch = self.server.domain_watch
+        snapshot = watch.get()
+        goals = {g["goal_id"]: dict(g, started_here=False, run_id=None) for g in snapshot["goals"]}
+        for launch in self.server.launcher.running():
+            goal = goals.setdefault(
+                launch.goal_id,
+                {
+                    "goal_id": launch.goal_id,
+                    "object": "",
+                    "method": "",
+                    "status": "accepted",
+                    "generation": -1,
+                    "generations": 0,
+                    "best_epsilon": 0.0,
+                    "unique": 0,
+                    "server": "",
+                },
+            )
+            goal["started_here"] = True
+            goal["run_id"] = None
+            row = self.server.store.read(lambda r: r.find_goal_run(launch.goal_id))
+            if row is not None:
+                goal["run_id"] = row["id"]
+                goal["object"] = goal["object"] or row["object_name"]
+                goal["method"] = goal["method"] or row["method"]
+                goal["generations"] = goal["generations"] or row["generations"] or 0
+                last = self.server.store.read(lambda r: r.last_generation(row["id"]))
+                if last is not None and last["generation"] > goal["generation"]:
+                    goal.update(
+                        generation=last["generation"],
+                        best_epsilon=last["best_epsilon"],
+                        unique=last["unique_force_closure"],
+                    )
+                if goal["status"] == "accepted" and last is not None:
+                    goal["status"] = "executing"
+        in_flight = [g for g in goals.values() if g["status"] in ("accepted", "executing", "canceling", "unknown")]
+        self._send_json(
+            {
+                "domain": watch.domain,
+                "action_name": watch.action_name,
+                "watching": snapshot["watching"],
+                "message": snapshot["message"],
+                "servers": snapshot["servers"],
+                "goals": in_flight,
+            }
+        )
+
+    def _cancel_goal(self, goal_id: str) -> None:
+        self._check_origin()
+        launch = self.server.launcher.get(goal_id)
+        if launch is None:
+            raise RequestError(
+                HTTPStatus.CONFLICT,
+                f"goal {unquote(goal_id)} was not started by this viewer; cancel it where it was started",
+            )
+        if not launch.running:
+            raise RequestError(HTTPStatus.CONFLICT, f"goal {goal_id} has already ended")
+        _interrupt(launch.process)
+        row = self.server.store.read(lambda r: r.find_goal_run(goal_id))
+        self._send_json({"goal_id": goal_id, "run_id": None if row is None else row["id"]}, HTTPStatus.ACCEPTED)
 
     def _run_events(self, run: str) -> None:
         """Server-sent events: every generation (id = its number, so a reconnecting EventSource
@@ -610,25 +926,14 @@ class _Handler(BaseHTTPRequestHandler):
         content_type = self.headers.get("Content-Type", "").split(";")[0].strip().lower()
         if content_type != "application/json":
             raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE, "POST /api/runs takes Content-Type: application/json")
-        length = self.headers.get("Content-Length", "")
-        if not length.isdigit():
-            raise RequestError(HTTPStatus.LENGTH_REQUIRED, "Content-Length is required")
-        limit = self.server.limits.max_body_bytes
-        if int(length) > limit:
-            self.close_connection = True  # the body is not read
-            raise RequestError(
-                HTTPStatus.REQUEST_ENTITY_TOO_LARGE, f"the request body of {int(length)} bytes is over {limit} bytes"
-            )
-        data = self.rfile.read(int(length))
-        if len(data) < int(length):
-            raise RequestError(
-                HTTPStatus.BAD_REQUEST, f"the request body ended after {len(data)} of its {int(length)} bytes"
-            )
+        data = self._read_body(self.server.limits.max_body_bytes, "the request body")
         try:
             body = json.loads(data or b"null")
         except (ValueError, UnicodeDecodeError) as error:
             raise RequestError(HTTPStatus.BAD_REQUEST, f"the request body is not JSON: {error}") from None
-        goal_id = self.server.launcher.start(validate_plan_request(body))
+        objects, store = self.server.objects, self.server.store
+        params = validate_plan_request(body, lambda name: store.read(lambda r: objects.resolve(r, name)))
+        goal_id = self.server.launcher.start(params)
         self._send_json({"goal_id": goal_id}, HTTPStatus.ACCEPTED)
 
     def _cancel_run(self, run: str) -> None:
@@ -746,6 +1051,7 @@ def make_server(
     plan_command: list[str] | None = None,
     security: str = "",
     limits: HttpLimits = HttpLimits(),
+    data_dir: str | os.PathLike[str] | None = None,
 ) -> tuple[GraspgaHTTPServer, str]:
     """The server, bound but not yet serving, and its URL. Port 0 picks a free port.
 
@@ -754,6 +1060,8 @@ def make_server(
     runs ``+ ["runs", "--resume", ...]`` in the background, so runs left ``interrupted`` whose
     results a server still holds are recorded complete. ``security``: the DDS-Security directory
     those commands get (``--security``; docs/security.md). ``limits``: what one client can take.
+    ``data_dir``: where uploaded objects are stored (default: ``<db stem>.objects/`` beside the
+    database). It also runs ``+ ["monitor", "--json", ...]`` while the page shows the domain.
 
     :raises RecorderError: if the database cannot be opened.
     :raises OSError: if the address cannot be bound.
@@ -762,7 +1070,8 @@ def make_server(
     root = Path(web_root if web_root is not None else DEFAULT_WEB_ROOT)
     command = list(plan_command) if plan_command is not None else [sys.executable, "-m", "graspga"]
     security_args = ["--security", str(security)] if security else []
-    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command, security_args, limits)
+    objects = Path(data_dir) if data_dir is not None else None
+    httpd = GraspgaHTTPServer((host, port), db, root, domain, action_name, command, security_args, limits, objects)
     _resume_in_background(httpd, db, domain, action_name)
     bound_host, bound_port = httpd.server_address[:2]
     shown = f"[{bound_host}]" if ":" in str(bound_host) else bound_host
@@ -792,16 +1101,23 @@ def serve(
     action_name: str = DEFAULT_ACTION_NAME,
     plan_command: list[str] | None = None,
     security: str = "",
+    data_dir: str | os.PathLike[str] | None = None,
 ) -> None:
     """Serves until Ctrl-C (or SIGTERM); then cancels the runs it started and returns."""
-    httpd, url = make_server(db_path, host, port, web_root, domain, action_name, plan_command, security)
+    httpd, url = make_server(
+        db_path, host, port, web_root, domain, action_name, plan_command, security, data_dir=data_dir
+    )
     if not (httpd.web_root / "index.html").is_file():
         print(
             f"graspga serve: the viewer is not built in '{httpd.web_root}' (cd web && npm ci && "
             "npm run build); serving the API only",
             file=sys.stderr,
         )
-    print(f"graspga serve: {url} (database {Path(db_path).resolve()}); Ctrl-C stops", flush=True)
+    print(
+        f"graspga serve: {url} (database {Path(db_path).resolve()}, uploads in {httpd.objects.data_dir}); "
+        "Ctrl-C stops",
+        flush=True,
+    )
 
     def on_sigterm(*_: object) -> None:
         raise KeyboardInterrupt
