@@ -9,6 +9,7 @@ import json
 import re
 import subprocess
 import threading
+import time
 from pathlib import Path
 from urllib.parse import quote
 
@@ -18,6 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import cli_command, database_at_version, run_cli, wait_until
+import graspga
 from graspga import _native, fields
 from graspga.recorder import Recorder
 from graspga.server.http import HttpLimits
@@ -76,6 +78,18 @@ def test_a_mesh_upload_is_stored_in_the_data_directory_and_listed(serve, db, tmp
     assert (status, again) == (200, entry)
     with Recorder(db[0]) as recorder:
         assert len(recorder.list_objects()) == 1
+
+
+def test_an_upload_whose_file_was_deleted_is_stored_again(serve, db):
+    api = serve()
+    _, entry = upload(api, "cube.obj", CUBE_OBJ)
+    stored = db[0].with_name("runs.objects") / entry["sha256"][:16] / "cube.obj"
+    stored.unlink()
+    status, answer = api.json("POST", "/api/runs", {"object": entry["object"]})
+    assert status == 400 and answer["error"].startswith(f"object: uploaded object {entry['id']} (cube.obj): its file ")
+    status, again = upload(api, "renamed.obj", CUBE_OBJ)
+    assert (status, again) == (200, entry)
+    assert stored.read_bytes() == CUBE_OBJ
 
 
 def test_a_point_file_upload_keeps_its_points(serve):
@@ -320,28 +334,29 @@ def test_monitor_json_shows_a_real_server_and_its_goal_in_flight(server, domain,
         assert wait_until(lambda: lines and lines[-1]["servers"], 30), lines[-1:]
         (listed,) = lines[-1]["servers"]
         assert {"id", "host", "pid", "workers", "running", "queued", "max_queued", "accepting"} <= listed.keys()
-        plan = subprocess.Popen(
-            [*cli_command(), "plan", "torus", "--domain", str(domain), "--db", str(tmp_path / "plan.sqlite"), "--quiet"]
-            + ["--points", "400", "--generations", "20000", "--feedback-every", "50"],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
+        # Like `ros2 topic echo`, a monitor sees only goals sent after it matched the sender's
+        # writer: the client is given a second to be discovered before it sends.
+        with graspga.Client(domain) as client:
+            assert client.wait_for_server(15)
+            time.sleep(1.0)
+            torus = graspga.load_object("torus", 400)
+            goal = client.submit(torus.positions, torus.normals, name="torus", generations=20000, feedback_every=50)
 
-        def in_flight():
-            goals = lines[-1]["goals"] if lines else []
-            return goals and goals[0]["generation"] > 0
+            def in_flight():
+                goals = lines[-1]["goals"] if lines else []
+                return goals and goals[0]["generation"] > 0
 
-        assert wait_until(in_flight, 30), lines[-1:]
-        goal = lines[-1]["goals"][0]
-        assert (goal["object"], goal["method"], goal["status"], goal["generations"]) == (
-            "torus",
-            "ga",
-            "executing",
-            20000,
-        )
-        assert goal["server"] == listed["id"]
-        plan.send_signal(2)
-        plan.wait(30)
+            assert wait_until(in_flight, 30), lines[-1:]
+            seen = lines[-1]["goals"][0]
+            assert (seen["goal_id"], seen["object"], seen["method"], seen["status"], seen["generations"]) == (
+                goal.id,
+                "torus",
+                "ga",
+                "executing",
+                20000,
+            )
+            assert seen["server"] == listed["id"]
+            goal.cancel()
         assert wait_until(lambda: lines[-1]["goals"] == [], 30), lines[-1]
     finally:
         monitor.terminate()
@@ -359,5 +374,5 @@ def test_a_version_4_database_gets_the_objects_table(tmp_path):
         assert recorder.schema_version == 5 and recorder.list_objects() == []
         from graspga.server.objects import ObjectStore
 
-        entry, new = ObjectStore(tmp_path / "objects").save(recorder, "cube.obj", CUBE_OBJ)
+        entry, new = ObjectStore(tmp_path / "objects").save(lambda query: query(recorder), "cube.obj", CUBE_OBJ)
         assert new and recorder.list_objects()[0]["id"] == entry["id"]

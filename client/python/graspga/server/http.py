@@ -769,7 +769,7 @@ class _Handler(BaseHTTPRequestHandler):
             raise RequestError(HTTPStatus.UNSUPPORTED_MEDIA_TYPE, str(error), field="file") from None
         data = self._read_body(self.server.limits.max_upload_bytes, "the file", "the upload limit of ")
         try:
-            entry, new = self.server.store.read(lambda r: self.server.objects.save(r, file_name, data))
+            entry, new = self.server.objects.save(self.server.store.read, file_name, data)
         except UploadError as error:
             raise RequestError(HTTPStatus.BAD_REQUEST, str(error), field="file") from None
         self._send_json(entry, HTTPStatus.CREATED if new else HTTPStatus.OK)

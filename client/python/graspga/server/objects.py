@@ -15,7 +15,7 @@ import os
 import re
 import uuid
 from pathlib import Path, PurePath
-from typing import Any
+from typing import Any, Callable, TypeVar
 
 from .. import _native
 from ..recorder import Recorder, RecorderError
@@ -31,6 +31,11 @@ REFERENCE_PREFIX = "upload:"
 #: Points sampled from a mesh to check it; the run samples its own count.
 _CHECK_POINTS = 64
 _MAX_STEM = 64
+
+
+T = TypeVar("T")
+#: Runs a query on the run database: ``lambda query: query(recorder)``, or one that takes a lock.
+Using = Callable[[Callable[[Recorder], T]], T]
 
 
 class UploadError(Exception):
@@ -70,21 +75,25 @@ class ObjectStore:
     def __init__(self, data_dir: str | os.PathLike[str]):
         self.data_dir = Path(data_dir).resolve()
 
-    def save(self, recorder: Recorder, file_name: str, data: bytes) -> tuple[dict[str, Any], bool]:
+    def save(self, using: Using, file_name: str, data: bytes) -> tuple[dict[str, Any], bool]:
         """Checks ``data`` (uploaded as ``file_name``) with the project's readers and stores it.
         Returns (its entry, whether it is new); the same bytes again give the stored entry.
+        ``using`` runs each (short) database query; the readers run outside it, since a big point
+        file's normals take seconds.
 
         :raises UploadError: for an unknown extension or a file the readers refuse, with their
             message naming the file by ``file_name``.
         """
         extension = extension_of(file_name)
         sha256 = hashlib.sha256(data).hexdigest()
-        existing = recorder.find_object(sha256)
+        existing = using(lambda recorder: recorder.find_object(sha256))
         if existing is not None and self._file(existing).is_file():
             return self.entry(existing), False
         folder = self._inside(self.data_dir / sha256[:16])
         folder.mkdir(parents=True, exist_ok=True)
-        target = self._inside(folder / (safe_stem(file_name) + extension))
+        # A recorded object whose file was deleted gets it back where its row says.
+        name = Path(existing["path"]).name if existing is not None else safe_stem(file_name) + extension
+        target = self._inside(folder / name)
         # Written under a name no other upload uses, checked there, then renamed into place.
         incoming = self._inside(folder / f".incoming-{uuid.uuid4().hex}{extension}")
         try:
@@ -93,7 +102,7 @@ class ObjectStore:
             os.replace(incoming, target)
         finally:
             incoming.unlink(missing_ok=True)
-        object_id, new = recorder.add_object(
+        entry = dict(
             name=target.stem,
             file_name=file_name,
             path=str(target.relative_to(self.data_dir)),
@@ -101,6 +110,10 @@ class ObjectStore:
             bytes=len(data),
             **found,
         )
+        return using(lambda recorder: self._record(recorder, entry))
+
+    def _record(self, recorder: Recorder, entry: dict[str, Any]) -> tuple[dict[str, Any], bool]:
+        object_id, new = recorder.add_object(**entry)
         return self.entry(recorder.get_object(object_id)), new
 
     def resolve(self, recorder: Recorder, reference: str) -> str:
@@ -115,7 +128,10 @@ class ObjectStore:
             row = recorder.get_object(int(text))
         except RecorderError:
             raise LookupError(f"no uploaded object {int(text)}") from None
-        path = self._file(row)
+        try:
+            path = self._file(row)
+        except UploadError as error:  # a row edited to lead outside
+            raise LookupError(str(error)) from None
         if not path.is_file():
             raise LookupError(f"uploaded object {row['id']} ({row['file_name']}): its file {path} is gone")
         return str(path)
