@@ -8,9 +8,15 @@ export class ApiError extends Error {
   }
 }
 
-async function request(method, path, body) {
+/** -> {status, data}; a Blob body (an uploaded file) is sent as its raw bytes. An answer that
+ * is not 2xx throws ApiError with the server's message: normal flow for the callers, which
+ * show it. */
+async function send(method, path, body) {
   const init = { method, headers: { Accept: 'application/json' } };
-  if (body !== undefined) {
+  if (body instanceof Blob) {
+    init.headers['Content-Type'] = 'application/octet-stream';
+    init.body = body; // fetch sets Content-Length from the Blob
+  } else if (body !== undefined) {
     init.headers['Content-Type'] = 'application/json';
     init.body = JSON.stringify(body);
   }
@@ -31,19 +37,31 @@ async function request(method, path, body) {
     throw new ApiError(response.status, data?.error ?? `${method} ${path}: HTTP ${response.status}`,
       data?.field);
   }
-  return data;
+  return { status: response.status, data };
 }
+
+const request = async (method, path, body) => (await send(method, path, body)).data;
 
 export const api = {
   runs: () => request('GET', '/api/runs'),
   run: (id) => request('GET', `/api/runs/${id}`),
   points: (id) => request('GET', `/api/runs/${id}/points`),
+  surface: (id) => request('GET', `/api/runs/${id}/surface`),
   server: () => request('GET', '/api/server'),
   schema: () => request('GET', '/api/schema'),
+  objects: () => request('GET', '/api/objects'),
+  /** -> {status: 201 (new) or 200 (the same bytes were uploaded before), data: the entry}. */
+  uploadObject: (file) => send('POST', `/api/objects?name=${encodeURIComponent(file.name)}`, file),
+  domain: () => request('GET', '/api/domain'),
   goal: (goalId) => request('GET', `/api/goals/${encodeURIComponent(goalId)}`),
+  cancelGoal: (goalId) => request('POST', `/api/goals/${encodeURIComponent(goalId)}/cancel`),
   startRun: (params) => request('POST', '/api/runs', params),
   cancelRun: (id) => request('POST', `/api/runs/${id}/cancel`),
 };
+
+/** Where a run's export in `format` (json, csv, ply, yaml) is downloaded from: the bytes
+ * `graspga export --format <format>` prints. */
+export const exportUrl = (id, format) => `/api/runs/${id}/export?format=${encodeURIComponent(format)}`;
 
 /** Follows a running run: `onGeneration(generation)` and `onStatus(row)` as events arrive;
  * the stream is closed after the status that is no longer running (the server ends it then,

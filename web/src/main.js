@@ -1,7 +1,7 @@
-// Wiring: page state, the URL (#run=3&compare=5), polling, the live stream and the controls.
-// Data shapes come from transforms.js, drawing from scene.js and chart.js.
+// Wiring: page state, the URL (#run=3&grasp=2&compare=5, #domain), polling, the live stream and
+// the controls. Data shapes come from transforms.js, drawing from scene.js and chart.js.
 
-import { api, ApiError, followRun } from './api.js';
+import { api, ApiError, exportUrl, followRun } from './api.js';
 import { drawChart } from './chart.js';
 import { GraspScene, webglAvailable } from './scene.js';
 import * as T from './transforms.js';
@@ -9,7 +9,9 @@ import * as T from './transforms.js';
 const RUNS_POLL_MS = 2000;
 const SERVER_POLL_MS = 5000;
 const GOAL_POLL_MS = 500;
+const DOMAIN_POLL_MS = 1000;
 const PLAY_STEP_MS = 350;
+const CLICK_SLOP_PX = 5; // a press that moves further is an orbit, not a click
 const COLORS = { run: '#5aa9ff', compare: '#ff9f43' };
 const CHARTS = [
   { id: 'chart-best', key: 'best' },
@@ -32,32 +34,61 @@ const state = {
   points: null,
   compareId: null,
   compareRecord: null,
+  comparePoints: null,
+  compareSelection: 0, // as `selection`, for the compared run
+  linked: false, // the two views share one camera
   view: null, // {kind: 'grasp', rank} | {kind: 'generation', generation}
   follow: true, // the slider follows the newest generation
+  note: '', // what the last click on the cloud found, under the caption
   stopFollowing: null,
   selection: 0, // bumps on every selection so late answers for an old one are dropped
   server: null,
-  schema: null, // GET /api/schema once it answered; the start form is built from it
+  baseSchema: null, // GET /api/schema once it answered
+  schema: null, // baseSchema with the uploaded objects (T.withUploads); the start form is built from it
   formFields: [], // T.formFields(schema): the start form's controls
   schemaLoading: false,
+  objects: null, // GET /api/objects: built-in and uploaded objects, upload limits
+  objectsText: '',
+  objectsOff: false, // the server has no /api/objects: no uploads, not asked again
+  objectsLoading: false,
+  uploadedObject: null, // the object of the last upload, selected in the form once it is built
   pendingGoal: null,
   playTimer: null,
+  page: 'runs', // or 'domain'
+  domain: null, // T.domainView of the last GET /api/domain
+  domainError: null,
+  domainLoading: false,
+  canceling: new Set(), // goal ids a Cancel was sent for
 };
 
 /** Scene state for tests and the curious (see web/README.md). */
 const debug = {
   webgl: false, rendered: false, frames: 0, runId: null, status: null, live: false,
   pointCount: 0, contactCount: 0, poseShown: false, generation: null, view: null, grasp: null,
-  chartPoints: 0, compareRunId: null, compareChartPoints: 0, runCount: 0, serverAvailable: null, servers: 0,
+  surfaceShown: false, surfaceFaces: 0, pointsShown: false, hoveredPoint: null,
+  chartPoints: 0, compareRunId: null, compareChartPoints: 0, compareView: null, runCount: 0,
+  serverAvailable: null, servers: 0,
   formFields: null, // names of the start form's controls once built from /api/schema
+  objectOptions: null, // the object select's values
+  upload: null, // the last upload: {status: 'uploading' | 'done' | 'refused' | 'error', message, object}
+  page: 'runs', domain: null, screenshot: null,
 };
+// Helpers for tests, not enumerable so that `{...window.__graspga}` stays plain data.
+Object.defineProperties(debug, {
+  screenOf: { value: (index) => scene?.screenOf(index) ?? null },
+  pickAt: { value: (x, y) => scene?.pick(x, y) ?? null },
+  camera: { value: (which = 'main') => (which === 'compare' ? compareScene : scene)?.cameraState() ?? null },
+});
 window.__graspga = debug;
 
 const viewElement = $('#view');
+const compareElement = $('#compare-view');
 let scene = null;
 let sceneRunId = null;
+let compareScene = null;
+let compareSceneRunId = null;
 
-// -- 3D view ----------------------------------------------------------------------------------
+// -- 3D views ---------------------------------------------------------------------------------
 function setupScene() {
   if (!webglAvailable()) {
     showViewMessage('WebGL 2 is not available in this browser, so the 3D view is off.\n' +
@@ -73,10 +104,51 @@ function setupScene() {
         viewElement.dataset.rendered = String(state.runId);
       }
     });
+    scene.controls.addEventListener('change', () => syncCamera(scene, compareScene));
     debug.webgl = true;
   } catch (error) {
     scene = null;
     showViewMessage(`The 3D view could not start: ${error.message}`, 'error', true);
+    return;
+  }
+  setupPicking();
+}
+
+/** The second view, beside the first, for the compared run; made on first use. */
+function ensureCompareScene() {
+  if (compareScene || !scene) return compareScene;
+  try {
+    compareScene = new GraspScene(compareElement, () => {
+      if (state.compareRecord && compareSceneRunId === state.compareId && debug.compareView) {
+        debug.compareView.rendered = true;
+        compareElement.dataset.rendered = String(state.compareId);
+      }
+    });
+  } catch (error) {
+    compareScene = null;
+    showCompareMessage(`The second view could not start: ${error.message}`);
+    return null;
+  }
+  compareScene.controls.addEventListener('change', () => syncCamera(compareScene, scene));
+  compareScene.setNormalsVisible($('#show-normals').checked);
+  compareScene.setConesVisible($('#show-cones').checked);
+  compareScene.setSurfaceVisible($('#show-surface').checked);
+  compareScene.setPointsVisible($('#show-points').checked);
+  return compareScene;
+}
+
+const views = () => [scene, compareScene].filter(Boolean);
+
+let syncing = false;
+/** Linked views: a camera move in one is copied to the other (whose own change event is then
+ * ignored, so the two do not echo). */
+function syncCamera(from, to) {
+  if (syncing || !to || !state.linked) return;
+  syncing = true;
+  try {
+    to.copyCamera(from);
+  } finally {
+    syncing = false;
   }
 }
 
@@ -92,6 +164,28 @@ function showViewMessage(text, kind = '', sticky = false) {
 function hideViewMessage() {
   if (!stickyMessage) $('#view-message').hidden = true;
 }
+function showCompareMessage(text) {
+  const box = $('#compare-message');
+  box.textContent = text;
+  box.hidden = !text;
+}
+
+function updateSceneDebug() {
+  debug.surfaceShown = scene?.surfaceShown ?? false;
+  debug.surfaceFaces = scene?.surfaceFaces ?? 0;
+  debug.pointsShown = scene?.pointsShown ?? false;
+}
+
+/** A surface answer as arrays to draw, or null (a point set, none on disk, or a bad answer,
+ * which the surface toggle's tooltip then tells). */
+function surfaceOf(surface) {
+  try {
+    return { arrays: T.surfaceArrays(surface), message: surface?.message ?? '' };
+  } catch (error) {
+    return { arrays: null, message: error.message };
+  }
+}
+const noSurface = (error) => ({ kind: 'unavailable', message: `no surface: ${error.message}` });
 
 // -- run list ---------------------------------------------------------------------------------
 async function refreshRuns() {
@@ -112,7 +206,7 @@ async function refreshRuns() {
   }
   checkPendingGoal();
   if (state.runId === null && !parseHash().run && rows.length) {
-    navigate({ run: rows[0].id, compare: state.compareId }, true);
+    navigate({ run: rows[0].id }, true);
   } else if (state.runId === null) {
     showViewMessage(rows.length ? 'Select a run from the list.'
       : 'No runs yet: see the hint on the left to make some.');
@@ -136,7 +230,7 @@ function renderRunList() {
     el('td', { textContent: T.formatDate(run.created, { short: true }), title: T.formatDate(run.created) }));
     tr.dataset.runId = String(run.id);
     tr.addEventListener('click', () => navigate({ run: run.id, compare: state.compareId === run.id
-      ? null : state.compareId }));
+      ? null : state.compareId, domain: false }));
     return tr;
   }));
   $('#run-count').textContent = state.rows.length === rows.length ? `(${rows.length})`
@@ -149,8 +243,13 @@ function renderRunList() {
 // -- URL -> selection ----------------------------------------------------------------------------
 const parseHash = () => T.parseHash(window.location.hash);
 
-function navigate(selection, replace = false) {
-  const hash = T.formatHash(selection);
+/** Changes the URL's selection (the keys of `changes`; another run drops the grasp), which then
+ * selects it (hashchange -> applyHash). */
+function navigate(changes, replace = false) {
+  const current = parseHash();
+  const next = { ...current, ...changes };
+  if (next.run !== current.run && !('grasp' in changes)) next.grasp = null;
+  const hash = T.formatHash(next);
   if (hash === window.location.hash) return;
   if (replace) {
     window.history.replaceState(null, '', hash || window.location.pathname);
@@ -160,10 +259,25 @@ function navigate(selection, replace = false) {
   }
 }
 
+/** Keeps the shown top grasp in the URL (its rank as listed, null for none) without a history
+ * entry per click: the selection is already shown. */
+function setHashGrasp(grasp) {
+  const hash = T.formatHash({ ...parseHash(), grasp });
+  if (hash !== window.location.hash) window.history.replaceState(null, '', hash || window.location.pathname);
+}
+
 function applyHash() {
-  const { run, compare } = parseHash();
+  const { run, grasp, compare, domain } = parseHash();
+  showPage(domain ? 'domain' : 'runs');
   if (run !== state.runId) selectRun(run);
+  else if (state.record && grasp !== null) showHashGrasp(grasp);
   if (compare !== state.compareId) selectCompare(compare);
+}
+
+function showHashGrasp(grasp) {
+  if (grasp > (state.record.grasps?.length ?? 0)) return;
+  if (state.view?.kind === 'grasp' && state.view.rank === grasp - 1) return;
+  showGrasp(grasp - 1);
 }
 
 async function selectRun(id) {
@@ -171,9 +285,10 @@ async function selectRun(id) {
   state.stopFollowing?.();
   state.stopFollowing = null;
   stopPlaying();
-  Object.assign(state, { runId: id, record: null, points: null, view: null, follow: true });
+  Object.assign(state, { runId: id, record: null, points: null, view: null, follow: true, note: '',
+    linked: false });
   Object.assign(debug, { runId: id, rendered: false, live: false, status: null, pointCount: 0,
-    contactCount: 0, poseShown: false, grasp: null, generation: null, view: null });
+    contactCount: 0, poseShown: false, grasp: null, generation: null, view: null, hoveredPoint: null });
   delete viewElement.dataset.rendered;
   renderRunList();
   if (id === null) {
@@ -182,8 +297,10 @@ async function selectRun(id) {
   }
   let record;
   let points;
+  let surface;
   try {
-    [record, points] = await Promise.all([api.run(id), api.points(id)]);
+    [record, points, surface] = await Promise.all([api.run(id), api.points(id),
+      api.surface(id).catch(noSurface)]);
   } catch (error) {
     if (token !== state.selection) return;
     renderRun();
@@ -193,45 +310,141 @@ async function selectRun(id) {
   if (token !== state.selection) return;
   state.record = record;
   state.points = T.pointArrays(points);
-  state.view = defaultView(record);
+  const hashGrasp = parseHash().grasp;
+  state.view = defaultView(record, hashGrasp);
+  state.follow = state.view?.kind !== 'grasp' || hashGrasp === null;
   debug.pointCount = state.points.count;
   hideViewMessage();
   if (scene) {
     scene.setCloud(state.points.positions, state.points.normals);
+    const { arrays, message } = surfaceOf(surface);
+    scene.setSurface(arrays);
+    renderSurfaceToggle(arrays, message);
     sceneRunId = id;
   }
+  updateSceneDebug();
   renderRun();
+  renderCompareView();
   if (record.status === 'running') follow(id, token);
 }
 
-function defaultView(record) {
+/** The grasp shown first: the top grasp the URL names (its listed rank), else the best one of
+ * a finished run, else the newest generation's best. */
+function defaultView(record, grasp = null) {
+  if (grasp !== null && grasp <= record.grasps.length) return { kind: 'grasp', rank: grasp - 1 };
   const last = record.generations.at(-1);
   if (record.status !== 'running' && record.grasps.length) return { kind: 'grasp', rank: 0 };
   return last ? { kind: 'generation', generation: last.generation } : null;
 }
 
-async function selectCompare(id) {
+function renderSurfaceToggle(arrays, message) {
+  const toggle = $('#show-surface');
+  toggle.disabled = !arrays;
+  toggle.parentElement.title = arrays ? `the object's surface: ${arrays.faceCount} faces`
+    : message || 'this object has no surface (a point set)';
+}
+
+// -- compared run --------------------------------------------------------------------------------
+/** Selects the compared run: its curves over the charts, and its cloud and best grasp in a
+ * second view. `refresh`: the same run again (its row changed), keep the view's camera. */
+async function selectCompare(id, { refresh = false } = {}) {
+  const token = ++state.compareSelection;
+  const same = refresh && id === state.compareId && compareSceneRunId === id;
   state.compareId = id;
-  state.compareRecord = null;
   debug.compareRunId = id;
+  if (!same) {
+    Object.assign(state, { compareRecord: null, comparePoints: null, linked: false });
+    compareSceneRunId = null;
+    delete compareElement.dataset.rendered;
+    debug.compareView = id === null ? null : { runId: id, rendered: false, linked: false };
+    showCompareView(id !== null && scene !== null);
+  }
   renderRunList();
   renderCompareOptions();
   if (id !== null) {
     try {
       const record = await api.run(id);
-      if (state.compareId === id) state.compareRecord = record;
+      if (token === state.compareSelection) state.compareRecord = record;
     } catch (error) {
-      setMessage(`compare: ${error.message}`, true);
+      if (token === state.compareSelection) setMessage(`compare: ${error.message}`, true);
     }
   }
+  if (token !== state.compareSelection) return;
   renderCharts();
+  if (id === null || !state.compareRecord) return;
+  if (same) {
+    renderCompareView();
+  } else {
+    loadCompareView(id, token);
+  }
+}
+
+/** Shows or hides the second view; the first is refitted to its new width. */
+function showCompareView(shown) {
+  const split = $('#views').classList.contains('split');
+  if (split === shown) return;
+  $('#views').classList.toggle('split', shown);
+  compareElement.hidden = !shown;
+  if (shown) ensureCompareScene();
+  if (scene && state.record) {
+    scene.resize();
+    scene.fit();
+  }
+}
+
+async function loadCompareView(id, token) {
+  const view = ensureCompareScene();
+  if (!view) return;
+  showCompareMessage('loading…');
+  let points;
+  let surface;
+  try {
+    [points, surface] = await Promise.all([api.points(id), api.surface(id).catch(noSurface)]);
+  } catch (error) {
+    if (token === state.compareSelection) showCompareMessage(error.message);
+    return;
+  }
+  if (token !== state.compareSelection) return;
+  showCompareMessage('');
+  state.comparePoints = T.pointArrays(points);
+  view.setCloud(state.comparePoints.positions, state.comparePoints.normals);
+  view.setSurface(surfaceOf(surface).arrays);
+  compareSceneRunId = id;
+  renderCompareView();
+}
+
+/** The compared run's best grasp, its caption, and whether its camera follows the first. */
+function renderCompareView() {
+  const record = state.compareRecord;
+  if (state.compareId === null || !record) return;
+  const wasLinked = state.linked;
+  const linked = T.camerasLinked(state.record, record);
+  state.linked = linked && Boolean(scene && compareScene) && compareSceneRunId === state.compareId &&
+    sceneRunId === state.runId && state.record !== null;
+  if (debug.compareView) debug.compareView.linked = linked;
+  let grasp = null;
+  if (compareScene && compareSceneRunId === state.compareId) {
+    const model = record.contact_model ?? {};
+    const last = record.generations.at(-1)?.generation;
+    grasp = T.graspOfRank(record, 0) ?? T.graspOfGeneration(record, state.comparePoints, last);
+    compareScene.setGrasp(grasp, { halfAngleDeg: model.friction_half_angle_deg, coneEdges: model.cone_edges });
+    if (state.linked && !wasLinked) compareScene.copyCamera(scene);
+    else if (!state.linked && wasLinked) compareScene.fit();
+  }
+  const what = !grasp ? 'no grasp yet' : grasp.rank !== null ? `top grasp #${grasp.rank + 1}`
+    : `best of generation ${grasp.generation}`;
+  $('#compare-caption').replaceChildren(
+    el('div', { textContent: `#${record.id} ${record.object.name} · ${record.search.method} · ${record.status}` }),
+    el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
+    el('div', { className: 'sub', textContent: linked ? `camera linked to #${state.record?.id}`
+      : 'own camera: another object or point count' }));
 }
 
 let compareRowText = '';
 function refreshCompareIfChanged() {
   const row = state.rows.find((r) => r.id === state.compareId);
   const text = JSON.stringify(row ?? null);
-  if (row && compareRowText && text !== compareRowText) selectCompare(state.compareId);
+  if (row && compareRowText && text !== compareRowText) selectCompare(state.compareId, { refresh: true });
   compareRowText = text;
 }
 
@@ -345,7 +558,8 @@ function renderCaption(grasp) {
     el('div', { textContent: `#${record.id} ${record.object.name} · ${record.search.method} · ${record.status}` }),
     el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
     el('div', { className: 'sub', textContent: `μ = tan ${halfAngle}° = ` +
-      `${T.frictionCoefficient(halfAngle).toFixed(3)} · ${cones} · ${model.metric}` }));
+      `${T.frictionCoefficient(halfAngle).toFixed(3)} · ${cones} · ${model.metric}` }),
+    ...(state.note ? [el('div', { className: 'sub note', id: 'view-note', textContent: state.note })] : []));
   const contacts = (grasp?.indices ?? []).map((index, i) => el('span', {},
     el('span', { className: 'swatch', style: `background:${T.contactColor(i)}` }),
     `point ${index}`));
@@ -359,6 +573,7 @@ function renderCaption(grasp) {
 function renderInfo() {
   const { record } = state;
   const info = $('#run-info');
+  renderExportLinks();
   if (!record) {
     info.replaceChildren(el('dt', { textContent: '—' }), el('dd', { textContent: 'select a run' }));
     debug.status = null;
@@ -388,6 +603,20 @@ function renderInfo() {
   debug.status = record.status;
 }
 
+/** Download links for the selected run's export, as `graspga export` writes it. */
+let exportRunId;
+function renderExportLinks() {
+  const id = state.record ? state.runId : null;
+  if (id === exportRunId) return;
+  exportRunId = id;
+  const box = $('#export-links');
+  box.hidden = id === null;
+  box.replaceChildren(...(id === null ? [] : ['Export ', ...T.EXPORT_FORMATS.map(({ format, label, extension }) =>
+    el('a', { href: exportUrl(id, format), download: T.exportFileName(id, extension), textContent: label,
+      title: `graspga export ${id} --format ${format}` }))]));
+  $('#save-png').disabled = id === null || !scene;
+}
+
 function renderGraspList() {
   const grasps = state.record?.grasps ?? [];
   const list = $('#grasp-list');
@@ -408,15 +637,22 @@ function renderGraspList() {
       el('span', { className: 'indices', textContent: grasp.indices.join(' ') }));
     item.dataset.rank = String(rank);
     item.addEventListener('click', () => {
-      stopPlaying();
-      state.view = { kind: 'grasp', rank };
-      state.follow = false;
-      renderSlider();
-      renderCharts();
-      renderGrasp();
+      state.note = '';
+      showGrasp(rank);
     });
     return item;
   }));
+}
+
+/** Shows top grasp `rank` (0: the best) and keeps it in the URL. */
+function showGrasp(rank) {
+  stopPlaying();
+  state.view = { kind: 'grasp', rank };
+  state.follow = false;
+  renderSlider();
+  renderCharts();
+  renderGrasp();
+  setHashGrasp(rank + 1);
 }
 
 function renderSlider() {
@@ -469,14 +705,93 @@ function renderCompareOptions() {
   select.disabled = !state.record;
 }
 
+// -- hovering and clicking the cloud ---------------------------------------------------------------
+function setupPicking() {
+  const canvas = scene.renderer.domElement;
+  let press = null;
+  let pending = null;
+  canvas.addEventListener('pointerdown', (event) => {
+    press = { x: event.clientX, y: event.clientY, button: event.button };
+    hover(null);
+  });
+  canvas.addEventListener('pointerup', (event) => {
+    const click = press && press.button === 0 &&
+      Math.hypot(event.clientX - press.x, event.clientY - press.y) < CLICK_SLOP_PX;
+    press = null;
+    if (click) pickAt(event.clientX, event.clientY);
+  });
+  canvas.addEventListener('pointermove', (event) => {
+    if (event.buttons) return; // orbiting: no picking per move
+    const waiting = pending !== null;
+    pending = { x: event.clientX, y: event.clientY };
+    if (waiting) return;
+    requestAnimationFrame(() => {
+      const { x, y } = pending;
+      pending = null;
+      hover({ x, y });
+    });
+  });
+  canvas.addEventListener('pointerleave', () => {
+    pending = null;
+    hover(null);
+  });
+}
+
+/** The point under the cursor (`at`: client coordinates, null: none): marked, and its index,
+ * position and normal in a tooltip beside the cursor. */
+function hover(at) {
+  const hit = at && state.points && scene ? scene.pick(at.x, at.y) : null;
+  const index = hit?.index ?? null;
+  debug.hoveredPoint = index;
+  scene?.setHover(index);
+  const tip = $('#point-tooltip');
+  if (index === null) {
+    tip.hidden = true;
+    viewElement.classList.remove('picking');
+    return;
+  }
+  viewElement.classList.add('picking');
+  const lines = T.pointText(T.pointInfo(state.points, index));
+  const rank = T.bestGraspWith(state.record, index);
+  lines.push(hit.contact ? 'a contact of the shown grasp' : '',
+    rank === null ? 'no top grasp uses it' : `click: top grasp #${rank + 1}, the best one using it`);
+  tip.replaceChildren(...lines.filter(Boolean).map((line, i) => el('div', { className: i ? 'sub' : '',
+    textContent: line })));
+  tip.hidden = false;
+  const box = viewElement.getBoundingClientRect();
+  const left = Math.min(at.x - box.left + 14, box.width - tip.offsetWidth - 6);
+  const top = Math.min(at.y - box.top + 14, box.height - tip.offsetHeight - 6);
+  tip.style.left = `${Math.max(0, left)}px`;
+  tip.style.top = `${Math.max(0, top)}px`;
+}
+
+/** A click on the cloud: the best top grasp using the contact or point under the cursor. */
+function pickAt(x, y) {
+  if (!state.record || !scene) return;
+  const hit = scene.pick(x, y);
+  if (!hit) return;
+  const rank = T.bestGraspWith(state.record, hit.index);
+  if (rank === null) {
+    state.note = state.record.grasps.length ? `no top grasp uses point ${hit.index}`
+      : `point ${hit.index}: this run has no top grasps ${state.record.status === 'running' ? 'yet' : ''}`.trim();
+    renderCaption(currentGrasp());
+    return;
+  }
+  state.note = `point ${hit.index}: top grasp #${rank + 1} is the best one using it`;
+  showGrasp(rank);
+  hover({ x, y });
+}
+
 // -- generation replay ---------------------------------------------------------------------------
 function showGeneration(generation) {
   const last = state.record?.generations.at(-1)?.generation;
   state.view = { kind: 'generation', generation };
   state.follow = generation === last;
+  state.note = '';
   renderSlider();
   renderCharts();
   renderGrasp();
+  setHashGrasp(null);
 }
 
 function stopPlaying() {
@@ -506,6 +821,162 @@ function togglePlay() {
   }, PLAY_STEP_MS);
 }
 
+// -- PNG of the view ----------------------------------------------------------------------------
+async function savePng() {
+  if (!scene || state.runId === null) return;
+  const id = state.runId;
+  const canvas = scene.renderer.domElement;
+  const blob = await scene.snapshot();
+  if (!blob) {
+    setMessage('The 3D view has no pixels to save (is it hidden?).', true);
+    return;
+  }
+  const url = URL.createObjectURL(blob);
+  const link = el('a', { href: url, download: T.exportFileName(id, 'png') });
+  document.body.append(link);
+  link.click();
+  link.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 60000);
+  debug.screenshot = { runId: id, bytes: blob.size, width: canvas.width, height: canvas.height };
+}
+
+// -- uploading objects ---------------------------------------------------------------------------
+/** GET /api/objects: the built-in and uploaded objects for the object select, and what an
+ * upload may be. A server without it gets no uploads (and is not asked again). */
+async function loadObjects() {
+  if (state.objectsOff || state.objectsLoading) return;
+  state.objectsLoading = true;
+  let objects;
+  try {
+    objects = await api.objects();
+  } catch (error) {
+    if (error instanceof ApiError && (error.status === 404 || error.status === 405)) {
+      state.objectsOff = true;
+      renderUploadControls(`This server takes no uploads (${error.message}).`);
+    }
+    return;
+  } finally {
+    state.objectsLoading = false;
+  }
+  setObjects(objects);
+}
+
+function setObjects(objects) {
+  const text = JSON.stringify(objects);
+  if (text === state.objectsText) return;
+  state.objectsText = text;
+  state.objects = objects;
+  applyUploads();
+  renderUploadControls();
+}
+
+/** The uploaded objects as choices of the start form's object (its other controls are kept). */
+function applyUploads() {
+  if (!state.baseSchema) return;
+  state.schema = T.withUploads(state.baseSchema, state.objects);
+  state.formFields = T.formFields(state.schema);
+  renderObjectSelect();
+}
+
+function renderObjectSelect(value = null) {
+  const select = formControl('object');
+  const field = state.formFields.find((entry) => entry.name === 'object');
+  if (!select || !field) return;
+  const keep = value ?? state.uploadedObject ?? select.value;
+  state.uploadedObject = null;
+  select.replaceChildren(...field.options.map((option, i) => el('option', { value: option,
+    textContent: field.labels[i] })));
+  select.value = field.options.includes(keep) ? keep : field.default;
+  select.title = field.title;
+  debug.objectOptions = [...field.options];
+}
+
+function renderUploadControls(off = '') {
+  const extensions = state.objects?.extensions;
+  const input = $('#upload-input');
+  if (Array.isArray(extensions) && extensions.length) input.accept = extensions.join(',');
+  const button = $('#upload-button');
+  button.disabled = Boolean(off);
+  const limit = state.objects?.max_upload_bytes;
+  button.title = off || `a mesh or point file${Array.isArray(extensions) ? ` (${extensions.join(' ')})` : ''}` +
+    `${Number.isInteger(limit) ? `, at most ${formatBytes(limit)}` : ''}; or drop it on the view`;
+  $('#upload-hint').textContent = off || 'or drop a mesh or point file on the view';
+}
+
+const formatBytes = (bytes) => (bytes >= 1 << 20 ? `${(bytes / (1 << 20)).toFixed(1)} MiB`
+  : bytes >= 1024 ? `${(bytes / 1024).toFixed(1)} KiB` : `${bytes} bytes`);
+
+function reportUpload(status, message, object = null) {
+  debug.upload = { status, message, object };
+  setMessage(message, status === 'refused' || status === 'error');
+}
+
+/** Sends a file to POST /api/objects; once stored it is an object of the form, selected. A file
+ * the server would refuse by its type or size is not sent; one its readers refuse gets their
+ * message. */
+async function uploadFile(file) {
+  if (state.objectsOff) return;
+  const problem = T.uploadProblem(file, state.objects);
+  if (problem) {
+    reportUpload('refused', problem);
+    return;
+  }
+  reportUpload('uploading', `Uploading ${file.name} (${formatBytes(file.size)})…`);
+  let answer;
+  try {
+    answer = await api.uploadObject(file);
+  } catch (failure) {
+    reportUpload('error', failure.message);
+    return;
+  }
+  const entry = answer.data;
+  const uploaded = [entry, ...(state.objects?.uploaded ?? []).filter((other) => other.object !== entry.object)];
+  state.uploadedObject = entry.object;
+  setObjects({ ...(state.objects ?? { builtin: [] }), uploaded });
+  renderObjectSelect(entry.object);
+  reportUpload('done', T.uploadedText(entry, answer.status === 200), entry.object);
+  loadObjects(); // the server's own list, with what others uploaded
+}
+
+async function uploadFiles(files) {
+  for (const file of files) await uploadFile(file);
+}
+
+/** Files dragged anywhere over the page can be dropped on it (the view shows where). */
+function setupDropZone() {
+  const zone = $('#drop-zone');
+  const hasFiles = (event) => [...(event.dataTransfer?.types ?? [])].includes('Files');
+  let depth = 0;
+  window.addEventListener('dragenter', (event) => {
+    if (!hasFiles(event) || state.objectsOff) return;
+    depth += 1;
+    zone.hidden = false;
+  });
+  window.addEventListener('dragleave', (event) => {
+    if (!hasFiles(event)) return;
+    depth = Math.max(0, depth - 1);
+    if (depth === 0) zone.hidden = true;
+  });
+  window.addEventListener('dragover', (event) => {
+    if (!hasFiles(event)) return;
+    event.preventDefault(); // a drop here, not the browser opening the file
+    event.dataTransfer.dropEffect = state.objectsOff ? 'none' : 'copy';
+  });
+  window.addEventListener('drop', (event) => {
+    if (!hasFiles(event)) return;
+    event.preventDefault();
+    depth = 0;
+    zone.hidden = true;
+    uploadFiles([...event.dataTransfer.files]);
+  });
+  $('#upload-button').addEventListener('click', () => $('#upload-input').click());
+  $('#upload-input').addEventListener('change', (event) => {
+    const files = [...event.target.files];
+    event.target.value = ''; // the same file again is a new change
+    uploadFiles(files);
+  });
+}
+
 // -- starting and canceling runs ----------------------------------------------------------------
 function setMessage(text, error = false) {
   const message = $('#start-message');
@@ -523,8 +994,8 @@ const formControl = (name) => {
  * is typed: a bad value is marked and its message shown, before any Start. */
 function fieldControl(field) {
   const control = field.kind === 'select'
-    ? el('select', { name: field.name }, ...field.options.map((value) => el('option', { value,
-      textContent: value })))
+    ? el('select', { name: field.name }, ...field.options.map((value, i) => el('option', { value,
+      textContent: field.labels[i] })))
     : el('input', { name: field.name, type: field.kind === 'number' ? 'number' : 'text' });
   if (field.kind === 'number') {
     control.step = field.step;
@@ -552,13 +1023,13 @@ function fieldControl(field) {
 /** Builds the start form from GET /api/schema; until that answers (it is retried with the
  * service status) the panel says why there is no form, and the rest of the page works. */
 async function loadSchema() {
-  if (state.schema || state.schemaLoading) return;
+  if (state.baseSchema || state.schemaLoading) return;
   state.schemaLoading = true;
   let schema;
   let fields;
   try {
     schema = await api.schema();
-    fields = T.formFields(schema);
+    fields = T.formFields(T.withUploads(schema, state.objects));
   } catch (error) {
     const reason = error.message.replace(/^GET \/api\/schema: /, '');
     $('#start-fields').replaceChildren(el('p', { className: 'message error',
@@ -568,9 +1039,11 @@ async function loadSchema() {
   } finally {
     state.schemaLoading = false;
   }
-  state.schema = schema;
+  state.baseSchema = schema;
+  state.schema = T.withUploads(schema, state.objects);
   state.formFields = fields;
   $('#start-fields').replaceChildren(...fields.map(fieldControl));
+  renderObjectSelect();
   debug.formFields = fields.map((field) => field.name);
   updateControls();
 }
@@ -588,11 +1061,13 @@ function setupStartForm() {
       formControl(field)?.focus();
       return;
     }
+    const object = formControl('object');
+    const objectName = object?.selectedOptions?.[0]?.textContent ?? body.object;
     $('#start-button').disabled = true;
     try {
       const { goal_id: goalId } = await api.startRun(body);
       state.pendingGoal = goalId;
-      setMessage(`Starting ${body.method ?? 'a run'} on ${body.object} (goal ${goalId.slice(0, 8)})…`);
+      setMessage(`Starting ${body.method ?? 'a run'} on ${objectName} (goal ${goalId.slice(0, 8)})…`);
       pollGoal(goalId);
     } catch (failure) {
       setMessage(failure.message, true);
@@ -643,7 +1118,7 @@ function checkPendingGoal() {
   if (!row) return;
   state.pendingGoal = null;
   setMessage(`Started run #${row.id}.`);
-  navigate({ run: row.id, compare: state.compareId });
+  navigate({ run: row.id });
   updateControls();
 }
 
@@ -666,6 +1141,7 @@ async function refreshServer() {
   renderServers(available ? state.server.servers ?? [] : []);
   updateControls();
   loadSchema(); // again, if it failed before
+  loadObjects(); // and what others uploaded since
 }
 
 /** The servers on the domain, as they advertise themselves: id, host, workers, running, queue. */
@@ -696,30 +1172,188 @@ function updateControls() {
   $('#cancel-button').disabled = state.record?.status !== 'running';
 }
 
+// -- the Domain page ---------------------------------------------------------------------------
+/** Shows the runs (3D view, timeline, charts) or, over them, the Domain page. */
+function showPage(page) {
+  if (state.page === page) return;
+  state.page = page;
+  debug.page = page;
+  $('#domain-page').hidden = page !== 'domain';
+  for (const tab of document.querySelectorAll('#tabs button')) {
+    tab.setAttribute('aria-selected', String(tab.dataset.page === page));
+  }
+  if (page === 'domain') refreshDomain();
+}
+
+async function refreshDomain() {
+  if (state.page !== 'domain' || state.domainLoading) return;
+  state.domainLoading = true;
+  try {
+    state.domain = T.domainView(await api.domain());
+    state.domainError = null;
+  } catch (error) {
+    state.domainError = error.message;
+  } finally {
+    state.domainLoading = false;
+  }
+  renderDomain();
+}
+
+function setDomainMessage(text, error = false) {
+  const box = $('#domain-message');
+  box.textContent = text;
+  box.classList.toggle('error', error);
+}
+
+function renderDomain() {
+  const view = state.domain;
+  $('#domain-status').textContent = state.domainError ? `GET /api/domain failed: ${state.domainError}`
+    : view ? `DDS domain ${view.domain ?? '—'} · ${view.actionName}${view.watching ? ' · watching' : ''}` +
+      `${view.message ? ` · ${view.message}` : ''}` : 'loading…';
+  $('#domain-status').classList.toggle('error', Boolean(state.domainError));
+  if (!view) return;
+  $('#domain-server-list tbody').replaceChildren(...view.servers.map((server) => el('tr', {
+    title: `server ${server.id} (pid ${server.pid})${server.accepting ? '' : ', shutting down'}` },
+  ...[server.short, server.host, server.workers, server.running, server.queued,
+    server.accepting ? 'yes' : 'no'].map((value) => el('td', { textContent: String(value) })))));
+  $('#domain-servers-empty').hidden = view.servers.length > 0;
+  renderGoalRows(view.goals);
+  $('#domain-goals-empty').hidden = view.goals.length > 0;
+  for (const id of state.canceling) {
+    if (!view.goals.some((goal) => goal.goalId === id)) state.canceling.delete(id);
+  }
+  debug.domain = { servers: view.servers.map((server) => server.id),
+    goals: view.goals.map(({ goalId, status, generation, generations, startedHere, runId, server }) =>
+      ({ goalId, status, generation, generations, startedHere, runId, server })) };
+}
+
+/** The goal rows, updated in place (a row per goal id), so a Cancel button under the pointer
+ * stays the same button across polls. */
+function renderGoalRows(goals) {
+  const body = $('#domain-goal-list tbody');
+  const rows = new Map([...body.children].map((row) => [row.dataset.goalId, row]));
+  const ordered = goals.map((goal) => {
+    const row = rows.get(goal.goalId) ?? goalRow(goal);
+    rows.delete(goal.goalId);
+    updateGoalRow(row, goal);
+    return row;
+  });
+  for (const row of rows.values()) row.remove();
+  body.replaceChildren(...ordered);
+}
+
+function goalRow(goal) {
+  const cell = (name) => el('td', { className: name });
+  const row = el('tr', {}, cell('goal'), cell('num run'), cell('object'), cell('method'), cell('state'),
+    el('td', { className: 'progress' }, el('div', { className: 'bar' }, el('span')), el('span', { className: 'text' })),
+    cell('num epsilon'), cell('num unique'), cell('server'), cell('actions'));
+  row.dataset.goalId = goal.goalId;
+  row.addEventListener('click', (event) => {
+    const runId = row.dataset.runId ? Number(row.dataset.runId) : null;
+    if (event.target.closest('button') || runId === null) return;
+    navigate({ run: runId, domain: false });
+  });
+  return row;
+}
+
+function updateGoalRow(row, goal) {
+  const set = (name, text) => {
+    const cell = row.querySelector(`td.${name}`);
+    if (cell.textContent !== String(text)) cell.textContent = String(text);
+  };
+  set('goal', goal.short);
+  set('run', goal.runId === null ? '—' : `#${goal.runId}`);
+  set('object', goal.object);
+  set('method', goal.method);
+  const status = row.querySelector('td.state');
+  if (status.textContent !== goal.status) {
+    status.replaceChildren(el('span', { className: `status ${goal.status}`, textContent: goal.status }));
+  }
+  row.querySelector('.bar span').style.width = `${Math.round(100 * (goal.progress ?? 0))}%`;
+  row.querySelector('.progress .text').textContent = goal.progressText;
+  set('epsilon', goal.bestEpsilon);
+  set('unique', goal.unique);
+  set('server', goal.server);
+  row.title = `goal ${goal.goalId}${goal.startedHere ? ', started by this viewer' : ''}` +
+    `${goal.runId !== null ? ` · run #${goal.runId}: click to open it` : ''}`;
+  row.classList.toggle('openable', goal.runId !== null);
+  if (goal.runId !== null) row.dataset.runId = String(goal.runId);
+  else delete row.dataset.runId;
+  const actions = row.querySelector('td.actions');
+  let button = actions.querySelector('button');
+  if (goal.startedHere && !button) {
+    button = el('button', { type: 'button', className: 'cancel-goal', textContent: 'Cancel' });
+    button.addEventListener('click', () => cancelGoal(goal.goalId, button));
+    actions.replaceChildren(button);
+    actions.title = '';
+  } else if (!goal.startedHere && button) {
+    button.remove();
+    button = null;
+  }
+  if (button) button.disabled = state.canceling.has(goal.goalId) || goal.status === 'canceling';
+  if (!goal.startedHere && actions.textContent !== '—') {
+    actions.textContent = '—';
+    actions.title = 'started elsewhere: cancel it where it was started';
+  }
+}
+
+async function cancelGoal(goalId, button) {
+  state.canceling.add(goalId);
+  button.disabled = true;
+  try {
+    const answer = await api.cancelGoal(goalId);
+    setDomainMessage(`Cancel sent to goal ${goalId.slice(0, 8)}` +
+      `${Number.isInteger(answer?.run_id) ? ` (run #${answer.run_id})` : ''}.`);
+  } catch (failure) {
+    state.canceling.delete(goalId);
+    button.disabled = false;
+    setDomainMessage(failure.message, true);
+  }
+}
+
 // -- start ------------------------------------------------------------------------------------
 function main() {
   setupScene();
   setupStartForm();
+  setupDropZone();
   $('#run-filter').addEventListener('input', renderRunList);
-  $('#show-normals').addEventListener('change', (e) => scene?.setNormalsVisible(e.target.checked));
-  $('#show-cones').addEventListener('change', (e) => scene?.setConesVisible(e.target.checked));
-  $('#fit-view').addEventListener('click', () => scene?.fit());
+  $('#show-normals').addEventListener('change', (e) => views().forEach((view) => view.setNormalsVisible(e.target.checked)));
+  $('#show-cones').addEventListener('change', (e) => views().forEach((view) => view.setConesVisible(e.target.checked)));
+  $('#show-surface').addEventListener('change', (e) => {
+    views().forEach((view) => view.setSurfaceVisible(e.target.checked));
+    updateSceneDebug();
+  });
+  $('#show-points').addEventListener('change', (e) => {
+    views().forEach((view) => view.setPointsVisible(e.target.checked));
+    updateSceneDebug();
+  });
+  $('#fit-view').addEventListener('click', () => {
+    scene?.fit();
+    if (!state.linked) compareScene?.fit();
+  });
+  $('#save-png').addEventListener('click', savePng);
   $('#generation-slider').addEventListener('input', (e) => {
     stopPlaying();
     showGeneration(Number(e.target.value));
   });
   $('#play').addEventListener('click', togglePlay);
-  $('#compare-select').addEventListener('change', (e) => navigate({ run: state.runId,
+  $('#compare-select').addEventListener('change', (e) => navigate({
     compare: e.target.value === '' ? null : Number(e.target.value) }));
+  for (const tab of document.querySelectorAll('#tabs button')) {
+    tab.addEventListener('click', () => navigate({ domain: tab.dataset.page === 'domain' }));
+  }
   window.addEventListener('hashchange', applyHash);
   new ResizeObserver(() => renderCharts()).observe($('#charts'));
   renderRun();
+  renderUploadControls();
   applyHash();
   refreshRuns();
+  loadObjects();
   loadSchema();
   refreshServer();
   setInterval(refreshRuns, RUNS_POLL_MS);
   setInterval(refreshServer, SERVER_POLL_MS);
+  setInterval(refreshDomain, DOMAIN_POLL_MS);
 }
 
 main();

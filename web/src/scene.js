@@ -1,11 +1,14 @@
 // The 3D view: the run's point cloud (BufferGeometry + PointsMaterial, as three.js's
-// webgl_buffergeometry_points), optional normals, and one grasp: its 3 to 5 contacts with their
-// inward normals and friction cones, and its pose as an RGB axis triad. Frames are drawn on
-// demand (orbit, resize, data), not in a loop.
+// webgl_buffergeometry_points), the object's surface when it is a mesh, optional normals, and
+// one grasp: its 3 to 5 contacts with their inward normals and friction cones, and its pose as
+// an RGB axis triad. Points and contacts are picked with a Raycaster. Frames are drawn on demand
+// (orbit, resize, data), not in a loop.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { AXIS_COLORS, boundingSphere, contactColor, frictionCone, poseAxes } from './transforms.js';
+import {
+  AXIS_COLORS, boundingSphere, contactColor, frictionCone, pickThreshold, pointSize, poseAxes,
+} from './transforms.js';
 
 export const BACKGROUND = 0x1b1d21;
 
@@ -86,10 +89,12 @@ export class GraspScene {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.addEventListener('change', () => this.requestRender());
 
+    this.surface = new THREE.Group();
     this.cloud = new THREE.Group();
     this.normals = new THREE.Group();
     this.grasp = new THREE.Group();
-    this.scene.add(this.cloud, this.normals, this.grasp);
+    this.hover = new THREE.Group();
+    this.scene.add(this.surface, this.cloud, this.normals, this.grasp, this.hover);
     this.normals.visible = false;
     // Materials live as long as the view: disposing them would recompile shaders, which
     // software WebGL takes ~100 ms for.
@@ -97,6 +102,18 @@ export class GraspScene {
       map: dotTexture(), alphaTest: 0.5 });
     this.normalsMaterial = new THREE.LineBasicMaterial({ color: 0x6f8fbf, transparent: true,
       opacity: 0.55 });
+    // The surface is see-through (the contacts' cones open inside the object) and pushed back in
+    // depth, so the points lying on it are drawn over it, not half-hidden.
+    this.surfaceMaterial = new THREE.MeshStandardMaterial({ color: 0x7f93ad, roughness: 0.75,
+      metalness: 0, side: THREE.DoubleSide, transparent: true, opacity: 0.5, depthWrite: false,
+      polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2 });
+    this.hoverMaterial = new THREE.PointsMaterial({ color: 0xffffff, sizeAttenuation: true,
+      map: dotTexture(), alphaTest: 0.5, depthTest: false });
+    this.raycaster = new THREE.Raycaster();
+    this.positions = null;
+    this.pointsObject = null;
+    this.surfaceMesh = null;
+    this.surfaceFaces = 0;
     this.sphere = { center: [0, 0, 0], radius: 1 };
     this.contactCount = 0;
     this.poseShown = false;
@@ -130,14 +147,18 @@ export class GraspScene {
   }
 
   /** Replaces the point cloud; `positions`/`normals` are flat Float32Arrays (normals may be
-   * null). Refits the camera. */
+   * null). Drops the surface (setSurface draws the new one) and refits the camera. */
   setCloud(positions, normals) {
-    for (const group of [this.cloud, this.normals]) {
+    for (const group of [this.cloud, this.normals, this.surface, this.hover]) {
       disposeGeometries(group);
       group.clear();
     }
+    this.surfaceMesh = null;
+    this.surfaceFaces = 0;
     this.clearGrasp();
     this.graspKey = null;
+    this.positions = positions;
+    this.hoverIndex = null;
     this.sphere = boundingSphere(positions);
     const r = this.sphere.radius;
 
@@ -145,11 +166,12 @@ export class GraspScene {
     geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
     geometry.setAttribute('color',
       new THREE.Float32BufferAttribute(shadedColors(positions, normals, this.sphere), 3));
-    // Sparse clouds get bigger dots, so 300 points still read as a surface.
     const count = positions.length / 3;
-    const size = r * Math.min(0.1, Math.max(0.012, 1.4 / Math.sqrt(Math.max(count, 1))));
-    this.pointsMaterial.size = size;
-    this.cloud.add(new THREE.Points(geometry, this.pointsMaterial));
+    this.pointsMaterial.size = pointSize(r, count);
+    this.hoverMaterial.size = 2.2 * this.pointsMaterial.size;
+    this.pickThreshold = pickThreshold(r, count);
+    this.pointsObject = new THREE.Points(geometry, this.pointsMaterial);
+    this.cloud.add(this.pointsObject);
 
     if (normals) {
       const length = r * 0.07;
@@ -165,6 +187,134 @@ export class GraspScene {
       this.normals.add(new THREE.LineSegments(lines, this.normalsMaterial));
     }
     this.fit();
+  }
+
+  /** Draws the object's surface (T.surfaceArrays: flat vertices and triangle indices in the
+   * points' frame), or none for null. */
+  setSurface(arrays) {
+    disposeGeometries(this.surface);
+    this.surface.clear();
+    this.surfaceMesh = null;
+    this.surfaceFaces = 0;
+    if (arrays && arrays.faceCount > 0) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(arrays.vertices, 3));
+      geometry.setIndex(new THREE.BufferAttribute(arrays.faces, 1));
+      geometry.computeVertexNormals();
+      this.surfaceMesh = new THREE.Mesh(geometry, this.surfaceMaterial);
+      this.surface.add(this.surfaceMesh);
+      this.surfaceFaces = arrays.faceCount;
+    }
+    this.requestRender();
+  }
+
+  get surfaceShown() {
+    return this.surfaceMesh !== null && this.surface.visible;
+  }
+
+  get pointsShown() {
+    return this.pointsObject !== null && this.cloud.visible;
+  }
+
+  setSurfaceVisible(visible) {
+    this.surface.visible = visible;
+    this.requestRender();
+  }
+
+  setPointsVisible(visible) {
+    this.cloud.visible = visible;
+    this.requestRender();
+  }
+
+  /** The ray through client coordinates (x, y) of the canvas. */
+  rayAt(x, y) {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    if (rect.width === 0 || rect.height === 0) return null;
+    this.scene.updateMatrixWorld(); // a grasp set since the last frame is where it will be drawn
+    this.camera.updateMatrixWorld();
+    const ndc = new THREE.Vector2(((x - rect.left) / rect.width) * 2 - 1,
+      -((y - rect.top) / rect.height) * 2 + 1);
+    this.raycaster.setFromCamera(ndc, this.camera);
+    this.raycaster.params.Points.threshold = this.pickThreshold;
+    return this.raycaster;
+  }
+
+  /** The point under client coordinates (x, y): {index, contact} with contact true when a
+   * contact of the shown grasp was hit, or null. Of the points the ray passes within the pick
+   * threshold of, the front ones count (not those behind the drawn surface or the object's near
+   * side), and of those the one nearest the ray; hidden points are not picked. */
+  pick(x, y) {
+    if (!this.pointsObject || !this.rayAt(x, y)) return null;
+    const balls = this.grasp.children.filter((child) => Number.isInteger(child.userData.pointIndex));
+    const contact = this.raycaster.intersectObjects(balls, false)[0];
+    if (contact) return { index: contact.object.userData.pointIndex, contact: true };
+    if (!this.cloud.visible) return null;
+    let hits = this.raycaster.intersectObject(this.pointsObject, false);
+    const threshold = this.raycaster.params.Points.threshold;
+    if (this.surfaceShown) {
+      const wall = this.raycaster.intersectObject(this.surfaceMesh, false)[0];
+      if (wall) hits = hits.filter((hit) => hit.distance <= wall.distance + 2 * threshold);
+    }
+    if (!hits.length) return null;
+    const front = hits[0].distance + 2 * threshold;
+    const best = hits.filter((hit) => hit.distance <= front)
+      .reduce((a, b) => (b.distanceToRay < a.distanceToRay ? b : a));
+    return { index: best.index, contact: false };
+  }
+
+  /** Client coordinates of point `index` as drawn now (null past the cloud). */
+  screenOf(index) {
+    const positions = this.positions;
+    if (!positions || !Number.isInteger(index) || index < 0 || 3 * index >= positions.length) return null;
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    this.camera.updateMatrixWorld();
+    const p = new THREE.Vector3(positions[3 * index], positions[3 * index + 1], positions[3 * index + 2])
+      .project(this.camera);
+    return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+  }
+
+  /** Marks point `index` (null: none) as the hovered one. */
+  setHover(index) {
+    if (index === this.hoverIndex) return;
+    this.hoverIndex = index;
+    disposeGeometries(this.hover);
+    this.hover.clear();
+    if (index !== null && this.positions) {
+      const geometry = new THREE.BufferGeometry();
+      geometry.setAttribute('position', new THREE.Float32BufferAttribute(
+        this.positions.slice(3 * index, 3 * index + 3), 3));
+      const marker = new THREE.Points(geometry, this.hoverMaterial);
+      marker.renderOrder = 2;
+      this.hover.add(marker);
+    }
+    this.requestRender();
+  }
+
+  /** The camera's {position, target} as arrays, for tests. */
+  cameraState() {
+    return { position: this.camera.position.toArray(), target: this.controls.target.toArray() };
+  }
+
+  /** Puts this view's camera where `other`'s is (the same position, orientation and target). */
+  copyCamera(other) {
+    this.camera.position.copy(other.camera.position);
+    this.camera.quaternion.copy(other.camera.quaternion);
+    this.camera.up.copy(other.camera.up);
+    this.camera.near = other.camera.near;
+    this.camera.far = other.camera.far;
+    this.camera.zoom = other.camera.zoom;
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(other.controls.target);
+    this.controls.update();
+    this.requestRender();
+  }
+
+  /** A PNG of the view at the canvas's pixel size: drawn now and read back at once (the
+   * drawing buffer is not kept between frames). Resolves to a Blob, or null for an empty
+   * canvas. */
+  snapshot() {
+    this.renderer.render(this.scene, this.camera);
+    return new Promise((resolve) => this.renderer.domElement.toBlob(resolve, 'image/png'));
   }
 
   /** Frames the cloud's bounding sphere from a three-quarter view. */
@@ -202,8 +352,8 @@ export class GraspScene {
    * (smooth cones when coneEdges is null), and its `pose` (null: none) as a triad of x (red),
    * y (green) and z (blue) axes. Redraws only when something changed. */
   setGrasp(grasp, { halfAngleDeg, coneEdges }) {
-    const key = JSON.stringify([grasp?.contacts, grasp?.normals, grasp?.pose, halfAngleDeg, coneEdges,
-      this.sphere]);
+    const key = JSON.stringify([grasp?.indices, grasp?.contacts, grasp?.normals, grasp?.pose, halfAngleDeg,
+      coneEdges, this.sphere]);
     if (key === this.graspKey) return;
     this.graspKey = key;
     this.clearGrasp();
@@ -215,6 +365,7 @@ export class GraspScene {
         const ball = new THREE.Mesh(shared.ball, look.solid);
         ball.scale.setScalar(r * 0.03);
         ball.position.set(...contact);
+        ball.userData.pointIndex = grasp.indices?.[i];
         this.grasp.add(ball);
         this.contactCount += 1;
         const normal = grasp.normals?.[i];

@@ -47,6 +47,9 @@ export function compareCandidates(rows, run) {
 
 // -- formatting ----------------------------------------------------------------------------
 
+/** "1 face", "1000 faces". */
+const count = (n, one, many) => `${n} ${n === 1 ? one : many}`;
+
 export function formatEpsilon(value) {
   if (value === null || value === undefined || !Number.isFinite(value)) return '—';
   if (value === 0) return '0';
@@ -70,17 +73,24 @@ export function formatDate(iso, { short = false, zone } = {}) {
 
 // -- URL -------------------------------------------------------------------------------------
 
-/** `#run=3&compare=5` -> {run: 3, compare: 5}; anything else is null. */
+/** `#run=3&grasp=2&compare=5` -> {run: 3, grasp: 2, compare: 5, domain: false}: the selected
+ * run, its selected top grasp as the rank the list shows (1 = the best; null: the default view),
+ * the compared run, and whether the Domain page is shown (`#domain`). Anything else is null. */
 export function parseHash(hash) {
   const params = new URLSearchParams(String(hash ?? '').replace(/^#/, ''));
   const id = (name) => (/^\d+$/.test(params.get(name) ?? '') ? Number(params.get(name)) : null);
-  return { run: id('run'), compare: id('compare') };
+  const grasp = id('grasp');
+  return { run: id('run'), grasp: grasp > 0 ? grasp : null, compare: id('compare'),
+    domain: params.has('domain') };
 }
 
-export function formatHash({ run, compare }) {
+export function formatHash({ run, grasp, compare, domain }) {
   const parts = [];
-  if (run !== null && run !== undefined) parts.push(`run=${run}`);
-  if (compare !== null && compare !== undefined) parts.push(`compare=${compare}`);
+  const given = (value) => value !== null && value !== undefined;
+  if (given(run)) parts.push(`run=${run}`);
+  if (given(run) && given(grasp)) parts.push(`grasp=${grasp}`);
+  if (given(compare)) parts.push(`compare=${compare}`);
+  if (domain) parts.push('domain');
   return parts.length ? `#${parts.join('&')}` : '';
 }
 
@@ -115,6 +125,58 @@ export function boundingSphere(positions) {
       positions[i + 2] - center[2]));
   }
   return { center, radius: radius > 0 ? radius : 1 };
+}
+
+/** The world size of a cloud's dots: sparse clouds get bigger ones, so 300 points still read
+ * as a surface. */
+export function pointSize(radius, count) {
+  return radius * Math.min(0.1, Math.max(0.012, 1.4 / Math.sqrt(Math.max(count, 1))));
+}
+
+/** How far from the cursor's ray (world units) a point is still under the cursor: a bit more
+ * than its dot's radius. */
+export function pickThreshold(radius, count) {
+  return 0.6 * pointSize(radius, count);
+}
+
+/** `value` to `digits` significant digits, without trailing zeros: 0.1235, -0.01234, 1.235e-7. */
+export function significant(value, digits = 4) {
+  if (!Number.isFinite(value)) return String(value);
+  return String(Number(value.toPrecision(digits)));
+}
+
+/** Point `index` of T.pointArrays' answer: {index, position, normal (null without normals)},
+ * or null past the end. */
+export function pointInfo(points, index) {
+  if (!points || !Number.isInteger(index) || index < 0 || index >= points.count) return null;
+  const at = (array) => (array ? [0, 1, 2].map((k) => array[3 * index + k]) : null);
+  return { index, position: at(points.positions), normal: at(points.normals) };
+}
+
+/** The hover tooltip's lines: "point 12", "position 0.1235, -0.5, 1", "normal ...". */
+export function pointText(info) {
+  if (!info) return [];
+  const vector = (v) => v.map((x) => significant(x, 4)).join(', ');
+  return [`point ${info.index}`, `position ${vector(info.position)}`,
+    `normal ${info.normal ? vector(info.normal) : 'not recorded'}`];
+}
+
+/** GET /api/runs/<id>/surface -> {vertices: Float32Array, faces: Uint32Array, vertexCount,
+ * faceCount} for a mesh; null for anything else (a point set, a mesh no longer on disk).
+ * @throws Error for counts that do not match the arrays, or a face past the vertices. */
+export function surfaceArrays(surface) {
+  if (surface?.kind !== 'mesh') return null;
+  const vertices = Float32Array.from(surface.vertices ?? []);
+  const faces = Uint32Array.from(surface.faces ?? []);
+  if (vertices.length !== 3 * surface.vertex_count || faces.length !== 3 * surface.face_count) {
+    throw new Error(`surface: expected ${surface.vertex_count} vertices and ${surface.face_count} ` +
+      `faces x 3 values, got ${vertices.length} and ${faces.length}`);
+  }
+  const last = faces.reduce((most, i) => Math.max(most, i), -1);
+  if (last >= surface.vertex_count) {
+    throw new Error(`surface: a face uses vertex ${last} of ${surface.vertex_count}`);
+  }
+  return { vertices, faces, vertexCount: surface.vertex_count, faceCount: surface.face_count };
 }
 
 const cross = (a, b) => [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
@@ -175,6 +237,21 @@ export function graspOfRank(record, rank) {
     epsilon: grasp.epsilon, pose: grasp.pose ?? null, rank, generation: null };
 }
 
+/** The rank of the best top grasp of a record that uses point `index`, or null if none does
+ * (the record's grasps are in rank order). */
+export function bestGraspWith(record, index) {
+  const rank = (record?.grasps ?? []).findIndex((grasp) => grasp.indices.includes(index));
+  return rank < 0 ? null : rank;
+}
+
+/** Whether two runs' views share one camera: the same object (name and source) sampled to the
+ * same number of points, so the same frame and extent. */
+export function camerasLinked(a, b) {
+  if (!a?.object || !b?.object) return false;
+  return a.object.name === b.object.name && (a.object.source ?? null) === (b.object.source ?? null) &&
+    a.object.num_points === b.object.num_points;
+}
+
 /** The axes of a pose ({position, orientation: [qx, qy, qz, qw]}) to draw as a triad: for x,
  * y and z, `from` the position `to` position + length * the rotated unit axis, with its color.
  * Empty for a missing or malformed pose. */
@@ -207,7 +284,6 @@ export function handText(record) {
   const hand = record?.hand;
   if (!hand) return '4 fingers';
   const unit = record.frame?.unit ? ` ${record.frame.unit}` : '';
-  const count = (n, one, many) => `${n} ${n === 1 ? one : many}`;
   const parts = [count(hand.fingers ?? 4, 'finger', 'fingers')];
   if (hand.max_span > 0) parts.push(`span ≤ ${hand.max_span}${unit}`);
   if (hand.min_separation > 0) parts.push(`separation ≥ ${hand.min_separation}${unit}`);
@@ -289,6 +365,114 @@ export function niceTicks(min, max, count = 5) {
   return ticks;
 }
 
+// -- uploaded objects (GET /api/objects, POST /api/objects) --------------------------------------
+
+/** How the object select names an uploaded object: "bunny (uploaded mesh, 1000 faces)",
+ * "scan (uploaded points, 3000 points)". */
+export function uploadLabel(entry) {
+  const size = entry.kind === 'mesh' && Number.isInteger(entry.faces) ? `, ${count(entry.faces, 'face', 'faces')}`
+    : entry.kind === 'points' && Number.isInteger(entry.points) ? `, ${count(entry.points, 'point', 'points')}`
+      : '';
+  return `${entry.name} (uploaded ${entry.kind}${size})`;
+}
+
+/** The schema with GET /api/objects' uploaded objects added to the object's choices, so the
+ * start form offers them and startParameters takes them. */
+export function withUploads(schema, objects) {
+  const builtin = Array.isArray(schema?.objects) ? schema.objects : [];
+  const uploaded = (objects?.uploaded ?? []).filter((entry) => typeof entry?.object === 'string' &&
+    !builtin.includes(entry.object));
+  return { ...schema, uploaded };
+}
+
+/** The extension of a file name as the server matches it: ".obj" (lower case), '' for none. */
+export function fileExtension(name) {
+  const last = String(name ?? '').split(/[\\/]/).pop();
+  const dot = last.lastIndexOf('.');
+  return dot > 0 ? last.slice(dot).toLowerCase() : '';
+}
+
+/** Why the server would refuse a file before it is sent ({name, size}: a File), from what GET
+ * /api/objects says it takes (its extensions and size limit), in the server's words; null if
+ * it may be sent (its readers then decide), or if the list is not known. */
+export function uploadProblem(file, objects) {
+  const extensions = objects?.extensions;
+  if (Array.isArray(extensions) && extensions.length && !extensions.includes(fileExtension(file.name))) {
+    return `${file.name}: unsupported file type; expected one of ${extensions.join(', ')}`;
+  }
+  const limit = objects?.max_upload_bytes;
+  if (Number.isInteger(limit) && file.size > limit) {
+    return `the file of ${file.size} bytes is over the upload limit of ${limit} bytes`;
+  }
+  return null;
+}
+
+/** What the start panel says after an upload: "Uploaded bunny.obj: a mesh of 502 vertices and
+ * 1000 faces (normals: mesh faces)."; `again` when the server had the same bytes already. */
+export function uploadedText(entry, again = false) {
+  const shape = entry.kind === 'mesh'
+    ? `a mesh of ${count(entry.vertices ?? 0, 'vertex', 'vertices')} and ${count(entry.faces ?? 0, 'face', 'faces')}`
+    : `${count(entry.points ?? 0, 'point', 'points')}`;
+  const normals = entry.normals_origin ? ` (normals: ${entry.normals_origin})` : '';
+  return `${again ? `${entry.file_name} was uploaded before as` : `Uploaded ${entry.file_name}:`} ` +
+    `${again ? `"${entry.name}", ` : ''}${shape}${normals}. Selected for the next run.`;
+}
+
+// -- domain (GET /api/domain) -----------------------------------------------------------------
+
+/** GET /api/domain -> what the Domain page draws: the servers, and each goal in flight with
+ * its progress (generation / generations as a fraction, null before the first: generation null
+ * or -1), best epsilon,
+ * unique count, the server running it and whether this viewer may cancel it (started here). */
+export function domainView(answer) {
+  const servers = (answer?.servers ?? []).map((server) => ({
+    id: server.id,
+    short: String(server.id).slice(0, 13),
+    host: server.host,
+    pid: server.pid,
+    workers: server.workers,
+    running: server.running?.length ?? 0,
+    queued: `${server.queued?.length ?? 0}/${server.max_queued ?? '—'}`,
+    accepting: server.accepting !== false,
+  }));
+  const byId = new Map(servers.map((server) => [server.id, server]));
+  const goals = (answer?.goals ?? []).map((goal) => {
+    const server = byId.get(goal.server);
+    const known = Number.isInteger(goal.generation) && goal.generation >= 0; // -1: none yet
+    const total = Number.isInteger(goal.generations) && goal.generations > 0 ? goal.generations : null;
+    return {
+      goalId: goal.goal_id,
+      short: String(goal.goal_id).slice(0, 8),
+      object: goal.object ?? '—',
+      method: goal.method ?? '—',
+      status: goal.status ?? '—',
+      generation: known ? goal.generation : null,
+      generations: total,
+      progress: known && total ? Math.min(1, Math.max(0, goal.generation / total)) : null,
+      progressText: known ? `${goal.generation} / ${total ?? '?'}` : '—',
+      bestEpsilon: formatEpsilon(goal.best_epsilon),
+      unique: goal.unique ?? '—',
+      server: server ? `${server.host} · ${server.short}` : goal.server ? String(goal.server) : '—',
+      startedHere: goal.started_here === true,
+      runId: Number.isInteger(goal.run_id) ? goal.run_id : null,
+    };
+  });
+  return { domain: answer?.domain ?? null, actionName: answer?.action_name ?? '',
+    watching: answer?.watching === true, message: answer?.message ?? '', servers, goals };
+}
+
+// -- export ------------------------------------------------------------------------------------
+
+/** The formats the run panel links to, as `graspga export --format` names them. */
+export const EXPORT_FORMATS = [
+  { format: 'json', label: 'JSON', extension: 'json' },
+  { format: 'csv', label: 'CSV', extension: 'csv' },
+  { format: 'ply', label: 'PLY', extension: 'ply' },
+];
+
+/** "graspga-run-3.png": the name a run's screenshot or export is saved as. */
+export const exportFileName = (runId, extension) => `graspga-run-${runId}.${extension}`;
+
 // -- start form (built from GET /api/schema) ----------------------------------------------------
 //
 // The schema is {objects: [name, ...], fields: [{name, type, default, min, max, min_open,
@@ -300,10 +484,14 @@ export function niceTicks(min, max, count = 5) {
 
 const NUMBER_TEXT = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
-/** The pseudo-field for the required `object`, one of the schema's built-in objects. */
+/** The pseudo-field for the required `object`: one of the schema's built-in objects, or of the
+ * uploaded ones T.withUploads added (`labels` name them for the select). */
 function objectField(schema) {
-  return { name: 'object', type: 'choice', choices: schema.objects, default: schema.objects[0] ?? '',
-    unit: '', help: 'the built-in object to plan on', required: true };
+  const uploaded = schema.uploaded ?? [];
+  return { name: 'object', type: 'choice', choices: [...schema.objects, ...uploaded.map((entry) => entry.object)],
+    labels: [...schema.objects, ...uploaded.map(uploadLabel)], default: schema.objects[0] ?? '', unit: '',
+    help: uploaded.length ? 'the object to plan on: built in, or a file uploaded here'
+      : 'the built-in object to plan on', required: true };
 }
 
 function checkSchema(schema) {
@@ -422,7 +610,7 @@ export function fieldLabel(name, unit = '') {
 }
 
 /** The start form's controls from /api/schema: the object, then one per field, in order.
- * kind is 'select' (options: the values), 'number' (step '1' or 'any', min / max for the input,
+ * kind is 'select' (options: the values, labels: what the select shows for each), 'number' (step '1' or 'any', min / max for the input,
  * null when unbounded), 'text' (a text field, maxLength its max_items, or a type this page does
  * not know: sent as typed) or 'tuples' (a text input of tuples separated by ';', placeholder the
  * tuple syntax); `default` is the control's initial value as text; `title` is help, range, unit
@@ -446,7 +634,8 @@ export function formFields(schema) {
       title: [field.help, expectedText(field) + defaultText].filter(Boolean).join('\n'),
     };
     if (field.type === 'choice') {
-      Object.assign(control, { kind: 'select', options: [...field.choices] });
+      Object.assign(control, { kind: 'select', options: [...field.choices],
+        labels: (field.labels ?? field.choices).map(String) });
     } else if (field.type === 'integer' || field.type === 'real') {
       const { min, max } = fieldBounds(field);
       Object.assign(control, { kind: 'number', step: field.type === 'integer' ? '1' : 'any',

@@ -8,11 +8,11 @@
 //   GRASPGA_PYTHONPATH=build/python node --test test/e2e.test.mjs     (from web/, after npm run build)
 
 import assert from 'node:assert/strict';
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { randomUUID } from 'node:crypto';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join, resolve } from 'node:path';
+import { basename, dirname, join, resolve } from 'node:path';
 import { createInterface } from 'node:readline';
 import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
@@ -31,6 +31,14 @@ const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable
 const BACKGROUND = [0x1b, 0x1d, 0x21];
 const VIEWPORT = { width: 1440, height: 900 };
 const STEP_MS = 15000; // any single wait
+/** A real mesh to upload: Debian's assimp-testmodels' Wuson (2117 vertices, 3732 faces), else
+ * the repository's fuzz-corpus cube. */
+const MESH = process.env.GRASPGA_TEST_MESH ?? [
+  '/usr/share/assimp/models/OBJ/WusonOBJ.obj',
+  join(REPO, 'fuzz', 'corpus', 'mesh_file_fuzzer', 'cube.obj'),
+].find((path) => existsSync(path));
+/** The one server fake_plan.py's `ping --json` and `monitor --json` report. */
+const FAKE_SERVER_ID = '01020304-0506-0708-090a-0b0c00000000';
 
 const scratch = mkdtempSync(join(tmpdir(), 'graspga-web-e2e-'));
 const children = new Set();
@@ -89,7 +97,7 @@ async function openBrowser(name, extraArgs = []) {
   const page = context.pages()[0] ?? await context.newPage();
   const errors = [];
   page.on('console', (message) => {
-    if (message.type() === 'error') errors.push(`console: ${message.text()}`);
+    if (message.type() === 'error') errors.push(`console: ${message.text()} @ ${message.location().url}`);
   });
   page.on('pageerror', (error) => errors.push(`pageerror: ${error.message}`));
   return { context, page, errors };
@@ -165,6 +173,19 @@ test("the API still answers with the fields of transforms.test.js's fixture", as
   assert.deepEqual(keys(record.grasps[0]), keys(fixture.record.grasps[0]), hint);
   assert.deepEqual(keys(record.grasps[0].pose), keys(fixture.record.grasps[0].pose), hint);
 
+  // The issue #20 endpoints: the keys of fixtures/api-{objects,surface,domain}.json (written from
+  // the API contract; the uploaded entries' and goals' keys are checked where there are some).
+  const fixtureOf = (name) => JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', `api-${name}.json`)));
+  const newHint = 'update test/fixtures/api-*.json and transforms.js';
+  const objects = await getJson(main, '/api/objects');
+  assert.deepEqual(keys(objects), keys(fixtureOf('objects')), newHint);
+  assert.deepEqual(objects.extensions, fixtureOf('objects').extensions, newHint);
+  const surface = await getJson(main, `/api/runs/${id}/surface`);
+  assert.deepEqual(keys(surface), keys(fixtureOf('surface')), newHint);
+  assert.equal(surface.kind, 'mesh');
+  const domain = await getJson(main, '/api/domain');
+  assert.deepEqual(keys(domain), keys(fixtureOf('domain')), newHint);
+
   // GET /api/schema: the same keys as fixtures/api-schema.json (its fields may differ: the form
   // follows them), and only field types the form draws as selects, number and text inputs.
   const schemaFixture = JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', 'api-schema.json')));
@@ -188,7 +209,9 @@ test('the start form has one control per /api/schema field, and no other', async
   assert.equal(named.size, controls.length, `controls share a name: ${controls.map((c) => c.name)}`);
   assert.ok(named.has('object'), 'no start-form control for object');
   assert.equal(named.get('object').tag, 'SELECT');
-  assert.deepEqual(named.get('object').options, schema.objects, 'object: options are /api/schema objects');
+  const objects = await getJson(main, '/api/objects');
+  assert.deepEqual(named.get('object').options, [...schema.objects, ...objects.uploaded.map((entry) => entry.object)],
+    'object: options are /api/schema objects, then the uploaded ones');
   for (const field of schema.fields) {
     const control = named.get(field.name);
     assert.ok(control, `no start-form control for schema field ${field.name}`);
@@ -232,6 +255,11 @@ test('selecting a run renders its cloud and the four contacts of its best grasp'
   assert.deepEqual(shown.grasp.indices, record.grasps[0].indices);
   assert.equal(shown.grasp.epsilon, record.grasps[0].epsilon);
   assert.equal(new URL(page.url()).hash, `#run=${id}`);
+  // The built-in duck is a mesh: its surface is drawn under the points.
+  const surface = await getJson(main, `/api/runs/${id}/surface`);
+  assert.equal(surface.kind, 'mesh');
+  assert.deepEqual([shown.surfaceShown, shown.surfaceFaces, shown.pointsShown], [true, surface.face_count, true]);
+  await assertLayout(page);
   assert.equal(await page.locator('#grasp-list li').count(), record.grasps.length);
 
   const view = await screenshot(page, '02-duck-ga', '#view');
@@ -255,6 +283,7 @@ test('clicking a top grasp shows it', async () => {
   assert.deepEqual(shown.grasp.indices, record.grasps[2].indices);
   assert.equal(shown.contactCount, 4);
   assert.match(await page.locator('#view-caption').textContent(), /top grasp #3/);
+  assert.equal(new URL(page.url()).hash, `#run=${main.runs['duck-ga']}&grasp=3`, 'the URL names the grasp');
   assert.deepEqual(errors, []);
 });
 
@@ -266,7 +295,8 @@ test('the charts have one point per generation and overlay a second run', async 
   await page.selectOption('#compare-select', String(other));
   await waitState(page, (n) => window.__graspga.compareChartPoints === n, record.generations.length);
   assert.equal((await state(page)).compareRunId, other);
-  assert.equal(new URL(page.url()).hash, `#run=${main.runs['duck-ga']}&compare=${other}`);
+  // The grasp clicked before stays selected, and named in the URL.
+  assert.equal(new URL(page.url()).hash, `#run=${main.runs['duck-ga']}&grasp=3&compare=${other}`);
   assert.match(await page.locator('#chart-legend').textContent(), /duck · ga.*duck · random/);
   await screenshot(page, '03-compare');
   await page.selectOption('#compare-select', '');
@@ -458,6 +488,444 @@ test('a running run is canceled from the page', { timeout: 45000 }, async () => 
   await screenshot(page, '08-canceled');
   assert.deepEqual(errors, []);
 });
+
+/** Sets `path` on the upload input; resolves to window.__graspga.upload once it settled. */
+async function uploadFromPage(page, path) {
+  await page.evaluate(() => { window.__graspga.upload = null; });
+  await page.setInputFiles('#upload-input', path);
+  await waitState(page, () => ['done', 'refused', 'error'].includes(window.__graspga.upload?.status));
+  return (await state(page)).upload;
+}
+
+/** Drags a file of `bytes` named `name` over the view and drops it there. */
+async function dropOnView(page, name, bytes) {
+  await page.evaluate(() => { window.__graspga.upload = null; });
+  const transfer = await page.evaluateHandle(({ fileName, base64 }) => {
+    const data = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+    const dataTransfer = new DataTransfer();
+    dataTransfer.items.add(new File([data], fileName));
+    return dataTransfer;
+  }, { fileName: name, base64: Buffer.from(bytes).toString('base64') });
+  await page.dispatchEvent('#view', 'dragenter', { dataTransfer: transfer });
+  assert.equal(await page.locator('#drop-zone').isVisible(), true, 'the drop zone is not shown');
+  await page.dispatchEvent('#view', 'dragover', { dataTransfer: transfer });
+  await page.dispatchEvent('#view', 'drop', { dataTransfer: transfer });
+  assert.equal(await page.locator('#drop-zone').isHidden(), true, 'the drop zone stays after the drop');
+  await waitState(page, () => ['done', 'refused', 'error'].includes(window.__graspga.upload?.status));
+  return (await state(page)).upload;
+}
+
+/** The 3D views stay inside the center column and the page does not scroll: a canvas drawn
+ * over the side panels would take their clicks. */
+async function assertLayout(page) {
+  const box = (selector) => page.locator(selector).boundingBox();
+  const [center, details, sidebar] = await Promise.all([box('#center'), box('#details'), box('#sidebar')]);
+  assert.ok(center.x + center.width <= details.x + 0.5 && center.x >= sidebar.x + sidebar.width - 0.5,
+    `the center column overlaps a side panel: ${JSON.stringify({ center, details, sidebar })}`);
+  for (const canvas of await page.locator('#views canvas').all()) {
+    if (!(await canvas.isVisible())) continue;
+    const b = await canvas.boundingBox();
+    assert.ok(b.x >= center.x - 0.5 && b.x + b.width <= center.x + center.width + 0.5,
+      `a canvas reaches out of the center column: ${JSON.stringify({ canvas: b, center })}`);
+  }
+  const scroll = await page.evaluate(() => [document.documentElement.scrollHeight, window.innerHeight,
+    document.documentElement.scrollWidth, window.innerWidth]);
+  assert.ok(scroll[0] <= scroll[1] && scroll[2] <= scroll[3], `the page scrolls: ${scroll}`);
+}
+
+/** Waits until the view drew a frame after `frames`. */
+const nextFrame = (page, frames) => waitState(page, (n) => window.__graspga.frames > n, frames);
+
+/** Chromium logs every 4xx answer itself ("Failed to load resource: ... @ <url>"); these are
+ * taken out of `errors` when they are the expected answers to `url`. Anything else stays. */
+function takeNetworkErrors(errors, status, url) {
+  const expected = (e) => e.startsWith(`console: Failed to load resource: the server responded with a status of ${status} `) &&
+    e.includes(` @ ${url}`);
+  const taken = errors.filter(expected);
+  errors.splice(0, errors.length, ...errors.filter((e) => !expected(e)));
+  return taken.length;
+}
+
+test('an uploaded mesh is offered by the form, planned on, and drawn as a surface under its points',
+  { timeout: 60000 }, async () => {
+    const { page, errors } = browser;
+    assert.ok(MESH, 'no mesh file to upload (set GRASPGA_TEST_MESH)');
+    await formReady(page);
+    const upload = await uploadFromPage(page, MESH);
+    assert.equal(upload.status, 'done', upload.message);
+    const objects = await getJson(main, '/api/objects');
+    const entry = objects.uploaded.find((candidate) => candidate.object === upload.object);
+    assert.ok(entry, `${upload.object} is not in GET /api/objects`);
+    assert.deepEqual([entry.file_name, entry.kind], [basename(MESH), 'mesh']);
+    const entryKeys = Object.keys(JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', 'api-objects.json'))).uploaded[0]);
+    assert.deepEqual(Object.keys(entry).sort(), entryKeys.sort(), 'update test/fixtures/api-objects.json');
+    assert.ok(entry.faces >= 12 && entry.vertices >= 8, `${entry.faces} faces, ${entry.vertices} vertices`);
+    const select = page.locator('#start-form [name="object"]');
+    assert.equal(await select.inputValue(), entry.object, 'the upload is not selected');
+    assert.equal(await select.locator('option:checked').textContent(),
+      `${entry.name} (uploaded mesh, ${entry.faces} faces)`);
+    const message = page.locator('#start-message');
+    assert.equal(await message.textContent(), `Uploaded ${entry.file_name}: a mesh of ${entry.vertices} vertices ` +
+      `and ${entry.faces} faces (normals: ${entry.normals_origin}). Selected for the next run.`);
+    assert.equal(await message.evaluate((node) => node.classList.contains('error')), false);
+    assert.deepEqual((await state(page)).objectOptions, [...objects.builtin, ...objects.uploaded.map((e) => e.object)]);
+
+    // The same bytes dropped on the view are the same object again.
+    await select.selectOption('duck');
+    const again = await dropOnView(page, entry.file_name, readFileSync(MESH));
+    assert.deepEqual([again.status, again.object], ['done', entry.object]);
+    assert.match(await message.textContent(), new RegExp(`^${entry.file_name.replace('.', '\\.')} was uploaded before`));
+    assert.equal(await select.inputValue(), entry.object);
+    assert.equal((await getJson(main, '/api/objects')).uploaded.length, objects.uploaded.length);
+
+    const { id, body } = await startFromPage(page, { object: entry.object, method: 'ga', points: '500',
+      population: '20', generations: '6', seed: '2', fingers: '4', exclude_halfspace: '', frame_id: 'object',
+      unit: 'm' });
+    assert.equal(body.object, entry.object);
+    assert.match(await message.textContent(), new RegExp(`Started run #${id}`));
+    await waitState(page, () => window.__graspga.status === 'succeeded' && !window.__graspga.live);
+    const record = await getJson(main, `/api/runs/${id}`);
+    assert.equal(record.object.num_points, 500);
+    assert.ok(record.grasps.length > 0, 'no grasp on the uploaded mesh');
+    const surface = await getJson(main, `/api/runs/${id}/surface`);
+    assert.equal(surface.kind, 'mesh');
+    assert.ok(surface.face_count > 0);
+    const shown = await state(page);
+    assert.deepEqual([shown.surfaceShown, shown.surfaceFaces, shown.pointsShown, shown.pointCount, shown.contactCount],
+      [true, surface.face_count, true, 500, 4]);
+    assert.match(await page.locator('#view-caption').textContent(), new RegExp(`#${id} ${record.object.name} · ga · succeeded`));
+    await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+    await screenshot(page, '12-uploaded-mesh', '#view');
+    await screenshot(page, '12-uploaded-mesh-page');
+    await assertLayout(page);
+
+    // Points and surface are toggled each on its own; the surface covers the object.
+    let frames = (await state(page)).frames;
+    await page.uncheck('#show-points');
+    await nextFrame(page, frames);
+    assert.deepEqual([(await state(page)).pointsShown, (await state(page)).surfaceShown], [false, true]);
+    const onlySurface = countPixels(await screenshot(page, '12-uploaded-mesh-surface-only', '#view'), BACKGROUND, 6);
+    frames = (await state(page)).frames;
+    await page.uncheck('#show-surface');
+    await nextFrame(page, frames);
+    assert.deepEqual([(await state(page)).pointsShown, (await state(page)).surfaceShown], [false, false]);
+    const neither = countPixels(await screenshot(page, '12-uploaded-mesh-grasp-only', '#view'), BACKGROUND, 6);
+    assert.ok(neither.matching - onlySurface.matching > 0.05 * neither.total,
+      `the surface covers ${neither.matching - onlySurface.matching} of ${neither.total} pixels`);
+    await page.check('#show-points');
+    await page.check('#show-surface');
+    assert.deepEqual([(await state(page)).pointsShown, (await state(page)).surfaceShown], [true, true]);
+    assert.deepEqual(errors, []);
+  });
+
+test('a file the readers refuse, or of a type they do not know, shows its error in the page', async () => {
+  const { page, errors } = browser;
+  const stored = (await getJson(main, '/api/objects')).uploaded.length;
+  const message = page.locator('#start-message');
+  const isError = () => message.evaluate((node) => node.classList.contains('error'));
+
+  const garbage = join(scratch, 'garbage.obj');
+  writeFileSync(garbage, 'this is not a mesh\nv 1 2\nf 7 8 9\n\u0000\u0001\u0002\n');
+  const refused = await uploadFromPage(page, garbage);
+  assert.equal(refused.status, 'error');
+  const direct = await fetch(new URL('/api/objects?name=garbage.obj', main.url), { method: 'POST',
+    body: readFileSync(garbage) });
+  assert.equal(direct.status, 400);
+  const answer = await direct.json();
+  assert.equal(answer.field, 'file');
+  assert.match(answer.error, /garbage\.obj/, 'the message names the file as uploaded');
+  assert.equal(refused.message, answer.error, "the page shows the server's message");
+  assert.equal(await message.textContent(), answer.error);
+  assert.equal(await isError(), true);
+  await screenshot(page, '15-bad-file', '#start-panel');
+
+  // An extension the readers do not know is refused before it is sent, in the server's words.
+  const exe = join(scratch, 'notes.exe');
+  writeFileSync(exe, 'MZ not an object\n');
+  const wrong = await uploadFromPage(page, exe);
+  assert.equal(wrong.status, 'refused');
+  const unsupported = await fetch(new URL('/api/objects?name=notes.exe', main.url), { method: 'POST',
+    body: readFileSync(exe) });
+  assert.equal(unsupported.status, 415);
+  assert.equal(wrong.message, (await unsupported.json()).error);
+  assert.equal(await message.textContent(), wrong.message);
+  assert.equal(await isError(), true);
+  const dropped = await dropOnView(page, 'scan.pcd', Buffer.from('# .PCD v0.7\n'));
+  assert.equal(dropped.status, 'refused');
+  assert.match(await message.textContent(), /^scan\.pcd: unsupported file type; expected one of \.obj, /);
+  assert.equal((await getJson(main, '/api/objects')).uploaded.length, stored, 'a refused file was stored');
+
+  // The page logs nothing; Chromium logs the one 400 answer it got itself.
+  assert.equal(takeNetworkErrors(errors, 400, new URL('/api/objects?name=garbage.obj', main.url).href), 1);
+  assert.deepEqual(errors, []);
+});
+
+test('hovering a point tells it; clicking a contact selects the best grasp using its point, kept in the URL',
+  { timeout: 60000 }, async () => {
+    const { page, errors } = browser;
+    const id = main.runs['duck-ga'];
+    await page.goto(`${main.url}#run=${id}`);
+    await page.reload();
+    await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+    const record = await getJson(main, `/api/runs/${id}`);
+    const points = await getJson(main, `/api/runs/${id}/points`);
+    assert.equal((await state(page)).grasp.rank, 0);
+    const bestWith = (index) => record.grasps.findIndex((grasp) => grasp.indices.includes(index));
+    // Contacts of lower-ranked grasps whose point the best grasp does not use; first those whose
+    // best grasp is better than their own, so that the click changes the selection.
+    const candidates = record.grasps.flatMap((grasp, rank) => grasp.indices
+      .filter((index) => rank > 0 && !record.grasps[0].indices.includes(index))
+      .map((index) => ({ rank, index, best: bestWith(index) })))
+      .sort((a, b) => (b.rank - b.best) - (a.rank - a.best));
+    assert.ok(candidates.length > 0, 'every grasp shares the best one\'s points');
+    const canvas = await page.locator('#view canvas').boundingBox();
+    const clear = ({ x, y }) => x > canvas.x + 4 && x < canvas.x + canvas.width - 4 && y > canvas.y + 4 &&
+      y < canvas.y + canvas.height - 4;
+    let chosen = null;
+    for (const candidate of candidates) {
+      await page.click(`#grasp-list li[data-rank="${candidate.rank}"]`);
+      const at = await page.evaluate((index) => window.__graspga.screenOf(index), candidate.index);
+      if (!at || !clear(at)) continue;
+      const hit = await page.evaluate(({ x, y }) => window.__graspga.pickAt(x, y), at);
+      if (hit?.index === candidate.index && hit.contact) {
+        chosen = { ...candidate, at };
+        break;
+      }
+    }
+    assert.ok(chosen, 'no contact of a lower-ranked grasp can be clicked on its own');
+    assert.equal((await state(page)).grasp.rank, chosen.rank);
+
+    // Hovering it shows its index, position and normal to 4 significant digits.
+    await page.mouse.move(chosen.at.x, chosen.at.y);
+    await waitState(page, (index) => window.__graspga.hoveredPoint === index, chosen.index);
+    const digits = (values) => values.map((v) => String(Number(Math.fround(v).toPrecision(4)))).join(', ');
+    const at = (array) => digits(array.slice(3 * chosen.index, 3 * chosen.index + 3));
+    const tip = await page.locator('#point-tooltip').innerText();
+    assert.ok(tip.includes(`point ${chosen.index}\n`), tip);
+    assert.ok(tip.includes(`position ${at(points.positions)}`), `${tip}\nexpected position ${at(points.positions)}`);
+    assert.ok(tip.includes(`normal ${at(points.normals)}`), `${tip}\nexpected normal ${at(points.normals)}`);
+    assert.ok(tip.includes('a contact of the shown grasp'), tip);
+    await screenshot(page, '16-hover-contact', '#view');
+
+    // Clicking it selects the best grasp using that point.
+    await page.mouse.click(chosen.at.x, chosen.at.y);
+    await waitState(page, (rank) => window.__graspga.grasp?.rank === rank, chosen.best);
+    const shown = await state(page);
+    assert.deepEqual(shown.grasp.indices, record.grasps[chosen.best].indices);
+    assert.equal(shown.view, 'grasp');
+    assert.equal(new URL(page.url()).hash, `#run=${id}&grasp=${chosen.best + 1}`);
+    const caption = await page.locator('#view-caption').textContent();
+    assert.match(caption, new RegExp(`top grasp #${chosen.best + 1} ·`));
+    assert.match(caption, new RegExp(`point ${chosen.index}: top grasp #${chosen.best + 1} is the best one using it`));
+    await screenshot(page, '16-clicked-contact', '#view');
+
+    // A point no top grasp uses: said so, and the selection stays.
+    const used = new Set(record.grasps.flatMap((grasp) => grasp.indices));
+    let unused = null;
+    for (let index = 0; index < points.count && !unused; ++index) {
+      if (used.has(index)) continue;
+      const where = await page.evaluate((i) => window.__graspga.screenOf(i), index);
+      if (!where || !clear(where)) continue;
+      const hit = await page.evaluate(({ x, y }) => window.__graspga.pickAt(x, y), where);
+      if (hit?.index === index) unused = { index, at: where };
+    }
+    assert.ok(unused, 'no point outside the top grasps can be clicked');
+    await page.mouse.click(unused.at.x, unused.at.y);
+    await page.waitForSelector(`#view-note:text("no top grasp uses point ${unused.index}")`, { timeout: STEP_MS });
+    assert.equal((await state(page)).grasp.rank, chosen.best);
+    assert.equal(new URL(page.url()).hash, `#run=${id}&grasp=${chosen.best + 1}`);
+
+    // The URL gives the same view.
+    await page.mouse.move(1, 1);
+    await page.reload();
+    await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+    const reloaded = await state(page);
+    assert.deepEqual([reloaded.grasp.rank, reloaded.grasp.indices], [chosen.best, record.grasps[chosen.best].indices]);
+    assert.equal(reloaded.hoveredPoint, null);
+    assert.equal(await page.locator('#grasp-list li.selected').getAttribute('data-rank'), String(chosen.best));
+    assert.deepEqual(errors, []);
+  });
+
+test('the PNG button saves the 3D view at its canvas pixel size', async () => {
+  const { page, errors } = browser;
+  const id = (await state(page)).runId;
+  const [download] = await Promise.all([page.waitForEvent('download', { timeout: STEP_MS }), page.click('#save-png')]);
+  assert.equal(download.suggestedFilename(), `graspga-run-${id}.png`);
+  const bytes = readFileSync(await download.path());
+  writeFileSync(join(ARTIFACTS, '17-saved-view.png'), bytes);
+  const png = decodePng(bytes);
+  const canvas = await page.$eval('#view canvas', (node) => ({ width: node.width, height: node.height }));
+  assert.deepEqual({ width: png.width, height: png.height }, canvas);
+  assert.deepEqual((await state(page)).screenshot, { runId: id, bytes: bytes.length, ...canvas });
+  const background = countPixels(png, BACKGROUND, 6);
+  assert.ok(background.matching / background.total < 0.97, 'the saved view is (nearly) blank');
+  assert.ok(background.matching / background.total > 0.3, 'the saved view has not the dark background');
+  assert.ok(countPixels(png, [0xff, 0x6b, 0x6b], 60).matching > 30, 'the first contact is not in the saved view');
+  assert.deepEqual(errors, []);
+});
+
+test('the export links download exactly what graspga export prints', async () => {
+  const { page, errors } = browser;
+  const id = (await state(page)).runId;
+  for (const [label, format] of [['CSV', 'csv'], ['JSON', 'json'], ['PLY', 'ply']]) {
+    const link = page.locator(`#export-links a:text-is("${label}")`);
+    assert.equal(await link.getAttribute('href'), `/api/runs/${id}/export?format=${format}`);
+    const [download] = await Promise.all([page.waitForEvent('download', { timeout: STEP_MS }), link.click()]);
+    assert.equal(download.suggestedFilename(), `graspga-run-${id}.${format}`);
+    const bytes = readFileSync(await download.path());
+    const cli = spawnSync(PYTHON, ['-m', 'graspga', 'export', String(id), '--format', format, '--db', main.db],
+      { env: pythonEnv() });
+    assert.equal(cli.status, 0, `graspga export failed: ${cli.stderr}`);
+    assert.ok(bytes.length > 0);
+    assert.ok(bytes.equals(cli.stdout), `${format}: the download (${bytes.length} bytes) is not what graspga ` +
+      `export prints (${cli.stdout.length} bytes)`);
+  }
+  assert.deepEqual(errors, []);
+});
+
+test('the compare view shows a second run beside the first, cameras linked on the same object',
+  { timeout: 45000 }, async () => {
+    const { page, errors } = browser;
+    const id = main.runs['duck-ga'];
+    const other = main.runs['duck-random'];
+    const torus = main.runs['torus-ga'];
+    await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+    await page.selectOption('#compare-select', String(other));
+    await waitState(page, (n) => window.__graspga.compareView?.runId === n && window.__graspga.compareView.rendered, other);
+    assert.deepEqual((await state(page)).compareView, { runId: other, rendered: true, linked: true });
+    assert.equal((await state(page)).rendered, true);
+    assert.match(new URL(page.url()).hash, new RegExp(`^#run=${id}(&grasp=\\d+)?&compare=${other}$`));
+    const first = await page.locator('#view canvas').boundingBox();
+    const second = await page.locator('#compare-view canvas').boundingBox();
+    assert.ok(Math.abs(first.width - second.width) <= 2 && second.x >= first.x + first.width - 1,
+      `not side by side: ${JSON.stringify([first, second])}`);
+    assert.match(await page.locator('#compare-caption').textContent(), new RegExp(`#${other} duck · random · succeeded`));
+    assert.match(await page.locator('#compare-caption').textContent(), new RegExp(`camera linked to #${id}`));
+    await assertLayout(page);
+
+    const camera = (which) => page.evaluate((w) => window.__graspga.camera(w), which);
+    const drag = async (box, dx, dy) => {
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      await page.mouse.down();
+      await page.mouse.move(box.x + box.width / 2 + dx, box.y + box.height / 2 + dy, { steps: 6 });
+      await page.mouse.up();
+    };
+    const same = (a, b) => a.position.every((v, k) => Math.abs(v - b.position[k]) < 1e-9) &&
+      a.target.every((v, k) => Math.abs(v - b.target[k]) < 1e-9);
+    assert.ok(same(await camera('main'), await camera('compare')), 'linked views start with one camera');
+    const before = await camera('main');
+    await drag(first, 90, 30);
+    const moved = await camera('main');
+    assert.ok(!same(before, moved), 'dragging did not orbit the first view');
+    assert.ok(same(moved, await camera('compare')), 'the second view did not follow the first');
+    await drag(second, -60, 20);
+    const back = await camera('compare');
+    assert.ok(!same(moved, back), 'dragging did not orbit the second view');
+    assert.ok(same(back, await camera('main')), 'the first view did not follow the second');
+    await page.waitForSelector(`#compare-view[data-rendered="${other}"]`, { timeout: STEP_MS });
+    const views = await screenshot(page, '13-compare-view', '#views');
+    const half = (image, right) => {
+      const width = Math.floor(image.width / 2);
+      const data = new Uint8Array(width * image.height * image.channels);
+      for (let y = 0; y < image.height; ++y) {
+        const start = (y * image.width + (right ? image.width - width : 0)) * image.channels;
+        data.set(image.data.subarray(start, start + width * image.channels), y * width * image.channels);
+      }
+      return { width, height: image.height, channels: image.channels, data };
+    };
+    for (const right of [false, true]) {
+      const background = countPixels(half(views, right), BACKGROUND, 6);
+      assert.ok(background.matching / background.total < 0.97, `the ${right ? 'second' : 'first'} view is blank`);
+    }
+    await screenshot(page, '13-compare-page');
+
+    // Another object: each view keeps its own camera.
+    await page.selectOption('#compare-select', String(torus));
+    await waitState(page, (n) => window.__graspga.compareView?.runId === n && window.__graspga.compareView.rendered, torus);
+    assert.equal((await state(page)).compareView.linked, false);
+    assert.match(await page.locator('#compare-caption').textContent(), /own camera/);
+    const alone = await camera('compare');
+    await drag(first, -70, 0);
+    assert.ok(same(alone, await camera('compare')), 'the unlinked view moved with the first');
+    await screenshot(page, '13-compare-unlinked', '#views');
+
+    await page.selectOption('#compare-select', '');
+    await waitState(page, () => window.__graspga.compareView === null);
+    assert.equal(await page.locator('#compare-view').isHidden(), true);
+    assert.deepEqual(errors, []);
+  });
+
+test('the Domain page lists the servers and a goal started here while it runs; Cancel ends it',
+  { timeout: 60000 }, async () => {
+    const { page, context, errors } = browser;
+    const { id } = await startFromPage(page, { object: 'duck', method: 'ga', points: '300', population: '20',
+      generations: '60', seed: '4', fingers: '4', exclude_halfspace: '' });
+    const goalId = (await getJson(main, `/api/runs/${id}`)).goal_id;
+    await page.click('#tabs button[data-page="domain"]');
+    await page.waitForSelector('#domain-page:not([hidden])', { timeout: STEP_MS });
+    assert.equal(new URL(page.url()).hash, `#run=${id}&domain`);
+    await waitState(page, (server) => window.__graspga.domain?.servers.includes(server), FAKE_SERVER_ID);
+    assert.match(await page.locator('#domain-server-list tbody').textContent(), /01020304-0506fake/);
+    const row = page.locator(`#domain-goal-list tr[data-goal-id="${goalId}"]`);
+    await row.waitFor({ timeout: STEP_MS });
+    await waitState(page, (g) => window.__graspga.domain.goals.find((x) => x.goalId === g)?.generation >= 2, goalId);
+    const goal = (await state(page)).domain.goals.find((x) => x.goalId === goalId);
+    const fixture = JSON.parse(readFileSync(join(WEB, 'test', 'fixtures', 'api-domain.json')));
+    const live = await getJson(main, '/api/domain');
+    const keys = (object) => Object.keys(object).sort();
+    assert.deepEqual(keys(live.goals.find((x) => x.goal_id === goalId)), keys(fixture.goals[0]),
+      'update test/fixtures/api-domain.json');
+    assert.deepEqual(keys(live.servers[0]), keys(fixture.servers[0]), 'update test/fixtures/api-domain.json');
+    assert.deepEqual([goal.startedHere, goal.runId, goal.generations, goal.status], [true, id, 60, 'executing']);
+    assert.match(await row.locator('.progress .text').textContent(), /^\d+ \/ 60$/);
+    assert.match(await row.textContent(), /duck.*ga.*executing/);
+    assert.equal(await row.locator('button.cancel-goal').count(), 1);
+    await screenshot(page, '14-domain');
+    await assertLayout(page);
+    const first = Number((await row.locator('.progress .text').textContent()).split(' ')[0]);
+    await waitState(page, ([g, n]) => window.__graspga.domain.goals.find((x) => x.goalId === g)?.generation > n,
+      [goalId, first]);
+
+    // The row opens its run; the Domain tab brings the page back.
+    await row.locator('td.object').click();
+    await waitState(page, () => window.__graspga.page === 'runs');
+    assert.equal(new URL(page.url()).hash, `#run=${id}`);
+    assert.equal(await page.locator('#domain-page').isHidden(), true);
+    await page.click('#tabs button[data-page="domain"]');
+    await row.waitFor({ timeout: STEP_MS });
+
+    // A 409 is shown as the server words it.
+    const refusal = 'goal x was not started by this viewer; cancel it where it was started';
+    await context.route('**/api/goals/*/cancel', (route) => route.fulfill({ status: 409,
+      contentType: 'application/json', body: JSON.stringify({ error: refusal }) }));
+    await row.locator('button.cancel-goal').click();
+    await page.waitForSelector('#domain-message.error', { timeout: STEP_MS });
+    assert.equal(await page.locator('#domain-message').textContent(), refusal);
+    await context.unroute('**/api/goals/*/cancel');
+    const cancelUrl = new URL(`/api/goals/${goalId}/cancel`, main.url).href;
+    assert.ok(takeNetworkErrors(errors, 409, cancelUrl) <= 1);
+
+    await row.locator('button.cancel-goal').click();
+    await waitState(page, (g) => !window.__graspga.domain.goals.some((x) => x.goalId === g), goalId);
+    assert.match(await page.locator('#domain-message').textContent(), new RegExp(`^Cancel sent to goal ${goalId.slice(0, 8)}`));
+    await row.waitFor({ state: 'detached', timeout: STEP_MS });
+    let record = await getJson(main, `/api/runs/${id}`);
+    for (let i = 0; i < 50 && record.status === 'running'; ++i) {
+      await new Promise((done) => setTimeout(done, 200));
+      record = await getJson(main, `/api/runs/${id}`);
+    }
+    assert.equal(record.status, 'canceled');
+    assert.ok(record.generations.length < 61);
+
+    // A goal this viewer did not start cannot be canceled here.
+    const foreign = await fetch(new URL(`/api/goals/${randomUUID()}/cancel`, main.url), { method: 'POST' });
+    assert.equal(foreign.status, 409);
+    assert.match((await foreign.json()).error, /was not started by this viewer; cancel it where it was started/);
+    await screenshot(page, '14-domain-after-cancel');
+    await page.click('#tabs button[data-page="runs"]');
+    await waitState(page, () => window.__graspga.page === 'runs');
+    assert.deepEqual(errors, []);
+  });
 
 test('an empty database shows how to make runs; no service disables starting', { timeout: 45000 }, async () => {
   const empty = await startServer('empty', { empty: true, env: { FAKE_PING_EXIT: '3' } });

@@ -14,6 +14,11 @@ const fixture = JSON.parse(readFileSync(new URL('./fixtures/api-duck-ga.json', i
 const { record, points } = fixture;
 // GET /api/schema as the server answers it (written from core/plan_parameters.cc's table).
 const schema = JSON.parse(readFileSync(new URL('./fixtures/api-schema.json', import.meta.url)));
+// GET /api/objects, /api/domain and /api/runs/<id>/surface, written from the API's contract
+// (issue #20); the end-to-end test checks the live answers have their keys.
+const objects = JSON.parse(readFileSync(new URL('./fixtures/api-objects.json', import.meta.url)));
+const domain = JSON.parse(readFileSync(new URL('./fixtures/api-domain.json', import.meta.url)));
+const surface = JSON.parse(readFileSync(new URL('./fixtures/api-surface.json', import.meta.url)));
 
 const dot = (a, b) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 const sub = (a, b) => [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -288,15 +293,31 @@ describe('run list and URL', () => {
     assert.deepEqual(T.compareCandidates(rows, record).map((r) => r.id), [2, 3]);
   });
 
-  test('the URL names the selected and the compared run', () => {
-    assert.deepEqual(T.parseHash('#run=3'), { run: 3, compare: null });
-    assert.deepEqual(T.parseHash('#run=3&compare=12'), { run: 3, compare: 12 });
-    assert.deepEqual(T.parseHash('#run=x&compare=-1'), { run: null, compare: null });
-    assert.deepEqual(T.parseHash(''), { run: null, compare: null });
+  test('the URL names the selected and the compared run, the shown grasp and the Domain page', () => {
+    const none = { run: null, grasp: null, compare: null, domain: false };
+    assert.deepEqual(T.parseHash('#run=3'), { ...none, run: 3 });
+    assert.deepEqual(T.parseHash('#run=3&compare=12'), { ...none, run: 3, compare: 12 });
+    assert.deepEqual(T.parseHash('#run=x&compare=-1'), none);
+    assert.deepEqual(T.parseHash(''), none);
     assert.equal(T.formatHash({ run: 3, compare: null }), '#run=3');
     assert.equal(T.formatHash({ run: 3, compare: 5 }), '#run=3&compare=5');
     assert.equal(T.formatHash({ run: null, compare: null }), '');
-    assert.deepEqual(T.parseHash(T.formatHash({ run: 8, compare: 9 })), { run: 8, compare: 9 });
+    assert.deepEqual(T.parseHash(T.formatHash({ run: 8, compare: 9 })), { ...none, run: 8, compare: 9 });
+    // The grasp is the rank the list shows (1: the best); 0, negative or text is none.
+    assert.deepEqual(T.parseHash('#run=3&grasp=5'), { ...none, run: 3, grasp: 5 });
+    assert.deepEqual(T.parseHash('#grasp=5&run=3&compare=4'), { ...none, run: 3, grasp: 5, compare: 4 });
+    for (const bad of ['0', '-2', '2.5', 'x', '']) assert.equal(T.parseHash(`#run=3&grasp=${bad}`).grasp, null, bad);
+    assert.equal(T.formatHash({ run: 3, grasp: 5, compare: 4 }), '#run=3&grasp=5&compare=4');
+    assert.equal(T.formatHash({ run: null, grasp: 5 }), '', 'a grasp needs its run');
+    assert.equal(T.formatHash({ run: 3, grasp: null }), '#run=3');
+    // #domain: the Domain page, with or without a run.
+    assert.deepEqual(T.parseHash('#domain'), { ...none, domain: true });
+    assert.deepEqual(T.parseHash('#run=2&grasp=1&domain'), { ...none, run: 2, grasp: 1, domain: true });
+    assert.equal(T.formatHash({ domain: true }), '#domain');
+    assert.equal(T.formatHash({ run: 2, grasp: 1, compare: null, domain: true }), '#run=2&grasp=1&domain');
+    for (const selection of [{ run: 8, grasp: 3, compare: 9, domain: false }, { ...none, domain: true }]) {
+      assert.deepEqual(T.parseHash(T.formatHash(selection)), selection);
+    }
   });
 
   test('numbers and dates are formatted for the lists', () => {
@@ -337,8 +358,8 @@ describe('start form from /api/schema (fixtures/api-schema.json)', () => {
     const fields = T.formFields(schema);
     assert.deepEqual(fields.map((f) => f.name), ['object', ...schema.fields.map((f) => f.name)]);
     assert.deepEqual(byName(fields, 'object'), { name: 'object', label: 'Object', kind: 'select',
-      options: ['duck', 'ellipsoid42', 'torus'], step: null, min: null, max: null, default: 'duck',
-      title: 'the built-in object to plan on\none of duck, ellipsoid42 or torus' });
+      options: ['duck', 'ellipsoid42', 'torus'], labels: ['duck', 'ellipsoid42', 'torus'], step: null,
+      min: null, max: null, default: 'duck', title: 'the built-in object to plan on\none of duck, ellipsoid42 or torus' });
     // A field the hard-coded form never had.
     const scheme = byName(fields, 'mutation_scheme');
     assert.equal(scheme.label, 'Mutation scheme');
@@ -504,6 +525,171 @@ describe('start form from /api/schema (fixtures/api-schema.json)', () => {
     assert.throws(() => T.startParameters({ object: 'duck' }, { fields: [] }), /schema: expected/);
     assert.throws(() => T.formFields({ objects: [], fields: [{ name: 'm', type: 'choice' }] }), /m has no choices/);
     assert.throws(() => T.formFields({ objects: [], fields: [{ name: 't', type: 'tuples' }] }), /t has no arity/);
+  });
+});
+
+describe('uploaded objects (fixtures/api-objects.json)', () => {
+  test('uploaded objects are labelled by name, kind and size', () => {
+    assert.equal(T.uploadLabel(objects.uploaded[1]), 'bunny (uploaded mesh, 1000 faces)');
+    assert.equal(T.uploadLabel(objects.uploaded[0]), 'scan (uploaded points, 3000 points)');
+    assert.equal(T.uploadLabel({ ...objects.uploaded[1], faces: 1 }), 'bunny (uploaded mesh, 1 face)');
+    assert.equal(T.uploadLabel({ ...objects.uploaded[1], faces: null }), 'bunny (uploaded mesh)');
+  });
+
+  test('the object select offers the built-in objects, then the uploaded ones, newest first', () => {
+    const fields = T.formFields(T.withUploads(schema, objects));
+    const object = fields.find((field) => field.name === 'object');
+    assert.deepEqual(object.options, ['duck', 'ellipsoid42', 'torus', 'upload:4', 'upload:3']);
+    assert.deepEqual(object.labels, ['duck', 'ellipsoid42', 'torus', 'scan (uploaded points, 3000 points)',
+      'bunny (uploaded mesh, 1000 faces)']);
+    assert.equal(object.default, 'duck');
+    assert.match(object.title, /^the object to plan on: built in, or a file uploaded here\n/);
+    assert.deepEqual(fields.map((field) => field.name), ['object', ...schema.fields.map((field) => field.name)],
+      'uploads add choices, not controls');
+    // Without uploads (or before GET /api/objects answers) the form is the schema's alone.
+    assert.deepEqual(T.formFields(T.withUploads(schema, null)), T.formFields(schema));
+    assert.deepEqual(T.formFields(T.withUploads(schema, { ...objects, uploaded: [] }))[0].options, schema.objects);
+  });
+
+  test('a run on an uploaded object is posted by its reference; an unknown one is refused', () => {
+    const grown = T.withUploads(schema, objects);
+    assert.deepEqual(T.startParameters({ object: 'upload:3', population: '30' }, grown),
+      { body: { object: 'upload:3', population: 30 } });
+    assert.deepEqual(T.startParameters({ object: 'upload:9' }, grown).field, 'object');
+    assert.deepEqual(T.startParameters({ object: 'upload:3' }, schema).field, 'object',
+      'not without the list');
+    assert.equal(T.fieldError('object', 'upload:4', grown), null);
+  });
+
+  test('files of a type or size the server refuses are not sent, in its words', () => {
+    assert.equal(T.fileExtension('bunny.OBJ'), '.obj');
+    assert.equal(T.fileExtension('C:\\scans\\part.v2.Stl'), '.stl');
+    assert.equal(T.fileExtension('.obj'), '', 'a dot file has no extension');
+    assert.equal(T.fileExtension('README'), '');
+    assert.equal(T.uploadProblem({ name: 'bunny.obj', size: 1234 }, objects), null);
+    assert.equal(T.uploadProblem({ name: 'scan.PTS', size: 1 }, objects), null);
+    assert.equal(T.uploadProblem({ name: 'bunny.exe', size: 10 }, objects),
+      'bunny.exe: unsupported file type; expected one of .obj, .stl, .ply, .off, .dae, .gltf, .glb, .xyz, .txt, .pts');
+    assert.equal(T.uploadProblem({ name: 'mesh', size: 10 }, objects).startsWith('mesh: unsupported file type'), true);
+    assert.equal(T.uploadProblem({ name: 'huge.stl', size: objects.max_upload_bytes + 1 }, objects),
+      'the file of 67108865 bytes is over the upload limit of 67108864 bytes');
+    assert.equal(T.uploadProblem({ name: 'huge.stl', size: objects.max_upload_bytes }, objects), null);
+    assert.equal(T.uploadProblem({ name: 'bunny.exe', size: 10 }, null), null, 'unknown limits: the server decides');
+  });
+
+  test('the start panel tells what was stored', () => {
+    assert.equal(T.uploadedText(objects.uploaded[1]),
+      'Uploaded bunny.obj: a mesh of 502 vertices and 1000 faces (normals: mesh faces). Selected for the next run.');
+    assert.equal(T.uploadedText(objects.uploaded[0], true), 'scan.xyz was uploaded before as "scan", ' +
+      '3000 points (normals: estimated (12 nearest neighbours)). Selected for the next run.');
+  });
+});
+
+describe('surface, picking and compare', () => {
+  test('a mesh surface becomes typed arrays; anything else is no surface', () => {
+    const arrays = T.surfaceArrays(surface);
+    assert.ok(arrays.vertices instanceof Float32Array && arrays.faces instanceof Uint32Array);
+    assert.deepEqual([arrays.vertexCount, arrays.faceCount, arrays.vertices.length, arrays.faces.length], [4, 4, 12, 12]);
+    assert.equal(T.surfaceArrays({ kind: 'points', vertex_count: 0, face_count: 0, vertices: [], faces: [],
+      message: 'a point set has no surface' }), null);
+    assert.equal(T.surfaceArrays({ kind: 'unavailable', message: 'gone' }), null);
+    assert.equal(T.surfaceArrays(null), null);
+    assert.throws(() => T.surfaceArrays({ ...surface, face_count: 5 }), /expected 4 vertices and 5 faces/);
+    assert.throws(() => T.surfaceArrays({ ...surface, faces: [0, 1, 4, ...surface.faces.slice(3)] }),
+      /a face uses vertex 4 of 4/);
+  });
+
+  test('a point is told by index, position and normal to 4 significant digits', () => {
+    const arrays = T.pointArrays(points);
+    const info = T.pointInfo(arrays, 3);
+    assert.deepEqual(info.position, [...arrays.positions.slice(9, 12)]);
+    assert.deepEqual(info.normal, [...arrays.normals.slice(9, 12)]);
+    assert.equal(T.pointInfo(arrays, arrays.count), null);
+    assert.equal(T.pointInfo(arrays, -1), null);
+    assert.equal(T.pointInfo({ ...arrays, normals: null }, 0).normal, null);
+    assert.deepEqual(T.pointText({ index: 12, position: [0.123456, -0.5, 1], normal: [0.000123456, -12345.6, 1e-9] }),
+      ['point 12', 'position 0.1235, -0.5, 1', 'normal 0.0001235, -12350, 1e-9']);
+    assert.equal(T.pointText({ index: 0, position: [0, 0, 0], normal: null })[2], 'normal not recorded');
+    const [, position] = T.pointText(info);
+    for (const number of position.replace('position ', '').split(', ')) {
+      assert.ok(number.replace(/^-|e.*$|\./g, '').replace(/^0+/, '').length <= 4, number);
+    }
+  });
+
+  test('the pick threshold follows the object size and the dot size', () => {
+    assert.equal(T.pickThreshold(2, 300), 2 * T.pickThreshold(1, 300));
+    assert.ok(T.pickThreshold(1, 300) > T.pickThreshold(1, 30000), 'denser clouds, finer picking');
+    assert.ok(T.pickThreshold(1, 300) > T.pointSize(1, 300) / 2, 'the whole dot is under the cursor');
+    assert.equal(T.pointSize(1, 1), 0.1);
+    assert.equal(T.pointSize(1, 1e8), 0.012);
+  });
+
+  test('a clicked point selects the best top grasp using it', () => {
+    const grasps = record.grasps;
+    assert.ok(grasps.length >= 2, 'the fixture has several grasps');
+    const used = (rank) => new Set(grasps[rank].indices);
+    for (const index of grasps[0].indices) assert.equal(T.bestGraspWith(record, index), 0);
+    const later = grasps.findIndex((grasp, rank) => rank > 0 && grasp.indices.some((i) => !used(0).has(i)));
+    const index = grasps[later].indices.find((i) => !used(0).has(i));
+    const expected = grasps.findIndex((grasp) => grasp.indices.includes(index));
+    assert.ok(expected > 0 && expected <= later);
+    assert.equal(T.bestGraspWith(record, index), expected);
+    const unused = Array.from({ length: points.count }, (_, i) => i)
+      .find((i) => grasps.every((grasp) => !grasp.indices.includes(i)));
+    assert.equal(T.bestGraspWith(record, unused), null);
+    assert.equal(T.bestGraspWith({ ...record, grasps: [] }, index), null);
+    assert.equal(T.bestGraspWith(null, 0), null);
+  });
+
+  test('two views share a camera only on the same object, source and point count', () => {
+    assert.equal(T.camerasLinked(record, { ...record, id: 2, search: { ...record.search, method: 'random' } }), true);
+    assert.equal(T.camerasLinked(record, { ...record, object: { ...record.object, num_points: 41 } }), false);
+    assert.equal(T.camerasLinked(record, { ...record, object: { ...record.object, name: 'torus' } }), false);
+    assert.equal(T.camerasLinked(record, { ...record, object: { ...record.object, source: 'upload:3' } }), false);
+    assert.equal(T.camerasLinked(record, null), false);
+    assert.equal(T.camerasLinked(null, record), false);
+  });
+
+  test('exports and screenshots are saved as graspga-run-<id>.<ext>', () => {
+    assert.deepEqual(T.EXPORT_FORMATS.map((entry) => entry.format), ['json', 'csv', 'ply']);
+    assert.equal(T.exportFileName(3, 'png'), 'graspga-run-3.png');
+    assert.equal(T.exportFileName(12, 'csv'), 'graspga-run-12.csv');
+  });
+});
+
+describe('domain page (fixtures/api-domain.json)', () => {
+  const view = T.domainView(domain);
+
+  test('the servers, as they advertise themselves', () => {
+    assert.deepEqual([view.domain, view.actionName, view.watching, view.message], [0, 'graspga/plan_grasps', true, '']);
+    assert.deepEqual(view.servers[0], { id: '01020304-0506-0708-090a-0b0c00000000', short: '01020304-0506',
+      host: 'fake', pid: 1, workers: 2, running: 2, queued: '1/16', accepting: true });
+    assert.equal(view.servers[1].accepting, false);
+  });
+
+  test('every goal in flight with its progress, server and whether it may be canceled here', () => {
+    assert.deepEqual(view.goals.map((goal) => goal.short), ['6b1f7d2e', '9a8b7c6d', 'c0ffee00']);
+    const [mine, theirs, queued] = view.goals;
+    assert.deepEqual(mine, { goalId: '6b1f7d2e-3c4a-4b5d-8e9f-0a1b2c3d4e5f', short: '6b1f7d2e', object: 'duck',
+      method: 'ga', status: 'executing', generation: 15, generations: 60, progress: 0.25, progressText: '15 / 60',
+      bestEpsilon: '5.028e-2', unique: 12, server: 'fake · 01020304-0506', startedHere: true, runId: 7 });
+    assert.deepEqual([theirs.startedHere, theirs.runId, theirs.bestEpsilon, theirs.progress], [false, null, '—', 0.3]);
+    assert.deepEqual([queued.generation, queued.progress, queued.progressText, queued.unique, queued.server,
+      queued.startedHere], [null, null, '—', '—', '—', true]);
+    // A goal started here before its first generation, as the server fills it in.
+    const fresh = T.domainView({ ...domain, goals: [{ ...domain.goals[0], generation: -1, generations: 0,
+      best_epsilon: 0, unique: 0, server: '' }] }).goals[0];
+    assert.deepEqual([fresh.generation, fresh.generations, fresh.progress, fresh.progressText, fresh.server],
+      [null, null, null, '—', '—']);
+    const past = T.domainView({ ...domain, goals: [{ ...domain.goals[0], generation: 70 }] });
+    assert.equal(past.goals[0].progress, 1, 'clamped');
+    assert.equal(T.domainView({ ...domain, goals: [{ ...domain.goals[0], server: 'elsewhere' }] }).goals[0].server,
+      'elsewhere', 'a server not in the list is shown as named');
+  });
+
+  test('no answer yet is an empty domain', () => {
+    assert.deepEqual(T.domainView(null), { domain: null, actionName: '', watching: false, message: '',
+      servers: [], goals: [] });
   });
 });
 
