@@ -1,30 +1,29 @@
 // Wiring: page state, the URL (#run=3&grasp=2&compare=5, #domain), polling, the live stream and
-// the controls. Data shapes come from transforms.js, drawing from scene.js and chart.js.
+// the controls. Data shapes come from transforms.js, drawing from scene.js and chart.js. The
+// uploads (upload.js), the Domain page (domain.js), the compare view (compare.js) and picking
+// (picking.js) are their own modules; each is handed the state, debug fields and callbacks it
+// uses where it is made below.
 
 import { api, ApiError, exportUrl, followRun } from './api.js';
 import { drawChart } from './chart.js';
+import { createCompare } from './compare.js';
+import { createDomainPage } from './domain.js';
+import { $, el, noSurface, surfaceOf } from './page.js';
+import { setupPicking } from './picking.js';
 import { GraspScene, webglAvailable } from './scene.js';
 import * as T from './transforms.js';
+import { createUploads } from './upload.js';
 
 const RUNS_POLL_MS = 2000;
 const SERVER_POLL_MS = 5000;
 const GOAL_POLL_MS = 500;
-const DOMAIN_POLL_MS = 1000;
 const PLAY_STEP_MS = 350;
-const CLICK_SLOP_PX = 5; // a press that moves further is an orbit, not a click
 const COLORS = { run: '#5aa9ff', compare: '#ff9f43' };
 const CHARTS = [
   { id: 'chart-best', key: 'best' },
   { id: 'chart-mean', key: 'mean' },
   { id: 'chart-unique', key: 'unique', integer: true },
 ];
-
-const $ = (selector) => document.querySelector(selector);
-const el = (tag, props = {}, ...children) => {
-  const node = Object.assign(document.createElement(tag), props);
-  node.append(...children);
-  return node;
-};
 
 const state = {
   rows: [],
@@ -34,8 +33,6 @@ const state = {
   points: null,
   compareId: null,
   compareRecord: null,
-  comparePoints: null,
-  compareSelection: 0, // as `selection`, for the compared run
   linked: false, // the two views share one camera
   view: null, // {kind: 'grasp', rank} | {kind: 'generation', generation}
   follow: true, // the slider follows the newest generation
@@ -47,18 +44,9 @@ const state = {
   schema: null, // baseSchema with the uploaded objects (T.withUploads); the start form is built from it
   formFields: [], // T.formFields(schema): the start form's controls
   schemaLoading: false,
-  objects: null, // GET /api/objects: built-in and uploaded objects, upload limits
-  objectsText: '',
-  objectsOff: false, // the server has no /api/objects: no uploads, not asked again
-  objectsLoading: false,
-  uploadedObject: null, // the object of the last upload, selected in the form once it is built
   pendingGoal: null,
   playTimer: null,
   page: 'runs', // or 'domain'
-  domain: null, // T.domainView of the last GET /api/domain
-  domainError: null,
-  domainLoading: false,
-  canceling: new Set(), // goal ids a Cancel was sent for
 };
 
 /** Scene state for tests and the curious (see web/README.md). */
@@ -77,16 +65,19 @@ const debug = {
 Object.defineProperties(debug, {
   screenOf: { value: (index) => scene?.screenOf(index) ?? null },
   pickAt: { value: (x, y) => scene?.pick(x, y) ?? null },
-  camera: { value: (which = 'main') => (which === 'compare' ? compareScene : scene)?.cameraState() ?? null },
+  camera: { value: (which = 'main') => (which === 'compare' ? comparison.view : scene)?.cameraState() ?? null },
 });
 window.__graspga = debug;
 
 const viewElement = $('#view');
-const compareElement = $('#compare-view');
 let scene = null;
 let sceneRunId = null;
-let compareScene = null;
-let compareSceneRunId = null;
+
+// -- the page's modules ----------------------------------------------------------------------------
+const uploads = createUploads({ state, debug, setMessage, formControl });
+const domainPage = createDomainPage({ debug, navigate });
+const comparison = createCompare({ state, debug, scene: () => scene, sceneRunId: () => sceneRunId,
+  syncCamera, renderRunList, renderCharts, setMessage });
 
 // -- 3D views ---------------------------------------------------------------------------------
 function setupScene() {
@@ -104,40 +95,18 @@ function setupScene() {
         viewElement.dataset.rendered = String(state.runId);
       }
     });
-    scene.controls.addEventListener('change', () => syncCamera(scene, compareScene));
+    scene.controls.addEventListener('change', () => syncCamera(scene, comparison.view));
     debug.webgl = true;
   } catch (error) {
     scene = null;
     showViewMessage(`The 3D view could not start: ${error.message}`, 'error', true);
     return;
   }
-  setupPicking();
+  setupPicking({ scene, element: viewElement, state, debug, showGrasp,
+    renderCaption: () => renderCaption(currentGrasp()) });
 }
 
-/** The second view, beside the first, for the compared run; made on first use. */
-function ensureCompareScene() {
-  if (compareScene || !scene) return compareScene;
-  try {
-    compareScene = new GraspScene(compareElement, () => {
-      if (state.compareRecord && compareSceneRunId === state.compareId && debug.compareView) {
-        debug.compareView.rendered = true;
-        compareElement.dataset.rendered = String(state.compareId);
-      }
-    });
-  } catch (error) {
-    compareScene = null;
-    showCompareMessage(`The second view could not start: ${error.message}`);
-    return null;
-  }
-  compareScene.controls.addEventListener('change', () => syncCamera(compareScene, scene));
-  compareScene.setNormalsVisible($('#show-normals').checked);
-  compareScene.setConesVisible($('#show-cones').checked);
-  compareScene.setSurfaceVisible($('#show-surface').checked);
-  compareScene.setPointsVisible($('#show-points').checked);
-  return compareScene;
-}
-
-const views = () => [scene, compareScene].filter(Boolean);
+const views = () => [scene, comparison.view].filter(Boolean);
 
 let syncing = false;
 /** Linked views: a camera move in one is copied to the other (whose own change event is then
@@ -164,28 +133,12 @@ function showViewMessage(text, kind = '', sticky = false) {
 function hideViewMessage() {
   if (!stickyMessage) $('#view-message').hidden = true;
 }
-function showCompareMessage(text) {
-  const box = $('#compare-message');
-  box.textContent = text;
-  box.hidden = !text;
-}
 
 function updateSceneDebug() {
   debug.surfaceShown = scene?.surfaceShown ?? false;
   debug.surfaceFaces = scene?.surfaceFaces ?? 0;
   debug.pointsShown = scene?.pointsShown ?? false;
 }
-
-/** A surface answer as arrays to draw, or null (a point set, none on disk, or a bad answer,
- * which the surface toggle's tooltip then tells). */
-function surfaceOf(surface) {
-  try {
-    return { arrays: T.surfaceArrays(surface), message: surface?.message ?? '' };
-  } catch (error) {
-    return { arrays: null, message: error.message };
-  }
-}
-const noSurface = (error) => ({ kind: 'unavailable', message: `no surface: ${error.message}` });
 
 // -- run list ---------------------------------------------------------------------------------
 async function refreshRuns() {
@@ -201,8 +154,8 @@ async function refreshRuns() {
   state.rowsLoaded = true;
   if (changed) {
     renderRunList();
-    renderCompareOptions();
-    refreshCompareIfChanged();
+    comparison.renderCompareOptions();
+    comparison.refreshCompareIfChanged();
   }
   checkPendingGoal();
   if (state.runId === null && !parseHash().run && rows.length) {
@@ -271,7 +224,7 @@ function applyHash() {
   showPage(domain ? 'domain' : 'runs');
   if (run !== state.runId) selectRun(run);
   else if (state.record && grasp !== null) showHashGrasp(grasp);
-  if (compare !== state.compareId) selectCompare(compare);
+  if (compare !== state.compareId) comparison.selectCompare(compare);
 }
 
 function showHashGrasp(grasp) {
@@ -324,7 +277,7 @@ async function selectRun(id) {
   }
   updateSceneDebug();
   renderRun();
-  renderCompareView();
+  comparison.renderCompareView();
   if (record.status === 'running') follow(id, token);
 }
 
@@ -342,110 +295,6 @@ function renderSurfaceToggle(arrays, message) {
   toggle.disabled = !arrays;
   toggle.parentElement.title = arrays ? `the object's surface: ${arrays.faceCount} faces`
     : message || 'this object has no surface (a point set)';
-}
-
-// -- compared run --------------------------------------------------------------------------------
-/** Selects the compared run: its curves over the charts, and its cloud and best grasp in a
- * second view. `refresh`: the same run again (its row changed), keep the view's camera. */
-async function selectCompare(id, { refresh = false } = {}) {
-  const token = ++state.compareSelection;
-  const same = refresh && id === state.compareId && compareSceneRunId === id;
-  state.compareId = id;
-  debug.compareRunId = id;
-  if (!same) {
-    Object.assign(state, { compareRecord: null, comparePoints: null, linked: false });
-    compareSceneRunId = null;
-    delete compareElement.dataset.rendered;
-    debug.compareView = id === null ? null : { runId: id, rendered: false, linked: false };
-    showCompareView(id !== null && scene !== null);
-  }
-  renderRunList();
-  renderCompareOptions();
-  if (id !== null) {
-    try {
-      const record = await api.run(id);
-      if (token === state.compareSelection) state.compareRecord = record;
-    } catch (error) {
-      if (token === state.compareSelection) setMessage(`compare: ${error.message}`, true);
-    }
-  }
-  if (token !== state.compareSelection) return;
-  renderCharts();
-  if (id === null || !state.compareRecord) return;
-  if (same) {
-    renderCompareView();
-  } else {
-    loadCompareView(id, token);
-  }
-}
-
-/** Shows or hides the second view; the first is refitted to its new width. */
-function showCompareView(shown) {
-  const split = $('#views').classList.contains('split');
-  if (split === shown) return;
-  $('#views').classList.toggle('split', shown);
-  compareElement.hidden = !shown;
-  if (shown) ensureCompareScene();
-  if (scene && state.record) {
-    scene.resize();
-    scene.fit();
-  }
-}
-
-async function loadCompareView(id, token) {
-  const view = ensureCompareScene();
-  if (!view) return;
-  showCompareMessage('loading…');
-  let points;
-  let surface;
-  try {
-    [points, surface] = await Promise.all([api.points(id), api.surface(id).catch(noSurface)]);
-  } catch (error) {
-    if (token === state.compareSelection) showCompareMessage(error.message);
-    return;
-  }
-  if (token !== state.compareSelection) return;
-  showCompareMessage('');
-  state.comparePoints = T.pointArrays(points);
-  view.setCloud(state.comparePoints.positions, state.comparePoints.normals);
-  view.setSurface(surfaceOf(surface).arrays);
-  compareSceneRunId = id;
-  renderCompareView();
-}
-
-/** The compared run's best grasp, its caption, and whether its camera follows the first. */
-function renderCompareView() {
-  const record = state.compareRecord;
-  if (state.compareId === null || !record) return;
-  const wasLinked = state.linked;
-  const linked = T.camerasLinked(state.record, record);
-  state.linked = linked && Boolean(scene && compareScene) && compareSceneRunId === state.compareId &&
-    sceneRunId === state.runId && state.record !== null;
-  if (debug.compareView) debug.compareView.linked = linked;
-  let grasp = null;
-  if (compareScene && compareSceneRunId === state.compareId) {
-    const model = record.contact_model ?? {};
-    const last = record.generations.at(-1)?.generation;
-    grasp = T.graspOfRank(record, 0) ?? T.graspOfGeneration(record, state.comparePoints, last);
-    compareScene.setGrasp(grasp, { halfAngleDeg: model.friction_half_angle_deg, coneEdges: model.cone_edges });
-    if (state.linked && !wasLinked) compareScene.copyCamera(scene);
-    else if (!state.linked && wasLinked) compareScene.fit();
-  }
-  const what = !grasp ? 'no grasp yet' : grasp.rank !== null ? `top grasp #${grasp.rank + 1}`
-    : `best of generation ${grasp.generation}`;
-  $('#compare-caption').replaceChildren(
-    el('div', { textContent: `#${record.id} ${record.object.name} · ${record.search.method} · ${record.status}` }),
-    el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
-    el('div', { className: 'sub', textContent: linked ? `camera linked to #${state.record?.id}`
-      : 'own camera: another object or point count' }));
-}
-
-let compareRowText = '';
-function refreshCompareIfChanged() {
-  const row = state.rows.find((r) => r.id === state.compareId);
-  const text = JSON.stringify(row ?? null);
-  if (row && compareRowText && text !== compareRowText) selectCompare(state.compareId, { refresh: true });
-  compareRowText = text;
 }
 
 // -- live ------------------------------------------------------------------------------------
@@ -494,7 +343,7 @@ function renderRun() {
   renderInfo();
   renderGraspList();
   renderProgress();
-  renderCompareOptions();
+  comparison.renderCompareOptions();
 }
 
 /** What changes with every generation: slider, charts, the shown grasp. */
@@ -695,93 +544,6 @@ function renderCharts() {
     text)));
 }
 
-function renderCompareOptions() {
-  const select = $('#compare-select');
-  const candidates = state.record ? T.compareCandidates(state.rows, state.record) : [];
-  select.replaceChildren(el('option', { value: '', textContent: 'none' }),
-    ...candidates.map((row) => el('option', { value: String(row.id),
-      textContent: `#${row.id} ${row.object_name} · ${row.method} · ${row.status}` })));
-  select.value = state.compareId === null ? '' : String(state.compareId);
-  select.disabled = !state.record;
-}
-
-// -- hovering and clicking the cloud ---------------------------------------------------------------
-function setupPicking() {
-  const canvas = scene.renderer.domElement;
-  let press = null;
-  let pending = null;
-  canvas.addEventListener('pointerdown', (event) => {
-    press = { x: event.clientX, y: event.clientY, button: event.button };
-    hover(null);
-  });
-  canvas.addEventListener('pointerup', (event) => {
-    const click = press && press.button === 0 &&
-      Math.hypot(event.clientX - press.x, event.clientY - press.y) < CLICK_SLOP_PX;
-    press = null;
-    if (click) pickAt(event.clientX, event.clientY);
-  });
-  canvas.addEventListener('pointermove', (event) => {
-    if (event.buttons) return; // orbiting: no picking per move
-    const waiting = pending !== null;
-    pending = { x: event.clientX, y: event.clientY };
-    if (waiting) return;
-    requestAnimationFrame(() => {
-      const { x, y } = pending;
-      pending = null;
-      hover({ x, y });
-    });
-  });
-  canvas.addEventListener('pointerleave', () => {
-    pending = null;
-    hover(null);
-  });
-}
-
-/** The point under the cursor (`at`: client coordinates, null: none): marked, and its index,
- * position and normal in a tooltip beside the cursor. */
-function hover(at) {
-  const hit = at && state.points && scene ? scene.pick(at.x, at.y) : null;
-  const index = hit?.index ?? null;
-  debug.hoveredPoint = index;
-  scene?.setHover(index);
-  const tip = $('#point-tooltip');
-  if (index === null) {
-    tip.hidden = true;
-    viewElement.classList.remove('picking');
-    return;
-  }
-  viewElement.classList.add('picking');
-  const lines = T.pointText(T.pointInfo(state.points, index));
-  const rank = T.bestGraspWith(state.record, index);
-  lines.push(hit.contact ? 'a contact of the shown grasp' : '',
-    rank === null ? 'no top grasp uses it' : `click: top grasp #${rank + 1}, the best one using it`);
-  tip.replaceChildren(...lines.filter(Boolean).map((line, i) => el('div', { className: i ? 'sub' : '',
-    textContent: line })));
-  tip.hidden = false;
-  const box = viewElement.getBoundingClientRect();
-  const left = Math.min(at.x - box.left + 14, box.width - tip.offsetWidth - 6);
-  const top = Math.min(at.y - box.top + 14, box.height - tip.offsetHeight - 6);
-  tip.style.left = `${Math.max(0, left)}px`;
-  tip.style.top = `${Math.max(0, top)}px`;
-}
-
-/** A click on the cloud: the best top grasp using the contact or point under the cursor. */
-function pickAt(x, y) {
-  if (!state.record || !scene) return;
-  const hit = scene.pick(x, y);
-  if (!hit) return;
-  const rank = T.bestGraspWith(state.record, hit.index);
-  if (rank === null) {
-    state.note = state.record.grasps.length ? `no top grasp uses point ${hit.index}`
-      : `point ${hit.index}: this run has no top grasps ${state.record.status === 'running' ? 'yet' : ''}`.trim();
-    renderCaption(currentGrasp());
-    return;
-  }
-  state.note = `point ${hit.index}: top grasp #${rank + 1} is the best one using it`;
-  showGrasp(rank);
-  hover({ x, y });
-}
-
 // -- generation replay ---------------------------------------------------------------------------
 function showGeneration(generation) {
   const last = state.record?.generations.at(-1)?.generation;
@@ -840,143 +602,6 @@ async function savePng() {
   debug.screenshot = { runId: id, bytes: blob.size, width: canvas.width, height: canvas.height };
 }
 
-// -- uploading objects ---------------------------------------------------------------------------
-/** GET /api/objects: the built-in and uploaded objects for the object select, and what an
- * upload may be. A server without it gets no uploads (and is not asked again). */
-async function loadObjects() {
-  if (state.objectsOff || state.objectsLoading) return;
-  state.objectsLoading = true;
-  let objects;
-  try {
-    objects = await api.objects();
-  } catch (error) {
-    if (error instanceof ApiError && (error.status === 404 || error.status === 405)) {
-      state.objectsOff = true;
-      renderUploadControls(`This server takes no uploads (${error.message}).`);
-    }
-    return;
-  } finally {
-    state.objectsLoading = false;
-  }
-  setObjects(objects);
-}
-
-function setObjects(objects) {
-  const text = JSON.stringify(objects);
-  if (text === state.objectsText) return;
-  state.objectsText = text;
-  state.objects = objects;
-  applyUploads();
-  renderUploadControls();
-}
-
-/** The uploaded objects as choices of the start form's object (its other controls are kept). */
-function applyUploads() {
-  if (!state.baseSchema) return;
-  state.schema = T.withUploads(state.baseSchema, state.objects);
-  state.formFields = T.formFields(state.schema);
-  renderObjectSelect();
-}
-
-function renderObjectSelect(value = null) {
-  const select = formControl('object');
-  const field = state.formFields.find((entry) => entry.name === 'object');
-  if (!select || !field) return;
-  const keep = value ?? state.uploadedObject ?? select.value;
-  state.uploadedObject = null;
-  select.replaceChildren(...field.options.map((option, i) => el('option', { value: option,
-    textContent: field.labels[i] })));
-  select.value = field.options.includes(keep) ? keep : field.default;
-  select.title = field.title;
-  debug.objectOptions = [...field.options];
-}
-
-function renderUploadControls(off = '') {
-  const extensions = state.objects?.extensions;
-  const input = $('#upload-input');
-  if (Array.isArray(extensions) && extensions.length) input.accept = extensions.join(',');
-  const button = $('#upload-button');
-  button.disabled = Boolean(off);
-  const limit = state.objects?.max_upload_bytes;
-  button.title = off || `a mesh or point file${Array.isArray(extensions) ? ` (${extensions.join(' ')})` : ''}` +
-    `${Number.isInteger(limit) ? `, at most ${formatBytes(limit)}` : ''}; or drop it on the view`;
-  $('#upload-hint').textContent = off || 'or drop a mesh or point file on the view';
-}
-
-const formatBytes = (bytes) => (bytes >= 1 << 20 ? `${(bytes / (1 << 20)).toFixed(1)} MiB`
-  : bytes >= 1024 ? `${(bytes / 1024).toFixed(1)} KiB` : `${bytes} bytes`);
-
-function reportUpload(status, message, object = null) {
-  debug.upload = { status, message, object };
-  setMessage(message, status === 'refused' || status === 'error');
-}
-
-/** Sends a file to POST /api/objects; once stored it is an object of the form, selected. A file
- * the server would refuse by its type or size is not sent; one its readers refuse gets their
- * message. */
-async function uploadFile(file) {
-  if (state.objectsOff) return;
-  const problem = T.uploadProblem(file, state.objects);
-  if (problem) {
-    reportUpload('refused', problem);
-    return;
-  }
-  reportUpload('uploading', `Uploading ${file.name} (${formatBytes(file.size)})…`);
-  let answer;
-  try {
-    answer = await api.uploadObject(file);
-  } catch (failure) {
-    reportUpload('error', failure.message);
-    return;
-  }
-  const entry = answer.data;
-  const uploaded = [entry, ...(state.objects?.uploaded ?? []).filter((other) => other.object !== entry.object)];
-  state.uploadedObject = entry.object;
-  setObjects({ ...(state.objects ?? { builtin: [] }), uploaded });
-  renderObjectSelect(entry.object);
-  reportUpload('done', T.uploadedText(entry, answer.status === 200), entry.object);
-  loadObjects(); // the server's own list, with what others uploaded
-}
-
-async function uploadFiles(files) {
-  for (const file of files) await uploadFile(file);
-}
-
-/** Files dragged anywhere over the page can be dropped on it (the view shows where). */
-function setupDropZone() {
-  const zone = $('#drop-zone');
-  const hasFiles = (event) => [...(event.dataTransfer?.types ?? [])].includes('Files');
-  let depth = 0;
-  window.addEventListener('dragenter', (event) => {
-    if (!hasFiles(event) || state.objectsOff) return;
-    depth += 1;
-    zone.hidden = false;
-  });
-  window.addEventListener('dragleave', (event) => {
-    if (!hasFiles(event)) return;
-    depth = Math.max(0, depth - 1);
-    if (depth === 0) zone.hidden = true;
-  });
-  window.addEventListener('dragover', (event) => {
-    if (!hasFiles(event)) return;
-    event.preventDefault(); // a drop here, not the browser opening the file
-    event.dataTransfer.dropEffect = state.objectsOff ? 'none' : 'copy';
-  });
-  window.addEventListener('drop', (event) => {
-    if (!hasFiles(event)) return;
-    event.preventDefault();
-    depth = 0;
-    zone.hidden = true;
-    uploadFiles([...event.dataTransfer.files]);
-  });
-  $('#upload-button').addEventListener('click', () => $('#upload-input').click());
-  $('#upload-input').addEventListener('change', (event) => {
-    const files = [...event.target.files];
-    event.target.value = ''; // the same file again is a new change
-    uploadFiles(files);
-  });
-}
-
 // -- starting and canceling runs ----------------------------------------------------------------
 function setMessage(text, error = false) {
   const message = $('#start-message');
@@ -985,10 +610,10 @@ function setMessage(text, error = false) {
 }
 
 /** A start-form control: the control of `name` in #start-form, or null. */
-const formControl = (name) => {
+function formControl(name) {
   const control = $('#start-form').elements.namedItem(name);
   return control instanceof Element ? control : null;
-};
+}
 
 /** One labelled control from a T.formFields entry. A text or tuples control is checked as it
  * is typed: a bad value is marked and its message shown, before any Start. */
@@ -1029,7 +654,7 @@ async function loadSchema() {
   let fields;
   try {
     schema = await api.schema();
-    fields = T.formFields(T.withUploads(schema, state.objects));
+    fields = T.formFields(T.withUploads(schema, uploads.objects));
   } catch (error) {
     const reason = error.message.replace(/^GET \/api\/schema: /, '');
     $('#start-fields').replaceChildren(el('p', { className: 'message error',
@@ -1040,10 +665,10 @@ async function loadSchema() {
     state.schemaLoading = false;
   }
   state.baseSchema = schema;
-  state.schema = T.withUploads(schema, state.objects);
+  state.schema = T.withUploads(schema, uploads.objects);
   state.formFields = fields;
   $('#start-fields').replaceChildren(...fields.map(fieldControl));
-  renderObjectSelect();
+  uploads.renderObjectSelect();
   debug.formFields = fields.map((field) => field.name);
   updateControls();
 }
@@ -1141,7 +766,7 @@ async function refreshServer() {
   renderServers(available ? state.server.servers ?? [] : []);
   updateControls();
   loadSchema(); // again, if it failed before
-  loadObjects(); // and what others uploaded since
+  uploads.loadObjects(); // and what others uploaded since
 }
 
 /** The servers on the domain, as they advertise themselves: id, host, workers, running, queue. */
@@ -1172,150 +797,23 @@ function updateControls() {
   $('#cancel-button').disabled = state.record?.status !== 'running';
 }
 
-// -- the Domain page ---------------------------------------------------------------------------
+// -- pages -------------------------------------------------------------------------------------
 /** Shows the runs (3D view, timeline, charts) or, over them, the Domain page. */
 function showPage(page) {
   if (state.page === page) return;
   state.page = page;
   debug.page = page;
-  $('#domain-page').hidden = page !== 'domain';
   for (const tab of document.querySelectorAll('#tabs button')) {
     tab.setAttribute('aria-selected', String(tab.dataset.page === page));
   }
-  if (page === 'domain') refreshDomain();
-}
-
-async function refreshDomain() {
-  if (state.page !== 'domain' || state.domainLoading) return;
-  state.domainLoading = true;
-  try {
-    state.domain = T.domainView(await api.domain());
-    state.domainError = null;
-  } catch (error) {
-    state.domainError = error.message;
-  } finally {
-    state.domainLoading = false;
-  }
-  renderDomain();
-}
-
-function setDomainMessage(text, error = false) {
-  const box = $('#domain-message');
-  box.textContent = text;
-  box.classList.toggle('error', error);
-}
-
-function renderDomain() {
-  const view = state.domain;
-  $('#domain-status').textContent = state.domainError ? `GET /api/domain failed: ${state.domainError}`
-    : view ? `DDS domain ${view.domain ?? '—'} · ${view.actionName}${view.watching ? ' · watching' : ''}` +
-      `${view.message ? ` · ${view.message}` : ''}` : 'loading…';
-  $('#domain-status').classList.toggle('error', Boolean(state.domainError));
-  if (!view) return;
-  $('#domain-server-list tbody').replaceChildren(...view.servers.map((server) => el('tr', {
-    title: `server ${server.id} (pid ${server.pid})${server.accepting ? '' : ', shutting down'}` },
-  ...[server.short, server.host, server.workers, server.running, server.queued,
-    server.accepting ? 'yes' : 'no'].map((value) => el('td', { textContent: String(value) })))));
-  $('#domain-servers-empty').hidden = view.servers.length > 0;
-  renderGoalRows(view.goals);
-  $('#domain-goals-empty').hidden = view.goals.length > 0;
-  for (const id of state.canceling) {
-    if (!view.goals.some((goal) => goal.goalId === id)) state.canceling.delete(id);
-  }
-  debug.domain = { servers: view.servers.map((server) => server.id),
-    goals: view.goals.map(({ goalId, status, generation, generations, startedHere, runId, server }) =>
-      ({ goalId, status, generation, generations, startedHere, runId, server })) };
-}
-
-/** The goal rows, updated in place (a row per goal id), so a Cancel button under the pointer
- * stays the same button across polls. */
-function renderGoalRows(goals) {
-  const body = $('#domain-goal-list tbody');
-  const rows = new Map([...body.children].map((row) => [row.dataset.goalId, row]));
-  const ordered = goals.map((goal) => {
-    const row = rows.get(goal.goalId) ?? goalRow(goal);
-    rows.delete(goal.goalId);
-    updateGoalRow(row, goal);
-    return row;
-  });
-  for (const row of rows.values()) row.remove();
-  body.replaceChildren(...ordered);
-}
-
-function goalRow(goal) {
-  const cell = (name) => el('td', { className: name });
-  const row = el('tr', {}, cell('goal'), cell('num run'), cell('object'), cell('method'), cell('state'),
-    el('td', { className: 'progress' }, el('div', { className: 'bar' }, el('span')), el('span', { className: 'text' })),
-    cell('num epsilon'), cell('num unique'), cell('server'), cell('actions'));
-  row.dataset.goalId = goal.goalId;
-  row.addEventListener('click', (event) => {
-    const runId = row.dataset.runId ? Number(row.dataset.runId) : null;
-    if (event.target.closest('button') || runId === null) return;
-    navigate({ run: runId, domain: false });
-  });
-  return row;
-}
-
-function updateGoalRow(row, goal) {
-  const set = (name, text) => {
-    const cell = row.querySelector(`td.${name}`);
-    if (cell.textContent !== String(text)) cell.textContent = String(text);
-  };
-  set('goal', goal.short);
-  set('run', goal.runId === null ? '—' : `#${goal.runId}`);
-  set('object', goal.object);
-  set('method', goal.method);
-  const status = row.querySelector('td.state');
-  if (status.textContent !== goal.status) {
-    status.replaceChildren(el('span', { className: `status ${goal.status}`, textContent: goal.status }));
-  }
-  row.querySelector('.bar span').style.width = `${Math.round(100 * (goal.progress ?? 0))}%`;
-  row.querySelector('.progress .text').textContent = goal.progressText;
-  set('epsilon', goal.bestEpsilon);
-  set('unique', goal.unique);
-  set('server', goal.server);
-  row.title = `goal ${goal.goalId}${goal.startedHere ? ', started by this viewer' : ''}` +
-    `${goal.runId !== null ? ` · run #${goal.runId}: click to open it` : ''}`;
-  row.classList.toggle('openable', goal.runId !== null);
-  if (goal.runId !== null) row.dataset.runId = String(goal.runId);
-  else delete row.dataset.runId;
-  const actions = row.querySelector('td.actions');
-  let button = actions.querySelector('button');
-  if (goal.startedHere && !button) {
-    button = el('button', { type: 'button', className: 'cancel-goal', textContent: 'Cancel' });
-    button.addEventListener('click', () => cancelGoal(goal.goalId, button));
-    actions.replaceChildren(button);
-    actions.title = '';
-  } else if (!goal.startedHere && button) {
-    button.remove();
-    button = null;
-  }
-  if (button) button.disabled = state.canceling.has(goal.goalId) || goal.status === 'canceling';
-  if (!goal.startedHere && actions.textContent !== '—') {
-    actions.textContent = '—';
-    actions.title = 'started elsewhere: cancel it where it was started';
-  }
-}
-
-async function cancelGoal(goalId, button) {
-  state.canceling.add(goalId);
-  button.disabled = true;
-  try {
-    const answer = await api.cancelGoal(goalId);
-    setDomainMessage(`Cancel sent to goal ${goalId.slice(0, 8)}` +
-      `${Number.isInteger(answer?.run_id) ? ` (run #${answer.run_id})` : ''}.`);
-  } catch (failure) {
-    state.canceling.delete(goalId);
-    button.disabled = false;
-    setDomainMessage(failure.message, true);
-  }
+  domainPage.show(page === 'domain');
 }
 
 // -- start ------------------------------------------------------------------------------------
 function main() {
   setupScene();
   setupStartForm();
-  setupDropZone();
+  uploads.setupDropZone();
   $('#run-filter').addEventListener('input', renderRunList);
   $('#show-normals').addEventListener('change', (e) => views().forEach((view) => view.setNormalsVisible(e.target.checked)));
   $('#show-cones').addEventListener('change', (e) => views().forEach((view) => view.setConesVisible(e.target.checked)));
@@ -1329,7 +827,7 @@ function main() {
   });
   $('#fit-view').addEventListener('click', () => {
     scene?.fit();
-    if (!state.linked) compareScene?.fit();
+    if (!state.linked) comparison.view?.fit();
   });
   $('#save-png').addEventListener('click', savePng);
   $('#generation-slider').addEventListener('input', (e) => {
@@ -1345,15 +843,15 @@ function main() {
   window.addEventListener('hashchange', applyHash);
   new ResizeObserver(() => renderCharts()).observe($('#charts'));
   renderRun();
-  renderUploadControls();
+  uploads.renderUploadControls();
   applyHash();
   refreshRuns();
-  loadObjects();
+  uploads.loadObjects();
   loadSchema();
   refreshServer();
   setInterval(refreshRuns, RUNS_POLL_MS);
   setInterval(refreshServer, SERVER_POLL_MS);
-  setInterval(refreshDomain, DOMAIN_POLL_MS);
+  domainPage.startPolling();
 }
 
 main();

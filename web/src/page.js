@@ -1,0 +1,26 @@
+// What the page's modules share: DOM shortcuts and a run's surface answer as arrays to draw.
+
+import * as T from './transforms.js';
+
+/** The first element matching `selector`, or null. */
+export const $ = (selector) => document.querySelector(selector);
+
+/** A new `tag` element with `props` assigned and `children` appended. */
+export const el = (tag, props = {}, ...children) => {
+  const node = Object.assign(document.createElement(tag), props);
+  node.append(...children);
+  return node;
+};
+
+/** A surface answer as arrays to draw, or null (a point set, none on disk, or a bad answer,
+ * which the surface toggle's tooltip then tells). */
+export function surfaceOf(surface) {
+  try {
+    return { arrays: T.surfaceArrays(surface), message: surface?.message ?? '' };
+  } catch (error) {
+    return { arrays: null, message: error.message };
+  }
+}
+
+/** The surface answer to draw when GET /api/runs/<id>/surface failed with `error`. */
+export const noSurface = (error) => ({ kind: 'unavailable', message: `no surface: ${error.message}` });
