@@ -10,8 +10,9 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
 string(CONCAT CPACK_PACKAGE_DESCRIPTION
   "graspga-server plans frictional force-closure grasps on objects given as surface points, "
   "ranked by the Ferrari-Canny epsilon, as a ROS 2-style DDS action; graspga-offline plans "
-  "without DDS; the graspga command (Python) plans with live progress, records runs and serves "
-  "the viewer's API. Includes the C++ client library (find_package(graspga)).")
+  "without DDS; graspga-optimum evaluates every grasp of a few hundred points for the "
+  "certified best; the graspga command (Python) plans with live progress, records runs and "
+  "serves the viewer's API. Includes the C++ client library (find_package(graspga)).")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # graspga_<version>_<arch>.deb (no release number set)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)

@@ -1,5 +1,6 @@
 #include "app/command_line.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -91,7 +92,13 @@ std::string metavar(const RequestField& field) {
 
 }  // namespace
 
-CommandLine::CommandLine(unsigned field_use) : field_use_(field_use) {}
+CommandLine::CommandLine(unsigned field_use, std::vector<std::string> only)
+    : field_use_(field_use), only_(std::move(only)) {}
+
+bool CommandLine::takes(const RequestField& field) const {
+  return (field.use & field_use_) != 0 &&
+         (only_.empty() || std::find(only_.begin(), only_.end(), field.name) != only_.end());
+}
 
 CommandLine& CommandLine::option(std::string flag, std::string metavar, std::string help,
                                  std::function<void(const std::string&)> set) {
@@ -132,8 +139,7 @@ void CommandLine::parse(const std::vector<std::string>& arguments,
     if (option == nullptr && name.rfind("--", 0) == 0) {
       field = find_request_field(name);
       // Only spelled as a flag ("--top-k", not "--top_k"), and only the fields this program takes.
-      if (field != nullptr &&
-          ((field->use & field_use_) == 0 || name.find('_') != std::string::npos)) {
+      if (field != nullptr && (!takes(*field) || name.find('_') != std::string::npos)) {
         field = nullptr;
       }
     }
@@ -190,7 +196,7 @@ std::string CommandLine::request_fields_help() const {
   std::string text;
   const PlanParameters defaults;
   for (const RequestField& field : request_fields()) {
-    if ((field.use & field_use_) == 0) continue;
+    if (!takes(field)) continue;
     std::string help = field.help + " (default " + format_field_value(field.get(defaults));
     if (field.type != FieldType::kChoice && field.type != FieldType::kTuples) {
       help += "; " + field.range_text();

@@ -31,8 +31,9 @@ double parse_real_in(const std::string& name, const std::string& value, double l
 /// The options of one program. Values come as `--name value` or `--name=value`.
 class CommandLine {
  public:
-  /// Takes the request fields whose use includes `field_use` (0: none).
-  explicit CommandLine(unsigned field_use);
+  /// Takes the request fields whose use includes `field_use` (0: none); with `only`, just the
+  /// fields of those names among them.
+  explicit CommandLine(unsigned field_use, std::vector<std::string> only = {});
 
   /// An option with a value. `set` may throw UsageError, or std::invalid_argument, whose
   /// message then gets the flag put before it.
@@ -59,7 +60,10 @@ class CommandLine {
   };
   const Option* find(const std::string& flag) const;
 
+  bool takes(const RequestField& field) const;
+
   unsigned field_use_;
+  std::vector<std::string> only_;
   std::vector<Option> options_;
 };
 

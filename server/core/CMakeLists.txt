@@ -12,6 +12,7 @@ add_library(graspga_core
   minkowski_support.cc
   fast_grasp_evaluator.cc
   evaluator_factory.cc
+  exhaustive_search.cc
   archive.cc
   genetic_algorithm.cc
   random_search.cc

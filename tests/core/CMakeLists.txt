@@ -11,6 +11,7 @@ graspga_test_binary(core_tests LABEL unit
     minkowski_support_test.cc
     fast_grasp_evaluator_test.cc
     evaluator_factory_test.cc
+    exhaustive_search_test.cc
     archive_test.cc
     genetic_algorithm_test.cc
     random_search_test.cc

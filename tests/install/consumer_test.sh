@@ -23,7 +23,7 @@ fail() { echo "consumer_test: $*" >&2; exit 1; }
 
 prefix=$work/prefix
 cmake --install "$build_dir" --prefix "$prefix" > "$work/install.log" || { cat "$work/install.log"; fail "cmake --install failed"; }
-for file in bin/graspga-server bin/graspga-offline bin/graspga-request bin/graspga \
+for file in bin/graspga-server bin/graspga-offline bin/graspga-optimum bin/graspga-request bin/graspga \
   share/graspga/profiles/udp_only.xml share/graspga/profiles/large_samples.xml \
   include/graspga/graspga_client.h lib/cmake/graspga/graspgaConfig.cmake \
   lib/cmake/graspga/graspgaConfigVersion.cmake lib/cmake/graspga/graspgaTargets.cmake; do
