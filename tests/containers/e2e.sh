@@ -146,6 +146,42 @@ done
 curl -sf "http://127.0.0.1:$port/" -o "$work/index.html" && grep -qi "<html" "$work/index.html" \
   || { echo "e2e: the viewer page is not served"; exit 1; }
 
+step "a mesh uploaded to the viewer is planned on by the server in the other container"
+mesh=/usr/share/assimp/models/OBJ/WusonOBJ.obj
+api="http://127.0.0.1:$port/api"
+curl -sS -X POST --data-binary "@$mesh" -H "Content-Type: application/octet-stream" \
+  "$api/objects?name=WusonOBJ.obj" -o "$work/upload.json"
+object=$(/usr/bin/python3 -c "import json,sys; e=json.load(open(sys.argv[1])); assert e['kind']=='mesh' and e['faces']>1000, e; print(e['object'])" "$work/upload.json")
+curl -sS -X POST -H "Content-Type: application/json" \
+  -d "{\"object\": \"$object\", \"points\": 400, \"generations\": 20, \"seed\": 4}" "$api/runs" -o "$work/start.json"
+goal=$(/usr/bin/python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['goal_id'])" "$work/start.json")
+for _ in $(seq 1 120); do
+  curl -sf "$api/goals/$goal" -o "$work/goal.json"
+  /usr/bin/python3 -c "import json,sys; g=json.load(open(sys.argv[1])); sys.exit(0 if not g['running'] and g['run_id'] else 1)" "$work/goal.json" && break
+  sleep 0.5
+done
+run_id=$(/usr/bin/python3 -c "import json,sys; g=json.load(open(sys.argv[1])); assert g['returncode']==0, g; print(g['run_id'])" "$work/goal.json")
+curl -sf "$api/runs/$run_id" -o "$work/uploaded-run.json"
+curl -sf "$api/runs/$run_id/surface" -o "$work/surface.json"
+/usr/bin/python3 - "$work" <<'PY'
+import json, sys
+work = sys.argv[1]
+run = json.load(open(f"{work}/uploaded-run.json"))
+surface = json.load(open(f"{work}/surface.json"))
+assert run["status"] == "succeeded" and run["grasps"], run.get("message")
+assert run["object"]["source"].startswith("mesh:/var/lib/graspga/runs.objects/"), run["object"]
+assert surface["kind"] == "mesh" and surface["face_count"] > 1000, surface["kind"]
+print(f"e2e: run {run['id']} on the uploaded {run['object']['name']}: {len(run['grasps'])} grasps, "
+      f"best epsilon {run['grasps'][0]['epsilon']:.6e}; its surface has {surface['face_count']} faces")
+PY
+# The planning server, seen from the viewer's container by its own `graspga monitor --json`.
+for _ in $(seq 1 60); do
+  curl -sf "$api/domain" -o "$work/domain.json"
+  /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); sys.exit(0 if d['servers'] else 1)" "$work/domain.json" && break
+  sleep 0.5
+done
+/usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['watching'] and len(d['servers'])==1, d; print('e2e: the viewer sees', len(d['servers']), 'server on domain', d['domain'])" "$work/domain.json"
+
 step "SIGTERM to the server mid-goal: the client reports it clearly"
 client "graspga-long-$tag" plan torus --points 300 --population 20 --generations 1000000 --server-timeout 30 \
   > "$work/long.out" 2> "$work/long.err" & long=$!
