@@ -10,7 +10,9 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
+import threading
 import time
 import uuid
 from pathlib import Path
@@ -578,6 +580,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    # SIGINT is how a plan is canceled (Ctrl-C, `graspga serve`'s cancel, a batch stopping): a
+    # process started with it ignored (a background job of a script, a child of one) would run
+    # on, since Python then leaves it ignored. The documented meaning wins.
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.default_int_handler)
     parser = build_parser()
     args = parser.parse_args(argv)
     from . import _native

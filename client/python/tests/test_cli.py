@@ -115,6 +115,26 @@ def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):
         assert len(recorder.generations(1)) >= 2
 
 
+def test_ctrl_c_cancels_even_when_sigint_was_ignored_at_start(server, db):
+    """A background job of a script starts with SIGINT ignored, and so do its children (`graspga
+    serve` started with `&`, then its `graspga plan`s): SIGINT still cancels."""
+    command = [*cli_command(), "plan", "torus", "--points", "300", "--generations", "100000"]
+    command += ["--population", "20", "--domain", str(server.domain), "--db", str(db)]
+    process = subprocess.Popen(
+        command,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )
+    assert wait_until(lambda: generations_recorded(db) >= 2)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=30)
+    assert process.returncode == 5, stderr
+    with graspga.Recorder(db) as recorder:
+        assert recorder.get_run(1)["status"] == "canceled"
+
+
 def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, db):
     process = start_torus_plan(server, db, 100000)
     assert wait_until(lambda: generations_recorded(db) >= 3)
