@@ -376,3 +376,29 @@ def test_a_version_4_database_gets_the_objects_table(tmp_path):
 
         entry, new = ObjectStore(tmp_path / "objects").save(lambda query: query(recorder), "cube.obj", CUBE_OBJ)
         assert new and recorder.list_objects()[0]["id"] == entry["id"]
+
+
+def test_a_refused_upload_closes_its_connection_so_its_body_is_not_a_request(serve):
+    import socket
+
+    api = serve()
+    body = b"GET /api/objects HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"  # a body that reads as a request
+    first = (
+        f"POST /api/objects HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/octet-stream\r\n"
+        f"Content-Length: {len(body)}\r\n\r\n"
+    ).encode()
+    with socket.create_connection((api.host, api.port), timeout=10) as connection:
+        connection.sendall(first + body)
+        answer = b""
+        while chunk := connection.recv(65536):
+            answer += chunk
+    assert answer.startswith(b"HTTP/1.1 400 ") or answer.startswith(b"HTTP/1.0 400 "), answer[:60]
+    assert answer.count(b"HTTP/1.") == 1, answer  # one answer, then the connection is closed
+
+
+def test_a_data_directory_that_cannot_be_written_is_a_500_naming_it(serve, tmp_path):
+    (tmp_path / "plain-file").write_text("not a directory")
+    api = serve(data_dir=tmp_path / "plain-file" / "objects")
+    status, answer = upload(api, "cube.obj", CUBE_OBJ)
+    assert status == 500
+    assert answer["error"] == "cannot store cube.obj: Not a directory"

@@ -630,6 +630,7 @@ class _Handler(BaseHTTPRequestHandler):
         self._handle("POST")
 
     def _handle(self, method: str) -> None:
+        self._body_read = False
         try:
             self._check_host()
             target = urlsplit(self.path)
@@ -645,6 +646,8 @@ class _Handler(BaseHTTPRequestHandler):
                     HTTPStatus.METHOD_NOT_ALLOWED, f"{method} {target.path}: only " "GET is allowed outside /api"
                 )
         except RequestError as error:
+            if not self._body_read and self.headers.get("Content-Length", "0").strip() not in ("", "0"):
+                self.close_connection = True  # its unread body must not be taken for the next request
             self._send_json({"error": error.message, **error.extra}, error.status)
         except (BrokenPipeError, ConnectionResetError, TimeoutError):
             self.close_connection = True
@@ -772,6 +775,10 @@ class _Handler(BaseHTTPRequestHandler):
             entry, new = self.server.objects.save(self.server.store.read, file_name, data)
         except UploadError as error:
             raise RequestError(HTTPStatus.BAD_REQUEST, str(error), field="file") from None
+        except OSError as error:
+            raise RequestError(
+                HTTPStatus.INTERNAL_SERVER_ERROR, f"cannot store {file_name}: {error.strerror or error}"
+            ) from None
         self._send_json(entry, HTTPStatus.CREATED if new else HTTPStatus.OK)
 
     def _read_body(self, limit: int, what: str, limit_name: str = "") -> bytes:
@@ -787,6 +794,7 @@ class _Handler(BaseHTTPRequestHandler):
                 f"{what} of {size} bytes is over {limit_name}{limit} bytes",
             )
         data = self.rfile.read(size)
+        self._body_read = True
         if len(data) < size:
             raise RequestError(HTTPStatus.BAD_REQUEST, f"the request body ended after {len(data)} of its {size} bytes")
         return data
