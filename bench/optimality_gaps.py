@@ -21,13 +21,13 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing
-import re
 import sys
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from optimality_report import InputError, rewrite  # beside this script
 
 FORMAT = "graspga.optimality-gaps/1"
 METHODS = ("ga", "random", "explore")
@@ -199,12 +199,11 @@ def main(argv: list[str] | None = None) -> int:
     text = table(rows)
     sys.stdout.write(text)
     if args.document:
-        document = args.document.read_text()
-        pattern = re.compile(re.escape(BEGIN) + r"\n.*?" + re.escape(END), re.S)
-        if not pattern.search(document):
-            print(f"optimality_gaps: {args.document} has no {BEGIN} ... {END} section", file=sys.stderr)
+        try:
+            args.document.write_text(rewrite(args.document.read_text(), text, BEGIN, END))
+        except InputError as error:
+            print(f"optimality_gaps: {args.document}: {error}", file=sys.stderr)
             return 2
-        args.document.write_text(pattern.sub(lambda _: f"{BEGIN}\n{text}{END}", document))
     return 0
 
 

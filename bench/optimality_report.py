@@ -72,11 +72,12 @@ def table(records: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def rewrite(document: str, body: str) -> str:
-    pattern = re.compile(re.escape(BEGIN) + r"\n.*?" + re.escape(END), re.S)
+def rewrite(document: str, body: str, begin: str = BEGIN, end: str = END) -> str:
+    """``document`` with ``body`` between its ``begin`` and ``end`` marker lines."""
+    pattern = re.compile(re.escape(begin) + r"\n.*?" + re.escape(end), re.S)
     if not pattern.search(document):
-        raise InputError(f"the document has no {BEGIN} ... {END} section")
-    return pattern.sub(lambda _: f"{BEGIN}\n{body}{END}", document)
+        raise InputError(f"the document has no {begin} ... {end} section")
+    return pattern.sub(lambda _: f"{begin}\n{body}{end}", document)
 
 
 def main(argv: list[str] | None = None) -> int:
