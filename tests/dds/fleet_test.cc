@@ -378,13 +378,15 @@ TEST(FleetTest, WithGraceZeroAGoalWhoseClientIsGoneRunsOn) {
   const int domain = 136;
   testing::ServerProcess server(domain, {"--orphan-grace", "0"});
   client::Observer observer(domain);
-  const std::string goal = orphan_goal(domain, observer);
-  ASSERT_FALSE(goal.empty()) << server.log();
-  // Past the killed client's lease (3 s): a client made while the server still sent to the dead
-  // client's shared-memory port matched it only after 15 s once, on a loaded machine.
-  EXPECT_TRUE(server.wait_log("is gone", 10s)) << server.log();
+  // The client that takes the orphan over is already running, as a robot's supervisor would be.
+  // Made after the SIGKILL, a new participant matched the server only after more than 15 s, twice
+  // in about a dozen CI runs (never in 15 runs here on a loaded machine); that stall is a
+  // discovery question of its own, not what this test is about.
   Client client(domain);
   ASSERT_TRUE(client.wait_for_server(15s)) << server.log();
+  const std::string goal = orphan_goal(domain, observer);
+  ASSERT_FALSE(goal.empty()) << server.log();
+  EXPECT_TRUE(server.wait_log("is gone", 10s)) << server.log();  // past the killed client's lease
   const auto handle = client.attach(dds::parse_uuid(goal));
   EXPECT_FALSE(handle->wait_result(3s).has_value());  // beyond the lease: still running
   EXPECT_EQ(handle->cancel(5s).return_code, dds::kCancelErrorNone) << server.log();
