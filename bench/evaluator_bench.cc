@@ -5,7 +5,8 @@
 // Every fast benchmark reports its speed-up over the reference measured in the same run, in
 // thread CPU time ("speedup"), and the grasps it sent to the reference ("fallbacks"). On
 // force-closure grasps (L1) the reference is timed on the same grasps right before and after the
-// fast loop ("reference_us").
+// fast loop ("reference_us"). The quality measures beyond epsilon are timed too (volume/,
+// robust_sample/).
 
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "core/fast_grasp_evaluator.h"
+#include "core/grasp_measures.h"
 #include "core/random_search.h"
 #include "io/object_source.h"
 
@@ -167,6 +169,39 @@ void fast_evaluation(benchmark::State& state, const std::string& object, int edg
   }
 }
 
+/// The quality measures beyond epsilon (core/grasp_measures.h) on force-closure grasps: the
+/// wrench-space volume (one triangulated Qhull hull a grasp), and one robust-epsilon sample
+/// (every contact moved within `radius` of it, then an epsilon), per iteration.
+void wrench_volume(benchmark::State& state, const std::string& object, int edges,
+                   QualityMetric metric) {
+  const Workload& w = workload(object, edges, metric, 4);
+  QhullQuality hull;
+  std::size_t next = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(wrench_space_volume(*w.problem, w.closure[next], hull));
+    next = (next + 1) % w.closure.size();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void robust_sample(benchmark::State& state, const std::string& object, int edges, double radius) {
+  const Workload& w = workload(object, edges, QualityMetric::kL1, 4);
+  RobustEpsilon robust(*w.problem, radius, EvaluatorKind::kFast);
+  for (const Grasp& g : w.closure)
+    for (const auto index : g) robust.nearby(index);  // the grid query once a contact, untimed
+  Random rng(3);
+  std::size_t next = 0;
+  double neighbours = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(robust.evaluate(w.closure[next], 1, rng));
+    next = (next + 1) % w.closure.size();
+  }
+  for (const Grasp& g : w.closure)
+    for (const auto index : g) neighbours += static_cast<double>(robust.nearby(index).size());
+  state.counters["points_within_r"] = neighbours / (4.0 * static_cast<double>(w.closure.size()));
+  state.SetItemsProcessed(state.iterations());
+}
+
 void register_all() {
   for (const std::string object : {"duck", "torus", "ellipsoid42"}) {
     for (const int edges : {4, 8}) {
@@ -203,6 +238,22 @@ void register_all() {
   benchmark::RegisterBenchmark("fast_epsilon/closure/duck/m8/linf", fast_evaluation, "duck", 8,
                                linf, GraspSet::kForceClosure, false, 4)
       ->Unit(benchmark::kMicrosecond);
+  // Quality measures: volume (L1 m = 4 and 8, L-infinity m = 4) and one robust sample at
+  // r = 2 % and 5 % of the duck's bounding-box diagonal (2.5).
+  for (const int edges : {4, 8}) {
+    benchmark::RegisterBenchmark(("volume/closure/duck/m" + std::to_string(edges)).c_str(),
+                                 wrench_volume, "duck", edges, QualityMetric::kL1)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::RegisterBenchmark("volume/closure/duck/m4/linf", wrench_volume, "duck", 4, linf)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(8);
+  for (const double radius : {0.05, 0.125}) {
+    benchmark::RegisterBenchmark(
+        ("robust_sample/closure/duck/m4/r" + std::to_string(radius).substr(0, 5)).c_str(),
+        robust_sample, "duck", 4, radius)
+        ->Unit(benchmark::kMicrosecond);
+  }
   // Hands of 3 and 5 fingers (L1, the duck, m = 4 and 8): tagged /d3 and /d5.
   for (const int fingers : {3, 5}) {
     for (const int edges : {4, 8}) {

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """How close the searches come to the certified optimum: for every graspga-optimum record in a
-directory (docs/optimality/), GA, random search and explore are run on exactly those points
+directory (docs/optimality/), GA, random search, explore and climb are run on exactly those points
 (load_object with the record's sampling seed) at each evaluation budget, over seeded
 repetitions, and compared with what exists:
 
@@ -9,11 +9,13 @@ repetitions, and compared with what exists:
 - top 100: the fraction of the 100 best grasps that exist which the run found.
 
     PYTHONPATH=build/python bench/optimality_gaps.py docs/optimality --out docs/optimality/gaps.json \\
-        [--budgets 1000 10100 100000] [--repetitions 30] [--jobs 2]
+        [--budgets 1000 10100 100000 1000000] [--methods ga climb] [--repetitions 30] [--jobs 2] \\
+        [--document docs/optimality.md --section gaps-400]
 
 A budget B runs population 100 for B / 100 - 1 generations (10,100: the paper's 100 x 101).
 Writes the summary JSON (graspga.optimality-gaps/1) and prints its Markdown table; with
---document FILE the table replaces the section between ``<!-- gaps -->`` markers there.
+--document FILE the table replaces the section between ``<!-- NAME -->`` and ``<!-- /NAME -->``
+there (--section NAME, default gaps).
 """
 
 from __future__ import annotations
@@ -30,10 +32,9 @@ import numpy as np
 from optimality_report import InputError, rewrite  # beside this script
 
 FORMAT = "graspga.optimality-gaps/1"
-METHODS = ("ga", "random", "explore")
+METHODS = ("ga", "random", "explore", "climb")
 POPULATION = 100
 TARGET = 0.99
-BEGIN, END = "<!-- gaps -->", "<!-- /gaps -->"
 
 _points: dict[tuple[str, int, int], tuple[np.ndarray, np.ndarray]] = {}
 
@@ -136,11 +137,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("directory", type=Path, help="graspga-optimum --json records (*-m*.json)")
     parser.add_argument("--out", type=Path, required=True, help="summary JSON to write")
-    parser.add_argument("--budgets", type=int, nargs="+", default=[1000, 10100, 100000])
+    parser.add_argument("--budgets", type=int, nargs="+", default=[1000, 10100, 100000, 1000000])
+    parser.add_argument("--methods", nargs="+", default=list(METHODS), choices=METHODS)
     parser.add_argument("--repetitions", type=int, default=30)
     parser.add_argument("--points", type=int, nargs="*", help="only records of these point counts")
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--document", type=Path, help="Markdown file whose gaps section is rewritten")
+    parser.add_argument("--section", default="gaps", help="the section's marker name: <!-- NAME --> ... <!-- /NAME -->")
     args = parser.parse_args(argv)
 
     records = {}
@@ -175,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
         }
         for name, r in records.items()
         for budget in args.budgets
-        for method in METHODS
+        for method in args.methods
         for seed in range(1, args.repetitions + 1)
     ]
     start = time.perf_counter()
@@ -200,7 +203,8 @@ def main(argv: list[str] | None = None) -> int:
     sys.stdout.write(text)
     if args.document:
         try:
-            args.document.write_text(rewrite(args.document.read_text(), text, BEGIN, END))
+            begin, end = f"<!-- {args.section} -->", f"<!-- /{args.section} -->"
+            args.document.write_text(rewrite(args.document.read_text(), text, begin, end))
         except InputError as error:
             print(f"optimality_gaps: {args.document}: {error}", file=sys.stderr)
             return 2

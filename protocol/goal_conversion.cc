@@ -166,6 +166,9 @@ wire::Grasp_ to_wire_grasp(const GraspRecord& grasp) {
   out.pose().orientation().y(q.y());
   out.pose().orientation().z(q.z());
   out.pose().orientation().w(q.w());
+  out.volume(grasp.measures.volume.value_or(0.0));
+  out.robust_mean(grasp.measures.robust_mean.value_or(0.0));
+  out.robust_p10(grasp.measures.robust_p10.value_or(0.0));
   return out;
 }
 
@@ -185,7 +188,7 @@ Grasp grasp_from_wire(const std::vector<std::int32_t>& indices, const char* what
 
 }  // namespace
 
-GraspRecord from_wire_grasp(const wire::Grasp_& grasp) {
+GraspRecord from_wire_grasp(const wire::Grasp_& grasp, const MeasureParameters& asked) {
   GraspRecord out;
   out.indices = grasp_from_wire(grasp.indices(), "a grasp");
   const std::size_t d = out.indices.size();
@@ -206,6 +209,11 @@ GraspRecord from_wire_grasp(const wire::Grasp_& grasp) {
   const auto& q = grasp.pose().orientation();
   out.pose.position = Eigen::Vector3d(p.x(), p.y(), p.z());
   out.pose.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  if (asked.wants_volume()) out.measures.volume = grasp.volume();
+  if (asked.wants_robust()) {
+    out.measures.robust_mean = grasp.robust_mean();
+    out.measures.robust_p10 = grasp.robust_p10();
+  }
   return out;
 }
 
@@ -277,7 +285,8 @@ RunRecord run_record_from_result(const GoalSummary& goal,
   record.elapsed_s = result.elapsed_s();
   for (const auto& stats : result.generations())
     record.generations.push_back(from_wire_stats(stats));
-  for (const auto& grasp : result.grasps()) record.grasps.push_back(from_wire_grasp(grasp));
+  for (const auto& grasp : result.grasps())
+    record.grasps.push_back(from_wire_grasp(grasp, goal.parameters.measures));
   // What the result says of itself wins over a goal this client knows nothing of.
   if (!record.grasps.empty())
     record.parameters.search.fingers = record.grasps.front().indices.fingers();

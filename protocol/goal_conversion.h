@@ -63,8 +63,8 @@ wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
 
 /// A grasp with its contacts for the wire.
 wire::Grasp_ to_wire_grasp(const GraspRecord& grasp);
-/// Back from the wire.
-GraspRecord from_wire_grasp(const wire::Grasp_& grasp);
+/// Back from the wire; the measures `asked` for are set from the wire's figures.
+GraspRecord from_wire_grasp(const wire::Grasp_& grasp, const MeasureParameters& asked = {});
 
 /// One generation's stats for the wire and back.
 wire::GenerationStats_ to_wire_stats(const GenerationReport& report);

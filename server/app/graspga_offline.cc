@@ -67,17 +67,26 @@ int run(const graspga::OfflineOptions& options) {
                graspga::to_string(parameters.search.method).c_str(), object.name.c_str(),
                static_cast<long long>(result.evaluations), elapsed, result.archive.size(),
                result.final_population_force_closure);
-  const auto best = result.archive.best(static_cast<std::size_t>(parameters.top_k));
-  if (!best.empty()) std::fprintf(summary, "rank  epsilon        contacts\n");
-  for (std::size_t i = 0; i < best.size(); ++i) {
-    std::fprintf(summary, "%4zu  %.6e  %s\n", i + 1, best[i].epsilon,
-                 format_grasp(best[i].indices).c_str());
+  const graspga::RunRecord record =
+      graspga::make_run_record(object.name, object.source, problem, parameters, result, elapsed);
+  const graspga::MeasureParameters& measures = parameters.measures;
+  if (!record.grasps.empty()) {
+    std::fprintf(summary, "rank  epsilon      %s%scontacts\n",
+                 measures.wants_volume() ? "volume       " : "",
+                 measures.wants_robust() ? "robust mean  robust p10   " : "");
+  }
+  for (std::size_t i = 0; i < record.grasps.size(); ++i) {
+    const graspga::GraspRecord& grasp = record.grasps[i];
+    std::fprintf(summary, "%4zu  %.6e  ", i + 1, grasp.epsilon);
+    if (grasp.measures.volume) std::fprintf(summary, "%.6e ", *grasp.measures.volume);
+    if (grasp.measures.robust_mean) {
+      std::fprintf(summary, "%.6e %.6e ", *grasp.measures.robust_mean, *grasp.measures.robust_p10);
+    }
+    std::fprintf(summary, "%s\n", format_grasp(grasp.indices).c_str());
   }
 
   if (!options.json_path.empty()) {
-    graspga::write_run_json(graspga::make_run_record(object.name, object.source, problem.points(),
-                                                     problem.frame(), parameters, result, elapsed),
-                            options.json_path);
+    graspga::write_run_json(record, options.json_path);
   }
   return 0;
 }

@@ -18,6 +18,7 @@ add_library(graspga_core
   random_search.cc
   point_neighbours.cc
   explore_search.cc
+  climb_search.cc
   search_types.cc
   search.cc
   plan_parameters.cc
@@ -25,6 +26,7 @@ add_library(graspga_core
   search_progress.cc
   batch_evaluator.cc
   grasp_pose.cc
+  grasp_measures.cc
   hand_constraints.cc
   planner.cc
 )

@@ -207,8 +207,9 @@ std::vector<RequestField> make_table() {
   auto add = [&](RequestField field) { fields.push_back(std::move(field)); };
 
   add(Row("method",
-          "search: the paper's genetic algorithm, random search at the same budget, or explore, "
-          "graspga's search for many distinct grasps (docs/search.md)")
+          "search: the paper's genetic algorithm, random search at the same budget, explore "
+          "(graspga's search for many distinct grasps) or climb (hill climbing for the best "
+          "grasp; docs/search.md)")
           .wire("search.method")
           .choice(kSearchMethodNames, "ga")
           .bind([](auto& p) -> auto& { return p.search.method; }));
@@ -294,6 +295,26 @@ std::vector<RequestField> make_table() {
           .wire("search.top_k")
           .integer(20, 0, 1'000'000)
           .bind([](auto& p) -> auto& { return p.top_k; }));
+  add(Row("volume_quality",
+          "compute each reported grasp's wrench-space volume (GraspIt!'s volume quality)")
+          .wire("search.volume_quality")
+          .choice(kToggleNames, "off")
+          .bind([](auto& p) -> auto& { return p.measures.volume; }));
+  add(Row("robust_samples",
+          "robust epsilon: samples of each reported grasp with its contacts moved to points "
+          "within robust_radius (mean and 10th percentile); 0: none")
+          .wire("search.robust_samples")
+          .integer(0, 0, 100'000)
+          .bind([](auto& p) -> auto& { return p.measures.robust_samples; }));
+  add(Row("robust_radius",
+          "robust epsilon: how far a contact may move, in the object's unit (> 0 with samples)")
+          .wire("search.robust_radius")
+          .real(0.0, 0.0, kMaxLength)
+          .bind([](auto& p) -> auto& { return p.measures.robust_radius; }));
+  add(Row("sort_by", "order of the reported grasps: by epsilon, volume or a robust figure")
+          .wire("search.sort_by")
+          .choice(kGraspSortKeyNames, "epsilon")
+          .bind([](auto& p) -> auto& { return p.measures.sort_by; }));
   add(Row("feedback_every", "feedback every N generations (the last always)")
           .wire("search.feedback_every")
           .integer(1, 1, 1'000'000)
@@ -605,6 +626,13 @@ void validate_plan_parameters(const PlanParameters& parameters) {
     throw FieldError("min_separation", shortest(hand.min_separation) + " is above max_span " +
                                            shortest(hand.max_span) +
                                            ": no two contacts could keep both");
+  }
+  try {
+    validate_measure_parameters(parameters.measures);
+  } catch (const std::invalid_argument& error) {  // "FIELD: DETAIL"
+    const std::string what = error.what();
+    const auto colon = what.find(": ");
+    throw FieldError(what.substr(0, colon), what.substr(colon + 2));
   }
 }
 

@@ -17,6 +17,7 @@
 
 #include "core/contact_model.h"
 #include "core/evaluator_factory.h"
+#include "core/grasp_measures.h"
 #include "core/hand_constraints.h"
 #include "core/search_types.h"
 
@@ -47,6 +48,7 @@ struct PlanParameters {
   EvaluatorKind evaluator = EvaluatorKind::kFast;  ///< Local to graspga-offline / plan_offline.
   std::int64_t points = 1200;  ///< Surface samples a client draws from a mesh or built-in object.
   std::int64_t top_k = 20;     ///< Best distinct force-closure grasps reported.
+  MeasureParameters measures;  ///< Quality measures of the reported grasps, and their order.
   std::int64_t feedback_every = 1;  ///< Feedback every N generations (the last always).
   double time_limit_s = 0.0;        ///< 0: none; else the server stops the search after this long.
 };

@@ -43,8 +43,23 @@ class QhullQuality {
   /// returns epsilon 0 with `degenerate` set, never throws.
   HullQuality evaluate(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& wrenches);
 
+  /// The 6D volume of the hull of the points: over the facets of the triangulated hull ("Qt"),
+  /// the sum of the volumes |det(v1, ..., v6)| / 6! of the simplices they make with the origin,
+  /// each counted negative when the origin is outside the facet. 0 for a degenerate set.
+  double volume(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points);
+
+  /// Qhull's own total volume of the same hull (qh_getarea: facet areas times their distances
+  /// from an interior point), an independent computation that tests check volume() against.
+  double qhull_volume(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points);
+
  private:
   struct Context;
+  /// Builds the hull of the points with `options` and returns what `read` makes of it, or
+  /// `degenerate` when Qhull cannot build it (fewer than 7 points, or a flat set).
+  template <typename Read, typename Value>
+  Value with_hull(const Eigen::Ref<const Eigen::Matrix<double, 6, Eigen::Dynamic>>& points,
+                  std::vector<char>& options, Value degenerate, Read read);
+
   std::unique_ptr<Context> context_;
 };
 

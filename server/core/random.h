@@ -70,5 +70,6 @@ inline std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 
 /// Sub-stream numbers used with derive_seed().
 inline constexpr std::uint64_t kSamplingStream = 1;
+inline constexpr std::uint64_t kRobustStream = 2;  ///< The robust epsilon's contact moves.
 
 }  // namespace graspga

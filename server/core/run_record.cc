@@ -1,5 +1,9 @@
 #include "core/run_record.h"
 
+#include <algorithm>
+
+#include "core/random.h"
+
 namespace graspga {
 
 GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon) {
@@ -23,15 +27,44 @@ std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
   return records;
 }
 
+void measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
+                      const PlanParameters& parameters) {
+  const MeasureParameters& asked = parameters.measures;
+  std::vector<Grasp> indices;
+  for (const GraspRecord& grasp : grasps) indices.push_back(grasp.indices);
+  const auto measures = measure_grasps(problem, indices, asked, parameters.evaluator,
+                                       derive_seed(parameters.search.seed, kRobustStream));
+  for (std::size_t i = 0; i < grasps.size(); ++i) grasps[i].measures = measures[i];
+  const auto key = [&](const GraspRecord& g) {
+    switch (asked.sort_by) {
+      case GraspSortKey::kVolume:
+        return g.measures.volume.value_or(0.0);
+      case GraspSortKey::kRobustMean:
+        return g.measures.robust_mean.value_or(0.0);
+      case GraspSortKey::kRobustP10:
+        return g.measures.robust_p10.value_or(0.0);
+      case GraspSortKey::kEpsilon:
+        break;
+    }
+    return g.epsilon;
+  };
+  if (asked.sort_by != GraspSortKey::kEpsilon) {
+    std::stable_sort(grasps.begin(), grasps.end(), [&](const GraspRecord& a, const GraspRecord& b) {
+      const double ka = key(a), kb = key(b);
+      return ka != kb ? ka > kb : a.epsilon > b.epsilon;
+    });
+  }
+}
+
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
-                          const PointSet& points, const WrenchFrame& frame,
-                          const PlanParameters& parameters, const SearchResult& result,
-                          double elapsed_s) {
+                          const GraspProblem& problem, const PlanParameters& parameters,
+                          const SearchResult& result, double elapsed_s) {
+  const PointSet& points = problem.points();
   RunRecord record;
   record.object_name = object_name;
   record.object_source = object_source;
   record.num_points = points.size();
-  record.frame = frame;
+  record.frame = problem.frame();
   record.parameters = parameters;
   record.evaluations = result.evaluations;
   record.unique_force_closure = result.archive.size();
@@ -41,6 +74,7 @@ RunRecord make_run_record(const std::string& object_name, const std::string& obj
   record.generations = result.generations;
   record.grasps =
       best_grasp_records(result.archive, points, static_cast<std::size_t>(parameters.top_k));
+  measure_and_sort(record.grasps, problem, parameters);
   return record;
 }
 

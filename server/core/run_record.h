@@ -10,6 +10,7 @@
 
 #include "core/archive.h"
 #include "core/contact_model.h"
+#include "core/grasp_measures.h"
 #include "core/grasp_pose.h"
 #include "core/plan_parameters.h"
 #include "core/point_set.h"
@@ -23,7 +24,8 @@ struct GraspRecord {
   std::vector<Eigen::Vector3d> contacts;  ///< One per finger, in the order of `indices`.
   std::vector<Eigen::Vector3d> normals;   ///< Unit, inward.
   double epsilon = 0.0;
-  GraspPose pose;  ///< grasp_pose() of the contacts, in the object's frame and unit.
+  GraspPose pose;          ///< grasp_pose() of the contacts, in the object's frame and unit.
+  GraspMeasures measures;  ///< Those the request asked for (grasp_measures.h).
 };
 
 /// Everything a run record holds.
@@ -49,10 +51,17 @@ GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsi
 std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
                                             const PointSet& points, std::size_t top_k);
 
-/// A record of a finished search on `points` (grasps: the archive's best parameters.top_k).
+/// Computes the measures parameters.measures asks for on each record (robust samples seeded
+/// from parameters.search.seed, on their own stream) and orders the records by
+/// parameters.measures.sort_by, best first (ties: by epsilon, then as before).
+/// @throws std::invalid_argument for invalid measure parameters.
+void measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
+                      const PlanParameters& parameters);
+
+/// A record of a finished search on the problem's points: grasps are the archive's best
+/// parameters.top_k, measured and sorted by measure_and_sort().
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
-                          const PointSet& points, const WrenchFrame& frame,
-                          const PlanParameters& parameters, const SearchResult& result,
-                          double elapsed_s);
+                          const GraspProblem& problem, const PlanParameters& parameters,
+                          const SearchResult& result, double elapsed_s);
 
 }  // namespace graspga

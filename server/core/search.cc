@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "core/climb_search.h"
 #include "core/explore_search.h"
 #include "core/genetic_algorithm.h"
 #include "core/random_search.h"
@@ -13,6 +14,9 @@ SearchResult run_search(GraspEvaluator& evaluator, const PointSet& points,
                         const GenerationCallback& on_generation) {
   if (parameters.method == SearchMethod::kExplore) {
     return run_explore_search(evaluator, points.positions, parameters, rng, on_generation);
+  }
+  if (parameters.method == SearchMethod::kClimb) {
+    return run_climb_search(evaluator, points.positions, parameters, rng, on_generation);
   }
   return run_search(evaluator, points.size(), parameters, rng, on_generation);
 }
@@ -26,9 +30,11 @@ SearchResult run_search(GraspEvaluator& evaluator, Eigen::Index num_points,
     case SearchMethod::kRandomSearch:
       return run_random_search(evaluator, num_points, parameters, rng, on_generation);
     case SearchMethod::kExplore:
+    case SearchMethod::kClimb:
       break;
   }
-  throw std::invalid_argument("search method 'explore' needs the point positions");
+  throw std::invalid_argument("search method '" + to_string(parameters.method) +
+                              "' needs the point positions");
 }
 
 }  // namespace graspga

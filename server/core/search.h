@@ -7,15 +7,16 @@
 
 namespace graspga {
 
-/// Runs parameters.method on the evaluator's point set `points` (the explore search moves
-/// contacts to nearby points, so it needs the positions).
+/// Runs parameters.method on the evaluator's point set `points` (the explore and climb
+/// searches move contacts to nearby points, so they need the positions).
 /// @throws std::invalid_argument for invalid parameters or fewer than 4 points.
 SearchResult run_search(GraspEvaluator& evaluator, const PointSet& points,
                         const SearchParameters& parameters, Random& rng,
                         const GenerationCallback& on_generation = {});
 
 /// Runs parameters.method knowing only the size of the evaluator's point set.
-/// @throws std::invalid_argument as above, and for the explore method, which needs positions.
+/// @throws std::invalid_argument as above, and for the explore and climb methods, which
+///         need positions.
 SearchResult run_search(GraspEvaluator& evaluator, Eigen::Index num_points,
                         const SearchParameters& parameters, Random& rng,
                         const GenerationCallback& on_generation = {});

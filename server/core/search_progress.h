@@ -4,6 +4,7 @@
 /// grasp, writes one GenerationReport per generation and asks the callback whether to go on.
 /// Internal to graspga_core.
 
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -29,6 +30,13 @@ class SearchProgress {
 
   /// True if this grasp (in canonical order) was evaluated before in this search.
   bool seen(const Grasp& canonical) const { return cache_.count(canonical) != 0; }
+
+  /// The fitness of a grasp (in canonical order) evaluated before in this search, if it was.
+  std::optional<double> cached(const Grasp& canonical) const {
+    const auto found = cache_.find(canonical);
+    if (found == cache_.end()) return std::nullopt;
+    return found->second;
+  }
 
   /// Closes a generation of `members` with their `fitness`; returns false if the callback asked
   /// to stop.

@@ -1,8 +1,8 @@
 #pragma once
 /// @file
 /// The vocabulary of the grasp searches (genetic algorithm, random search and the "explore"
-/// neighbourhood search): methods and schemes, parameters, progress reports and results.
-/// search.h dispatches on the method; the searches themselves include only this header.
+/// and "climb" neighbourhood searches): methods and schemes, parameters, progress reports and
+/// results. search.h dispatches on the method; the searches themselves include only this header.
 
 #include <array>
 #include <cstdint>
@@ -23,6 +23,8 @@ enum class SearchMethod {
   kRandomSearch,      ///< Random grasps with the same evaluation budget ("random").
   kExplore,           ///< Archive-driven neighbourhood search for many distinct force-closure
                       ///< grasps at the same budget ("explore", explore_search.h).
+  kClimb,             ///< Hill climbing over neighbouring points with restarts, for the best
+                      ///< grasp at the same budget ("climb", climb_search.h).
 };
 
 /// How the GA picks parents.
@@ -42,7 +44,8 @@ enum class MutationScheme {
 };
 
 /// Names of the methods, of the selection and of the mutation schemes, in enumerator order.
-inline constexpr std::array<std::string_view, 3> kSearchMethodNames = {"ga", "random", "explore"};
+inline constexpr std::array<std::string_view, 4> kSearchMethodNames = {"ga", "random", "explore",
+                                                                       "climb"};
 inline constexpr std::array<std::string_view, 3> kSelectionSchemeNames = {"paper", "rank",
                                                                           "tournament"};
 inline constexpr std::array<std::string_view, 2> kMutationSchemeNames = {"galib", "gene"};

@@ -1141,9 +1141,8 @@ class GraspServer::Impl {
                       }
                       return go_on;
                     });
-      const RunRecord record =
-          make_run_record(request.object_name, request.object_source, problem.points(),
-                          problem.frame(), parameters, result, elapsed());
+      const RunRecord record = make_run_record(request.object_name, request.object_source, problem,
+                                               parameters, result, elapsed());
       auto& out = message.result();
       out.frame_id(parameters.frame_id);
       out.unit(to_string(parameters.unit));

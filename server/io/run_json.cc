@@ -7,6 +7,7 @@
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 
 namespace graspga {
@@ -246,6 +247,13 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
       grasp.normals.push_back(read.vector3(normals[i], RecordReader::at(path + ".normals", i)));
     }
     grasp.epsilon = read.real(read.member(entry, path, "epsilon"), path + ".epsilon");
+    // The measures a run asked for (docs/run-schema.md); absent from runs without them.
+    const auto measure = [&](const char* key, std::optional<double>& out) {
+      if (entry.contains(key)) out = read.real(entry.at(key), path + "." + key);
+    };
+    measure("volume", grasp.measures.volume);
+    measure("robust_mean", grasp.measures.robust_mean);
+    measure("robust_p10", grasp.measures.robust_p10);
     try {  // derived from the contacts; records before the pose existed have none
       grasp.pose = grasp_pose(grasp.contacts, grasp.normals);
     } catch (const std::invalid_argument& error) {
@@ -293,11 +301,15 @@ nlohmann::json run_to_json(const RunRecord& record) {
       contacts.push_back(vector3(grasp.contacts[i]));
       normals.push_back(vector3(grasp.normals[i]));
     }
-    grasps.push_back({{"indices", indices(grasp.indices)},
-                      {"contacts", std::move(contacts)},
-                      {"normals", std::move(normals)},
-                      {"epsilon", grasp.epsilon},
-                      {"pose", pose_json(grasp.pose)}});
+    nlohmann::json entry = {{"indices", indices(grasp.indices)},
+                            {"contacts", std::move(contacts)},
+                            {"normals", std::move(normals)},
+                            {"epsilon", grasp.epsilon},
+                            {"pose", pose_json(grasp.pose)}};
+    if (grasp.measures.volume) entry["volume"] = *grasp.measures.volume;
+    if (grasp.measures.robust_mean) entry["robust_mean"] = *grasp.measures.robust_mean;
+    if (grasp.measures.robust_p10) entry["robust_p10"] = *grasp.measures.robust_p10;
+    grasps.push_back(std::move(entry));
   }
   run["grasps"] = std::move(grasps);
   return run;

@@ -99,7 +99,7 @@ TEST(OfflineOptionsTest, BadArgumentsNameTheArgument) {
   expect_usage_error({"--cone-edges", "2"}, "--cone-edges: 2 is outside [3, 64]");
   expect_usage_error({"--metric", "l2"}, "--metric: unknown value 'l2' (expected L1 or Linf)");
   expect_usage_error({"--method", "anneal"},
-                     "--method: unknown value 'anneal' (expected ga, random or explore)");
+                     "--method: unknown value 'anneal' (expected ga, random, explore or climb)");
   expect_usage_error({"--selection", "roulette"}, "--selection: unknown value 'roulette'");
   expect_usage_error({"--mutation-scheme", "swap"},
                      "--mutation-scheme: unknown value 'swap' (expected galib or gene)");
@@ -144,7 +144,12 @@ TEST(OfflineOptionsTest, EveryOfflineFieldOfTheTableIsAnOption) {
     }
     if (field.name == "max_span" || field.name == "min_separation") sample = 0.5;
     const std::string value = format_field_value(sample);
-    const OfflineOptions o = parse_offline_options({field.flag(), value});
+    std::vector<std::string> arguments{field.flag(), value};
+    // Fields checked together with another: robust samples need a radius, a robust sort both.
+    if (field.name == "robust_samples" || field.name == "sort_by")
+      arguments.insert(arguments.end(), {"--robust-radius", "0.1"});
+    if (field.name == "sort_by") arguments.insert(arguments.end(), {"--robust-samples", "4"});
+    const OfflineOptions o = parse_offline_options(arguments);
     EXPECT_EQ(format_field_value(field.get(o.parameters)), value) << field.name;
   }
 }

@@ -17,6 +17,9 @@ graspga_test_binary(core_tests LABEL unit
     random_search_test.cc
     point_neighbours_test.cc
     explore_search_test.cc
+    climb_search_test.cc
+    search_test.cc
+    grasp_measures_test.cc
     batch_evaluator_test.cc
     grasp_pose_test.cc
     hand_constraints_test.cc

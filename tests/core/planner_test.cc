@@ -66,7 +66,8 @@ TEST(PlannerTest, EveryGraspFoundKeepsEveryConstraint) {
     for (int fingers = kMinFingers; fingers <= kMaxFingers; ++fingers) {
       std::size_t found = 0;
       for (const SearchMethod method :
-           {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
+           {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch, SearchMethod::kExplore,
+            SearchMethod::kClimb}) {
         const std::string what = c.name + " D=" + std::to_string(fingers) + " " + to_string(method);
         Random rng(11);
         int reports = 0;
@@ -98,8 +99,8 @@ TEST(PlannerTest, EveryGraspFoundKeepsEveryConstraint) {
 
 TEST(PlannerTest, WithoutConstraintsItIsTheSearchToTheBit) {
   const GraspProblem problem(testing::ellipsoid_points(300, 1.5, 1.0, 0.7, 21), model());
-  for (const SearchMethod method :
-       {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
+  for (const SearchMethod method : {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch,
+                                    SearchMethod::kExplore, SearchMethod::kClimb}) {
     Random a(5), b(5);
     const SearchResult planned =
         plan_search(problem, search(method, 4), HandConstraints{}, EvaluatorKind::kFast, a);
@@ -130,8 +131,8 @@ TEST(PlannerTest, TooFewPointsLeftIsAnErrorAndNoFeasibleGraspAnEmptyResult) {
   }
   HandConstraints tiny_hand;  // no two contacts within 1e-6: nothing is feasible
   tiny_hand.max_span = 1e-6;
-  for (const SearchMethod method :
-       {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch, SearchMethod::kExplore}) {
+  for (const SearchMethod method : {SearchMethod::kGeneticAlgorithm, SearchMethod::kRandomSearch,
+                                    SearchMethod::kExplore, SearchMethod::kClimb}) {
     Random r(2);
     const SearchResult result =
         plan_search(problem, search(method, 4), tiny_hand, EvaluatorKind::kFast, r);

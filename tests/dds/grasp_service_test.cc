@@ -129,6 +129,45 @@ TEST(GraspServiceTest, ExploreMethodRunsOverDdsAsOffline) {
   EXPECT_THAT(server.log(), HasSubstr("explore 50 x 10"));
 }
 
+TEST(GraspServiceTest, ClimbWithQualityMeasuresRunsOverDdsAsOffline) {
+  // The climb search, the volume and the robust epsilon, sorted by the robust 10th percentile:
+  // the server's grasps and figures are the offline record's, to the bit.
+  const int domain = 118;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  Client client(domain);
+  ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
+  const LoadedObject torus = object("torus", 600, 4);
+  PlanParameters search = small_search(4, 50, 10);
+  search.search.method = SearchMethod::kClimb;
+  search.measures.volume = Toggle::kOn;
+  search.measures.robust_samples = 16;
+  search.measures.robust_radius = 0.05;
+  search.measures.sort_by = GraspSortKey::kRobustP10;
+  const auto handle = client.submit(goal_for(torus, search));
+  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted) << handle->rejection_reason();
+  const Finished run = finish(*handle);
+  ASSERT_EQ(run.result.status(), dds::kStatusSucceeded) << run.result.result().message();
+
+  const GraspProblem problem(torus.points, search.contact_model);
+  Random rng(search.search.seed);
+  const SearchResult offline =
+      plan_search(problem, search.search, search.hand, EvaluatorKind::kFast, rng);
+  const RunRecord expected =
+      make_run_record("torus", "builtin:torus", problem, search, offline, 0.0);
+  const auto& got = run.result.result();
+  ASSERT_EQ(got.grasps().size(), expected.grasps.size());
+  ASSERT_FALSE(expected.grasps.empty());
+  for (std::size_t i = 0; i < expected.grasps.size(); ++i) {
+    const GraspRecord g = dds::from_wire_grasp(got.grasps()[i], search.measures);
+    EXPECT_EQ(g.indices, expected.grasps[i].indices) << "rank " << i;
+    EXPECT_EQ(g.epsilon, expected.grasps[i].epsilon);
+    EXPECT_EQ(g.measures.volume, expected.grasps[i].measures.volume);
+    EXPECT_EQ(g.measures.robust_mean, expected.grasps[i].measures.robust_mean);
+    EXPECT_EQ(g.measures.robust_p10, expected.grasps[i].measures.robust_p10);
+  }
+  EXPECT_THAT(server.log(), HasSubstr("climb 50 x 10"));
+}
+
 TEST(GraspServiceTest, AThreeFingerHandOnATableRunsOverDdsAsOffline) {
   const int domain = 117;
   testing::ServerProcess server(domain, {"--workers", "1"});

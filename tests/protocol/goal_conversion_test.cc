@@ -132,7 +132,7 @@ TEST(GoalConversionTest, EveryBadGoalIsRejectedWithItsReason) {
   expect_rejected(goal, "metric: unknown value 'L2' (expected L1 or Linf)");
   goal = valid_goal();
   goal.search().method("anneal");
-  expect_rejected(goal, "method: unknown value 'anneal' (expected ga, random or explore)");
+  expect_rejected(goal, "method: unknown value 'anneal' (expected ga, random, explore or climb)");
   goal = valid_goal();
   goal.search().selection("roulette");
   expect_rejected(goal, "selection: unknown value 'roulette'");

@@ -406,6 +406,7 @@ function renderCaption(grasp) {
   caption.replaceChildren(
     el('div', { textContent: `#${record.id} ${record.object.name} · ${record.search.method} · ${record.status}` }),
     el('div', { className: 'sub', textContent: `${what}${grasp ? ` · ε ${T.formatEpsilon(grasp.epsilon)}` : ''}` }),
+    ...(T.formatMeasures(grasp) ? [el('div', { className: 'sub measures', textContent: T.formatMeasures(grasp) })] : []),
     el('div', { className: 'sub', textContent: `μ = tan ${halfAngle}° = ` +
       `${T.frictionCoefficient(halfAngle).toFixed(3)} · ${cones} · ${model.metric}` }),
     ...(state.note ? [el('div', { className: 'sub note', id: 'view-note', textContent: state.note })] : []));
@@ -483,6 +484,7 @@ function renderGraspList() {
   list.replaceChildren(...grasps.map((grasp, rank) => {
     const item = el('li', {},
       el('span', { textContent: `${rank + 1}. ε ${T.formatEpsilon(grasp.epsilon)}` }),
+      ...(T.formatMeasures(grasp) ? [el('span', { className: 'measures', textContent: T.formatMeasures(grasp) })] : []),
       el('span', { className: 'indices', textContent: grasp.indices.join(' ') }));
     item.dataset.rank = String(rank);
     item.addEventListener('click', () => {

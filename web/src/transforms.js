@@ -56,6 +56,17 @@ export function formatEpsilon(value) {
   return value.toExponential(3);
 }
 
+/** The quality measures a grasp carries beyond epsilon (those its run asked for), as
+ * "V 5.793e-3 · robust 3.489e-3 (p10 0)"; empty when it has none. */
+export function formatMeasures(grasp) {
+  const parts = [];
+  if (Number.isFinite(grasp?.volume)) parts.push(`V ${formatEpsilon(grasp.volume)}`);
+  if (Number.isFinite(grasp?.robust_mean)) {
+    parts.push(`robust ${formatEpsilon(grasp.robust_mean)} (p10 ${formatEpsilon(grasp.robust_p10)})`);
+  }
+  return parts.join(' · ');
+}
+
 /** "2026-12-12 09:05" (or "12-12 09:05" when `short`) in the browser's time zone, or `zone`,
  * from an ISO 8601 timestamp. */
 export function formatDate(iso, { short = false, zone } = {}) {
@@ -234,7 +245,9 @@ export function graspOfRank(record, rank) {
   const grasp = record?.grasps?.[rank];
   if (!grasp) return null;
   return { indices: grasp.indices, contacts: grasp.contacts, normals: grasp.normals,
-    epsilon: grasp.epsilon, pose: grasp.pose ?? null, rank, generation: null };
+    epsilon: grasp.epsilon, pose: grasp.pose ?? null, rank, generation: null,
+    volume: grasp.volume ?? null, robust_mean: grasp.robust_mean ?? null,
+    robust_p10: grasp.robust_p10 ?? null };
 }
 
 /** The rank of the best top grasp of a record that uses point `index`, or null if none does

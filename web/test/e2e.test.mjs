@@ -18,6 +18,7 @@ import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { countPixels, decodePng } from './png.js';
+import * as T from '../src/transforms.js';
 
 const WEB = resolve(dirname(fileURLToPath(import.meta.url)), '..');
 const REPO = resolve(WEB, '..');
@@ -412,6 +413,28 @@ test('a run started from the page completes', { timeout: 45000 }, async () => {
   await screenshot(page, '07-started-from-page');
   assert.deepEqual(errors, []);
 });
+
+test('a climb run with its volume and robust epsilon, sorted by robust p10, shows the measures',
+  { timeout: 45000 }, async () => {
+    const { page, errors } = browser;
+    const { id, body } = await startFromPage(page, { object: 'torus', method: 'climb', points: '300',
+      population: '20', generations: '6', seed: '2', metric: 'L1', fingers: '4', volume_quality: 'on',
+      robust_samples: '8', robust_radius: '0.08', sort_by: 'robust_p10' });
+    assert.deepEqual([body.method, body.volume_quality, body.robust_samples, body.robust_radius, body.sort_by],
+      ['climb', 'on', 8, 0.08, 'robust_p10']);
+    await waitState(page, () => window.__graspga.status === 'succeeded' && !window.__graspga.live);
+    const record = await getJson(main, `/api/runs/${id}`);
+    assert.equal(record.search.method, 'climb');
+    assert.ok(record.grasps.length > 1, 'the run found too few grasps');
+    const p10 = record.grasps.map((g) => g.robust_p10);
+    assert.deepEqual(p10, [...p10].sort((a, b) => b - a));
+    for (const grasp of record.grasps) assert.ok(grasp.volume > 0 && grasp.robust_mean >= grasp.robust_p10);
+    const first = await page.locator('#grasp-list li[data-rank="0"] .measures').textContent();
+    assert.equal(first, T.formatMeasures(record.grasps[0]));
+    assert.match(first, /^V \d\.\d{3}e-\d+ · robust /);
+    assert.match(await page.locator('#view-caption .measures').textContent(), /^V /);
+    assert.deepEqual(errors, []);
+  });
 
 test('a 3-finger run with an excluded half-space, started from the form, shows 3 contacts and the pose',
   { timeout: 45000 }, async () => {

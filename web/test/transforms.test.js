@@ -324,6 +324,11 @@ describe('run list and URL', () => {
     assert.equal(T.formatEpsilon(0.05028246807993775), '5.028e-2');
     assert.equal(T.formatEpsilon(0), '0');
     assert.equal(T.formatEpsilon(null), '—');
+    assert.equal(T.formatMeasures({ epsilon: 0.1 }), '');
+    assert.equal(T.formatMeasures({ volume: 0.005793082 }), 'V 5.793e-3');
+    assert.equal(T.formatMeasures({ volume: 0.005793082, robust_mean: 0.003489145, robust_p10: 0 }),
+      'V 5.793e-3 · robust 3.489e-3 (p10 0)');
+    assert.equal(T.formatMeasures({ robust_mean: 0.02, robust_p10: 0.01 }), 'robust 2.000e-2 (p10 1.000e-2)');
     assert.equal(T.formatDate('2026-12-12T09:05:31.123+00:00', { zone: 'UTC' }), '2026-12-12 09:05');
     assert.equal(T.formatDate('2026-12-12T09:05:31.123+00:00', { zone: 'UTC', short: true }), '12-12 09:05');
     assert.equal(T.formatDate(null), '');

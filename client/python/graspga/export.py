@@ -8,7 +8,7 @@ from __future__ import annotations
 import csv
 import io
 import json
-from typing import Any, Mapping
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -84,31 +84,44 @@ def to_json(record: Mapping[str, Any]) -> str:
     return json.dumps(record, indent=2) + "\n"
 
 
-def csv_header(count: int) -> list[str]:
-    """The CSV columns of a run of ``count`` fingers."""
+#: The quality measures a run may have asked for (docs/search.md, "Quality measures"), in the
+#: order of their CSV columns.
+MEASURES = ("volume", "robust_mean", "robust_p10")
+
+
+def measures(record: Mapping[str, Any]) -> list[str]:
+    """The measures the run's grasps carry (those its request asked for)."""
+    grasps = record.get("grasps", [])
+    return [m for m in MEASURES if grasps and all(m in g for g in grasps)]
+
+
+def csv_header(count: int, extra: Sequence[str] = ()) -> list[str]:
+    """The CSV columns of a run of ``count`` fingers, with the measures ``extra`` last."""
     columns = ["rank", "epsilon"]
     for f in range(count):
         columns += [f"index_{f}"]
         columns += [f"contact_{f}_{axis}" for axis in "xyz"]
         columns += [f"normal_{f}_{axis}" for axis in "xyz"]
     columns += [f"position_{axis}" for axis in "xyz"] + [f"orientation_{axis}" for axis in "xyzw"]
-    return columns + ["frame_id", "unit"]
+    return columns + ["frame_id", "unit", *extra]
 
 
 def to_csv(record: Mapping[str, Any]) -> str:
-    """One row per grasp, best first: rank, epsilon, each finger's index, contact and normal, the
-    grasp's pose (empty when unknown), the object's frame and unit."""
+    """One row per grasp, in the run's order: rank, epsilon, each finger's index, contact and
+    normal, the grasp's pose (empty when unknown), the object's frame and unit, then the
+    measures the run asked for (volume, robust_mean, robust_p10)."""
     count = fingers(record)
+    extra = measures(record)
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(csv_header(count))
+    writer.writerow(csv_header(count, extra))
     for rank, grasp in enumerate(record.get("grasps", []), 1):
         row: list[Any] = [rank, repr(float(grasp["epsilon"]))]
         for index, contact, normal in zip(grasp["indices"], grasp["contacts"], grasp["normals"]):
             row += [int(index), *(repr(float(v)) for v in contact), *(repr(float(v)) for v in normal)]
         pose = grasp_pose(grasp)
         row += [""] * 7 if pose is None else [repr(float(v)) for v in (*pose["position"], *pose["orientation"])]
-        writer.writerow(row + [frame_id(record), unit(record) or ""])
+        writer.writerow(row + [frame_id(record), unit(record) or ""] + [repr(float(grasp[m])) for m in extra])
     return out.getvalue()
 
 

@@ -150,7 +150,24 @@ MIGRATIONS: list[str] = [
         normals_origin TEXT NOT NULL
     );
     """,
+    # 6: quality measures beyond epsilon (issue #18). The request fields get their columns here
+    # so that runs recorded before say what they were: no volume, no robust samples, sorted by
+    # epsilon. A grasp's measures are NULL where its run did not ask for them.
+    """
+    ALTER TABLE runs ADD COLUMN volume_quality TEXT;
+    ALTER TABLE runs ADD COLUMN robust_samples INTEGER;
+    ALTER TABLE runs ADD COLUMN robust_radius REAL;
+    ALTER TABLE runs ADD COLUMN sort_by TEXT;
+    UPDATE runs SET volume_quality = 'off', robust_samples = 0, robust_radius = 0,
+        sort_by = 'epsilon';
+    ALTER TABLE grasps ADD COLUMN volume REAL;
+    ALTER TABLE grasps ADD COLUMN robust_mean REAL;
+    ALTER TABLE grasps ADD COLUMN robust_p10 REAL;
+    """,
 ]
+
+#: The quality measures a grasp may carry (graspga.run/1 grasps[]; docs/search.md).
+GRASP_MEASURES = ("volume", "robust_mean", "robust_p10")
 
 #: SQL column types of the request fields' types; a tuples field is stored as JSON text.
 _COLUMN_TYPES = {"integer": "INTEGER", "real": "REAL", "choice": "TEXT", "text": "TEXT", "tuples": "TEXT"}
@@ -451,8 +468,8 @@ class Recorder:
             self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
             for rank, grasp in enumerate(record.get("grasps", [])):
                 self._db.execute(
-                    "INSERT INTO grasps (run_id, rank, indices, contacts, normals, epsilon, pose) "
-                    "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                    "INSERT INTO grasps (run_id, rank, indices, contacts, normals, epsilon, pose, "
+                    "volume, robust_mean, robust_p10) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                     (
                         run_id,
                         rank,
@@ -461,11 +478,17 @@ class Recorder:
                         json.dumps(grasp["normals"]),
                         grasp["epsilon"],
                         json.dumps(grasp["pose"]) if grasp.get("pose") is not None else None,
+                        *(grasp.get(measure) for measure in GRASP_MEASURES),
                     ),
                 )
             grasps = record.get("grasps", [])
             generations = record.get("generations", [])
-            best = grasps[0]["epsilon"] if grasps else (generations[-1]["best_epsilon"] if generations else 0.0)
+            # The best epsilon, wherever sort_by put it.
+            best = (
+                max(g["epsilon"] for g in grasps)
+                if grasps
+                else (generations[-1]["best_epsilon"] if generations else 0.0)
+            )
             obj = record.get("object", {})
             self._db.execute(
                 """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
@@ -673,6 +696,7 @@ class Recorder:
                 "normals": json.loads(r["normals"]),
                 "epsilon": r["epsilon"],
                 **({"pose": json.loads(r["pose"])} if r["pose"] is not None else {}),
+                **{m: r[m] for m in GRASP_MEASURES if r[m] is not None},
             }
             for r in rows
         ]

@@ -120,8 +120,7 @@ point index: ((x, y, z), (qx, qy, qz, qw)), the rule of docs/contact-model.md, "
         }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return run_to_json(make_run_record(name, source, problem.points(), problem.frame(),
-                                           parameters, result, elapsed))
+        return run_to_json(make_run_record(name, source, problem, parameters, result, elapsed))
             .dump();
       },
       py::arg("positions"), py::arg("normals"), py::arg("name") = "object",

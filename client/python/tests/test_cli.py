@@ -98,7 +98,7 @@ def test_plan_runs_the_explore_method_as_offline(server, db):
     ga = graspga.plan_offline(torus.positions, torus.normals, name="torus", seed=3, population=20, generations=6)
     assert offline.unique_force_closure > ga.unique_force_closure
     bad = run_cli("plan", "torus", "--method", "anneal", "--domain", str(server.domain), "--db", str(db))
-    assert bad.returncode == 2 and "unknown value 'anneal' (expected ga, random or explore)" in bad.stderr
+    assert bad.returncode == 2 and "unknown value 'anneal' (expected ga, random, explore or climb)" in bad.stderr
 
 
 def test_ctrl_c_cancels_the_goal_and_records_it_as_canceled(server, db):

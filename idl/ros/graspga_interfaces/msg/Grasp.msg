@@ -7,3 +7,9 @@ float64[<=15] contacts
 float64[<=15] normals
 float64 epsilon
 geometry_msgs/Pose pose
+# Wrench-space volume, when search.volume_quality is "on" (else 0).
+float64 volume
+# Robust epsilon's mean, when search.robust_samples > 0 (else 0).
+float64 robust_mean
+# Robust epsilon's 10th percentile, likewise.
+float64 robust_p10

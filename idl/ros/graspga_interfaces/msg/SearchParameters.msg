@@ -1,5 +1,5 @@
 # The search (docs/run-schema.md, "Request fields"); an empty string takes the field's default.
-# "ga", "random" or "explore"
+# "ga", "random", "explore" or "climb"
 string method
 uint64 seed
 int32 population
@@ -15,3 +15,11 @@ int32 feedback_every
 float64 time_limit_s
 # "galib" or "gene"
 string mutation_scheme
+# "off" or "on": each reported grasp's wrench-space volume
+string volume_quality
+# Robust epsilon: samples per reported grasp; 0: none.
+int32 robust_samples
+# Robust epsilon: how far a contact moves, in the object's unit.
+float64 robust_radius
+# "epsilon", "volume", "robust_mean" or "robust_p10"
+string sort_by
