@@ -10,12 +10,13 @@ repetitions, and compared with what exists:
 
     PYTHONPATH=build/python bench/optimality_gaps.py docs/optimality --out docs/optimality/gaps.json \\
         [--budgets 1000 10100 100000 1000000] [--methods ga climb] [--repetitions 30] [--jobs 2] \\
-        [--document docs/optimality.md --section gaps-400]
+        [--document docs/optimality.md --section gaps-400] [--update]
 
 A budget B runs population 100 for B / 100 - 1 generations (10,100: the paper's 100 x 101).
 Writes the summary JSON (graspga.optimality-gaps/1) and prints its Markdown table; with
 --document FILE the table replaces the section between ``<!-- NAME -->`` and ``<!-- /NAME -->``
-there (--section NAME, default gaps).
+there (--section NAME, default gaps). With --update the rows of --out that this run does not
+redo are kept (say, a method added later, run alone).
 """
 
 from __future__ import annotations
@@ -142,6 +143,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repetitions", type=int, default=30)
     parser.add_argument("--points", type=int, nargs="*", help="only records of these point counts")
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument(
+        "--update",
+        action="store_true",
+        help="keep the rows of --out that this run does not redo (other methods, budgets, records)",
+    )
     parser.add_argument("--document", type=Path, help="Markdown file whose gaps section is rewritten")
     parser.add_argument("--section", default="gaps", help="the section's marker name: <!-- NAME --> ... <!-- /NAME -->")
     args = parser.parse_args(argv)
@@ -185,11 +191,21 @@ def main(argv: list[str] | None = None) -> int:
     with multiprocessing.Pool(args.jobs) as pool:
         runs = pool.map(one_run, tasks, chunksize=4)
     rows = summarize(records, runs)
+    budgets = sorted(set(args.budgets))
+    if args.update and args.out.exists():
+        kept = json.loads(args.out.read_text())
+        if kept.get("schema") != FORMAT or kept.get("repetitions") != args.repetitions:
+            print(f"optimality_gaps: {args.out} is not a {FORMAT} of {args.repetitions} repetitions", file=sys.stderr)
+            return 2
+        redone = {(r["record"], r["budget"], r["method"]) for r in rows}
+        rows += [r for r in kept["rows"] if (r["record"], r["budget"], r["method"]) not in redone]
+        rows.sort(key=lambda r: (r["record"], r["budget"], METHODS.index(r["method"])))
+        budgets = sorted(set(budgets) | set(kept["budgets"]))
     args.out.write_text(
         json.dumps(
             {
                 "schema": FORMAT,
-                "budgets": args.budgets,
+                "budgets": budgets,
                 "repetitions": args.repetitions,
                 "population": POPULATION,
                 "elapsed_s": time.perf_counter() - start,

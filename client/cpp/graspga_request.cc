@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/command_line.h"
+#include "app/grasp_table.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "io/run_json.h"
@@ -91,7 +92,8 @@ std::string usage() {
          line.request_fields_help();
 }
 
-std::string grasp_text(const std::vector<std::int32_t>& indices) {
+/// "[3 17 42 99]" of a wire grasp's indices (a feedback's, shown before it is checked).
+std::string index_text(const std::vector<std::int32_t>& indices) {
   std::string text = "[";
   for (const auto index : indices) text += (text.size() > 1 ? " " : "") + std::to_string(index);
   return text + "]";
@@ -143,7 +145,7 @@ int run(const RequestOptions& options) {
                    feedback->generation(), parameters.search.generations,
                    static_cast<long long>(feedback->evaluations()), feedback->best_epsilon(),
                    feedback->mean_fitness(), feedback->unique_force_closure(),
-                   grasp_text(feedback->best_grasp().indices()).c_str());
+                   index_text(feedback->best_grasp().indices()).c_str());
     }
   };
   bool cancel_sent = false;
@@ -162,16 +164,10 @@ int run(const RequestOptions& options) {
   const auto& r = result->result();
   FILE* summary = options.json_path == "-" ? stderr : stdout;
   std::fprintf(summary, "%s\n", r.message().c_str());
-  if (!r.grasps().empty()) std::fprintf(summary, "rank  epsilon        contacts\n");
-  for (std::size_t i = 0; i < r.grasps().size(); ++i) {
-    std::fprintf(summary, "%4zu  %.6e  %s\n", i + 1, r.grasps()[i].epsilon(),
-                 grasp_text(r.grasps()[i].indices()).c_str());
-  }
-  if (!options.json_path.empty()) {
-    graspga::RunRecord record = graspga::dds::run_record_from_result(
-        goal, r, result->status() == graspga::dds::kStatusCanceled);
-    graspga::write_run_json(record, options.json_path);
-  }
+  const graspga::RunRecord record = graspga::dds::run_record_from_result(
+      goal, r, result->status() == graspga::dds::kStatusCanceled);
+  graspga::print_grasp_table(summary, record.grasps);
+  if (!options.json_path.empty()) graspga::write_run_json(record, options.json_path);
   switch (result->status()) {
     case graspga::dds::kStatusSucceeded:
       return 0;

@@ -1,4 +1,5 @@
-add_library(graspga_app_options command_line.cc offline_options.cc optimum_options.cc)
+add_library(graspga_app_options command_line.cc offline_options.cc optimum_options.cc
+  grasp_table.cc)
 target_include_directories(graspga_app_options PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(graspga_app_options PUBLIC graspga_core)
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/grasp_table.h"
 #include "app/offline_options.h"
 #include "core/evaluator_factory.h"
 #include "core/grasp_evaluator.h"
@@ -20,16 +21,10 @@ namespace {
 
 using graspga::GenerationReport;
 
-std::string format_grasp(const graspga::Grasp& grasp) {
-  std::string text = "[";
-  for (const auto index : grasp) text += (text.size() > 1 ? " " : "") + std::to_string(index);
-  return text + "]";
-}
-
 void print_progress(const GenerationReport& g, int generations) {
   std::fprintf(stderr, "gen %4d/%d  evals %7lld  best eps %.6e  mean %.3e  unique %6zu  %s\n",
                g.generation, generations, static_cast<long long>(g.evaluations), g.best_epsilon,
-               g.mean_fitness, g.unique_force_closure, format_grasp(g.best_grasp).c_str());
+               g.mean_fitness, g.unique_force_closure, graspga::format_grasp(g.best_grasp).c_str());
 }
 
 int run(const graspga::OfflineOptions& options) {
@@ -69,21 +64,7 @@ int run(const graspga::OfflineOptions& options) {
                result.final_population_force_closure);
   const graspga::RunRecord record =
       graspga::make_run_record(object.name, object.source, problem, parameters, result, elapsed);
-  const graspga::MeasureParameters& measures = parameters.measures;
-  if (!record.grasps.empty()) {
-    std::fprintf(summary, "rank  epsilon      %s%scontacts\n",
-                 measures.wants_volume() ? "volume       " : "",
-                 measures.wants_robust() ? "robust mean  robust p10   " : "");
-  }
-  for (std::size_t i = 0; i < record.grasps.size(); ++i) {
-    const graspga::GraspRecord& grasp = record.grasps[i];
-    std::fprintf(summary, "%4zu  %.6e  ", i + 1, grasp.epsilon);
-    if (grasp.measures.volume) std::fprintf(summary, "%.6e ", *grasp.measures.volume);
-    if (grasp.measures.robust_mean) {
-      std::fprintf(summary, "%.6e %.6e ", *grasp.measures.robust_mean, *grasp.measures.robust_p10);
-    }
-    std::fprintf(summary, "%s\n", format_grasp(grasp.indices).c_str());
-  }
+  graspga::print_grasp_table(summary, record.grasps);
 
   if (!options.json_path.empty()) {
     graspga::write_run_json(record, options.json_path);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/grasp_table.h"
 #include "app/optimum_options.h"
 #include "core/exhaustive_search.h"
 #include "core/search_progress.h"
@@ -22,12 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 /// The quantiles reported: the median, the tails, and the extremes.
 const std::vector<double> kQuantiles = {0.0, 0.1, 0.25, 0.5, 0.75, 0.9, 0.99, 0.999, 1.0};
-
-std::string format_grasp(const graspga::Grasp& grasp) {
-  std::string text = "[";
-  for (const auto index : grasp) text += (text.size() > 1 ? " " : "") + std::to_string(index);
-  return text + "]";
-}
 
 std::string format_seconds(double s) {
   char text[32];
@@ -112,7 +107,7 @@ int run(const graspga::OptimumOptions& options) {
     std::fprintf(summary, "no force-closure grasp: the optimum is 0\n");
   } else {
     std::fprintf(summary, "optimum epsilon %.9e  %s\n", result.best[0].epsilon,
-                 format_grasp(result.best[0].indices).c_str());
+                 graspga::format_grasp(result.best[0].indices).c_str());
   }
   nlohmann::ordered_json quantiles = nlohmann::ordered_json::object();
   if (!result.epsilons.empty()) {
@@ -130,7 +125,7 @@ int run(const graspga::OptimumOptions& options) {
   if (shown > 0) std::fprintf(summary, "rank  epsilon          contacts\n");
   for (std::size_t i = 0; i < shown; ++i) {
     std::fprintf(summary, "%4zu  %.9e  %s\n", i + 1, result.best[i].epsilon,
-                 format_grasp(result.best[i].indices).c_str());
+                 graspga::format_grasp(result.best[i].indices).c_str());
   }
 
   if (!options.json_path.empty()) {

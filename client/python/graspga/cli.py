@@ -112,9 +112,13 @@ def _print_grasps(grasps: list[dict[str, Any]], out=sys.stdout) -> None:
     if not grasps:
         print("no force-closure grasp found", file=out)
         return
-    print(f"{'rank':>4}  {'epsilon':>13}  contacts", file=out)
+    # The measures the run asked for (docs/search.md, "Quality measures"), as columns.
+    measures = [m for m in ("volume", "robust_mean", "robust_p10") if m in grasps[0]]
+    header = "".join(f"  {m.replace('_', ' '):>13}" for m in measures)
+    print(f"{'rank':>4}  {'epsilon':>13}{header}  contacts", file=out)
     for rank, grasp in enumerate(grasps, 1):
-        print(f"{rank:>4}  {grasp['epsilon']:13.6e}  {list(grasp['indices'])}", file=out)
+        values = "".join(f"  {grasp[m]:13.6e}" for m in measures)
+        print(f"{rank:>4}  {grasp['epsilon']:13.6e}{values}  {list(grasp['indices'])}", file=out)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:

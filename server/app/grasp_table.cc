@@ -1,0 +1,29 @@
+#include "app/grasp_table.h"
+
+namespace graspga {
+
+std::string format_grasp(const Grasp& grasp) {
+  std::string text = "[";
+  for (const auto index : grasp) text += (text.size() > 1 ? " " : "") + std::to_string(index);
+  return text + "]";
+}
+
+void print_grasp_table(std::FILE* out, const std::vector<GraspRecord>& grasps) {
+  if (grasps.empty()) return;
+  const bool volume = grasps.front().measures.volume.has_value();
+  const bool robust = grasps.front().measures.robust_mean.has_value();
+  std::fprintf(out, "rank  epsilon      %s%scontacts\n", volume ? "volume       " : "",
+               robust ? "robust mean  robust p10   " : "");
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    const GraspRecord& grasp = grasps[i];
+    std::fprintf(out, "%4zu  %.6e  ", i + 1, grasp.epsilon);
+    if (volume) std::fprintf(out, "%.6e ", grasp.measures.volume.value_or(0.0));
+    if (robust) {
+      std::fprintf(out, "%.6e %.6e ", grasp.measures.robust_mean.value_or(0.0),
+                   grasp.measures.robust_p10.value_or(0.0));
+    }
+    std::fprintf(out, "%s\n", format_grasp(grasp.indices).c_str());
+  }
+}
+
+}  // namespace graspga

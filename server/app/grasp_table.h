@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The grasp table the command-line tools print (graspga-offline, graspga-request,
+/// graspga-optimum): rank, epsilon, the measures the run asked for, contacts.
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "core/grasp.h"
+#include "core/run_record.h"
+
+namespace graspga {
+
+/// "[3 17 42 99]".
+std::string format_grasp(const Grasp& grasp);
+
+/// One line per grasp in the given order, under a header; the volume and robust columns appear
+/// when the first grasp has them (a run's grasps all have the same measures).
+void print_grasp_table(std::FILE* out, const std::vector<GraspRecord>& grasps);
+
+}  // namespace graspga
