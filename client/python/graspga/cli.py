@@ -567,7 +567,8 @@ def build_parser() -> argparse.ArgumentParser:
     serve.set_defaults(func=cmd_serve)
 
     demo = sub.add_parser(
-        "demo", help="start a server, run GA and random search on the duck, record both, serve the viewer"
+        "demo",
+        help="start a server, run GA, random search, explore and climb on the duck, record each, serve the viewer",
     )
     _add_db(demo)
     _add_dds(demo)

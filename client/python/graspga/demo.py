@@ -1,5 +1,6 @@
 """``graspga demo``: the README's main job. Starts a local graspga-server, runs the paper's GA,
-random search and the explore search on the bundled duck, records each, and serves the viewer."""
+random search, the explore search and the climb search on the bundled duck, records each, and
+serves the viewer."""
 
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         duck = graspga.load_object("duck", 1200, seed=1)
         with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
             client.require_server(15.0)
-            for method in ("ga", "random", "explore"):
+            for method in ("ga", "random", "explore", "climb"):
                 goal = client.submit(
                     duck.positions, duck.normals, name="duck", source=duck.source, method=method, seed=1, **options
                 )
