@@ -34,6 +34,16 @@ void validate_measure_parameters(const MeasureParameters& parameters) {
   }
 }
 
+std::string volume_out_of_reach(const ContactModel& model, int fingers) {
+  if (model.metric != QualityMetric::kLinf) return "";
+  long points = 1;
+  for (int f = 0; f < fingers; ++f) points *= model.cone_edges + 1;
+  if (points <= kMaxVolumePoints) return "";
+  return "the L-infinity wrench space of " + std::to_string(fingers) + " contacts with " +
+         std::to_string(model.cone_edges) + " edges has " + std::to_string(points) +
+         " points, above " + std::to_string(kMaxVolumePoints) + ": its hull is out of reach";
+}
+
 double wrench_space_volume(const GraspProblem& problem, const Grasp& grasp, QhullQuality& hull) {
   const auto primitive = problem.wrenches(grasp);
   if (problem.model().metric == QualityMetric::kLinf) {
@@ -127,7 +137,9 @@ std::vector<GraspMeasures> measure_grasps(const GraspProblem& problem,
                                           std::uint64_t seed) {
   validate_measure_parameters(parameters);
   std::vector<GraspMeasures> measures(grasps.size());
-  if (parameters.wants_volume()) {
+  if (parameters.wants_volume() && !grasps.empty()) {
+    const std::string reach = volume_out_of_reach(problem.model(), grasps.front().fingers());
+    if (!reach.empty()) throw std::invalid_argument("volume_quality: " + reach);
     QhullQuality hull;
     for (std::size_t i = 0; i < grasps.size(); ++i)
       measures[i].volume = wrench_space_volume(problem, grasps[i], hull);

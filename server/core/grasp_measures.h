@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/contact_model.h"
 #include "core/evaluator_factory.h"
 #include "core/grasp.h"
 #include "core/grasp_evaluator.h"
@@ -64,6 +65,15 @@ struct MeasureParameters {
 /// @throws std::invalid_argument "FIELD: DETAIL" when robust samples are asked without a radius
 ///         > 0, or a sort by a robust figure without robust samples.
 void validate_measure_parameters(const MeasureParameters& parameters);
+
+/// Most points of an L-infinity wrench space whose volume is computed: (m+1)^D, 6561 for the
+/// default 8 edges and 4 fingers (seconds a grasp); beyond it a hull is out of reach.
+inline constexpr long kMaxVolumePoints = 6561;
+
+/// Empty when the volume of a D-finger grasp's wrench space under `model` can be computed, else
+/// why not ("the L-infinity wrench space of 5 contacts with 8 edges has 59049 points, above
+/// 6561: its hull is out of reach").
+std::string volume_out_of_reach(const ContactModel& model, int fingers);
 
 /// A grasp's measures; each is set when it was asked for.
 struct GraspMeasures {

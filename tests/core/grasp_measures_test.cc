@@ -162,6 +162,22 @@ TEST(GraspMeasuresTest, ParametersAreChecked) {
       ThrowsMessage<std::invalid_argument>(HasSubstr("robust radius must be finite and > 0")));
 }
 
+TEST(GraspMeasuresTest, AnLInfinityHullOutOfReachIsRefused) {
+  ContactModel model;
+  EXPECT_EQ(volume_out_of_reach(model, 5), "");  // L1: D m points
+  model.metric = QualityMetric::kLinf;
+  EXPECT_EQ(volume_out_of_reach(model, 4), "");  // 9^4 = 6561
+  EXPECT_EQ(volume_out_of_reach(model, 5),
+            "the L-infinity wrench space of 5 contacts with 8 edges has 59049 points, above 6561: "
+            "its hull is out of reach");
+  PlanParameters parameters;
+  parameters.contact_model = model;
+  parameters.search.fingers = 5;
+  parameters.measures.sort_by = GraspSortKey::kVolume;
+  EXPECT_THAT([&] { validate_plan_parameters(parameters); },
+              ThrowsMessage<FieldError>(HasSubstr("volume_quality: the L-infinity wrench space")));
+}
+
 TEST(GraspMeasuresTest, RecordsAreMeasuredSortedAndReproducible) {
   const GraspProblem problem(testing::ellipsoid_points(300, 1.5, 1.0, 0.7, 2), ContactModel{});
   FastGraspEvaluator evaluator(problem);
