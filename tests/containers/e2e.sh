@@ -284,7 +284,9 @@ fi
 
 step "a burst of 9 goals; one server SIGKILLed while it runs one"
 goals=9
-burst_args=(--points 400 --population 100 --generations 10000)  # ~1.3 s of work alone
+# ~4 s of work alone: a goal found running must still run at the kill, a moment later, on a
+# loaded machine (with 1.3 s goals the victim once had finished its goal by then).
+burst_args=(--points 400 --population 100 --generations 30000)
 mkdir -m 777 "$work/fleet"
 mapfile -t goal_ids < <(/usr/bin/python3 -c "import uuid; [print(uuid.uuid4()) for _ in range($goals)]")
 containers+=("graspga-burst-$tag")
@@ -314,7 +316,13 @@ for _ in $(seq 1 100); do
     total=$((total + accepted))
     if ((started > ended && accepted - ended > most)); then most=$((accepted - ended)) victim=$name; fi
   done
-  [[ -n $victim ]] && ((total >= goals)) && break
+  if [[ -n $victim ]] && ((total >= goals)); then
+    # Read the victim's log once more right before the kill: still running one, or look again.
+    log=$(podman logs "$victim" 2>&1)
+    started=$(grep -c " executing$" <<< "$log" || true)
+    ended=$(grep -c -E " (succeeded|canceled|aborted)" <<< "$log" || true)
+    ((started > ended)) && break
+  fi
   sleep 0.2
 done
 [[ -n $victim ]] || { cat "$work/burst.out"; echo "e2e: no server was running a goal"; exit 1; }
