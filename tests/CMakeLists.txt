@@ -16,10 +16,12 @@ add_subdirectory(dds)
 add_subdirectory(interop)
 add_subdirectory(install)
 
-# The reproduction report (bench/reproduce_report.py) on synthetic data.
+# The reproduction and optimality reports (bench/*.py) on synthetic data; the gaps script plans
+# tiny real runs through this build's Python module.
 add_test(NAME bench_report_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/bench)
-set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300)
+set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
 
 # The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, against idl/.
 add_test(NAME ros_interfaces_match_idl
