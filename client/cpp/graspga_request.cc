@@ -92,13 +92,6 @@ std::string usage() {
          line.request_fields_help();
 }
 
-/// "[3 17 42 99]" of a wire grasp's indices (a feedback's, shown before it is checked).
-std::string index_text(const std::vector<std::int32_t>& indices) {
-  std::string text = "[";
-  for (const auto index : indices) text += (text.size() > 1 ? " " : "") + std::to_string(index);
-  return text + "]";
-}
-
 int run(const RequestOptions& options) {
   const graspga::PlanParameters& parameters = options.parameters;
   graspga::Random sampling(graspga::derive_seed(parameters.search.seed, graspga::kSamplingStream));
@@ -145,7 +138,7 @@ int run(const RequestOptions& options) {
                    feedback->generation(), parameters.search.generations,
                    static_cast<long long>(feedback->evaluations()), feedback->best_epsilon(),
                    feedback->mean_fitness(), feedback->unique_force_closure(),
-                   index_text(feedback->best_grasp().indices()).c_str());
+                   graspga::format_grasp(feedback->best_grasp().indices()).c_str());
     }
   };
   bool cancel_sent = false;

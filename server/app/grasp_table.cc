@@ -2,11 +2,20 @@
 
 namespace graspga {
 
-std::string format_grasp(const Grasp& grasp) {
+namespace {
+
+template <typename Indices>
+std::string bracketed(const Indices& indices) {
   std::string text = "[";
-  for (const auto index : grasp) text += (text.size() > 1 ? " " : "") + std::to_string(index);
+  for (const auto index : indices) text += (text.size() > 1 ? " " : "") + std::to_string(index);
   return text + "]";
 }
+
+}  // namespace
+
+std::string format_grasp(const Grasp& grasp) { return bracketed(grasp); }
+
+std::string format_grasp(const std::vector<std::int32_t>& indices) { return bracketed(indices); }
 
 void print_grasp_table(std::FILE* out, const std::vector<GraspRecord>& grasps) {
   if (grasps.empty()) return;

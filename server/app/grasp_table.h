@@ -14,6 +14,8 @@ namespace graspga {
 
 /// "[3 17 42 99]".
 std::string format_grasp(const Grasp& grasp);
+/// The same of indices as they come off the wire (a feedback's, shown before they are checked).
+std::string format_grasp(const std::vector<std::int32_t>& indices);
 
 /// One line per grasp in the given order, under a header; the volume and robust columns appear
 /// when the first grasp has them (a run's grasps all have the same measures).

@@ -158,11 +158,10 @@ class ClimbSearch {
     walker.active = false;
     if (best_.epsilon > 0.0 && rng_.flip(kClimbKickShare)) {
       Grasp kicked = best_.indices;
+      const auto reach = static_cast<std::size_t>(std::min(kClimbKickNeighbours, neighbours_.k()));
       for (int moved = 0; moved < 2; ++moved) {
         const std::size_t finger = rng_.uniform_index(kicked.size());
         for (int attempt = 0; attempt < 8; ++attempt) {
-          const auto reach =
-              static_cast<std::size_t>(std::min(kClimbKickNeighbours, neighbours_.k()));
           const auto to =
               neighbours_.neighbour(kicked[finger], static_cast<int>(rng_.uniform_index(reach)));
           if (std::find(kicked.begin(), kicked.end(), to) == kicked.end()) {

@@ -16,7 +16,12 @@ GraspSortKey parse_grasp_sort_key(const std::string& text) {
   return parse_enum<GraspSortKey>(text, kGraspSortKeyNames, "sort key");
 }
 
-void validate_measure_parameters(const MeasureParameters& parameters) {
+void validate_measure_parameters(const MeasureParameters& parameters, const ContactModel& model,
+                                 int fingers) {
+  if (parameters.wants_volume()) {
+    const std::string reach = volume_out_of_reach(model, fingers);
+    if (!reach.empty()) throw std::invalid_argument("volume_quality: " + reach);
+  }
   if (parameters.robust_samples < 0) {
     throw std::invalid_argument("robust_samples: must be at least 0, got " +
                                 std::to_string(parameters.robust_samples));
@@ -79,10 +84,10 @@ std::int64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
 
 }  // namespace
 
-std::int64_t RobustEpsilon::cell_key(const Eigen::Vector3d& p) const {
+std::int64_t RobustEpsilon::cell_key(const Eigen::Vector3d& p, int dx, int dy, int dz) const {
   const Eigen::Vector3d cell = ((p - lo_) / radius_).array().floor();
-  return pack(static_cast<std::int64_t>(cell.x()), static_cast<std::int64_t>(cell.y()),
-              static_cast<std::int64_t>(cell.z()));
+  return pack(static_cast<std::int64_t>(cell.x()) + dx, static_cast<std::int64_t>(cell.y()) + dy,
+              static_cast<std::int64_t>(cell.z()) + dz);
 }
 
 const std::vector<std::int32_t>& RobustEpsilon::nearby(std::int32_t i) {
@@ -90,14 +95,11 @@ const std::vector<std::int32_t>& RobustEpsilon::nearby(std::int32_t i) {
   if (known_.at(slot)) return nearby_[slot];
   const Eigen::Matrix3Xd& positions = problem_.points().positions;
   const Eigen::Vector3d p = positions.col(i);
-  const Eigen::Vector3d cell = ((p - lo_) / radius_).array().floor();
   std::vector<std::int32_t>& out = nearby_[slot];
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
-        const std::int64_t key =
-            pack(static_cast<std::int64_t>(cell.x()) + dx, static_cast<std::int64_t>(cell.y()) + dy,
-                 static_cast<std::int64_t>(cell.z()) + dz);
+        const std::int64_t key = cell_key(p, dx, dy, dz);
         auto it =
             std::lower_bound(cells_.begin(), cells_.end(), std::make_pair(key, std::int32_t{-1}));
         for (; it != cells_.end() && it->first == key; ++it) {
@@ -135,11 +137,10 @@ std::vector<GraspMeasures> measure_grasps(const GraspProblem& problem,
                                           const std::vector<Grasp>& grasps,
                                           const MeasureParameters& parameters, EvaluatorKind kind,
                                           std::uint64_t seed) {
-  validate_measure_parameters(parameters);
+  validate_measure_parameters(parameters, problem.model(),
+                              grasps.empty() ? kDefaultFingers : grasps.front().fingers());
   std::vector<GraspMeasures> measures(grasps.size());
   if (parameters.wants_volume() && !grasps.empty()) {
-    const std::string reach = volume_out_of_reach(problem.model(), grasps.front().fingers());
-    if (!reach.empty()) throw std::invalid_argument("volume_quality: " + reach);
     QhullQuality hull;
     for (std::size_t i = 0; i < grasps.size(); ++i)
       measures[i].volume = wrench_space_volume(problem, grasps[i], hull);

@@ -62,9 +62,12 @@ struct MeasureParameters {
   bool wants_robust() const { return robust_samples > 0; }
 };
 
-/// @throws std::invalid_argument "FIELD: DETAIL" when robust samples are asked without a radius
-///         > 0, or a sort by a robust figure without robust samples.
-void validate_measure_parameters(const MeasureParameters& parameters);
+/// Checks the measures asked for D-finger grasps under `model`.
+/// @throws std::invalid_argument "FIELD: DETAIL" when a volume is out of reach
+///         (volume_out_of_reach()), robust samples are asked without a radius > 0, or a sort by
+///         a robust figure without robust samples.
+void validate_measure_parameters(const MeasureParameters& parameters, const ContactModel& model,
+                                 int fingers);
 
 /// Most points of an L-infinity wrench space whose volume is computed: (m+1)^D, 6561 for the
 /// default 8 edges and 4 fingers (seconds a grasp); beyond it a hull is out of reach.
@@ -102,7 +105,8 @@ class RobustEpsilon {
   std::pair<double, double> evaluate(const Grasp& grasp, int samples, Random& rng);
 
  private:
-  std::int64_t cell_key(const Eigen::Vector3d& p) const;
+  /// The key of the grid cell of p, moved by (dx, dy, dz) cells.
+  std::int64_t cell_key(const Eigen::Vector3d& p, int dx = 0, int dy = 0, int dz = 0) const;
 
   const GraspProblem& problem_;
   double radius_;

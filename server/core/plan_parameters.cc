@@ -627,13 +627,9 @@ void validate_plan_parameters(const PlanParameters& parameters) {
                                            shortest(hand.max_span) +
                                            ": no two contacts could keep both");
   }
-  if (parameters.measures.wants_volume()) {
-    const std::string reach =
-        volume_out_of_reach(parameters.contact_model, parameters.search.fingers);
-    if (!reach.empty()) throw FieldError("volume_quality", reach);
-  }
   try {
-    validate_measure_parameters(parameters.measures);
+    validate_measure_parameters(parameters.measures, parameters.contact_model,
+                                parameters.search.fingers);
   } catch (const std::invalid_argument& error) {  // "FIELD: DETAIL"
     const std::string what = error.what();
     const auto colon = what.find(": ");

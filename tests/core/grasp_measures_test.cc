@@ -139,14 +139,14 @@ TEST(RobustEpsilonTest, MeanAndNearestRankPercentileOfTheSamples) {
 
 TEST(GraspMeasuresTest, ParametersAreChecked) {
   MeasureParameters p;
-  EXPECT_NO_THROW(validate_measure_parameters(p));
+  EXPECT_NO_THROW(validate_measure_parameters(p, ContactModel{}, kDefaultFingers));
   p.robust_samples = 10;
-  EXPECT_THAT([&] { validate_measure_parameters(p); },
+  EXPECT_THAT([&] { validate_measure_parameters(p, ContactModel{}, kDefaultFingers); },
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("robust_radius: must be > 0 when robust_samples is set")));
   p.robust_samples = 0;
   p.sort_by = GraspSortKey::kRobustP10;
-  EXPECT_THAT([&] { validate_measure_parameters(p); },
+  EXPECT_THAT([&] { validate_measure_parameters(p, ContactModel{}, kDefaultFingers); },
               ThrowsMessage<std::invalid_argument>(
                   HasSubstr("sort_by: robust_p10 needs robust_samples > 0")));
   EXPECT_THAT([] { parse_grasp_sort_key("quality"); },
