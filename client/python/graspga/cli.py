@@ -112,8 +112,10 @@ def _print_grasps(grasps: list[dict[str, Any]], out=sys.stdout) -> None:
     if not grasps:
         print("no force-closure grasp found", file=out)
         return
+    from .export import measures as asked_measures
+
     # The measures the run asked for (docs/search.md, "Quality measures"), as columns.
-    measures = [m for m in ("volume", "robust_mean", "robust_p10") if m in grasps[0]]
+    measures = asked_measures({"grasps": grasps})
     header = "".join(f"  {m.replace('_', ' '):>13}" for m in measures)
     print(f"{'rank':>4}  {'epsilon':>13}{header}  contacts", file=out)
     for rank, grasp in enumerate(grasps, 1):

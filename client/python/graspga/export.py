@@ -12,6 +12,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from .recorder import GRASP_MEASURES
+
 FORMATS = ("json", "csv", "ply", "yaml")
 
 #: The frame a record names when it has no ``frame.frame_id`` (records before it existed).
@@ -84,9 +86,8 @@ def to_json(record: Mapping[str, Any]) -> str:
     return json.dumps(record, indent=2) + "\n"
 
 
-#: The quality measures a run may have asked for (docs/search.md, "Quality measures"), in the
-#: order of their CSV columns.
-MEASURES = ("volume", "robust_mean", "robust_p10")
+#: The quality measures a run may have asked for, in the order of their CSV columns.
+MEASURES = GRASP_MEASURES
 
 
 def measures(record: Mapping[str, Any]) -> list[str]:
