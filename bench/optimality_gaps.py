@@ -36,6 +36,12 @@ FORMAT = "graspga.optimality-gaps/1"
 METHODS = ("ga", "random", "explore", "climb")
 POPULATION = 100
 TARGET = 0.99
+# The grasps a run reports, best first. Enough for "top 100 found": a found grasp g among the
+# 100 best that exist has fewer than 100 found grasps strictly better than it (each of them is
+# better than g among all that exist), so it ranks within the run's first 100 + ties; 1000
+# leaves room for ties. Reporting all distinct grasps (10^5 at 10^6 evaluations) cost more
+# than the search in JSON alone; their count comes from the record's unique_force_closure.
+REPORTED = 1000
 
 _points: dict[tuple[str, int, int], tuple[np.ndarray, np.ndarray]] = {}
 
@@ -66,7 +72,7 @@ def one_run(task: dict[str, Any]) -> dict[str, Any]:
         cone_edges=task["cone_edges"],
         friction_half_angle_deg=task["half_angle"],
         metric=task["metric"],
-        top_k=1_000_000,
+        top_k=REPORTED,
         threads=1,
     )
     elapsed = time.perf_counter() - start
@@ -75,7 +81,7 @@ def one_run(task: dict[str, Any]) -> dict[str, Any]:
         **{key: task[key] for key in ("record", "method", "budget", "seed")},
         "evaluations": run.record["evaluations"],
         "best": run.grasps[0]["epsilon"] if run.grasps else 0.0,
-        "unique": len(found),
+        "unique": run.record["unique_force_closure"],
         "found": found,
         "elapsed_s": elapsed,
     }
