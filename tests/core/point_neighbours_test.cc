@@ -29,14 +29,22 @@ std::vector<std::int32_t> brute_force(const Eigen::Matrix3Xd& p, Eigen::Index i,
   return out;
 }
 
+// The lazy table and all_nearest_neighbours (cell by cell, on 1 and 3 threads) both give the
+// brute-force lists.
 void expect_matches_brute_force(const Eigen::Matrix3Xd& positions, int k) {
   NeighbourTable table(positions, k);
   ASSERT_EQ(table.size(), positions.cols());
+  const NeighbourRows one_thread = all_nearest_neighbours(positions, k, 1);
+  ASSERT_EQ(all_nearest_neighbours(positions, k, 3), one_thread);
+  ASSERT_EQ(one_thread.size(), static_cast<std::size_t>(positions.cols() * table.k()));
   for (Eigen::Index i = 0; i < positions.cols(); ++i) {
     const auto expected = brute_force(positions, i, table.k());
     for (int j = 0; j < table.k(); ++j) {
       ASSERT_EQ(table.neighbour(i, j), expected[static_cast<std::size_t>(j)])
           << "point " << i << " neighbour " << j;
+      ASSERT_EQ(one_thread[static_cast<std::size_t>(i * table.k() + j)],
+                expected[static_cast<std::size_t>(j)])
+          << "all_nearest_neighbours: point " << i << " neighbour " << j;
     }
   }
 }
@@ -46,6 +54,9 @@ TEST(NeighbourTableTest, MatchesBruteForceOnSurfaceSamples) {
     expect_matches_brute_force(testing::ellipsoid_points(700, 0.06, 0.04, 0.03, seed).positions,
                                12);
   }
+  // More neighbours than the 5 x 5 x 5 cells around a point hold: all_nearest_neighbours falls
+  // back on the query that grows ring by ring.
+  expect_matches_brute_force(testing::ellipsoid_points(700, 0.06, 0.04, 0.03, 6).positions, 90);
 }
 
 TEST(NeighbourTableTest, MatchesBruteForceOnUniformCubeAndLine) {
