@@ -17,6 +17,7 @@ add_library(graspga_core
   genetic_algorithm.cc
   random_search.cc
   point_neighbours.cc
+  normal_estimation.cc
   explore_search.cc
   climb_search.cc
   search_types.cc

@@ -23,7 +23,7 @@
 #include "core/grasp_evaluator.h"
 #include "core/planner.h"
 #include "graspgaPubSubTypes.h"
-#include "io/normal_estimation.h"
+#include "core/normal_estimation.h"
 #include "protocol/action_topics.h"
 #include "protocol/fleet.h"
 #include "protocol/participant.h"

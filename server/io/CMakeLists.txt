@@ -4,7 +4,7 @@ add_library(graspga_io
   child_process.cc
   mesh_file.cc
   point_file.cc
-  normal_estimation.cc
+  cgal_normal_estimation.cc
   object_source.cc
 )
 target_include_directories(graspga_io PUBLIC ${PROJECT_SOURCE_DIR}/server)

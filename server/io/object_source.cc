@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/normal_estimation.h"
 #include "core/shapes.h"
 #include "core/triangle_mesh.h"
 #include "io/mesh_file.h"
-#include "io/normal_estimation.h"
 #include "io/point_file.h"
 
 namespace graspga {
@@ -18,7 +18,7 @@ namespace {
 // <unit meter="0.01">, which assimp applies: the loaded duck is in metres.
 const char* const kDuckPath = GRASPGA_ASSIMP_MODELS_DIR "/Collada/duck.dae";
 
-const char* const kEstimatedNormals = "estimated (CGAL jet + MST orientation, inward)";
+const char* const kEstimatedNormals = "estimated (PCA + MST orientation, inward)";
 
 // Text point files are told by their extension: assimp would not read them.
 bool has_text_points_extension(const std::filesystem::path& path) {

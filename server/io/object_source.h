@@ -19,7 +19,7 @@ struct LoadedObject {
   std::string source;  ///< "builtin:duck", "mesh:/path/file.obj", "points:/path/file.ply", ...
   PointSet points;     ///< Unit inward normals.
   std::string normals_origin;  ///< "mesh faces", "mesh faces (winding flipped)", "file",
-                               ///< "estimated (CGAL jet + MST orientation, inward)".
+                               ///< "estimated (PCA + MST orientation, inward)".
 };
 
 /// Names of the built-in objects: "duck", "ellipsoid42", "torus".

@@ -16,6 +16,7 @@ graspga_test_binary(core_tests LABEL unit
     genetic_algorithm_test.cc
     random_search_test.cc
     point_neighbours_test.cc
+    normal_estimation_test.cc
     explore_search_test.cc
     climb_search_test.cc
     search_test.cc

@@ -174,7 +174,7 @@ TEST_F(ObjectSourceTest, MissingNormalsAreEstimatedInward) {
     Random rng(6);
     const LoadedObject object = load_object(path, 10, rng);
     EXPECT_EQ(object.source, "points:" + path);
-    EXPECT_EQ(object.normals_origin, "estimated (CGAL jet + MST orientation, inward)");
+    EXPECT_EQ(object.normals_origin, "estimated (PCA + MST orientation, inward)");
     ASSERT_EQ(object.points.size(), 600);
     Eigen::Index inward = 0;
     for (Eigen::Index i = 0; i < 600; ++i)

@@ -6,7 +6,8 @@
 #include <optional>
 
 #include "bindings.h"
-#include "io/normal_estimation.h"
+#include "core/normal_estimation.h"
+#include "io/cgal_normal_estimation.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
 #include "io/run_json.h"
@@ -67,17 +68,26 @@ Raises ValueError for another source, or a mesh file that is gone or unreadable.
 
   m.def(
       "estimate_normals",
-      [](const py::object& positions, int neighbors) {
+      [](const py::object& positions, int neighbors, const std::string& estimator, int threads) {
+        if (estimator != "pca" && estimator != "cgal") {
+          throw py::value_error("estimator: '" + estimator + "' is not one of pca, cgal");
+        }
         const Eigen::Matrix3Xd p = to_matrix(positions, "positions");
         Eigen::Matrix3Xd normals;
         {
           py::gil_scoped_release release;
-          normals = estimate_inward_normals(p, neighbors);
+          normals = estimator == "pca" ? estimate_inward_normals(p, neighbors, threads)
+                                       : estimate_inward_normals_cgal(p, neighbors);
         }
         return to_array(normals);
       },
-      py::arg("positions"), py::arg("neighbors") = 18,
-      "Unit inward normals (N, 3) of a bare point cloud (CGAL jet estimation + MST orientation).");
+      py::arg("positions"), py::arg("neighbors") = 18, py::arg("estimator") = "pca",
+      py::arg("threads") = 0,
+      R"(Unit inward normals (N, 3) of a bare point cloud. estimator "pca" (what every reader and
+the server use): PCA of the `neighbors` nearest, oriented over a minimum spanning tree, on
+`threads` threads (0: every core); "cgal": CGAL's jet fit and MST orientation, the slower
+reference (one thread). Raises ValueError for fewer than 4 distinct points, non-finite ones,
+neighbors < 3 or a collinear neighbourhood.)");
 
   m.def(
       "read_run_json",

@@ -1,6 +1,8 @@
 #pragma once
 /// @file
-/// Inward normals for a bare point cloud (CGAL point set processing).
+/// Inward normals for a bare point cloud by CGAL's point set processing: the reference that
+/// estimate_inward_normals() (core/normal_estimation.h), which serves every caller, is
+/// checked and measured against (graspga's normals before it, and 8-10 times slower).
 
 #include <Eigen/Core>
 
@@ -30,6 +32,7 @@ namespace graspga {
 /// @throws std::invalid_argument for fewer than 4 points or fewer than 4 distinct positions,
 ///         non-finite points (via validate_positions()), neighbors < 3, or a point whose
 ///         neighbourhood is so degenerate that no normal comes out.
-Eigen::Matrix3Xd estimate_inward_normals(const Eigen::Matrix3Xd& positions, int neighbors = 18);
+Eigen::Matrix3Xd estimate_inward_normals_cgal(const Eigen::Matrix3Xd& positions,
+                                              int neighbors = 18);
 
 }  // namespace graspga

@@ -1,4 +1,4 @@
-#include "io/normal_estimation.h"
+#include "io/cgal_normal_estimation.h"
 
 // The only translation unit with CGAL: its headers are slow to compile.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -15,6 +15,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/normal_estimation.h"
 #include "core/point_set.h"
 
 namespace graspga {
@@ -33,50 +34,11 @@ constexpr int kJetMinimumNeighbors = 6;
 
 Eigen::Vector3d to_eigen(const Vector& v) { return {v.x(), v.y(), v.z()}; }
 
-// Indices of the first occurrence of each distinct position, and for every point the index
-// (into that list) of its copy. Jet fitting divides by the spread of a neighbourhood, which is
-// zero when a point has enough exact duplicates.
-struct DistinctPoints {
-  std::vector<Eigen::Index> first;
-  std::vector<std::size_t> of_point;
-};
-
-DistinctPoints distinct_points(const Eigen::Matrix3Xd& positions) {
-  const Eigen::Index n = positions.cols();
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), Eigen::Index{0});
-  const auto key = [&](Eigen::Index i) {
-    return std::make_tuple(positions(0, i), positions(1, i), positions(2, i));
-  };
-  std::sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
-    return key(a) < key(b) || (key(a) == key(b) && a < b);
-  });
-  DistinctPoints distinct;
-  distinct.of_point.resize(static_cast<std::size_t>(n));
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (k == 0 || key(order[k]) != key(order[k - 1])) distinct.first.push_back(order[k]);
-    distinct.of_point[static_cast<std::size_t>(order[k])] = distinct.first.size() - 1;
-  }
-  return distinct;
-}
-
 }  // namespace
 
-Eigen::Matrix3Xd estimate_inward_normals(const Eigen::Matrix3Xd& positions, int neighbors) {
-  validate_positions(positions, "point cloud for normal estimation");
-  if (neighbors < 3) {
-    throw std::invalid_argument("normal estimation: neighbors must be at least 3, got " +
-                                std::to_string(neighbors));
-  }
-  const DistinctPoints distinct = distinct_points(positions);
+Eigen::Matrix3Xd estimate_inward_normals_cgal(const Eigen::Matrix3Xd& positions, int neighbors) {
+  const DistinctPositions distinct = checked_distinct_positions(positions, neighbors);
   const auto m = static_cast<Eigen::Index>(distinct.first.size());
-  if (m < kMinimumPoints) {
-    throw std::invalid_argument("normal estimation: only " + std::to_string(m) +
-                                (m == 1 ? " distinct position" : " distinct positions") +
-                                " among " + std::to_string(positions.cols()) +
-                                " points; at least " + std::to_string(kMinimumPoints) +
-                                " are needed");
-  }
   const auto k = static_cast<unsigned>(std::min<Eigen::Index>(neighbors, m));
 
   // Entry j is distinct point j, i.e. point distinct.first[j].

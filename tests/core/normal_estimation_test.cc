@@ -1,4 +1,4 @@
-#include "io/normal_estimation.h"
+#include "core/normal_estimation.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "../core/test_objects.h"
+#include "test_objects.h"
 
 namespace graspga {
 namespace {
@@ -101,14 +101,31 @@ TEST(NormalEstimationTest, DuplicatesShareTheirTwinsNormal) {
   EXPECT_GT(fraction_within(normals.leftCols(500), sphere.normals, 10.0), 0.99);
 }
 
-TEST(NormalEstimationTest, CollinearPointsDoNotCrash) {
+TEST(NormalEstimationTest, CollinearPointsAreRefusedByName) {
   Eigen::Matrix3Xd line(3, 20);
   for (Eigen::Index i = 0; i < 20; ++i) line.col(i) << 0.01 * i, 0.0, 0.0;
-  try {
-    expect_unit(estimate_inward_normals(line));
-  } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("its neighbourhood is degenerate"));
-  }
+  EXPECT_THAT([&] { estimate_inward_normals(line); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr(
+                  "normal estimation: no normal for point 0: its neighbourhood is degenerate "
+                  "(collinear)")));
+}
+
+TEST(NormalEstimationTest, TheThreadCountDoesNotChangeTheNormals) {
+  const PointSet ellipsoid = testing::ellipsoid_points(30000, 0.06, 0.04, 0.03, 12);
+  const Eigen::Matrix3Xd one = estimate_inward_normals(ellipsoid.positions, 18, 1);
+  EXPECT_EQ(estimate_inward_normals(ellipsoid.positions, 18, 2), one);
+  EXPECT_EQ(estimate_inward_normals(ellipsoid.positions, 18, 5), one);
+  EXPECT_GT(fraction_within(one, ellipsoid.normals, 10.0), 0.999);
+}
+
+TEST(NormalEstimationTest, SeparateClustersAreEachOrientedInward) {
+  // Two spheres apart: two spanning trees, each flipped inward by the centroid rule.
+  const PointSet sphere = testing::sphere_points(800, 13);
+  Eigen::Matrix3Xd two(3, 1600);
+  two << sphere.positions.array() - 3.0, sphere.positions.array() + 3.0;
+  Eigen::Matrix3Xd truth(3, 1600);
+  truth << sphere.normals, sphere.normals;
+  EXPECT_GT(fraction_within(estimate_inward_normals(two), truth, 10.0), 0.99);
 }
 
 TEST(NormalEstimationTest, RejectsTooFewDistinctPositions) {
