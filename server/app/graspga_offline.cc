@@ -6,6 +6,7 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "app/grasp_table.h"
@@ -31,7 +32,7 @@ int run(const graspga::OfflineOptions& options) {
   using Clock = std::chrono::steady_clock;
   graspga::Random sampling_rng(
       graspga::derive_seed(options.parameters.search.seed, graspga::kSamplingStream));
-  const graspga::LoadedObject object =
+  graspga::LoadedObject object =
       graspga::load_object(options.object, options.parameters.points, sampling_rng);
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
@@ -42,7 +43,8 @@ int run(const graspga::OfflineOptions& options) {
   }
 
   const graspga::PlanParameters& parameters = options.parameters;
-  const graspga::GraspProblem problem(object.points, parameters.contact_model);
+  // The problem owns the points from here: a 10^6-point object is not held twice.
+  const graspga::GraspProblem problem(std::move(object.points), parameters.contact_model);
   graspga::Random search_rng(parameters.search.seed);
   const int generations = parameters.search.generations;
   const auto start = Clock::now();

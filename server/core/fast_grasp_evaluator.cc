@@ -19,31 +19,39 @@ constexpr double kConeSlack = 1e-12;
 }  // namespace
 
 /// What a problem fixes for every grasp: each point's m edge wrenches, exactly as
-/// contact_wrenches() makes them for the reference.
+/// contact_wrenches() makes them for the reference, and its unit normal (tabulated or not).
 struct FastGraspEvaluator::Table {
   int m = 0;
-  Wrenches edges;                 // 6 x (N m): point p in columns [p m, (p + 1) m)
-  Eigen::Matrix3Xd unit_normals;  // 3 x N
+  bool tabulated = false;
+  Wrenches edges;                 // tabulated: 6 x (N m), point p in columns [p m, (p + 1) m)
+  Eigen::Matrix3Xd unit_normals;  // tabulated: 3 x N
   double cone_sine = 0.0;         // sine of the widest cone half-angle about a unit normal
 };
 
-FastGraspEvaluator::FastGraspEvaluator(const GraspProblem& problem)
-    : FastGraspEvaluator(problem, [&problem] {
+FastGraspEvaluator::FastGraspEvaluator(const GraspProblem& problem, EdgeStorage storage)
+    : FastGraspEvaluator(problem, [&problem, storage] {
         auto table = std::make_shared<Table>();
         const ContactModel& model = problem.model();
         const Eigen::Matrix3Xd& normals = problem.points().normals;
         table->m = model.cone_edges;
-        table->edges.resize(6, problem.size() * table->m);
-        table->unit_normals.resize(3, problem.size());
+        const std::int64_t bytes = problem.size() * (48 * std::int64_t{table->m} + 24);
+        table->tabulated = storage == EdgeStorage::kTable ||
+                           (storage == EdgeStorage::kAuto && bytes <= kTableBytes);
+        if (table->tabulated) {
+          table->edges.resize(6, problem.size() * table->m);
+          table->unit_normals.resize(3, problem.size());
+        }
         const double mu = model.friction_coefficient();
         for (Eigen::Index p = 0; p < problem.size(); ++p) {
-          contact_wrenches(problem.points().positions.col(p), normals.col(p), problem.frame(),
-                           model, table->edges.middleCols(p * table->m, table->m));
+          const double length = normals.col(p).norm();
+          if (table->tabulated) {
+            contact_wrenches(problem.points().positions.col(p), normals.col(p), problem.frame(),
+                             model, table->edges.middleCols(p * table->m, table->m));
+            table->unit_normals.col(p) = normals.col(p) / length;
+          }
           // Normals are unit only to 1e-6: the edges n + mu (cos t1 + sin t2) have t1 unit and
           // |t2| = |n|, so about the unit normal the pyramid lies in a cone of tangent
           // mu max(1, |n|) / |n|.
-          const double length = normals.col(p).norm();
-          table->unit_normals.col(p) = normals.col(p) / length;
           const double tangent = mu * std::max(1.0, length) / length;
           table->cone_sine =
               std::max(table->cone_sine, tangent / std::sqrt(1.0 + tangent * tangent));
@@ -64,6 +72,12 @@ std::unique_ptr<GraspEvaluator> FastGraspEvaluator::clone() const {
   return std::unique_ptr<GraspEvaluator>(new FastGraspEvaluator(problem_, table_));
 }
 
+Eigen::Vector3d FastGraspEvaluator::unit_normal(Eigen::Index point) const {
+  if (table_->tabulated) return table_->unit_normals.col(point);
+  const auto normal = problem_.points().normals.col(point);
+  return normal / normal.norm();
+}
+
 bool FastGraspEvaluator::cones_in_open_hemisphere(const Grasp& grasp) const {
   // A unit a with a . n_c <= -sin(half-angle) for every unit normal puts each whole friction
   // cone (circumscribing its pyramid) in a . f <= 0, so (a, 0) separates all primitive wrenches.
@@ -72,7 +86,7 @@ bool FastGraspEvaluator::cones_in_open_hemisphere(const Grasp& grasp) const {
   const int fingers = grasp.fingers();
   Eigen::Vector3d n[kMaxFingers];
   for (int c = 0; c < fingers; ++c) {
-    n[c] = table_->unit_normals.col(grasp[static_cast<std::size_t>(c)]);
+    n[c] = unit_normal(grasp[static_cast<std::size_t>(c)]);
   }
   const double s = table_->cone_sine;
   const double bound = -(s + kConeSlack);
@@ -130,8 +144,13 @@ FastGraspEvaluator::Verdict FastGraspEvaluator::classify(const Grasp& grasp) {
   const int fingers = grasp.fingers();
   if (wrenches_.cols() != fingers * m) wrenches_.resize(6, fingers * m);
   for (int c = 0; c < fingers; ++c) {
-    wrenches_.middleCols(c * m, m) =
-        table_->edges.middleCols(sorted[static_cast<std::size_t>(c)] * m, m);
+    const Eigen::Index point = sorted[static_cast<std::size_t>(c)];
+    if (table_->tabulated) {
+      wrenches_.middleCols(c * m, m) = table_->edges.middleCols(point * m, m);
+    } else {
+      contact_wrenches(problem_.points().positions.col(point), problem_.points().normals.col(point),
+                       problem_.frame(), problem_.model(), wrenches_.middleCols(c * m, m));
+    }
   }
   containment_result_ = containment_.test(wrenches_);
   switch (containment_result_.verdict) {

@@ -36,9 +36,19 @@ struct FastEvaluatorCounters {
 /// Not thread-safe: clone() one per thread.
 class FastGraspEvaluator final : public GraspEvaluator {
  public:
-  /// Precomputes every point's m edge wrenches (shared with clones).
+  /// Where a contact's m edge wrenches and unit normal come from. Both give the same bits.
+  enum class EdgeStorage {
+    kAuto,      ///< kTable up to kTableBytes of table, else kOnDemand.
+    kTable,     ///< every point's, computed once (48 m + 24 bytes a point, shared with clones)
+    kOnDemand,  ///< each contact's when a grasp needs it: memory independent of N
+  };
+  /// The largest table kAuto builds: 64 MiB, 166,000 points at m = 8 (a 10^6-point scan
+  /// would take 408 MB and gain nothing: its grasps seldom meet a point twice).
+  static constexpr std::int64_t kTableBytes = std::int64_t{64} << 20;
+
   /// @param problem  must outlive the evaluator.
-  explicit FastGraspEvaluator(const GraspProblem& problem);
+  explicit FastGraspEvaluator(const GraspProblem& problem,
+                              EdgeStorage storage = EdgeStorage::kAuto);
   ~FastGraspEvaluator() override;
 
   /// Ferrari-Canny epsilon under the problem's metric; 0 if not force closure or an index
@@ -64,6 +74,7 @@ class FastGraspEvaluator final : public GraspEvaluator {
   FastGraspEvaluator(const GraspProblem& problem, std::shared_ptr<const Table> table);
   Verdict classify(const Grasp& grasp);
   bool cones_in_open_hemisphere(const Grasp& grasp) const;
+  Eigen::Vector3d unit_normal(Eigen::Index point) const;
   double polytope_epsilon(const Grasp& grasp);
   double reference_epsilon(const Grasp& grasp);
 

@@ -416,6 +416,31 @@ TEST(FastGraspEvaluatorTest, ClonesAreIndependentAndAgree) {
   EXPECT_EQ(typed->counters().evaluations, 500);
 }
 
+// Big point sets compute each contact's edges when a grasp needs them instead of tabulating
+// every point's: the same bits either way, for every finger count and metric, clones too.
+TEST(FastGraspEvaluatorTest, EdgesOnDemandGiveTheTablesBits) {
+  for (const int m : {4, 8}) {
+    for (const QualityMetric metric : {QualityMetric::kL1, QualityMetric::kLinf}) {
+      const GraspProblem problem(named_points("ellipsoid"), model_with(m, metric, 20.0));
+      FastGraspEvaluator table(problem, FastGraspEvaluator::EdgeStorage::kTable);
+      FastGraspEvaluator on_demand(problem, FastGraspEvaluator::EdgeStorage::kOnDemand);
+      const auto clone = on_demand.clone();
+      int closure = 0;
+      for (int fingers = kMinFingers; fingers <= kMaxFingers; ++fingers) {
+        for (const Grasp& g : random_grasps(
+                 problem.size(), metric == QualityMetric::kL1 ? 600 : 150, 17 + fingers, fingers)) {
+          const double expected = table.epsilon(g);
+          ASSERT_EQ(on_demand.epsilon(g), expected) << "m " << m << " D " << fingers;
+          ASSERT_EQ(clone->epsilon(g), expected);
+          ASSERT_EQ(on_demand.force_closure(g), table.force_closure(g));
+          closure += expected > 0.0;
+        }
+      }
+      EXPECT_GT(closure, 30) << "m " << m;
+    }
+  }
+}
+
 TEST(FastGraspEvaluatorTest, CountersAddUp) {
   const GraspProblem problem(named_points("ellipsoid"), model_with(4));
   FastGraspEvaluator fast(problem);
