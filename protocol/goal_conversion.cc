@@ -96,7 +96,12 @@ void write_parameters(const PlanParameters& parameters, wire_action::PlanGrasps_
   }
 }
 
-PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits) {
+namespace {
+
+// to_plan_request() of both kinds: `release`, when given, is goal.target(), whose point arrays
+// are freed once copied.
+PlanRequest convert_goal(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits,
+                         wire::ObjectPoints_* release) {
   const wire::ObjectPoints_& object = goal.target();
   PlanRequest request;
   request.object_name = object.name().empty() ? "unnamed" : object.name();
@@ -114,23 +119,36 @@ PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const Goa
            std::to_string(limits.max_points) + " (--max-points)");
   }
   request.points.positions = matrix_from_flat(positions);
+  if (release != nullptr) std::vector<double>().swap(release->positions());
   validate_positions(request.points.positions, what);
   validate_distinct_positions(request.points.positions, what);
 
-  const auto& normals = object.normals();
-  if (normals.empty()) {
+  const std::size_t normal_values = object.normals().size();
+  if (normal_values == 0) {
     request.normals_given = false;
     request.points.normals.resize(3, 0);
   } else {
-    if (normals.size() != positions.size()) {
-      reject(what + ": has " + std::to_string(normals.size() / 3) +
-             (normals.size() % 3 ? "+" : "") + " normals for " + std::to_string(count) + " points");
+    if (normal_values != 3 * count) {
+      reject(what + ": has " + std::to_string(normal_values / 3) + (normal_values % 3 ? "+" : "") +
+             " normals for " + std::to_string(count) + " points");
     }
-    request.points.normals = normalized_normals(matrix_from_flat(normals), what);
+    Eigen::Matrix3Xd normals = matrix_from_flat(object.normals());
+    if (release != nullptr) std::vector<double>().swap(release->normals());
+    request.points.normals = normalized_normals(std::move(normals), what);
   }
 
   request.parameters = parameters_from_goal(goal);
   return request;
+}
+
+}  // namespace
+
+PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits) {
+  return convert_goal(goal, limits, nullptr);
+}
+
+PlanRequest to_plan_request(wire_action::PlanGrasps_Goal_&& goal, const GoalLimits& limits) {
+  return convert_goal(goal, limits, &goal.target());
 }
 
 wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
@@ -143,6 +161,19 @@ wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
   goal.target().source(object_source);
   goal.target().positions(flat_from_matrix(positions));
   goal.target().normals(flat_from_matrix(normals));
+  write_parameters(parameters, goal);
+  return goal;
+}
+
+wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
+                                        const std::string& object_source,
+                                        std::vector<double> positions, std::vector<double> normals,
+                                        const PlanParameters& parameters) {
+  wire_action::PlanGrasps_Goal_ goal;
+  goal.target().name(object_name);
+  goal.target().source(object_source);
+  goal.target().positions(std::move(positions));
+  goal.target().normals(std::move(normals));
   write_parameters(parameters, goal);
   return goal;
 }

@@ -53,12 +53,23 @@ void write_parameters(const PlanParameters& parameters, wire_action::PlanGrasps_
 ///         zero normals, or a parameter outside its range (FieldError, "NAME: ...").
 PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const GoalLimits& limits);
 
+/// The same, freeing the goal's positions and normals as they are converted (its other
+/// members stay as they were): a 10^6-point goal is then held about once, not twice.
+PlanRequest to_plan_request(wire_action::PlanGrasps_Goal_&& goal, const GoalLimits& limits);
+
 /// Fills a wire goal (the client side of to_plan_request()). Empty normals (0 columns) ask the
 /// server to estimate them.
 wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
                                         const std::string& object_source,
                                         const Eigen::Matrix3Xd& positions,
                                         const Eigen::Matrix3Xd& normals,
+                                        const PlanParameters& parameters);
+
+/// The same from flat x y z arrays (3 N numbers each), which the goal takes over: a caller
+/// holding its points in another layout (numpy) copies them once, not twice.
+wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
+                                        const std::string& object_source,
+                                        std::vector<double> positions, std::vector<double> normals,
                                         const PlanParameters& parameters);
 
 /// A grasp with its contacts for the wire.

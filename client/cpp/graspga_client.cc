@@ -34,7 +34,9 @@ struct GoalHandle::State {
   std::function<void(const Feedback&)> callback;
   std::optional<ResultMessage> result;
   std::int8_t status = dds::kStatusUnknown;
-  std::optional<wire_action::PlanGrasps_SendGoal_Request_> request;  ///< Kept for failover.
+  /// Kept for failover; immutable once shared, so it is published without a copy (a
+  /// 10^6-point goal is 48 MB) and without the lock.
+  std::shared_ptr<const wire_action::PlanGrasps_SendGoal_Request_> request;
   Uuid server{};         ///< Named in the request, then the one that accepted.
   bool unnamed = false;  ///< Sent naming no server: the servers, not this client, move it.
   std::optional<Uuid> taken_over_by;  ///< Unnamed: another server accepted it; not yet told.
@@ -172,21 +174,23 @@ class Client::Impl {
   /// Names the server for a goal (unless it names one already), remembers the request for a
   /// failover, and publishes it.
   void submit(const std::shared_ptr<GoalHandle::State>& state,
-              wire_action::PlanGrasps_SendGoal_Request_& request, bool name_server) {
+              wire_action::PlanGrasps_SendGoal_Request_&& request, bool name_server) {
     if (name_server && dds::is_zero(request.goal().server_id().uuid())) {
       std::lock_guard<std::mutex> lock(mutex_);
       if (auto server = pick_locked(request.goal_id().uuid())) {
         request.goal().server_id().uuid(*server);
       }
     }
+    const auto kept =
+        std::make_shared<const wire_action::PlanGrasps_SendGoal_Request_>(std::move(request));
     {
       std::lock_guard<std::mutex> lock(state->mutex);
-      state->server = request.goal().server_id().uuid();
+      state->server = kept->goal().server_id().uuid();
       state->unnamed = dds::is_zero(state->server);
-      state->request = request;
+      state->request = kept;
       state->sent = dds::now_stamp();
     }
-    publish_goal(request);
+    publish_goal(*kept);
   }
 
   /// Drops the states of goals that have ended and that no handle refers to any more: nothing
@@ -238,8 +242,9 @@ class Client::Impl {
     return state;
   }
 
-  void publish_goal(wire_action::PlanGrasps_SendGoal_Request_& request) {
-    if (!goal_writer_->write(&request)) {
+  void publish_goal(const wire_action::PlanGrasps_SendGoal_Request_& request) {
+    // DataWriter::write takes void* but only serializes the sample.
+    if (!goal_writer_->write(const_cast<wire_action::PlanGrasps_SendGoal_Request_*>(&request))) {
       throw std::runtime_error("cannot publish the goal on " + topics_.goal);
     }
   }
@@ -381,20 +386,20 @@ class Client::Impl {
     }
     for (auto& state : moving) {
       std::optional<Uuid> target;
-      wire_action::PlanGrasps_SendGoal_Request_ request;
+      std::shared_ptr<wire_action::PlanGrasps_SendGoal_Request_> request;
       {
         std::lock_guard<std::mutex> goal_lock(state->mutex);
-        request = *state->request;
-        target = dds::pick_server(directory_.servers(), {}, request.goal_id().uuid());
+        target = dds::pick_server(directory_.servers(), {}, state->request->goal_id().uuid());
         state->stranded = !target;
         if (!target) continue;
         record_failover(*state, *target);
-        request.goal().server_id().uuid(*target);
+        request = std::make_shared<wire_action::PlanGrasps_SendGoal_Request_>(*state->request);
+        request->goal().server_id().uuid(*target);
         state->request = request;
         state->unnamed = false;
         state->sent = dds::now_stamp();
       }
-      publish_goal(request);
+      publish_goal(*request);
       state->changed.notify_all();
     }
   }
@@ -665,7 +670,7 @@ std::shared_ptr<GoalHandle> Client::submit(Goal goal, std::optional<Uuid> goal_i
   request.goal_id().uuid(id);
   goal.client_id().uuid(client_id_);
   request.goal(std::move(goal));
-  impl_->submit(state, request, name_server);
+  impl_->submit(state, std::move(request), name_server);
   return std::shared_ptr<GoalHandle>(new GoalHandle(*this, id, state));
 }
 

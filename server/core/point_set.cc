@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
@@ -21,6 +24,37 @@ std::string describe_column(const Eigen::Matrix3Xd& m, Eigen::Index i) {
   return out.str();
 }
 
+// The bits of a coordinate, with -0.0 as 0.0 (they compare equal).
+std::uint64_t coordinate_bits(double value) {
+  std::uint64_t bits = 0;
+  if (value != 0.0) std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+// Whether two points share a position, by an open-addressing hash table of the point indices:
+// O(N) expected, against the sort's O(N log N) with its scattered comparisons (a 10^6-point
+// goal spent ~150 ms here). Only a "yes" needs the sort, for its message.
+bool any_duplicate_position(const Eigen::Matrix3Xd& positions) {
+  const auto n = static_cast<std::size_t>(positions.cols());
+  std::size_t capacity = 16;
+  while (capacity < 2 * n) capacity *= 2;
+  std::vector<std::int32_t> slots(capacity, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto p = positions.col(static_cast<Eigen::Index>(i));
+    std::uint64_t h = coordinate_bits(p.x()) * 0x9E3779B97F4A7C15ULL;
+    h = (h ^ coordinate_bits(p.y())) * 0xC2B2AE3D27D4EB4FULL;
+    h = (h ^ coordinate_bits(p.z())) * 0x165667B19E3779F9ULL;
+    for (std::size_t slot = (h ^ (h >> 29)) & (capacity - 1);; slot = (slot + 1) & (capacity - 1)) {
+      if (slots[slot] < 0) {
+        slots[slot] = static_cast<std::int32_t>(i);
+        break;
+      }
+      if (positions.col(slots[slot]) == p) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& what) {
@@ -38,6 +72,11 @@ void validate_positions(const Eigen::Matrix3Xd& positions, const std::string& wh
 
 void validate_distinct_positions(const Eigen::Matrix3Xd& positions, const std::string& what) {
   // Two fingers on one point are one contact: a point given twice is refused, not guessed at.
+  if (positions.cols() <= std::numeric_limits<std::int32_t>::max() &&
+      !any_duplicate_position(positions)) {
+    return;
+  }
+  // The lexicographically first duplicated position, for a message that names it.
   std::vector<Eigen::Index> order(static_cast<std::size_t>(positions.cols()));
   std::iota(order.begin(), order.end(), Eigen::Index{0});
   const auto key = [&](Eigen::Index i) {
@@ -76,10 +115,9 @@ void validate_point_set(const PointSet& points, const std::string& what) {
   }
 }
 
-Eigen::Matrix3Xd normalized_normals(const Eigen::Matrix3Xd& normals, const std::string& what) {
-  Eigen::Matrix3Xd unit(3, normals.cols());
+Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals, const std::string& what) {
   for (Eigen::Index i = 0; i < normals.cols(); ++i) {
-    const auto n = normals.col(i);
+    auto n = normals.col(i);
     if (!n.allFinite()) {
       fail(what, "normal of point " + std::to_string(i) + " is not finite " +
                      describe_column(normals, i));
@@ -88,9 +126,9 @@ Eigen::Matrix3Xd normalized_normals(const Eigen::Matrix3Xd& normals, const std::
     if (norm < 1e-12) fail(what, "normal of point " + std::to_string(i) + " is zero");
     // Normals that are unit already are kept bit for bit, so a point set sent over the wire or
     // through a file evaluates exactly as the one it came from.
-    unit.col(i) = std::abs(norm - 1.0) <= 1e-12 ? Eigen::Vector3d(n) : Eigen::Vector3d(n / norm);
+    if (std::abs(norm - 1.0) > 1e-12) n /= norm;
   }
-  return unit;
+  return normals;
 }
 
 }  // namespace graspga

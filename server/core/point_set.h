@@ -43,7 +43,7 @@ void validate_point_set(const PointSet& points, const std::string& what = "point
 /// Returns `normals` with every column scaled to unit length; columns already of unit length
 /// (within 1e-12) are returned bit for bit unchanged.
 /// @throws std::invalid_argument if a normal is zero (below 1e-12) or not finite.
-Eigen::Matrix3Xd normalized_normals(const Eigen::Matrix3Xd& normals,
+Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals,
                                     const std::string& what = "point set");
 
 }  // namespace graspga

@@ -21,9 +21,9 @@
 
 #include "action_msgsPubSubTypes.h"
 #include "core/grasp_evaluator.h"
+#include "core/normal_estimation.h"
 #include "core/planner.h"
 #include "graspgaPubSubTypes.h"
-#include "core/normal_estimation.h"
 #include "protocol/action_topics.h"
 #include "protocol/fleet.h"
 #include "protocol/participant.h"
@@ -592,8 +592,8 @@ class GraspServer::Impl {
     accept_locked(incoming);
   }
 
-  void accept_locked(const IncomingGoal& incoming) {
-    const auto& message = incoming.request;
+  void accept_locked(IncomingGoal& incoming) {
+    auto& message = incoming.request;
     const Uuid id = message.goal_id().uuid();
     const Uuid client_id = message.goal().client_id().uuid();
     const std::string name = to_string(id);
@@ -612,7 +612,10 @@ class GraspServer::Impl {
     }
     auto goal = std::make_shared<Goal>();
     try {
-      goal->request = to_plan_request(message.goal(), options_.limits);
+      // The sample's points are freed as they are converted: accepted or not, the goal does
+      // not need them again.
+      goal->unnamed = is_zero(message.goal().server_id().uuid());
+      goal->request = to_plan_request(std::move(message.goal()), options_.limits);
     } catch (const std::exception& error) {
       return reject(error.what());
     }
@@ -624,7 +627,6 @@ class GraspServer::Impl {
     goal->id = id;
     goal->client_id = client_id;
     goal->sender = incoming.sender;
-    goal->unnamed = is_zero(message.goal().server_id().uuid());
     goal->stamp = now_stamp();
     goal->via_ros = incoming.ros_reply_to.has_value();
     goals_[id] = goal;
@@ -1104,14 +1106,15 @@ class GraspServer::Impl {
   wire_action::PlanGrasps_ResultMessage_ execute(Goal& goal) {
     const auto start = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
-    const PlanRequest& request = goal.request;
+    PlanRequest& request = goal.request;
     const PlanParameters& parameters = request.parameters;
     SearchParameters search = parameters.search;
     search.threads = 1;  // goals run in parallel on the --workers threads, one thread each
     wire_action::PlanGrasps_ResultMessage_ message;
     message.goal_id().uuid(goal.id);
     try {
-      PointSet points = request.points;
+      // The problem takes the points over (the goal drops them when it finishes anyway).
+      PointSet points = std::move(request.points);
       if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
       const GraspProblem problem(std::move(points), parameters.contact_model);
       Random rng(search.seed);

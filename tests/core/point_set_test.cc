@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace graspga {
 namespace {
@@ -56,6 +57,26 @@ TEST(PointSetTest, RejectsDuplicatePoints) {
   EXPECT_NO_THROW(validate_point_set(set));
   set.positions(2, 3) = std::nextafter(set.positions(2, 3), 1e9);  // one ulp apart: distinct
   EXPECT_NO_THROW(validate_distinct_positions(set.positions));
+}
+
+TEST(PointSetTest, FindsDuplicatesAmongManyPointsAndSignedZeros) {
+  // The hash table's path: 10^5 distinct points pass; two duplicated pairs are reported by the
+  // lexicographically first position, as the sort would; -0.0 and 0.0 are one coordinate.
+  Eigen::Matrix3Xd many = Eigen::Matrix3Xd::Random(3, 100000);
+  EXPECT_NO_THROW(validate_distinct_positions(many));
+  many.col(70000) = many.col(123);
+  many.col(99999) = many.col(5);
+  const Eigen::Index first = many(0, 123) < many(0, 5) ? 123 : 5;
+  const Eigen::Index second = first == 123 ? 70000 : 99999;
+  EXPECT_THAT(
+      [&] { validate_distinct_positions(many); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr(
+          "point " + std::to_string(second) + " duplicates point " + std::to_string(first))));
+  Eigen::Matrix3Xd zeros = tetrahedron().positions;
+  zeros.col(0) << 0.0, 0.5, 0.0;
+  zeros.col(2) << -0.0, 0.5, -0.0;
+  EXPECT_THAT([&] { validate_distinct_positions(zeros); },
+              ThrowsMessage<std::invalid_argument>(HasSubstr("point 2 duplicates point 0")));
 }
 
 TEST(PointSetTest, RejectsMismatchedNormalCount) {

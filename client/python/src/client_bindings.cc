@@ -138,8 +138,8 @@ struct PyClient {
 
 client::Goal make_wire_goal(const py::object& positions, const py::object& normals,
                             const std::string& name, const std::string& source, const py::dict& o) {
-  return dds::make_goal(name, source, to_matrix(positions, "positions"),
-                        to_matrix(normals, "normals"),
+  // numpy's memory straight into the goal's arrays: one copy of a 10^6-point object, not two.
+  return dds::make_goal(name, source, to_flat(positions, "positions"), to_flat(normals, "normals"),
                         parameters_from_options(o, kUseService, "goal"));
 }
 
