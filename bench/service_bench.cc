@@ -5,7 +5,11 @@
 // goal's submit-to-result time with and without DDS-Security (a test PKI made by
 // scripts/security/make-test-pki.sh in a scratch directory). Prints a table; asserts nothing.
 //
-//   build/bin/graspga-service-bench [--domain N] [--no-fleet | --fleet-only | --security-only]
+//   build/bin/graspga-service-bench [--domain N] [--no-fleet | --fleet-only | --security-only |
+//                                    --big-only]
+//
+// --big-only: the 10^6-point goal alone, on each transport profile (docs/performance.md,
+// "Big objects").
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,18 +54,21 @@ Stats stats(std::vector<double> v) {
   return s;
 }
 
-long peak_rss_kb(pid_t pid) {
+// A /proc/PID/status figure in kB ("VmHWM:" the peak resident set, "VmRSS:" the current one).
+long status_kb(pid_t pid, const std::string& field) {
   std::ifstream status("/proc/" + std::to_string(pid) + "/status");
   std::string key;
   long value = 0;
   while (status >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       status >> value;
       return value;
     }
   }
   return -1;
 }
+
+long peak_rss_kb(pid_t pid) { return status_kb(pid, "VmHWM:"); }
 
 graspga::client::Goal goal_for(const graspga::LoadedObject& o, int population, int generations,
                                int feedback_every = 1) {
@@ -85,6 +92,7 @@ void submit_to_accepted(int domain, Eigen::Index points, const std::string& prof
   graspga::testing::ServerProcess server(domain, args, GRASPGA_SERVER_BIN);
   Client client(domain, "graspga/plan_grasps", profile);
   if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+  const long idle_kb = status_kb(server.pid(), "VmRSS:");
   const auto object = ellipsoid(points);
   std::vector<double> times;
   for (int i = 0; i < repeats; ++i) {
@@ -102,12 +110,17 @@ void submit_to_accepted(int domain, Eigen::Index points, const std::string& prof
   }
   const Stats s = stats(times);
   const long rss = peak_rss_kb(server.pid());
+  // What the goal's object costs on the wire: positions and normals, 6 doubles a point (the
+  // sample's CDR has a few hundred bytes more: ids, names, parameters).
+  const double payload_mb = 48.0 * static_cast<double>(points) / 1e6;
+  const double above_idle_mb = static_cast<double>(rss - idle_kb) / 1024.0;
   std::printf(
       "| submit-to-accepted, %8lld points, %-14s | %8.2f ms | %8.2f ms | %8.2f ms | server peak "
-      "RSS %6.0f MB |\n",
+      "RSS %6.0f MB, %6.0f MB above idle: %.1f x the %.1f MB payload |\n",
       static_cast<long long>(points),
       profile.empty() ? "default" : profile.substr(profile.rfind('/') + 1).c_str(), s.median, s.p95,
-      s.max, static_cast<double>(rss) / 1024.0);
+      s.max, static_cast<double>(rss) / 1024.0, above_idle_mb, above_idle_mb / payload_mb,
+      payload_mb);
 }
 
 /// Submit-to-result time of a small goal (1200 points, 4 x 10), with the identities in
@@ -367,6 +380,7 @@ int main(int argc, char** argv) {
   bool fleet = true;
   bool single = true;
   bool security = false;
+  bool big = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--domain" && i + 1 < argc) {
@@ -378,10 +392,13 @@ int main(int argc, char** argv) {
     } else if (arg == "--security-only") {
       single = fleet = false;
       security = true;
+    } else if (arg == "--big-only") {
+      single = fleet = false;
+      big = true;
     } else {
       std::fprintf(stderr,
                    "usage: graspga-service-bench [--domain N] [--no-fleet | --fleet-only | "
-                   "--security-only]\n");
+                   "--security-only | --big-only]\n");
       return 2;
     }
   }
@@ -408,6 +425,11 @@ int main(int argc, char** argv) {
     });
     isolated([&] { failover_time(domain + 10, 8); });
     startup_bytes(domain + 11, 100);  // forks its own measurements
+  }
+  if (big) {
+    isolated([&] { submit_to_accepted(domain, 1000000, large, 3); });
+    isolated([&] { submit_to_accepted(domain + 1, 1000000, udp, 3); });
+    isolated([&] { submit_to_accepted(domain + 2, 1000000, "", 3); });
   }
   if (security) {
     const std::string pki = "/tmp/graspga_bench_pki_" + std::to_string(::getpid());

@@ -27,6 +27,7 @@ dev_packages=(
   cyclonedds-dev cyclonedds-tools
   chromium
   podman debootstrap runc uidmap slirp4netns fuse-overlayfs containernetworking-plugins iptables curl
+  time  # bench/big_objects.py: a child's peak memory (GNU time), apart from its parent's
   dpkg-dev file  # cpack's .deb: dpkg-shlibdeps for its Depends, file to find the ELF files
 )
 runtime_packages=(

@@ -17,11 +17,11 @@ add_subdirectory(interop)
 add_subdirectory(install)
 
 # The reproduction and optimality reports (bench/*.py) on synthetic data; the gaps script plans
-# tiny real runs through this build's Python module.
+# tiny real runs through this build's Python module; the big-objects bench runs its smoke.
 add_test(NAME bench_report_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/bench)
 set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300
-  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_BUILD_DIR=${CMAKE_BINARY_DIR}")
 
 # The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, against idl/.
 add_test(NAME ros_interfaces_match_idl
