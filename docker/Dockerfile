@@ -27,6 +27,11 @@ RUN /tmp/install-deps.sh runtime && rm -rf /var/lib/apt/lists/* /tmp/install-dep
 COPY --from=build /build/share/graspga /usr/local/share/graspga
 # Containers share no /dev/shm: UDPv4 only (docs/containers.md).
 ENV GRASPGA_PROFILE=/usr/local/share/graspga/profiles/udp_only.xml
+# malloc backs its big blocks (a 10^6-point goal's 48 MB buffers) with transparent huge pages
+# where the kernel allows them (madvise): 2 MB page faults instead of 4 kB ones took a 10^6-point
+# goal's submit-to-accepted over UDP from 516-630 to 99-124 ms (docs/performance.md, "Big
+# objects"). A no-op where THP is off.
+ENV GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 
 FROM runtime AS server
 COPY --from=build /build/bin/graspga-server /usr/local/bin/graspga-server

@@ -204,13 +204,15 @@ NeighbourRows PointGrid::all_nearest(int k, int threads) const {
           const auto p = positions_.col(i);
           double reach = std::numeric_limits<double>::infinity();
           for (int a = 0; a < 3; ++a) {
-            // Less a hair for the rounding of p's cell: reach only ever errs short.
+            // Less a margin for the rounding of the cells and faces, which grows with how far
+            // the points are from the origin: reach only ever errs short.
+            const double margin = 1e-9 * cell_ + 1e-14 * (std::abs(p(a)) + std::abs(lo_(a)));
             const double below =
                 cell[a] == 0 ? reach : p(a) - (lo_(a) + static_cast<double>(cell[a] - 1) * cell_);
             const double above = lo_(a) + static_cast<double>(cell[a] + 2) * cell_ - p(a);
-            reach = std::min({reach, below, above});
+            reach = std::min({reach, below - margin, above - margin});
           }
-          reach = reach > 1e-9 * cell_ ? std::pow(reach - 1e-9 * cell_, 2) : 0.0;
+          reach = reach > 0.0 ? reach * reach : 0.0;
           candidates.clear();
           for (const std::int32_t other : block) {
             const double squared = (positions_.col(other) - p).squaredNorm();

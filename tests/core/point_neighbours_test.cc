@@ -54,8 +54,13 @@ TEST(NeighbourTableTest, MatchesBruteForceOnSurfaceSamples) {
     expect_matches_brute_force(testing::ellipsoid_points(700, 0.06, 0.04, 0.03, seed).positions,
                                12);
   }
-  // More neighbours than the 5 x 5 x 5 cells around a point hold: all_nearest_neighbours falls
-  // back on the query that grows ring by ring.
+  // Far from the origin (map coordinates): the cells' rounding must not lose a neighbour.
+  const Eigen::Matrix3Xd shifted =
+      testing::ellipsoid_points(700, 0.06, 0.04, 0.03, 7).positions.colwise() +
+      Eigen::Vector3d(5e5, 4e6, 300.0);
+  expect_matches_brute_force(shifted, 18);
+  // More neighbours than the cells around a point hold: all_nearest_neighbours falls back on
+  // the query that grows ring by ring.
   expect_matches_brute_force(testing::ellipsoid_points(700, 0.06, 0.04, 0.03, 6).positions, 90);
 }
 

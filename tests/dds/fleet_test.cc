@@ -329,11 +329,13 @@ TEST(FleetTest, SigtermHandsRunningAndQueuedGoalsOver) {
 /// Feedback every 1000 generations: at one per generation (about 15,000 a second) the flood
 /// to the test's readers delayed a cancel reply past its 5 s on a loaded machine.
 std::string orphan_goal(int domain, client::Observer& observer) {
-  testing::ServerProcess request(
-      domain,
-      {"--object", "torus", "--points", "300", "--population", "40", "--generations", "1000000",
-       "--feedback-every", "1000", "--quiet"},
-      GRASPGA_REQUEST_BIN);
+  // Population 1000: about 1,000 generations a second, so a goal canceled after ~10 s has a
+  // result of ~0.5 MB. At population 40 it ran 2 x 10^5 generations, and its 12 MB result (a
+  // row per generation) did not reach a client within 10 s on a loaded machine.
+  testing::ServerProcess request(domain,
+                                 {"--object", "torus", "--points", "300", "--population", "1000",
+                                  "--generations", "1000000", "--feedback-every", "100", "--quiet"},
+                                 GRASPGA_REQUEST_BIN);
   std::string goal;
   const auto deadline = std::chrono::steady_clock::now() + 20s;
   while (goal.empty() && std::chrono::steady_clock::now() < deadline) {
