@@ -1,5 +1,5 @@
 # graspga_io: adapters that turn files and built-in objects into core PointSets.
-# assimp reads meshes, CGAL estimates normals of bare point clouds.
+# assimp reads meshes; CGAL's normal estimation is the reference for graspga's own (core/).
 add_library(graspga_io
   child_process.cc
   mesh_file.cc

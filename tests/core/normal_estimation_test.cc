@@ -56,7 +56,7 @@ TEST(NormalEstimationTest, OtherNeighbourCounts) {
 }
 
 TEST(NormalEstimationTest, FewPointsStillGiveUnitNormals) {
-  // Fewer than 6 points per neighbourhood: PCA instead of jet fitting.
+  // Neighbourhoods of 4 and 5 points (CGAL's jet fit needed 6).
   Eigen::Matrix3Xd tetrahedron(3, 4);
   tetrahedron << 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1;
   expect_unit(estimate_inward_normals(tetrahedron));
