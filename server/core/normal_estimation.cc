@@ -22,7 +22,6 @@ namespace {
 // Riemannian graph needs only to join each point to those beside it on the surface; 6 keep it
 // connected on sampled surfaces at a third of the cost of the fit's 18 (and 6 or 8 orient the
 // bundled objects' normals alike: tests/io/cgal_normal_estimation_test.cc).
-
 constexpr int kOrientationNeighbours = 6;
 // A neighbourhood whose second-smallest spread is this small against its largest is a line.
 constexpr double kCollinear = 1e-12;
@@ -45,8 +44,8 @@ void parallel_chunks(Eigen::Index n, int threads, const Work& work) {
   for (std::thread& thread : pool) thread.join();
 }
 
-// Unit normal of the points `points` by PCA: the direction of least spread. False if the
-// points are collinear (the two least spreads both vanish against the largest).
+// Unit normal of point `self` and its k `neighbours` by PCA: their direction of least spread.
+// False if they are collinear (the two least spreads both vanish against the largest).
 bool pca_normal(const Eigen::Matrix3Xd& positions, const std::int32_t* neighbours, int k,
                 Eigen::Index self, Eigen::Vector3d& normal) {
   Eigen::Vector3d mean = positions.col(self);
