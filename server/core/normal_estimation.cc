@@ -8,9 +8,9 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <tuple>
 
+#include "core/parallel_chunks.h"
 #include "core/point_neighbours.h"
 #include "core/point_set.h"
 #include "core/search_progress.h"
@@ -26,23 +26,6 @@ constexpr int kOrientationNeighbours = 6;
 // A neighbourhood whose second-smallest spread is this small against its largest is a line.
 constexpr double kCollinear = 1e-12;
 constexpr Eigen::Index kPointsPerTask = 4096;
-
-// Calls work(begin, end) over [0, n) in chunks on `threads` threads.
-template <class Work>
-void parallel_chunks(Eigen::Index n, int threads, const Work& work) {
-  std::atomic<Eigen::Index> next{0};
-  const auto run = [&] {
-    for (;;) {
-      const Eigen::Index begin = next.fetch_add(kPointsPerTask);
-      if (begin >= n) return;
-      work(begin, std::min(n, begin + kPointsPerTask));
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (std::thread& thread : pool) thread.join();
-}
 
 // Unit normal of point `self` and its k `neighbours` by PCA: their direction of least spread.
 // False if they are collinear (the two least spreads both vanish against the largest).
@@ -175,7 +158,7 @@ void orient(const Eigen::Matrix3Xd& positions, const Graph& graph, int threads,
   const Eigen::Index m = positions.cols();
   // The edge weights, on every core; flips do not change them.
   std::vector<float, UninitializedAllocator<float>> weights(graph.targets.size());
-  parallel_chunks(m, threads, [&](Eigen::Index begin, Eigen::Index end) {
+  parallel_chunks(m, kPointsPerTask, threads, [&](Eigen::Index begin, Eigen::Index end) {
     for (Eigen::Index v = begin; v < end; ++v) {
       for (std::int64_t e = graph.offsets[static_cast<std::size_t>(v)];
            e < graph.offsets[static_cast<std::size_t>(v) + 1]; ++e) {
@@ -302,7 +285,7 @@ Eigen::Matrix3Xd estimate_inward_normals(const Eigen::Matrix3Xd& positions, int 
 
   Eigen::Matrix3Xd normals(3, m);
   std::atomic<Eigen::Index> degenerate{m};
-  parallel_chunks(m, workers, [&](Eigen::Index begin, Eigen::Index end) {
+  parallel_chunks(m, kPointsPerTask, workers, [&](Eigen::Index begin, Eigen::Index end) {
     Eigen::Vector3d normal;
     for (Eigen::Index j = begin; j < end; ++j) {
       if (pca_normal(unique, nearest.data() + j * k, k, j, normal)) {

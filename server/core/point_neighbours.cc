@@ -1,14 +1,15 @@
 #include "core/point_neighbours.h"
 
 #include <algorithm>
-#include <atomic>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <utility>
+
+#include "core/parallel_chunks.h"
 
 namespace graspga {
 
@@ -28,6 +29,13 @@ constexpr std::size_t kCellsPerTask = 256;
 std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return (static_cast<std::uint64_t>(z) << (2 * kAxisBits)) |
          (static_cast<std::uint64_t>(y) << kAxisBits) | static_cast<std::uint64_t>(x);
+}
+
+// The cell coordinates x, y, z of a key.
+std::array<std::int64_t, 3> unpack(std::uint64_t key) {
+  return {static_cast<std::int64_t>(key & kAxisMask),
+          static_cast<std::int64_t>((key >> kAxisBits) & kAxisMask),
+          static_cast<std::int64_t>(key >> (2 * kAxisBits))};
 }
 
 void validate(const Eigen::Matrix3Xd& positions, int k) {
@@ -108,9 +116,7 @@ std::uint64_t PointGrid::cell_key(Eigen::Index i) const {
 
 template <class Visit>
 void PointGrid::visit_shell(std::uint64_t key, std::int64_t ring, Visit&& visit) const {
-  const auto cx = static_cast<std::int64_t>(key & kAxisMask);
-  const auto cy = static_cast<std::int64_t>((key >> kAxisBits) & kAxisMask);
-  const auto cz = static_cast<std::int64_t>(key >> (2 * kAxisBits));
+  const auto [cx, cy, cz] = unpack(key);
   const auto add_row = [&](std::int64_t x0, std::int64_t x1, std::int64_t y, std::int64_t z) {
     x0 = std::max<std::int64_t>(x0, 0);
     x1 = std::min<std::int64_t>(x1, kAxisCells - 1);
@@ -139,12 +145,8 @@ void PointGrid::visit_shell(std::uint64_t key, std::int64_t ring, Visit&& visit)
   }
 }
 
-void PointGrid::nearest(Eigen::Index i, int k, Scratch& scratch, std::int32_t* out) const {
-  scratch.clear();
-  nearest_in(i, k, scratch, out);
-}
-
-void PointGrid::nearest_in(Eigen::Index i, int k, Scratch& candidates, std::int32_t* out) const {
+void PointGrid::nearest(Eigen::Index i, int k, Scratch& candidates, std::int32_t* out) const {
+  candidates.clear();
   const std::uint64_t key = cell_key(i);
   // Grow the cube of cells ring by ring; after ring r every point within r * cell of point i
   // has been seen, so stop once k candidates lie strictly within that radius. Where the cube
@@ -177,61 +179,49 @@ void PointGrid::nearest_in(Eigen::Index i, int k, Scratch& candidates, std::int3
 
 NeighbourRows PointGrid::all_nearest(int k, int threads) const {
   NeighbourRows rows(static_cast<std::size_t>(positions_.cols()) * static_cast<std::size_t>(k));
-  std::atomic<std::size_t> next_task{0};
-  const auto work = [&] {
-    Scratch candidates;
-    std::vector<std::int32_t> block;
-    for (;;) {
-      const std::size_t first = next_task.fetch_add(kCellsPerTask);
-      if (first >= keys_.size()) return;
-      const std::size_t last = std::min(first + kCellsPerTask, keys_.size());
-      for (std::size_t c = first; c < last; ++c) {
-        // The 3 x 3 x 3 cells' points once for the cell, then, for each member, those nearer
-        // than the cube's nearest face (where no cell lies beyond it, no face: nothing is
-        // there): if k of them are, they are its k nearest of all, as in nearest().
-        block.clear();
-        for (std::int64_t r = 0; r <= 1; ++r) {
-          visit_shell(keys_[c], r, [&](std::int32_t other) { block.push_back(other); });
-        }
-        const std::uint64_t key = keys_[c];
-        const std::int64_t cell[3] = {static_cast<std::int64_t>(key & kAxisMask),
-                                      static_cast<std::int64_t>((key >> kAxisBits) & kAxisMask),
-                                      static_cast<std::int64_t>(key >> (2 * kAxisBits))};
-        for (std::int32_t m = starts_[c]; m < starts_[c + 1]; ++m) {
-          const std::int32_t i = members_[static_cast<std::size_t>(m)];
-          std::int32_t* out =
-              rows.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(k);
-          const auto p = positions_.col(i);
-          double reach = std::numeric_limits<double>::infinity();
-          for (int a = 0; a < 3; ++a) {
-            // Less a margin for the rounding of the cells and faces, which grows with how far
-            // the points are from the origin: reach only ever errs short.
-            const double margin = 1e-9 * cell_ + 1e-14 * (std::abs(p(a)) + std::abs(lo_(a)));
-            const double below =
-                cell[a] == 0 ? reach : p(a) - (lo_(a) + static_cast<double>(cell[a] - 1) * cell_);
-            const double above = lo_(a) + static_cast<double>(cell[a] + 2) * cell_ - p(a);
-            reach = std::min({reach, below - margin, above - margin});
+  parallel_chunks(
+      keys_.size(), kCellsPerTask, std::max(1, threads), [&](std::size_t first, std::size_t last) {
+        Scratch candidates;
+        std::vector<std::int32_t> block;
+        for (std::size_t c = first; c < last; ++c) {
+          // The 3 x 3 x 3 cells' points once for the cell, then, for each member, those nearer
+          // than the cube's nearest face (where no cell lies beyond it, no face: nothing is
+          // there): if k of them are, they are its k nearest of all, as in nearest().
+          block.clear();
+          for (std::int64_t r = 0; r <= 1; ++r) {
+            visit_shell(keys_[c], r, [&](std::int32_t other) { block.push_back(other); });
           }
-          reach = reach > 0.0 ? reach * reach : 0.0;
-          candidates.clear();
-          for (const std::int32_t other : block) {
-            const double squared = (positions_.col(other) - p).squaredNorm();
-            if (squared < reach && other != i) candidates.emplace_back(squared, other);
-          }
-          if (static_cast<int>(candidates.size()) >= k) {
-            take_nearest(candidates, k, out);
-          } else {
-            nearest(i, k, candidates, out);
+          const std::array<std::int64_t, 3> cell = unpack(keys_[c]);
+          for (std::int32_t m = starts_[c]; m < starts_[c + 1]; ++m) {
+            const std::int32_t i = members_[static_cast<std::size_t>(m)];
+            std::int32_t* out =
+                rows.data() + static_cast<std::size_t>(i) * static_cast<std::size_t>(k);
+            const auto p = positions_.col(i);
+            double reach = std::numeric_limits<double>::infinity();
+            for (int a = 0; a < 3; ++a) {
+              // Less a margin for the rounding of the cells and faces, which grows with how far
+              // the points are from the origin: reach only ever errs short.
+              const double margin = 1e-9 * cell_ + 1e-14 * (std::abs(p(a)) + std::abs(lo_(a)));
+              const double below = cell[a] == 0
+                                       ? std::numeric_limits<double>::infinity()
+                                       : p(a) - (lo_(a) + static_cast<double>(cell[a] - 1) * cell_);
+              const double above = lo_(a) + static_cast<double>(cell[a] + 2) * cell_ - p(a);
+              reach = std::min({reach, below - margin, above - margin});
+            }
+            reach = reach > 0.0 ? reach * reach : 0.0;
+            candidates.clear();
+            for (const std::int32_t other : block) {
+              const double squared = (positions_.col(other) - p).squaredNorm();
+              if (squared < reach && other != i) candidates.emplace_back(squared, other);
+            }
+            if (static_cast<int>(candidates.size()) >= k) {
+              take_nearest(candidates, k, out);
+            } else {
+              nearest(i, k, candidates, out);
+            }
           }
         }
-      }
-    }
-  };
-  const int workers = std::max(1, threads);
-  std::vector<std::thread> pool;
-  for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& thread : pool) thread.join();
+      });
   return rows;
 }
 

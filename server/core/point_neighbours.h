@@ -65,7 +65,6 @@ class PointGrid {
   /// cell `key`: the shell of the cube of 2 ring + 1 cells a side.
   template <class Visit>
   void visit_shell(std::uint64_t key, std::int64_t ring, Visit&& visit) const;
-  void nearest_in(Eigen::Index i, int k, Scratch& candidates, std::int32_t* out) const;
 
   const Eigen::Matrix3Xd& positions_;
   Eigen::Vector3d lo_;
