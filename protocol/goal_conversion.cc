@@ -156,13 +156,8 @@ wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
                                         const Eigen::Matrix3Xd& positions,
                                         const Eigen::Matrix3Xd& normals,
                                         const PlanParameters& parameters) {
-  wire_action::PlanGrasps_Goal_ goal;
-  goal.target().name(object_name);
-  goal.target().source(object_source);
-  goal.target().positions(flat_from_matrix(positions));
-  goal.target().normals(flat_from_matrix(normals));
-  write_parameters(parameters, goal);
-  return goal;
+  return make_goal(object_name, object_source, flat_from_matrix(positions),
+                   flat_from_matrix(normals), parameters);
 }
 
 wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
