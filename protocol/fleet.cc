@@ -31,6 +31,12 @@ std::string client_partition(const Uuid& client_id) {
   return name;
 }
 
+std::vector<std::string> readable_client_partitions(bool secured, const Uuid& participant) {
+  if (!secured) return {"", kEveryClientPartition};
+  return {client_partition(participant).substr(0, std::string("graspga.client.").size() + 12) +
+          "*"};
+}
+
 Stamp stamp_from_seconds(double seconds) {
   Stamp stamp;
   const double whole = std::floor(seconds);
@@ -45,68 +51,33 @@ bool stamp_before_or_at(const Stamp& a, const Stamp& b) {
   return std::make_tuple(a.sec(), a.nanosec()) <= std::make_tuple(b.sec(), b.nanosec());
 }
 
-std::set<Uuid> listed_goals(const wire::ServerState_& server) {
-  std::set<Uuid> goals;
-  for (const auto& id : server.running()) goals.insert(id.uuid());
-  for (const auto& id : server.queued()) goals.insert(id.uuid());
-  return goals;
-}
-
-int free_capacity(const wire::ServerState_& server) {
-  return server.workers() + server.max_queued() - static_cast<int>(server.running().size()) -
-         static_cast<int>(server.queued().size());
-}
-
-std::uint64_t rendezvous_score(const Uuid& goal_id, const Uuid& server_id) {
-  // FNV-1a over both ids, then a splitmix64 finalizer: cheap, stable across platforms.
-  std::uint64_t h = 14695981039346656037ull;
-  for (std::uint8_t byte : goal_id) h = (h ^ byte) * 1099511628211ull;
-  for (std::uint8_t byte : server_id) h = (h ^ byte) * 1099511628211ull;
-  h ^= h >> 30;
-  h *= 0xbf58476d1ce4e5b9ull;
-  h ^= h >> 27;
-  h *= 0x94d049bb133111ebull;
-  return h ^ (h >> 31);
-}
-
-std::optional<Uuid> pick_server(const std::vector<wire::ServerState_>& servers,
-                                const std::map<Uuid, int>& pending, const Uuid& goal_id) {
-  std::optional<Uuid> best;
-  std::tuple<int, int, std::uint64_t> best_key{};
-  for (const auto& server : servers) {
-    if (!server.accepting()) continue;
-    const Uuid& id = server.server_id().uuid();
-    const auto found = pending.find(id);
-    const int extra = found == pending.end() ? 0 : found->second;
-    const int busy = static_cast<int>(server.running().size() + server.queued().size()) + extra;
-    const auto key = std::make_tuple(server.workers() - busy, free_capacity(server) - extra,
-                                     rendezvous_score(goal_id, id));
-    if (!best || key > best_key) {
-      best = id;
-      best_key = key;
-    }
-  }
-  return best;
-}
-
-std::optional<Uuid> unnamed_goal_owner(const std::vector<wire::ServerState_>& servers,
-                                       const Uuid& goal_id, const Stamp& written) {
-  auto highest = [&](bool settled_only) {
-    std::optional<Uuid> best;
-    std::uint64_t best_score = 0;
-    for (const auto& server : servers) {
-      if (!server.accepting()) continue;
-      if (settled_only && !stamp_before_or_at(server.unnamed_since(), written)) continue;
-      const std::uint64_t score = rendezvous_score(goal_id, server.server_id().uuid());
-      if (!best || score > best_score) {
-        best = server.server_id().uuid();
-        best_score = score;
-      }
-    }
-    return best;
+ServerView to_view(const wire::ServerState_& state) {
+  ServerView view;
+  view.id = state.server_id().uuid();
+  view.accepting = state.accepting();
+  view.workers = state.workers();
+  view.max_queued = state.max_queued();
+  view.unnamed_since = seconds_of(state.unnamed_since());
+  view.incarnation = state.incarnation();
+  auto claims = [](const std::vector<wire::GoalClaim_>& wire_claims) {
+    std::vector<GoalClaim> claims;
+    claims.reserve(wire_claims.size());
+    for (const auto& claim : wire_claims) claims.push_back({claim.goal_id().uuid(), claim.epoch()});
+    return claims;
   };
-  if (auto owner = highest(true)) return owner;
-  return highest(false);
+  view.running = claims(state.running());
+  view.queued = claims(state.queued());
+  view.recent = claims(state.recent());
+  return view;
+}
+
+std::vector<wire::GoalClaim_> to_wire_claims(const std::vector<GoalClaim>& claims) {
+  std::vector<wire::GoalClaim_> out(claims.size());
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    out[i].goal_id().uuid(claims[i].goal);
+    out[i].epoch(claims[i].epoch);
+  }
+  return out;
 }
 
 void ServerDirectory::on_data_available(fdds::DataReader* reader) {

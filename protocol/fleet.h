@@ -1,10 +1,9 @@
 #pragma once
 /// @file
-/// How several graspga servers share one action (docs/dds-contract.md, "Many servers"): the
-/// ServerState_ every server advertises, the directory of live servers each participant keeps
-/// from those advertisements, which server a client names for a goal (the most free capacity),
-/// and which one server takes a goal that names none (highest rendezvous score among the
-/// servers taking such goals when it was written). Pure rules plus one listener; no I/O.
+/// How several graspga servers share one action on the wire (docs/dds-contract.md, "Many
+/// servers"): participant ids, the per-client partitions, stamps, the ServerState_ every server
+/// advertises as the fleet's rules read it (fleet_rules.h), and the directory of live servers
+/// each participant keeps from those advertisements.
 
 #include <chrono>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "graspga.h"
+#include "protocol/fleet_rules.h"
 #include "protocol/uuid.h"
 
 namespace graspga::dds {
@@ -38,32 +38,23 @@ std::string client_partition(const Uuid& client_id);
 /// The pattern of every client's partition, for observers and attached goals.
 inline constexpr const char* kEveryClientPartition = "graspga.client.*";
 
+/// The partitions of goal events and results a participant may read: unsecured, the default
+/// one and every client's; with DDS-Security, those of its own identity only,
+/// "graspga.client.<the first 12 hex digits of its id>*" (the first 6 bytes of a secured
+/// participant's GUID prefix hash its certificate's subject, so every participant of one
+/// identity shares them; docs/security.md, "Tenants").
+std::vector<std::string> readable_client_partitions(bool secured, const Uuid& participant);
+
 /// Seconds since the epoch as a stamp, and back. Stamps compare by (sec, nanosec).
 Stamp stamp_from_seconds(double seconds);
 double seconds_of(const Stamp& stamp);
 bool stamp_before_or_at(const Stamp& a, const Stamp& b);
 
-/// The goals a server's state lists, running or queued.
-std::set<Uuid> listed_goals(const wire::ServerState_& server);
+/// What the fleet's rules (fleet_rules.h) read of a server's advertised state.
+ServerView to_view(const wire::ServerState_& state);
 
-/// Goals a server can take now without waiting: workers + max_queued - running - queued.
-int free_capacity(const wire::ServerState_& server);
-
-/// The server a client should name for its next goal: the accepting server with the most free
-/// worker slots (workers - running - queued - `pending`: goals this client sent it that its
-/// state does not list yet), then the most free capacity, then the highest rendezvous score of
-/// `goal_id` (so concurrent clients spread instead of herding). Nothing if none accepts.
-std::optional<Uuid> pick_server(const std::vector<wire::ServerState_>& servers,
-                                const std::map<Uuid, int>& pending, const Uuid& goal_id);
-
-/// A deterministic 64-bit score of (goal, server): every participant computes the same.
-std::uint64_t rendezvous_score(const Uuid& goal_id, const Uuid& server_id);
-
-/// The server that takes a goal naming no server, written at `written`: among the accepting
-/// servers whose unnamed_since is at or before `written`, the highest rendezvous score; if none
-/// qualifies, among all accepting servers. Nothing if no server accepts.
-std::optional<Uuid> unnamed_goal_owner(const std::vector<wire::ServerState_>& servers,
-                                       const Uuid& goal_id, const Stamp& written);
+/// The claims as the wire carries them.
+std::vector<wire::GoalClaim_> to_wire_claims(const std::vector<GoalClaim>& claims);
 
 /// The live servers of an action, kept from the ServerState_ topic: a DataReaderListener that
 /// records each server's latest state and forgets a server whose instance is disposed (it left)

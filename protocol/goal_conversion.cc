@@ -1,8 +1,13 @@
 #include "protocol/goal_conversion.h"
 
+#include <fastcdr/Cdr.h>
+#include <fastcdr/FastBuffer.h>
+
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <stdexcept>
+#include <vector>
 
 #include "wire_fields.h"
 
@@ -327,6 +332,61 @@ RunRecord run_record_from_result(const GoalSummary& goal,
 RunRecord run_record_from_result(const wire_action::PlanGrasps_Goal_& goal,
                                  const wire_action::PlanGrasps_Result_& result, bool stopped) {
   return run_record_from_result(summarize_goal(goal), result, stopped);
+}
+
+namespace {
+
+/// 64-bit mixing over 8-byte words (a multiply-rotate hash): fast enough for a 48 MB object,
+/// stable across runs and platforms of the same byte order.
+class Digest {
+ public:
+  void add(const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+      std::uint64_t word;
+      std::memcpy(&word, bytes + i, 8);
+      mix(word);
+    }
+    std::uint64_t tail = 0;
+    std::memcpy(&tail, bytes + i, size - i);
+    mix(tail ^ (static_cast<std::uint64_t>(size) << 56));
+  }
+  void add(const std::string& text) { add(text.data(), text.size()); }
+  template <typename Struct>
+  void add_serialized(const Struct& value) {
+    std::vector<char> buffer(Struct::getCdrSerializedSize(value) + 8);
+    eprosima::fastcdr::FastBuffer fast(buffer.data(), buffer.size());
+    eprosima::fastcdr::Cdr cdr(fast);
+    value.serialize(cdr);
+    add(buffer.data(), cdr.getSerializedDataLength());
+  }
+  std::uint64_t value() const { return state_ ^ (state_ >> 29); }
+
+ private:
+  void mix(std::uint64_t word) {
+    state_ ^= word * 0x9e3779b97f4a7c15ull;
+    state_ = ((state_ << 27) | (state_ >> 37)) * 0xbf58476d1ce4e5b9ull + 0x94d049bb133111ebull;
+  }
+  std::uint64_t state_ = 0x6a09e667f3bcc908ull;
+};
+
+}  // namespace
+
+std::uint64_t goal_fingerprint(const wire_action::PlanGrasps_Goal_& goal) {
+  Digest digest;
+  digest.add(goal.client_id().uuid().data(), goal.client_id().uuid().size());
+  digest.add(goal.target().name());
+  digest.add(goal.target().source());
+  const auto& positions = goal.target().positions();
+  const auto& normals = goal.target().normals();
+  digest.add(positions.data(), positions.size() * sizeof(double));
+  digest.add(normals.data(), normals.size() * sizeof(double));
+  digest.add_serialized(goal.contact_model());
+  digest.add_serialized(goal.search());
+  digest.add_serialized(goal.hand());
+  digest.add_serialized(goal.frame());
+  return digest.value();
 }
 
 }  // namespace graspga::dds

@@ -57,6 +57,11 @@ PlanRequest to_plan_request(const wire_action::PlanGrasps_Goal_& goal, const Goa
 /// members stay as they were): a 10^6-point goal is then held about once, not twice.
 PlanRequest to_plan_request(wire_action::PlanGrasps_Goal_&& goal, const GoalLimits& limits);
 
+/// A 64-bit digest of what a goal asks for: its client, object and every request field; not
+/// the server it names nor its epoch, which change when the goal moves. A server tells a goal
+/// sent again from another goal that reuses its id by it (docs/dds-contract.md, "Delivery").
+std::uint64_t goal_fingerprint(const wire_action::PlanGrasps_Goal_& goal);
+
 /// Fills a wire goal (the client side of to_plan_request()). Empty normals (0 columns) ask the
 /// server to estimate them.
 wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,

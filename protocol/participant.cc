@@ -202,13 +202,17 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReader
   return reader;
 }
 
-void ParticipantLossListener::on_participant_discovery(
+void ParticipantWatch::on_participant_discovery(
     fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-  if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
-    return;
   Uuid id{};
   std::copy_n(info.info.m_guid.guidPrefix.value, 12, id.begin());
+  if (info.status == Status::DISCOVERED_PARTICIPANT) {
+    if (on_found_) on_found_(id, info.info.m_participantName.to_string());
+    return;
+  }
+  if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
+    return;
   on_lost_(id);
 }
 

@@ -87,18 +87,20 @@ struct ParticipantOptions {
   std::string ros_enclave;
 };
 
-/// Tells of remote participants that are lost (their lease ran out) or left, by participant id
-/// (the GUID prefix, zero-padded, as fleet.h's participant_id). Runs on a Fast DDS thread:
-/// `on_lost` must only queue.
-class ParticipantLossListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+/// Tells of remote participants found, and of those lost (their lease ran out) or gone, by
+/// participant id (the GUID prefix, zero-padded, as fleet.h's participant_id). Runs on a Fast
+/// DDS thread: the callbacks must only queue.
+class ParticipantWatch final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
-  explicit ParticipantLossListener(std::function<void(const Uuid&)> on_lost)
-      : on_lost_(std::move(on_lost)) {}
+  using Found = std::function<void(const Uuid& id, const std::string& name)>;
+  explicit ParticipantWatch(std::function<void(const Uuid&)> on_lost, Found on_found = {})
+      : on_lost_(std::move(on_lost)), on_found_(std::move(on_found)) {}
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
  private:
   std::function<void(const Uuid&)> on_lost_;
+  Found on_found_;
 };
 
 /// Owns a DomainParticipant and everything created through it.

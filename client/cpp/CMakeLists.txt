@@ -1,5 +1,5 @@
 # graspga_client: C++ client library of the graspga/plan_grasps DDS action.
-add_library(graspga_client graspga_client.cc observer.cc)
+add_library(graspga_client client_impl.cc graspga_client.cc observer.cc)
 target_include_directories(graspga_client PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspga_client PUBLIC graspga_protocol Threads::Threads)
 set_target_properties(graspga_client PROPERTIES POSITION_INDEPENDENT_CODE ON)

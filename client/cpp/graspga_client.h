@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// C++ client of the graspga/plan_grasps DDS action: submit goals, stream their feedback,
-/// cancel them and wait for their results. Every wait is bounded; a server that disappears is
-/// reported as an error within the DDS lease (a few seconds), never a hang.
+/// cancel them and wait for their results. Delivery follows the fleet's rules
+/// (protocol/delivery_machine.h): a goal is written once its server's reader has matched, sent
+/// again until answered, moved with a new epoch when its server is lost, and ended once, by its
+/// current epoch's result or by its result timeout. Every wait is bounded.
 
 #include <chrono>
 #include <cstddef>
@@ -29,6 +31,17 @@ class ServerLost : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A goal's result did not come within its result timeout (Client::submit); its server was
+/// asked to cancel it.
+class ResultTimeout : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The result timeout a goal gets unless its submitter says otherwise: its time limit plus a
+/// minute when it has one, else an hour.
+double default_result_timeout_s(const ::graspga_interfaces::action::dds_::PlanGrasps_Goal_& goal);
+
 /// Where a goal stands, from the client's point of view.
 enum class Acceptance { kPending, kAccepted, kRejected };
 
@@ -54,8 +67,10 @@ class GoalHandle {
  public:
   const Uuid& id() const { return id_; }
 
-  /// Waits until the server accepts or rejects the goal (or the timeout passes).
-  /// @throws ServerLost if the server disappears while waiting.
+  /// Waits until the server accepts or rejects the goal (or the timeout passes). The client
+  /// sends the goal again, with the same id, while no answer comes.
+  /// @throws ServerLost if no server is left while waiting; ResultTimeout once the goal's result
+  ///         timeout has passed.
   Acceptance wait_accepted(std::chrono::milliseconds timeout);
   /// The server's reason when rejected, else empty.
   std::string rejection_reason() const;
@@ -69,9 +84,14 @@ class GoalHandle {
   /// Replaces the pull form for this goal.
   void on_feedback(std::function<void(const Feedback&)> callback);
 
-  /// Waits for the result (status SUCCEEDED, CANCELED or ABORTED with what was found).
-  /// @throws ServerLost if the server disappears before the result arrives.
+  /// Waits for the result (status SUCCEEDED, CANCELED or ABORTED with what was found): the
+  /// result of the goal's current epoch, once (a server that lost the goal is not heard).
+  /// @throws ServerLost if no server is left before the result arrives; ResultTimeout once the
+  ///         goal's result timeout has passed.
   std::optional<ResultMessage> wait_result(std::chrono::milliseconds timeout);
+
+  /// True once the goal's result timeout passed with no result.
+  bool timed_out() const;
 
   /// The last status code seen on the status topic for this goal (ROS 2 codes; 0 unknown).
   std::int8_t status() const;
@@ -81,6 +101,9 @@ class GoalHandle {
 
   /// Every time the goal moved to another server because its server was lost or left, in order.
   std::vector<Failover> failovers() const;
+
+  /// The epoch the goal is at (1 until it moves; docs/dds-contract.md, "Delivery").
+  std::uint32_t epoch() const;
 
   /// Asks the server to cancel this goal and waits for its reply. A cancel asked for before the
   /// acceptance is known is sent once it is (waiting up to half the timeout for it); a rejected
@@ -120,13 +143,18 @@ class Client {
   /// Every live server's latest advertised state (id, host, workers, queue, running goals).
   std::vector<::graspga_interfaces::msg::dds_::ServerState_> servers() const;
 
-  /// Publishes the goal with a fresh goal id (or `goal_id` if given), naming the server with
-  /// the most free capacity (or, if the goal names a server already, that one). If that server
-  /// is lost or leaves before the result, the goal is sent again, with the same id, to another.
-  /// `name_server` false sends it naming no server, as a client that knows of no fleet does:
-  /// the servers then agree on one of them (docs/dds-contract.md, "Many servers").
+  /// Submits the goal with a fresh goal id (or `goal_id` if given), naming the server with the
+  /// most free capacity (or, if the goal names a server already, that one), once this client's
+  /// goal writer has matched that server's goal reader; sends it again, with the same id, while
+  /// no answer comes. If that server is lost or leaves before the result, the goal moves, with
+  /// the same id at a new epoch, to another (docs/dds-contract.md, "Delivery"). `name_server`
+  /// false sends it naming no server, as a client that knows of no fleet does: the servers then
+  /// agree on one of them. `result_timeout_s`: how long the goal may take in all before it ends
+  /// as timed out (its server is then asked to cancel it); none: default_result_timeout_s();
+  /// 0: no limit. Returns at once.
   std::shared_ptr<GoalHandle> submit(Goal goal, std::optional<Uuid> goal_id = std::nullopt,
-                                     bool name_server = true);
+                                     bool name_server = true,
+                                     std::optional<double> result_timeout_s = std::nullopt);
 
   /// A handle on a goal submitted elsewhere (e.g. by an earlier process): its result, status and
   /// further feedback are tracked from now on.

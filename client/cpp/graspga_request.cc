@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <fastdds/dds/log/Log.hpp>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct RequestOptions {
   std::string profile;
   std::string security_dir;
   double server_timeout_s = 10.0;
+  std::optional<double> result_timeout_s;  ///< None: the goal's default; 0: no limit.
   bool send_normals = true;
   std::string object = "duck";
   graspga::PlanParameters parameters;  ///< Every request field planning on a server takes.
@@ -68,6 +70,13 @@ graspga::CommandLine request_command_line(RequestOptions* o) {
               [o](const std::string& v) {
                 o->server_timeout_s = graspga::parse_real_in("--server-timeout", v, 0.0, 86400.0);
               })
+      .option("--result-timeout", "S",
+              "seconds to wait for the result in all, then cancel the goal and exit 7 (default: "
+              "the goal's time limit + 60, or 3600 without one; 0: no limit)",
+              [o](const std::string& v) {
+                o->result_timeout_s =
+                    graspga::parse_real_in("--result-timeout", v, 0.0, 31.0 * 86400.0);
+              })
       .flag("--quiet", "-q", "no per-generation progress", [o] { o->quiet = true; })
       .flag("--help", "-h", "this text", [o] { o->help = true; });
   return line;
@@ -87,7 +96,8 @@ std::string usage() {
          "generation\nof feedback and the best grasps, and writes the graspga.run/1 record with "
          "--json.\nCtrl-C cancels the goal and waits for its canceled result.\n\n"
          "Exit status: 0 succeeded, 1 bad input or failure, 2 bad command line, 3 no server,\n"
-         "4 goal rejected, 5 canceled, 6 aborted.\n\nOptions\n" +
+         "4 goal rejected, 5 canceled, 6 aborted, 7 no result within --result-timeout.\n\n"
+         "Options\n" +
          line.own_options_help() + "Request fields (docs/run-schema.md)\n" +
          line.request_fields_help();
 }
@@ -116,21 +126,19 @@ int run(const RequestOptions& options) {
   auto goal = graspga::dds::make_goal(object.name, object.source, object.points.positions,
                                       options.send_normals ? object.points.normals : no_normals,
                                       parameters);
-  const auto handle = client.submit(goal);
+  const auto handle = client.submit(goal, std::nullopt, true, options.result_timeout_s);
   std::fprintf(stderr, "goal %s submitted\n", graspga::dds::to_string(handle->id()).c_str());
-  const Acceptance acceptance = handle->wait_accepted(timeout);
+  std::signal(SIGINT, on_sigint);
+  // The client sends the goal again until a server answers; the result timeout bounds it all.
+  Acceptance acceptance = Acceptance::kPending;
+  while (acceptance == Acceptance::kPending && !interrupted)
+    acceptance = handle->wait_accepted(100ms);
   if (acceptance == Acceptance::kRejected) {
     std::fprintf(stderr, "graspga-request: goal rejected: %s\n",
                  handle->rejection_reason().c_str());
     return 4;
   }
-  if (acceptance == Acceptance::kPending) {
-    std::fprintf(stderr, "graspga-request: the server did not answer the goal within %.1f s\n",
-                 options.server_timeout_s);
-    return 3;
-  }
 
-  std::signal(SIGINT, on_sigint);
   auto print_feedback = [&] {
     while (auto feedback = handle->next_feedback(0ms)) {
       if (options.quiet) continue;
@@ -190,6 +198,9 @@ int main(int argc, char** argv) {
   } catch (const graspga::client::ServerLost& error) {
     std::cerr << "graspga-request: " << error.what() << "\n";
     return 3;
+  } catch (const graspga::client::ResultTimeout& error) {
+    std::cerr << "graspga-request: " << error.what() << "\n";
+    return 7;
   } catch (const std::exception& error) {
     eprosima::fastdds::dds::Log::Flush();
     std::cerr << "graspga-request: " << error.what() << "\n";

@@ -1,5 +1,12 @@
 # graspga-server: the grasp-planning service, on the protocol library (protocol/).
-add_library(graspga_dds_server grasp_server.cc server_options.cc)
+add_library(graspga_dds_server
+  goal_book.cc
+  goal_runner.cc
+  grasp_server.cc
+  keyed_endpoints.cc
+  ros_endpoints.cc
+  server_options.cc
+)
 target_include_directories(graspga_dds_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
 target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_app_options PRIVATE graspga_io Threads::Threads)
 

@@ -350,10 +350,13 @@ TEST(GraspServiceTest, EveryBadGoalIsRejectedAndTheServerKeepsServing) {
   EXPECT_EQ(first->wait_accepted(10s), Acceptance::kAccepted);
   Client again(domain);
   ASSERT_TRUE(again.wait_for_server(10s));
+  // Another client's goal under a used id is refused; the same goal sent again is not.
   const auto duplicate = again.submit(goal_for(torus, small_search(6)), first->id());
   EXPECT_EQ(duplicate->wait_accepted(10s), Acceptance::kRejected);
   EXPECT_THAT(duplicate->rejection_reason(),
-              HasSubstr("duplicate goal id " + dds::to_string(first->id())));
+              HasSubstr("goal id " + dds::to_string(first->id()) +
+                        " is already used by another goal of client " +
+                        dds::to_string(client.client_id())));
   // The original goal is unaffected and the server still serves.
   EXPECT_EQ(finish(*first).result.status(), dds::kStatusSucceeded);
   EXPECT_THAT(server.log(), HasSubstr("rejected: population: 1 is outside [2, 1000000]"));

@@ -14,7 +14,7 @@ Offline (no server): :func:`plan_offline` and :func:`epsilon`. The request field
 end takes, with defaults and ranges: :func:`schema`.
 """
 
-from ._native import SecurityError, ServerLost, builtin_objects, estimate_normals, write_ply
+from ._native import ResultTimeout, SecurityError, ServerLost, builtin_objects, estimate_normals, write_ply
 from .client import Client, GoalRejected, GraspgaError, Run, ServerNotFound, epsilon, load_object, plan_offline
 from .fields import schema
 from .recorder import Recorder, RecorderError
@@ -26,6 +26,7 @@ __all__ = [
     "GoalRejected",
     "ServerNotFound",
     "ServerLost",
+    "ResultTimeout",
     "SecurityError",
     "Recorder",
     "RecorderError",

@@ -2,7 +2,7 @@
 SQLite, list / show / export / delete runs, monitor a domain, serve the viewer, run the demo.
 
 Exit codes: 0 success, 1 bad input or failure, 2 bad command line, 3 no server (or lost),
-4 goal rejected, 5 canceled, 6 aborted.
+4 goal rejected, 5 canceled, 6 aborted, 7 no result within the result timeout.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import uuid
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_SERVER, EXIT_REJECTED, EXIT_CANCELED, EXIT_ABORTED = range(7)
+EXIT_OK, EXIT_FAILURE, EXIT_USAGE, EXIT_NO_SERVER, EXIT_REJECTED, EXIT_CANCELED, EXIT_ABORTED, EXIT_TIMEOUT = range(8)
 STATUS_EXIT = {"succeeded": EXIT_OK, "canceled": EXIT_CANCELED, "aborted": EXIT_ABORTED}
 
 
@@ -155,6 +155,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 name=loaded.name,
                 source=loaded.source,
                 goal_id=args.goal_id or str(uuid.uuid4()),
+                result_timeout=args.result_timeout,
                 **options,
             )
         except ValueError as error:
@@ -170,11 +171,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
             parameters=goal.parameters,
         )
         try:
-            wait_accepted(goal, args.server_timeout, recording)
+            # The client sends the goal again until a server answers; its result timeout bounds it.
+            wait_accepted(goal, None, recording)
         except graspga.GoalRejected as error:
             return _fail(f"goal rejected: {error}", EXIT_REJECTED)
-        except graspga.ServerNotFound as error:
+        except (graspga.ServerNotFound, graspga.ServerLost) as error:
             return _fail(str(error), EXIT_NO_SERVER)
+        except graspga.ResultTimeout as error:
+            return _fail(str(error), EXIT_TIMEOUT)
         generations = options["generations"]
         print(
             f"run {recording.run_id}: goal {goal.id} accepted ({loaded.name}, {len(loaded.positions)} points, "
@@ -207,6 +211,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
             )
         except graspga.ServerLost as error:
             return _fail(str(error), EXIT_NO_SERVER)
+        except graspga.ResultTimeout as error:
+            return _fail(f"{error}; the run is recorded as aborted", EXIT_TIMEOUT)
         except KeyboardInterrupt:
             return _fail("stopped waiting; the run is recorded as interrupted", EXIT_CANCELED)
         finally:
@@ -476,6 +482,13 @@ def build_parser() -> argparse.ArgumentParser:
     _add_dds(plan)
     _add_db(plan)
     plan.add_argument("--server-timeout", type=_real_in(0, 3600), default=10.0, help="seconds to wait for a server")
+    plan.add_argument(
+        "--result-timeout",
+        type=_real_in(0, 31 * 86400),
+        default=None,
+        help="seconds to wait for the result in all, then cancel the goal and exit 7 "
+        "(default: the goal's time limit + 60, or 3600 without one; 0: no limit)",
+    )
     plan.add_argument("--json", help="write the graspga.run/1 record ('-': standard output)")
     plan.add_argument("--goal-id", type=lambda t: str(uuid.UUID(t)), help="goal UUID (default: a new one)")
     plan.add_argument("--quiet", "-q", action="store_true", help="no progress bar")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
@@ -159,13 +160,21 @@ class Goal:
         ``{"from", "to", "lost_after_s"}``, oldest first."""
         return self._handle.failovers
 
-    def wait_accepted(self, timeout: float = 10.0) -> None:
-        """:raises GoalRejected: with the server's reason. :raises ServerNotFound: no answer."""
-        answer = self._handle.wait_accepted(timeout)
-        if answer == "rejected":
-            raise GoalRejected(self._handle.rejection_reason)
-        if answer == "pending":
-            raise ServerNotFound(f"the server did not answer goal {self.id} within {timeout:g} s")
+    def wait_accepted(self, timeout: float | None = None) -> None:
+        """Waits for the server's answer; the client sends the goal again while none comes.
+        ``timeout`` None waits as long as the goal's result timeout allows.
+        :raises GoalRejected: with the server's reason. :raises ServerNotFound: no answer within
+        ``timeout``. :raises ResultTimeout: the goal's result timeout passed."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = 0.1 if deadline is None else max(0.0, min(0.1, deadline - time.monotonic()))
+            answer = self._handle.wait_accepted(left)
+            if answer == "accepted":
+                return
+            if answer == "rejected":
+                raise GoalRejected(self._handle.rejection_reason)
+            if deadline is not None and time.monotonic() >= deadline:
+                raise ServerNotFound(f"the server did not answer goal {self.id} within {timeout:g} s")
 
     def next_feedback(self, timeout: float) -> dict[str, Any] | None:
         return self._handle.next_feedback(timeout)
@@ -240,12 +249,16 @@ class Client:
         name: str = "object",
         source: str = "python",
         goal_id: str | None = None,
+        result_timeout: float | None = None,
         **options: Any,
     ) -> Goal:
-        """Publishes a goal (options as :meth:`plan`) and returns it without waiting."""
+        """Publishes a goal (options as :meth:`plan`) and returns it without waiting.
+        ``result_timeout``: seconds the whole goal may take (None: its time limit + 60, or 3600
+        without one; 0: no limit); past it the server is asked to cancel it and waits raise
+        :class:`ResultTimeout`."""
         positions = np.ascontiguousarray(positions, dtype=float)
         normals = None if normals is None else np.ascontiguousarray(normals, dtype=float)
-        handle = self._native.submit(positions, normals, name, source, goal_id, **options)
+        handle = self._native.submit(positions, normals, name, source, goal_id, result_timeout, **options)
         return Goal(handle, positions, normals)
 
     def attach(self, goal_id: str) -> Goal:
@@ -263,16 +276,20 @@ class Client:
         server_timeout: float = 10.0,
         goal_id: str | None = None,
         recorder: Any = None,
+        result_timeout: float | None = None,
         **options: Any,
     ) -> Run:
         """Plans on a server and waits for the result, calling ``on_feedback(dict)`` per
         generation. ``options``: the request fields a goal carries (``graspga.schema()``, by name
         or alias). With a :class:`graspga.Recorder`, the run is recorded as it goes.
-        :raises ServerNotFound, GoalRejected, ServerLost:"""
+        ``result_timeout`` bounds the whole wait (see :meth:`submit`).
+        :raises ServerNotFound, GoalRejected, ServerLost, ResultTimeout:"""
         from .recording import GoalRecording, follow_goal, wait_accepted
 
         self.require_server(server_timeout)
-        goal = self.submit(positions, normals, name=name, source=source, goal_id=goal_id, **options)
+        goal = self.submit(
+            positions, normals, name=name, source=source, goal_id=goal_id, result_timeout=result_timeout, **options
+        )
         recording = None
         if recorder is not None:
             recording = GoalRecording.start(
@@ -285,5 +302,5 @@ class Client:
                 normals=normals,
                 parameters=goal.parameters,
             )
-        wait_accepted(goal, server_timeout, recording)
+        wait_accepted(goal, None, recording)
         return follow_goal(goal, recording=recording, on_feedback=on_feedback)

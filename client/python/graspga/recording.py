@@ -65,14 +65,16 @@ class GoalRecording:
         self.recorder.finish_run(self.run_id, status, message, record, estimated_normals)
 
 
-def wait_accepted(goal: Any, timeout: float, recording: GoalRecording | None = None) -> None:
-    """Waits for the server's answer to the goal; a rejection (GoalRejected) or no answer
-    (ServerNotFound) is recorded as the run's end and raised."""
+def wait_accepted(goal: Any, timeout: float | None, recording: GoalRecording | None = None) -> None:
+    """Waits for the server's answer to the goal (``timeout`` None: as long as its result
+    timeout allows); a rejection (GoalRejected), no answer (ServerNotFound) or the result
+    timeout (ResultTimeout) is recorded as the run's end and raised."""
+    from ._native import ResultTimeout
     from .client import GoalRejected, ServerNotFound
 
     try:
         goal.wait_accepted(timeout)
-    except (GoalRejected, ServerNotFound) as error:
+    except (GoalRejected, ServerNotFound, ResultTimeout) as error:
         if recording is not None:
             recording.finish("rejected" if isinstance(error, GoalRejected) else "aborted", str(error), None)
         raise
@@ -152,8 +154,11 @@ def follow_goal(
         check_failovers()
     except BaseException as error:
         if recording is not None:
+            from ._native import ResultTimeout
+
             reason = "stopped waiting for the canceled goal" if isinstance(error, KeyboardInterrupt) else str(error)
-            recording.finish("interrupted", reason, None)
+            # Past its result timeout the client gave the goal up (and asked its server to stop).
+            recording.finish("aborted" if isinstance(error, ResultTimeout) else "interrupted", reason, None)
         raise
     run.feedback = feedback
     if recording is not None:

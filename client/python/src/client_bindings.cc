@@ -66,8 +66,8 @@ py::dict cancel_dict(const client::CancelOutcome& outcome) {
   return out;
 }
 
-/// A server's advertised state: id, host, pid, workers, max_queued, accepting, running and
-/// queued goal ids.
+/// A server's advertised state: id, host, pid, workers, max_queued, accepting, incarnation,
+/// running and queued goal ids, and the epochs it holds them at.
 py::dict server_dict(const ::graspga_interfaces::msg::dds_::ServerState_& state) {
   py::dict out;
   out["id"] = dds::to_string(state.server_id().uuid());
@@ -76,11 +76,19 @@ py::dict server_dict(const ::graspga_interfaces::msg::dds_::ServerState_& state)
   out["workers"] = state.workers();
   out["max_queued"] = state.max_queued();
   out["accepting"] = state.accepting();
+  out["incarnation"] = state.incarnation();
   py::list running, queued;
-  for (const auto& id : state.running()) running.append(dds::to_string(id.uuid()));
-  for (const auto& id : state.queued()) queued.append(dds::to_string(id.uuid()));
+  py::dict epochs;
+  for (const auto* claims : {&state.running(), &state.queued()}) {
+    for (const auto& claim : *claims) {
+      const std::string id = dds::to_string(claim.goal_id().uuid());
+      (claims == &state.running() ? running : queued).append(id);
+      epochs[id.c_str()] = claim.epoch();
+    }
+  }
   out["running"] = running;
   out["queued"] = queued;
+  out["epochs"] = epochs;
   return out;
 }
 
@@ -281,22 +289,30 @@ void bind_client(py::module_& m) {
           "submit",
           [](const PyClient& c, const py::object& positions, const py::object& normals,
              const std::string& name, const std::string& source, const py::object& goal_id,
-             const py::kwargs& options) {
+             const py::object& result_timeout, const py::kwargs& options) {
             Client& client = c.get();
             client::Goal wire = make_wire_goal(positions, normals, name, source, options);
             PyGoal goal{c.client, nullptr, dds::summarize_goal(wire)};
             std::optional<dds::Uuid> id;
             if (!goal_id.is_none()) id = dds::parse_uuid(py::str(goal_id));
+            std::optional<double> timeout;
+            if (!result_timeout.is_none()) {
+              timeout = result_timeout.cast<double>();
+              if (!(*timeout >= 0.0))
+                throw std::invalid_argument("result_timeout must be >= 0 seconds (0: no limit)");
+            }
             {
               py::gil_scoped_release release;
-              goal.handle = client.submit(std::move(wire), id);
+              goal.handle = client.submit(std::move(wire), id, true, timeout);
             }
             return goal;
           },
           py::arg("positions"), py::arg("normals") = py::none(), py::arg("name") = "object",
           py::arg("source") = "python", py::arg("goal_id") = py::none(),
+          py::arg("result_timeout") = py::none(),
           R"(Publishes a goal. Options: the request fields that travel (graspga.schema(), by name or
-alias). normals=None asks the server to estimate them.)")
+alias). normals=None asks the server to estimate them. result_timeout: seconds for the whole goal
+(None: its time limit + 60, or 3600; 0: no limit); past it, waits raise ResultTimeout.)")
       .def(
           "attach",
           [](const PyClient& c, const std::string& goal_id) {

@@ -10,6 +10,7 @@ PYBIND11_MODULE(_native, m) {
   m.doc() = "graspga's C++ core, point-set sources and DDS client (use the graspga package).";
   namespace py = pybind11;
   py::register_exception<graspga::client::ServerLost>(m, "ServerLost", PyExc_ConnectionError);
+  py::register_exception<graspga::client::ResultTimeout>(m, "ResultTimeout", PyExc_TimeoutError);
   py::register_exception<graspga::dds::SecurityError>(m, "SecurityError", PyExc_RuntimeError);
   graspga::python::bind_schema(m);
   graspga::python::bind_objects(m);

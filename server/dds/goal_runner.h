@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// What a worker does with one goal: estimates normals if none came, runs the search it asks
+/// for (checking for cancel and the time limit every generation, streaming feedback), and makes
+/// its result message. No DDS entity of its own: feedback goes to a callback.
+
+#include <functional>
+
+#include "core/evaluator_factory.h"
+#include "dds/goal_book.h"
+
+namespace graspga::dds {
+
+using FeedbackSink =
+    std::function<void(const graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_&)>;
+
+/// Runs `goal` (its request is consumed) and returns its result: succeeded; canceled once
+/// goal.cancel_requested is set (with `cancel_reason()`'s words and what was found so far);
+/// aborted at its time limit or when the search fails. Feedback goes to `feedback` every
+/// `feedback_every` generations and at the last.
+graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_ run_goal(
+    BookGoal& goal, EvaluatorKind evaluator, const FeedbackSink& feedback,
+    const std::function<std::string()>& cancel_reason);
+
+}  // namespace graspga::dds
