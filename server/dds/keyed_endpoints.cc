@@ -55,18 +55,27 @@ KeyedEndpoints::KeyedEndpoints(Participant& participant, const ActionTopics& top
 }
 
 KeyedEndpoints::ClientWriters KeyedEndpoints::writers_for(const Uuid& client) {
-  if (is_zero(client) || retired_.count(client)) return {goal_event_writer_, result_writer_};
-  auto& writers = client_writers_[client];
-  if (writers.event == nullptr) {
+  auto make = [&](ClientWriters& writers, const std::string& partition_name) {
     using namespace graspga_interfaces::action::dds_;
-    const std::vector<std::string> partition{client_partition(client)};
+    const std::vector<std::string> partition{partition_name};
     writers.event =
         participant_.writer(participant_.topic<wire::GoalEvent_PubSubType>(topics_.goal_event),
                             writer_qos(TopicKind::kEvent), nullptr, partition);
     writers.result =
         participant_.writer(participant_.topic<PlanGrasps_ResultMessage_PubSubType>(topics_.result),
                             writer_qos(TopicKind::kResult), nullptr, partition);
+  };
+  if (is_zero(client)) return {goal_event_writer_, result_writer_};
+  if (retired_.count(client)) {
+    if (!participant_.secured()) return {goal_event_writer_, result_writer_};
+    const std::string pattern = readable_client_partitions(true, client).front();
+    const std::string gone = pattern.substr(0, pattern.size() - 1) + ".gone";
+    auto& writers = identity_writers_[gone];
+    if (writers.event == nullptr) make(writers, gone);
+    return writers;
   }
+  auto& writers = client_writers_[client];
+  if (writers.event == nullptr) make(writers, client_partition(client));
   return writers;
 }
 
@@ -107,10 +116,6 @@ void dispose_in(fdds::DataWriter* event_writer, fdds::DataWriter* result_writer,
 void KeyedEndpoints::expire(const Uuid& goal_id, const Uuid& client_id) {
   const ClientWriters writers = writers_for(client_id);
   dispose_in(writers.event, writers.result, goal_id);
-}
-
-void KeyedEndpoints::expire_shared(const Uuid& goal_id) {
-  dispose_in(goal_event_writer_, result_writer_, goal_id);
 }
 
 void KeyedEndpoints::publish_cancel_reply(wire::CancelReply_& reply) {
@@ -155,13 +160,16 @@ void KeyedEndpoints::wait_for_acknowledgments(std::chrono::seconds bound) {
   for (auto* writer : {result_writer_, status_writer_, goal_event_writer_, state_writer_})
     writer->wait_for_acknowledgments(each);
   const auto deadline = std::chrono::steady_clock::now() + bound;  // all clients' writers
-  for (auto& [client, writers] : client_writers_) {
-    for (auto* writer : {writers.result, writers.event}) {
-      const double left =
-          std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-      if (left <= 0) return;
-      writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left));
-    }
+  std::vector<fdds::DataWriter*> writers;
+  for (auto& [client, pair] : client_writers_)
+    writers.insert(writers.end(), {pair.result, pair.event});
+  for (auto& [partition, pair] : identity_writers_)
+    writers.insert(writers.end(), {pair.result, pair.event});
+  for (auto* writer : writers) {
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) return;
+    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left));
   }
 }
 

@@ -64,10 +64,8 @@ class KeyedEndpoints {
   /// Writes a result in its client's partition, as the first sample of its instance (see the
   /// source: Fast DDS keeps a copy of the payload that creates an instance).
   void publish_result(wire_action::PlanGrasps_ResultMessage_& result);
-  /// Disposes and unregisters a goal's event and result in its client's partition.
+  /// Disposes and unregisters a goal's event and result where its client's samples go now.
   void expire(const Uuid& goal_id, const Uuid& client_id);
-  /// The same in the shared (default-partition) writers only.
-  void expire_shared(const Uuid& goal_id);
   void publish_cancel_reply(wire::CancelReply_& reply);
   void publish_feedback(wire_action::PlanGrasps_FeedbackMessage_& feedback);
   void publish_status(action_msgs::msg::dds_::GoalStatusArray_& status);
@@ -101,7 +99,9 @@ class KeyedEndpoints {
     eprosima::fastdds::dds::DataWriter* result = nullptr;
   };
   /// The writers for `client`'s samples: its own, made the first time; the shared ones, in the
-  /// default partition, for a zero id or a retired client.
+  /// default partition, for a zero id or a retired client. With DDS-Security a retired client's
+  /// samples go to its identity's shared writers instead, in "graspga.client.<the 12 hex digits
+  /// of its identity>.gone", which only that identity may read.
   ClientWriters writers_for(const Uuid& client);
 
   Participant& participant_;
@@ -117,6 +117,8 @@ class KeyedEndpoints {
   eprosima::fastdds::dds::DataWriter* result_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   std::map<Uuid, ClientWriters> client_writers_;
+  std::map<std::string, ClientWriters>
+      identity_writers_;  ///< Secured: gone clients', by partition.
   std::set<Uuid> retired_;
 };
 

@@ -31,8 +31,11 @@ namespace {
 using namespace std::chrono_literals;
 using client::Acceptance;
 using client::Client;
+using testing::goal_for;
 using ::testing::HasSubstr;
+using testing::object;
 using testing::security_dir;
+using testing::small_search;
 using ::testing::ThrowsMessage;
 namespace wire = ::graspga_interfaces::msg::dds_;
 namespace wire_action = ::graspga_interfaces::action::dds_;
@@ -273,6 +276,61 @@ TEST(SecurityTest, AGoalClaimingAnotherClientsIdIsRejected) {
 nlohmann::json grasps_of(const std::string& json_path) {
   std::ifstream in(json_path);
   return nlohmann::json::parse(in)["grasps"];
+}
+
+// Tenants: the partitions of one identity's goal events and results are its own; another
+// identity of the client role may neither make a reader of them nor receive them.
+TEST(SecurityTest, AnIdentityReadsNoOtherIdentitysGoalEventsOrResults) {
+  testing::ServerProcess server(155, secured_server_args());
+  auto owner = std::make_unique<Client>(155, kAction, "", security_dir("client"));
+  ASSERT_TRUE(owner->wait_for_server(15s)) << server.log();
+  auto handle = owner->submit(goal_for(object("torus", 200, 4), small_search(4, 20, 5)));
+  const auto result = handle->wait_result(30s);
+  ASSERT_TRUE(result) << server.log();
+  EXPECT_EQ(result->status(), dds::kStatusSucceeded);
+
+  const dds::ActionTopics topics = dds::action_topics(kAction);
+  dds::Participant other(155, "graspga_test_tenant",
+                         dds::ParticipantOptions{"", security_dir("client2")});
+  dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> ignore(
+      [](wire_action::PlanGrasps_ResultMessage_&&) {});
+  auto result_reader = [&](const std::vector<std::string>& partitions) {
+    other.reader(other.topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics.result),
+                 dds::reader_qos(dds::TopicKind::kResult), &ignore, partitions);
+  };
+  // Every client's partitions, or the owner's own: refused.
+  EXPECT_THAT([&] { result_reader({dds::kEveryClientPartition}); },
+              ThrowsMessage<dds::SecurityError>(HasSubstr("do not allow this identity")));
+  EXPECT_THAT([&] { result_reader({dds::client_partition(owner->client_id())}); },
+              ThrowsMessage<dds::SecurityError>(HasSubstr("do not allow this identity")));
+  // Its own identity's partitions, and the default one (Fast DDS lets a reader have it): nothing
+  // of the owner's arrives there, also once the owner has left and its results moved.
+  std::atomic<int> received{0};
+  dds::TakeListener<wire_action::PlanGrasps_ResultMessage_> count(
+      [&](wire_action::PlanGrasps_ResultMessage_&&) { ++received; });
+  std::vector<std::string> readable =
+      dds::readable_client_partitions(true, dds::participant_id(other.guid_prefix()));
+  readable.push_back("");
+  other.reader(other.topic<wire_action::PlanGrasps_ResultMessage_PubSubType>(topics.result),
+               dds::reader_qos(dds::TopicKind::kResult), &count, readable);
+  const dds::Uuid goal_id = handle->id();
+  const dds::Uuid owner_id = owner->client_id();
+  handle.reset();
+  owner.reset();  // it leaves: its results move to its identity's shared writers
+  ASSERT_TRUE(eventually(
+      [&] {
+        return server.log().find("client " + dds::to_string(owner_id) + " is gone") !=
+               std::string::npos;
+      },
+      15s))
+      << server.log();
+  std::this_thread::sleep_for(2s);
+  EXPECT_EQ(received.load(), 0);
+
+  // Another participant of the owner's identity follows the owner's goal to its result.
+  Client same_identity(155, kAction, "", security_dir("client"));
+  ASSERT_TRUE(same_identity.wait_for_server(15s));
+  EXPECT_TRUE(same_identity.attach(goal_id)->wait_result(15s).has_value());
 }
 
 TEST(SecurityTest, ASecuredRequestPlansTheSameGraspsAsAnUnsecuredOne) {

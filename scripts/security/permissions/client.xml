@@ -1,9 +1,11 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- Permissions of a graspga client (docs/security.md): writes goals and cancels (the server
      lets a cancel reach only the goals its own participant sent); reads goal events and results
-     (its graspga.client.* partition, and the default partition for attached goals), cancel
-     replies, feedback, status and the servers' states. It may not read goals (other clients'
-     objects). Placeholders: as in server.xml. -->
+     in the partitions of its own identity only (graspga.client.<the first 12 hex
+     digits every participant of this certificate has in its GUID prefix>*, from
+     identity-partition.py), so no identity reads another's results; reads cancel replies,
+     feedback, status and the servers' states. It may not read goals (other clients' objects).
+     Placeholders: as in server.xml. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-Security/20170801/omg_shared_ca_permissions.xsd">
   <permissions>
@@ -27,8 +29,7 @@
             <topic>rt/*/result</topic>
           </topics>
           <partitions>
-            <partition></partition>
-            <partition>graspga.client.*</partition>
+            <partition>@PARTITION@</partition>
           </partitions>
         </subscribe>
         <subscribe>
