@@ -1,7 +1,6 @@
 #include "protocol/participant.h"
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
 
 #include <algorithm>
@@ -30,16 +29,17 @@ fdds::DomainParticipantQos participant_qos(const std::string& name,
   fdds::DomainParticipantQos qos;
   factory->get_default_participant_qos(qos);  // FASTRTPS_DEFAULT_PROFILES_FILE, if set
   if (profile_file.empty() && std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr) {
-    // Fast DDS's built-in transports (shared memory, then UDPv4), but with the shared-memory
-    // port health check at 100 ms instead of 1 s: sending to the port of a process that was
-    // killed blocks the writer for that long, and a server streaming feedback to a killed client
-    // otherwise answered no one else for seconds, until the client's lease ran out.
-    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
-    shm->healthy_check_timeout_ms(100);
+    // UDPv4 only, with 4 MB socket buffers (as profiles/udp_only.xml). Fast DDS 2.9's shared
+    // memory transport, its default, lost the discovery of about 1 in 100 short-lived clients
+    // when clients came and went by the hundred (tests/chaos/chaos.py load: 2 to 17 of 200, and
+    // more once killed processes had left their /dev/shm files behind; 0 of 200 over UDP), and
+    // over loopback UDP was no faster here (docs/performance.md). profiles/large_samples.xml
+    // selects shared memory for very large objects on one host.
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->sendBufferSize = 4 * 1024 * 1024;
+    udp->receiveBufferSize = 4 * 1024 * 1024;
     qos.transport().use_builtin_transports = false;
-    qos.transport().user_transports.push_back(shm);
-    qos.transport().user_transports.push_back(
-        std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    qos.transport().user_transports.push_back(udp);
   }
   if (!profile_file.empty()) {
     if (!std::filesystem::is_regular_file(profile_file)) {
@@ -213,7 +213,7 @@ void ParticipantWatch::on_participant_discovery(
   }
   if (info.status != Status::REMOVED_PARTICIPANT && info.status != Status::DROPPED_PARTICIPANT)
     return;
-  on_lost_(id);
+  on_lost_(id, info.status == Status::REMOVED_PARTICIPANT);
 }
 
 void Participant::endpoint_failed(const std::string& action, const std::string& topic,

@@ -93,13 +93,16 @@ struct ParticipantOptions {
 class ParticipantWatch final : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   using Found = std::function<void(const Uuid& id, const std::string& name)>;
-  explicit ParticipantWatch(std::function<void(const Uuid&)> on_lost, Found on_found = {})
+  /// `left` is true when the participant said goodbye (it was deleted: its id never comes
+  /// back), false when its lease ran out (it died, stopped, or only this side stalled).
+  using Lost = std::function<void(const Uuid& id, bool left)>;
+  explicit ParticipantWatch(Lost on_lost, Found on_found = {})
       : on_lost_(std::move(on_lost)), on_found_(std::move(on_found)) {}
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
 
  private:
-  std::function<void(const Uuid&)> on_lost_;
+  Lost on_lost_;
   Found on_found_;
 };
 

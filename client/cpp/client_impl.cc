@@ -116,6 +116,17 @@ bool Client::Impl::server_available() const {
   return all_matched_locked();
 }
 
+std::string Client::Impl::discovery_state() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::to_string(participants_found_) +
+         " participants found; matched: " + std::to_string(matched_[kStatus]) + " status and " +
+         std::to_string(matched_[kFeedback]) + " feedback writers, " +
+         std::to_string(matched_[kCancelReply]) + " cancel-reply writers, " +
+         std::to_string(matched_[kGoalWriter]) + " goal and " +
+         std::to_string(matched_[kCancelWriter]) + " cancel readers; " +
+         std::to_string(directory_.servers().size()) + " server states";
+}
+
 bool Client::Impl::all_matched_locked() const {
   for (int count : matched_)
     if (count <= 0) return false;
@@ -128,7 +139,11 @@ std::function<void(int)> Client::Impl::matched(Endpoint endpoint) {
       std::lock_guard<std::mutex> lock(mutex_);
       matched_[endpoint] = count;
       if (all_matched_locked()) ever_matched_ = true;
-      server_lost_ = ever_matched_ && matched_[kStatus] == 0;
+      if (!(ever_matched_ && matched_[kStatus] == 0)) {
+        lost_since_ns_ = 0;
+      } else if (lost_since_ns_ == 0) {
+        lost_since_ns_ = Clock::now().time_since_epoch().count();
+      }
     }
     changed_.notify_all();
     notify_all_goals();
@@ -159,9 +174,12 @@ std::set<Uuid> WriterMatchListener::participants() const {
 }
 
 void Client::Impl::check_server() const {
-  if (server_lost_) {
-    throw ServerLost("lost the graspga server (action " + action_name_ + ", domain " +
-                     std::to_string(domain_) + "): it stopped or is unreachable");
+  const std::int64_t since = lost_since_ns_;
+  if (since != 0 && Clock::now().time_since_epoch().count() - since > server_grace_ns_) {
+    throw ServerLost(
+        "lost the graspga server (action " + action_name_ + ", domain " + std::to_string(domain_) +
+        "): it stopped or is unreachable, and no server " + "came back within " +
+        std::to_string(static_cast<long long>(server_grace_ns_ / 1'000'000'000)) + " s");
   }
 }
 
@@ -198,7 +216,7 @@ void Client::Impl::submit(const std::shared_ptr<State>& state, SendGoalRequest&&
   const bool named_here = name_server && dds::is_zero(named);
   {
     std::lock_guard<std::mutex> goal_lock(state->mutex);
-    state->request = std::make_shared<const SendGoalRequest>(std::move(request));
+    state->request = std::make_shared<SendGoalRequest>(std::move(request));
     state->server = named;
     state->result_timeout_s = result_timeout_s;
   }
@@ -263,16 +281,16 @@ void Client::Impl::send_goal(const dds::DeliveryAction& action) {
   {
     std::lock_guard<std::mutex> lock(state->mutex);
     if (!state->request || state->result) return;
-    request = state->request;
-    if (request->goal().server_id().uuid() != action.server ||
-        request->goal().epoch() != action.epoch) {
-      // Moved, or confirmed at a new epoch: a new sample (the old one may still be in flight).
-      auto moved = std::make_shared<SendGoalRequest>(*request);
-      moved->goal().server_id().uuid(action.server);
-      moved->goal().epoch(action.epoch);
-      state->request = moved;
-      request = moved;
+    if (state->request->goal().server_id().uuid() != action.server ||
+        state->request->goal().epoch() != action.epoch) {
+      // Named, moved, or confirmed at a new epoch. Another thread may be writing the sample
+      // (it holds it too): then the change goes to a copy.
+      if (state->request.use_count() > 1)
+        state->request = std::make_shared<SendGoalRequest>(*state->request);
+      state->request->goal().server_id().uuid(action.server);
+      state->request->goal().epoch(action.epoch);
     }
+    request = state->request;
     if (!dds::is_zero(action.server)) state->server = action.server;
     state->epoch = action.epoch;
   }

@@ -59,6 +59,7 @@ class Client::Impl {
 
   bool wait_for_server(std::chrono::milliseconds timeout);
   bool server_available() const;
+  std::string discovery_state() const;
   std::vector<wire::ServerState_> servers() const { return directory_.servers(); }
   std::array<std::uint8_t, 12> guid_prefix() const { return participant_->guid_prefix(); }
 
@@ -80,9 +81,12 @@ class Client::Impl {
   /// A cancel was asked for `goal`: it is not moved again (ends if its server is lost).
   void note_cancel(const std::shared_ptr<State>& state, const Uuid& goal);
 
-  /// Throws ServerLost if a server had been matched and none is any more. Lock-free, so that
-  /// waits holding a goal's lock may call it.
+  /// Throws ServerLost if a server had been matched and none has been for the server grace.
+  /// Lock-free, so that waits holding a goal's lock may call it.
   void check_server() const;
+  void set_server_grace(std::chrono::milliseconds grace) {
+    server_grace_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(grace).count();
+  }
   void queue_callback(const std::shared_ptr<State>& state);
 
  private:
@@ -121,7 +125,9 @@ class Client::Impl {
   dds::ParticipantOptions participant_options_;
   dds::ActionTopics topics_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::ParticipantWatch watch_{[this](const Uuid& id) { enqueue(ServerLossInput{id}); }};
+  dds::ParticipantWatch watch_{[this](const Uuid& id, bool) { enqueue(ServerLossInput{id}); },
+                               [this](const Uuid&, const std::string&) { ++participants_found_; }};
+  std::atomic<int> participants_found_{0};
   dds::TakeListener<wire::GoalEvent_> event_listener_;
   dds::TakeListener<wire_action::PlanGrasps_FeedbackMessage_> feedback_listener_;
   dds::TakeListener<action_msgs::msg::dds_::GoalStatusArray_> status_listener_;
@@ -138,7 +144,9 @@ class Client::Impl {
   dds::DeliveryMachine delivery_;
   int matched_[kEndpoints] = {};
   bool ever_matched_ = false;
-  std::atomic<bool> server_lost_{false};
+  /// When the last server was lost (steady nanoseconds); 0 while one is matched.
+  std::atomic<std::int64_t> lost_since_ns_{0};
+  std::atomic<std::int64_t> server_grace_ns_{10'000'000'000};
   bool closing_ = false;
   std::map<Uuid, std::shared_ptr<State>> states_;
   std::map<Uuid, wire::GoalEvent_> orphan_events_;

@@ -29,9 +29,10 @@ struct GoalHandle::State {
   std::function<void(const Feedback&)> callback;
   std::optional<ResultMessage> result;
   std::int8_t status = dds::kStatusUnknown;
-  /// Kept to send it again and to move it, until its result: immutable once shared, so it is
-  /// published without a copy (a 10^6-point goal is 48 MB) and without the lock.
-  std::shared_ptr<const ::graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_> request;
+  /// Kept to send it again and to move it, until its result. Published without a copy (a
+  /// 10^6-point goal is 48 MB) and without the lock: changed in place only while nothing but
+  /// this state holds it (no write of it is under way), else replaced by a changed copy.
+  std::shared_ptr<::graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_> request;
   Uuid server{};  ///< The server it was sent to or that accepted it; zero: none yet.
   std::uint32_t epoch = 1;
   std::vector<Failover> failovers;

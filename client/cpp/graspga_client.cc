@@ -29,6 +29,10 @@ bool Client::wait_for_server(std::chrono::milliseconds timeout) {
 
 bool Client::server_available() const { return impl_->server_available(); }
 
+std::string Client::discovery_state() const { return impl_->discovery_state(); }
+
+void Client::set_server_grace(std::chrono::milliseconds grace) { impl_->set_server_grace(grace); }
+
 std::vector<::graspga_interfaces::msg::dds_::ServerState_> Client::servers() const {
   return impl_->servers();
 }

@@ -69,8 +69,8 @@ class GoalHandle {
 
   /// Waits until the server accepts or rejects the goal (or the timeout passes). The client
   /// sends the goal again, with the same id, while no answer comes.
-  /// @throws ServerLost if no server is left while waiting; ResultTimeout once the goal's result
-  ///         timeout has passed.
+  /// @throws ServerLost if no server has been left for the server grace while waiting;
+  ///         ResultTimeout once the goal's result timeout has passed.
   Acceptance wait_accepted(std::chrono::milliseconds timeout);
   /// The server's reason when rejected, else empty.
   std::string rejection_reason() const;
@@ -86,8 +86,8 @@ class GoalHandle {
 
   /// Waits for the result (status SUCCEEDED, CANCELED or ABORTED with what was found): the
   /// result of the goal's current epoch, once (a server that lost the goal is not heard).
-  /// @throws ServerLost if no server is left before the result arrives; ResultTimeout once the
-  ///         goal's result timeout has passed.
+  /// @throws ServerLost if no server has been left for the server grace before the result
+  ///         arrives; ResultTimeout once the goal's result timeout has passed.
   std::optional<ResultMessage> wait_result(std::chrono::milliseconds timeout);
 
   /// True once the goal's result timeout passed with no result.
@@ -139,6 +139,15 @@ class Client {
 
   /// True while a server is matched.
   bool server_available() const;
+
+  /// What discovery has found so far (participants, matched endpoints, server states), for the
+  /// message of a failed wait_for_server().
+  std::string discovery_state() const;
+
+  /// How long waits go on with no server at all (the last one lost or stopped) before they
+  /// throw ServerLost: a stopped server that resumes, or a new one, takes the goals over within
+  /// it. Default 10 s.
+  void set_server_grace(std::chrono::milliseconds grace);
 
   /// Every live server's latest advertised state (id, host, workers, queue, running goals).
   std::vector<::graspga_interfaces::msg::dds_::ServerState_> servers() const;

@@ -66,7 +66,9 @@ graspga::CommandLine request_command_line(RequestOptions* o) {
               "DDS-Security: this identity's certificates, governance and permissions "
               "(docs/security.md)",
               [o](const std::string& v) { o->security_dir = v; })
-      .option("--server-timeout", "S", "seconds to wait for a server (default 10)",
+      .option("--server-timeout", "S",
+              "seconds to wait for a server, at the start and when every server is lost "
+              "(default 10)",
               [o](const std::string& v) {
                 o->server_timeout_s = graspga::parse_real_in("--server-timeout", v, 0.0, 86400.0);
               })
@@ -115,11 +117,14 @@ int run(const RequestOptions& options) {
                                  options.security_dir);
   const auto timeout =
       std::chrono::milliseconds(static_cast<long>(options.server_timeout_s * 1000));
+  client.set_server_grace(timeout);  // a lost server (or another) may come back within it
+  const auto looking = std::chrono::steady_clock::now();
   if (!client.wait_for_server(timeout)) {
     std::fprintf(stderr,
                  "graspga-request: no graspga server for action '%s' on domain %d within %.1f s "
-                 "(is graspga-server running with the same --domain and --action-name?)\n",
-                 options.action_name.c_str(), options.domain, options.server_timeout_s);
+                 "(is graspga-server running with the same --domain and --action-name?): %s\n",
+                 options.action_name.c_str(), options.domain, options.server_timeout_s,
+                 client.discovery_state().c_str());
     return 3;
   }
   const Eigen::Matrix3Xd no_normals(3, 0);
@@ -127,7 +132,10 @@ int run(const RequestOptions& options) {
                                       options.send_normals ? object.points.normals : no_normals,
                                       parameters);
   const auto handle = client.submit(goal, std::nullopt, true, options.result_timeout_s);
-  std::fprintf(stderr, "goal %s submitted\n", graspga::dds::to_string(handle->id()).c_str());
+  std::fprintf(stderr, "goal %s submitted (%zu servers found in %.0f ms)\n",
+               graspga::dds::to_string(handle->id()).c_str(), client.servers().size(),
+               std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - looking)
+                   .count());
   std::signal(SIGINT, on_sigint);
   // The client sends the goal again until a server answers; the result timeout bounds it all.
   Acceptance acceptance = Acceptance::kPending;

@@ -93,10 +93,13 @@ class GraspServer::Impl {
   explicit Impl(ServerOptions options)
       : options_(std::move(options)),
         topics_(action_topics(options_.action_name)),
-        watch_([this](const Uuid& id) { enqueue(ParticipantLost{id}); },
-               [this](const Uuid& id, const std::string& name) {
-                 enqueue(ParticipantFound{id, name});
-               }),
+        watch_(
+            [this](const Uuid& id, bool left) {
+              enqueue(ParticipantLost{id, left});
+            },
+            [this](const Uuid& id, const std::string& name) {
+              enqueue(ParticipantFound{id, name});
+            }),
         participant_(std::make_unique<Participant>(
             options_.domain, "graspga_server",
             ParticipantOptions{options_.profile_file, options_.security_dir, options_.lease_s,
@@ -200,6 +203,7 @@ class GraspServer::Impl {
   };
   struct ParticipantLost {
     Uuid id;
+    bool left = false;  ///< It said goodbye (else its lease ran out).
   };
   struct ParticipantFound {
     Uuid id;
@@ -264,7 +268,7 @@ class GraspServer::Impl {
     } else if (auto* change = std::get_if<ServerDirectory::Change>(&incoming)) {
       handle_peer_locked(*change);
     } else if (auto* lost = std::get_if<ParticipantLost>(&incoming)) {
-      handle_participant_lost_locked(lost->id);
+      handle_participant_lost_locked(lost->id, lost->left);
     } else if (auto* found = std::get_if<ParticipantFound>(&incoming)) {
       handle_participant_found_locked(found->id, found->name);
     } else if (auto* ros_cancel = std::get_if<IncomingRosCancel>(&incoming)) {
@@ -415,10 +419,11 @@ class GraspServer::Impl {
       log("client " + to_string(participant) + " is back: its goals go on");
     }
     if (endpoints_->retired(participant)) {
+      for (auto& [id, goal] : book_.goals())
+        if (goal->client_id == participant) endpoints_->expire(id, participant);  // shared copy
       endpoints_->restore_client(participant);
       for (auto& [id, goal] : book_.goals()) {
         if (goal->client_id != participant) continue;
-        endpoints_->expire_shared(id);
         publish_event_locked(*goal, true, "");
         if (goal->result && !goal->result_held) endpoints_->publish_result(*goal->result);
       }
@@ -429,10 +434,16 @@ class GraspServer::Impl {
     endpoints_->prepare_client(participant);
   }
 
-  void handle_participant_lost_locked(const Uuid& participant) {
+  /// A client that left is gone for good: its writers go at once. One whose lease ran out may
+  /// only be out of sight (this server stalled, or the network did): its writers stay a while.
+  void handle_participant_lost_locked(const Uuid& participant, bool left) {
     if (servers_seen_.count(participant) || endpoints_->directory().find(participant)) return;
-    if (gone_clients_.count(participant)) return;
-    gone_clients_[participant] = Clock::now() + seconds(options_.lease_s + 2.0);
+    const auto retire_at = left ? Clock::now() : Clock::now() + seconds(options_.lease_s + 2.0);
+    if (const auto gone = gone_clients_.find(participant); gone != gone_clients_.end()) {
+      gone->second = std::min(gone->second, retire_at);
+      return;
+    }
+    gone_clients_[participant] = retire_at;
     if (options_.orphan_grace_s <= 0.0) return;
     const auto deadline = Clock::now() + seconds(options_.orphan_grace_s);
     for (auto& [id, goal] : book_.goals()) {
@@ -617,7 +628,7 @@ class GraspServer::Impl {
     publish_state_locked();
     log("goal " + to_string(id) + " accepted" +
         (epoch > 1 ? " at epoch " + std::to_string(epoch) : std::string()) + ": " +
-        describe(goal->request));
+        describe(goal->request) + " (client " + to_string(goal->client_id) + ")");
     work_available_.notify_one();
   }
 

@@ -461,10 +461,11 @@ TEST(GraspServiceTest, BeyondMaxResultsTheOldestResultsExpireFirst) {
   EXPECT_FALSE(late.attach(ids[0])->wait_result(2s).has_value());
 }
 
-TEST(GraspServiceTest, AKilledServerIsReportedWithinTheLease) {
+TEST(GraspServiceTest, AKilledServerIsReportedWithinTheLeaseAndTheGrace) {
   const int domain = 109;
   auto server = std::make_unique<testing::ServerProcess>(domain);
   Client client(domain);
+  client.set_server_grace(2s);  // no server comes back: reported after the lease and the grace
   ASSERT_TRUE(client.wait_for_server(10s));
   const auto handle = client.submit(goal_for(object("torus", 300, 9), small_search(9, 30, 100000)));
   ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kAccepted);
@@ -477,11 +478,12 @@ TEST(GraspServiceTest, AKilledServerIsReportedWithinTheLease) {
           handle->wait_result(30s);
         } catch (const client::ServerLost& lost) {
           EXPECT_THAT(lost.what(), HasSubstr("lost the graspga server"));
+          EXPECT_THAT(lost.what(), HasSubstr("no server came back within 2 s"));
           throw;
         }
       },
       client::ServerLost);
-  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);  // lease 3 s, plus margin
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 10s);  // lease 3 s, grace 2 s, margin
 }
 
 TEST(GraspServiceTest, SigtermCancelsRunningGoalsPublishesTheirResultsAndExitsZero) {

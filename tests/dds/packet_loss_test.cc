@@ -152,13 +152,14 @@ TEST(PacketLossRestartTest, AServerKilledOrRestartedInABurstEndsEveryRequestClea
     burst.server->wait(5s);
     const auto killed = std::chrono::steady_clock::now();
     for (auto& request : burst.requests) {
-      EXPECT_EQ(request->wait(15s), 3) << request->log();
+      EXPECT_EQ(request->wait(40s), 3) << request->log();
       EXPECT_THAT(request->log(), HasSubstr("graspga-request: lost the graspga server (action "
                                             "graspga/plan_grasps, domain 158): it stopped or is "
-                                            "unreachable"));
+                                            "unreachable, and no server came back within 20 s"));
     }
-    // The lease (3 s), the client's 100 ms check, and a margin for a loaded machine.
-    EXPECT_LT(std::chrono::steady_clock::now() - killed, 3s + 2s);
+    // The lease (3 s), the grace for a server to come back (--server-timeout 20), the client's
+    // 100 ms check, and a margin for a loaded machine.
+    EXPECT_LT(std::chrono::steady_clock::now() - killed, 3s + 20s + 3s);
   }
   SCOPED_TRACE("restarted");
   Burst burst(4000);

@@ -148,6 +148,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 f"--domain and --action-name)",
                 EXIT_NO_SERVER,
             )
+        client.set_server_grace(args.server_timeout)
         try:
             goal = client.submit(
                 loaded.positions,
@@ -481,7 +482,12 @@ def build_parser() -> argparse.ArgumentParser:
     _add_planning(plan)
     _add_dds(plan)
     _add_db(plan)
-    plan.add_argument("--server-timeout", type=_real_in(0, 3600), default=10.0, help="seconds to wait for a server")
+    plan.add_argument(
+        "--server-timeout",
+        type=_real_in(0, 3600),
+        default=10.0,
+        help="seconds to wait for a server, at the start and when every server is lost",
+    )
     plan.add_argument(
         "--result-timeout",
         type=_real_in(0, 31 * 86400),

@@ -228,6 +228,12 @@ class Client:
     def wait_for_server(self, timeout: float = 10.0) -> bool:
         return self._native.wait_for_server(timeout)
 
+    def set_server_grace(self, seconds: float) -> None:
+        """How long waits go on with every server lost (stopped, or gone) before they raise
+        :class:`ServerLost`; a server that resumes, or another, takes the goals over within it.
+        Default 10 s."""
+        self._native.set_server_grace(seconds)
+
     @property
     def servers(self) -> list[dict[str, Any]]:
         """Every live server's advertised state: id, host, pid, workers, max_queued, accepting,
@@ -287,6 +293,7 @@ class Client:
         from .recording import GoalRecording, follow_goal, wait_accepted
 
         self.require_server(server_timeout)
+        self.set_server_grace(server_timeout)
         goal = self.submit(
             positions, normals, name=name, source=source, goal_id=goal_id, result_timeout=result_timeout, **options
         )

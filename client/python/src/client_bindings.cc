@@ -282,6 +282,11 @@ void bind_client(py::module_& m) {
             return client.wait_for_server(millis(timeout));
           },
           py::arg("timeout"))
+      .def(
+          "set_server_grace",
+          [](const PyClient& c, double seconds) { c.get().set_server_grace(millis(seconds)); },
+          py::arg("seconds"),
+          "How long waits go on with every server lost before they raise ServerLost (10 s).")
       .def_property_readonly(
           "servers", [](const PyClient& c) { return server_list(c.get().servers()); },
           "Every live server's advertised state.")
