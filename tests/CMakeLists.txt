@@ -14,6 +14,7 @@ add_subdirectory(app)
 add_subdirectory(protocol)
 add_subdirectory(dds)
 add_subdirectory(interop)
+add_subdirectory(chaos)
 add_subdirectory(install)
 
 # The reproduction and optimality reports (bench/*.py) on synthetic data; the gaps script plans

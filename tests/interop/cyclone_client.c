@@ -43,6 +43,10 @@ typedef struct {
   long points;       // 0: the mode's default
   double timeout_s;  // every wait; 0: the mode's default
   double max_gap_s;  // fail if a wait on the wire (see check_gap) exceeds it; 0: no check
+  int servers;       // wait for this many servers (docs/dds-contract.md, "Delivery")
+  bool first_match;  // send right after the goal writer's first match (the race servers cover)
+  const char* points_out;  // write the goals' points here (x y z nx ny nz) for graspga-offline
+  int generations;         // mode goals: generations of each goal
 } Options;
 
 // A reader with the waitset that blocks until it holds samples.
@@ -217,21 +221,37 @@ static bool await_sample(const Input* input, double timeout_s, MatchFn match, vo
 
 // --- the server -----------------------------------------------------------------------------
 
+enum { kMaxServers = 16 };
+
 typedef struct {
-  int64_t ready_at_ns;  // the server's unnamed_since (wall clock)
+  int64_t ready_at_ns;  // the latest unnamed_since (wall clock) of the servers seen
   char host[128];
   int workers;
+  int count;  // distinct accepting servers seen
+  Uuid ids[kMaxServers];
 } ServerFound;
 
+// Takes every accepting server's state; true once a new one was seen.
 static bool match_server(const void* sample, void* arg) {
   const ServerState* state = sample;
   ServerFound* found = arg;
   if (!state->accepting) return false;
-  found->ready_at_ns =
+  for (int i = 0; i < found->count; ++i)
+    if (same_uuid(&found->ids[i], &state->server_id)) return false;
+  if (found->count == kMaxServers) return false;
+  found->ids[found->count++] = state->server_id;
+  const int64_t ready =
       (int64_t)state->unnamed_since.sec * 1000000000 + state->unnamed_since.nanosec;
+  if (ready > found->ready_at_ns) found->ready_at_ns = ready;
   snprintf(found->host, sizeof found->host, "%s", state->host ? state->host : "");
   found->workers = state->workers;
   return true;
+}
+
+static int32_t writer_matches(dds_entity_t writer) {
+  dds_publication_matched_status_t status;
+  return dds_get_publication_matched_status(writer, &status) == 0 ? (int32_t)status.current_count
+                                                                  : 0;
 }
 
 static void connect_client(Client* c, const Options* o) {
@@ -259,6 +279,20 @@ static void connect_client(Client* c, const Options* o) {
   // matched would be lost. Wait for every endpoint to match, never a fixed sleep.
   const double start = now_s();
   const double deadline = start + c->timeout_s;
+  if (o->first_match) {
+    // The race a ROS 2 client runs after wait_for_action_server: one match, then the goal. A
+    // goal naming no server that reaches a server that is not its owner is taken over by the
+    // next server in rendezvous order once its owner has not listed it in time.
+    while (!(writer_matched(c->goal_writer) && reader_matched(c->events.reader) &&
+             reader_matched(c->results.reader))) {
+      if (now_s() > deadline)
+        fail("no graspga server matched on domain %d within %.0f s", o->domain, c->timeout_s);
+      sleep_s(0.001);
+    }
+    printf("connected at the first match: domain %d, action %s, matched in %.0f ms\n", o->domain, a,
+           1e3 * (now_s() - start));
+    return;
+  }
   while (!(writer_matched(c->goal_writer) && writer_matched(c->cancel_writer) &&
            reader_matched(c->events.reader) && reader_matched(c->results.reader) &&
            reader_matched(c->replies.reader) && reader_matched(c->servers.reader) &&
@@ -277,16 +311,30 @@ static void connect_client(Client* c, const Options* o) {
   // A server takes goals that name no server only from its unnamed_since on (it first lets
   // discovery of other servers settle): wait for that too, so the first goal's figures are
   // the wire's, not the settling time.
-  ServerFound server = {0, "", 0};
-  if (!await_sample(&c->servers, deadline - now_s(), match_server, &server))
-    fail("no ServerState_ of an accepting server on rt/%s/servers within %.0f s", a, c->timeout_s);
+  // A goal naming no server reaches the servers its writer has matched: wait for the states of
+  // the servers expected, and for the goal writer to have matched that many readers (seeing a
+  // server's state does not mean the goal writer has matched its goal reader).
+  ServerFound server;
+  memset(&server, 0, sizeof server);
+  while (server.count < o->servers) {
+    if (!await_sample(&c->servers, deadline - now_s(), match_server, &server))
+      fail("%d of %d ServerState_ of accepting servers on rt/%s/servers within %.0f s",
+           server.count, o->servers, a, c->timeout_s);
+  }
+  while (writer_matches(c->goal_writer) < server.count) {
+    if (now_s() > deadline)
+      fail("the goal writer matched %d of %d servers' goal readers within %.0f s",
+           (int)writer_matches(c->goal_writer), server.count, c->timeout_s);
+    sleep_s(0.002);
+  }
   const double wait_s = (double)(server.ready_at_ns - dds_time()) * 1e-9;
   if (wait_s > c->timeout_s) fail("the server takes unnamed goals only in %.1f s", wait_s);
   sleep_s(wait_s);
   printf(
-      "connected: domain %d, action %s, server on %s with %d workers; matched in %.0f ms, "
-      "ready after %.0f ms\n",
-      o->domain, a, server.host, server.workers, 1e3 * (matched - start), 1e3 * (now_s() - start));
+      "connected: domain %d, action %s, %d servers (one on %s with %d workers); matched in %.0f "
+      "ms, ready after %.0f ms\n",
+      o->domain, a, server.count, server.host, server.workers, 1e3 * (matched - start),
+      1e3 * (now_s() - start));
 }
 
 // --- goals ----------------------------------------------------------------------------------
@@ -615,14 +663,100 @@ static int run_large(Client* c, const Options* o) {
   return 0;
 }
 
+// Mode goals: --runs goals at once, then every result; prints each result's best epsilon in
+// full (for a comparison with graspga-offline on --points-out) and counts results that came
+// for a goal that had one already (a goal run to the end on two servers).
+static int run_goals(Client* c, const Options* o) {
+  const GoalSpec spec = {o->points > 0 ? o->points : 300, 40, o->generations, 10, 0.0};
+  if (o->points_out != NULL) {
+    FILE* out = fopen(o->points_out, "w");
+    if (out == NULL) fail("cannot write %s", o->points_out);
+    double* positions = malloc(sizeof(double) * 3 * (size_t)spec.points);
+    double* normals = malloc(sizeof(double) * 3 * (size_t)spec.points);
+    if (positions == NULL || normals == NULL) fail("out of memory");
+    fill_sphere(positions, normals, spec.points);
+    for (long i = 0; i < spec.points; ++i)
+      fprintf(out, "%.17g %.17g %.17g %.17g %.17g %.17g\n", positions[3 * i], positions[3 * i + 1],
+              positions[3 * i + 2], normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
+    fclose(out);
+    free(positions);
+    free(normals);
+  }
+  Uuid* ids = calloc((size_t)o->runs, sizeof(Uuid));
+  bool* done = calloc((size_t)o->runs, sizeof(bool));
+  if (ids == NULL || done == NULL) fail("out of memory");
+  const double start = now_s();
+  for (int run = 0; run < o->runs; ++run) ids[run] = send_goal(c, &spec);
+  int finished = 0, extra = 0;
+  const double deadline = start + c->timeout_s;
+  // Results in any order: take every result sample, one by one.
+  while (finished < o->runs) {
+    enum { kBatch = 16 };
+    void* samples[kBatch] = {NULL};
+    dds_sample_info_t infos[kBatch];
+    const dds_return_t n = dds_take(c->results.reader, samples, infos, kBatch, kBatch);
+    check(n, "dds_take");
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const ResultMessage* message = samples[i];
+      for (int run = 0; run < o->runs; ++run) {
+        if (!same_uuid(&ids[run], &message->goal_id)) continue;
+        if (done[run]) {
+          ++extra;
+          break;
+        }
+        done[run] = true;
+        ++finished;
+        char text[37];
+        const double best =
+            message->result.grasps._length > 0 ? message->result.grasps._buffer[0].epsilon : 0.0;
+        printf("result %s status %d best_epsilon %.17g grasps %u after %.0f ms\n",
+               uuid_text(&ids[run], text), message->status, best, message->result.grasps._length,
+               1e3 * (now_s() - start));
+        break;
+      }
+    }
+    if (n > 0) check(dds_return_loan(c->results.reader, samples, n), "dds_return_loan");
+    if (n == kBatch) continue;
+    const double left = deadline - now_s();
+    if (left <= 0)
+      fail("%d of %d goals got no result within %.0f s", o->runs - finished, o->runs, c->timeout_s);
+    check(dds_waitset_wait(c->results.waitset, NULL, 0, (dds_duration_t)(1e9 * fmin(left, 0.2))),
+          "dds_waitset_wait");
+  }
+  // A second result of a goal arrives soon after the first, if ever: drain a while.
+  const double drain_until = now_s() + 1.5;
+  while (now_s() < drain_until) {
+    enum { kBatch = 16 };
+    void* samples[kBatch] = {NULL};
+    dds_sample_info_t infos[kBatch];
+    const dds_return_t n = dds_take(c->results.reader, samples, infos, kBatch, kBatch);
+    check(n, "dds_take");
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const ResultMessage* message = samples[i];
+      for (int run = 0; run < o->runs; ++run)
+        if (same_uuid(&ids[run], &message->goal_id)) ++extra;
+    }
+    if (n > 0) check(dds_return_loan(c->results.reader, samples, n), "dds_return_loan");
+    sleep_s(0.05);
+  }
+  printf("goals %d results %d extra_results %d in %.0f ms\n", o->runs, finished, extra,
+         1e3 * (now_s() - start));
+  free(ids);
+  free(done);
+  return 0;
+}
+
 // --- main -----------------------------------------------------------------------------------
 
 static void usage(const char* why) {
   fprintf(stderr,
           "graspga-cyclone-client: %s\n"
-          "usage: graspga-cyclone-client plan|rejected|cancel|large [--domain N] "
+          "usage: graspga-cyclone-client plan|rejected|cancel|large|goals [--domain N] "
           "[--action-name NAME]\n"
-          "       [--runs N] [--points N] [--timeout S] [--max-gap S]\n",
+          "       [--runs N] [--points N] [--timeout S] [--max-gap S] [--servers N]\n"
+          "       [--first-match 1] [--points-out FILE] [--generations N]\n",
           why);
   exit(2);
 }
@@ -641,7 +775,7 @@ static double number_arg(const char* flag, const char* text, double low, double 
 
 int main(int argc, char** argv) {
   setvbuf(stdout, NULL, _IOLBF, 0);  // progress lines in order with errors, also in ctest logs
-  Options o = {0, "graspga/plan_grasps", NULL, 1, 0, 0.0, 0.0};
+  Options o = {0, "graspga/plan_grasps", NULL, 1, 0, 0.0, 0.0, 1, false, NULL, 200};
   for (int i = 1; i < argc; ++i) {
     const char* arg = argv[i];
     if (arg[0] != '-') {
@@ -663,6 +797,14 @@ int main(int argc, char** argv) {
       o.timeout_s = number_arg(arg, value, 0.1, 3600);
     } else if (strcmp(arg, "--max-gap") == 0) {
       o.max_gap_s = number_arg(arg, value, 0, 3600);
+    } else if (strcmp(arg, "--servers") == 0) {
+      o.servers = (int)number_arg(arg, value, 1, kMaxServers);
+    } else if (strcmp(arg, "--first-match") == 0) {
+      o.first_match = number_arg(arg, value, 0, 1) != 0;
+    } else if (strcmp(arg, "--points-out") == 0) {
+      o.points_out = value;
+    } else if (strcmp(arg, "--generations") == 0) {
+      o.generations = (int)number_arg(arg, value, 1, 1000000);
     } else {
       usage("unknown option");
     }
@@ -676,11 +818,13 @@ int main(int argc, char** argv) {
     run = run_rejected;
   } else if (strcmp(o.mode, "cancel") == 0) {
     run = run_cancel;
+  } else if (strcmp(o.mode, "goals") == 0) {
+    run = run_goals;
   } else if (strcmp(o.mode, "large") == 0) {
     run = run_large;
     default_timeout = 120;  // 48 MB each way through UDP
   } else {
-    usage("unknown mode (expected plan, rejected, cancel or large)");
+    usage("unknown mode (expected plan, rejected, cancel, large or goals)");
   }
   Client c;
   c.timeout_s = o.timeout_s > 0 ? o.timeout_s : default_timeout;
