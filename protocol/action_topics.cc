@@ -65,6 +65,10 @@ Qos make_qos(TopicKind kind) {
   }
   // Samples are variable-sized (object point sets, results): grow buffers as needed.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  // No shared memory at all, as in the transports (participant.cc): Fast DDS would share the
+  // fixed-size samples (cancel requests) through /dev/shm segments, which killed processes leave
+  // behind.
+  qos.data_sharing().off();
   return qos;
 }
 

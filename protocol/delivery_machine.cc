@@ -79,7 +79,8 @@ void DeliveryMachine::try_send(const Uuid& id, Goal& goal, double now, double wa
 
 void DeliveryMachine::send(const Uuid& id, Goal& goal, const Uuid& server, double now, double wall,
                            std::vector<DeliveryAction>& actions) {
-  if (goal.moving_from) {
+  if (goal.moving_from && goal.named) {
+    // A goal naming no server moves when a server takes it (on_event, on_server_state).
     if (*goal.moving_from != server) {
       DeliveryAction failover(DeliveryAction::kFailover, id, server, goal.epoch);
       failover.from = *goal.moving_from;
@@ -96,6 +97,27 @@ void DeliveryMachine::send(const Uuid& id, Goal& goal, const Uuid& server, doubl
   goal.next_resend = now + timing_.resend_s;
   goal.unlisted_since = -1.0;
   actions.emplace_back(DeliveryAction::kSend, id, server, goal.epoch);
+}
+
+void DeliveryMachine::taken_by(const Uuid& id, Goal& goal, const Uuid& server,
+                               std::uint32_t epoch, double now,
+                               std::vector<DeliveryAction>& actions) {
+  // The servers moved it: off a lost holder, or at a higher epoch (a takeover). At one epoch two
+  // servers only raced to take it.
+  const Uuid from = goal.moving_from ? *goal.moving_from : goal.holder;
+  const bool moved = goal.moving_from ? server != *goal.moving_from
+                                      : epoch > goal.epoch && !is_zero(goal.holder) &&
+                                            goal.holder != server;
+  if (moved) {
+    DeliveryAction failover(DeliveryAction::kFailover, id, server, epoch);
+    failover.from = from;
+    failover.lost_after_s = goal.moving_from ? goal.lost_after_s : now - goal.submitted;
+    actions.push_back(failover);
+  }
+  goal.moving_from.reset();
+  goal.epoch = epoch;
+  goal.holder = server;
+  goal.accepted = true;
 }
 
 void DeliveryMachine::move(Goal& goal, const Uuid& from, double now) {
@@ -165,15 +187,7 @@ std::vector<DeliveryAction> DeliveryMachine::on_server_state(const ServerView& v
         continue;
       }
       goal.unlisted_since = -1.0;
-      if (epoch > goal.epoch && !is_zero(goal.holder) && goal.holder != view.id) {
-        DeliveryAction failover(DeliveryAction::kFailover, id, view.id, epoch);
-        failover.from = goal.holder;
-        failover.lost_after_s = now - goal.submitted;
-        actions.push_back(failover);
-      }
-      goal.epoch = epoch;
-      goal.holder = view.id;
-      goal.accepted = true;
+      taken_by(id, goal, view.id, epoch, now, actions);
     }
   }
   for (auto& [id, goal] : goals_) try_send(id, goal, now, wall, actions);
@@ -235,6 +249,10 @@ void DeliveryMachine::apply_loss(const Uuid& lost, double now, double wall,
     if (heard) {
       // The survivor that holds it for the lost server takes it over; sent again, it also
       // reaches a survivor that never received it (the sample was lost on the way).
+      if (!is_zero(goal.holder) && !goal.moving_from) {
+        goal.moving_from = goal.holder;
+        goal.lost_after_s = now - goal.submitted;
+      }
       goal.holder = Uuid{};
       goal.accepted = false;
       goal.sent = false;
@@ -271,16 +289,7 @@ std::vector<DeliveryAction> DeliveryMachine::on_event(const Uuid& id, const Uuid
     end(id, goal, DeliveryEnd::kRejected, actions);
     return actions;
   }
-  if (epoch > goal.epoch && !is_zero(goal.holder) && goal.holder != server) {
-    // The servers moved it (a takeover); at one epoch two servers only raced to take it.
-    DeliveryAction failover(DeliveryAction::kFailover, id, server, epoch);
-    failover.from = goal.holder;
-    failover.lost_after_s = now - goal.submitted;
-    actions.push_back(failover);
-  }
-  goal.epoch = epoch;
-  goal.holder = server;
-  goal.accepted = true;
+  taken_by(id, goal, server, epoch, now, actions);
   return actions;
 }
 

@@ -142,6 +142,9 @@ class DeliveryMachine {
   void send(const Uuid& id, Goal& goal, const Uuid& server, double now, double wall,
             std::vector<DeliveryAction>& actions);
   void move(Goal& goal, const Uuid& from, double now);
+  /// A goal naming no server is held by `server` at `epoch` now.
+  void taken_by(const Uuid& id, Goal& goal, const Uuid& server, std::uint32_t epoch, double now,
+                std::vector<DeliveryAction>& actions);
   void apply_loss(const Uuid& server, double now, double wall,
                   std::vector<DeliveryAction>& actions);
   void end(const Uuid& id, Goal& goal, DeliveryEnd how, std::vector<DeliveryAction>& actions);

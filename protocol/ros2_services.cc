@@ -35,6 +35,7 @@ Qos service_qos() {
   qos.history().depth = 10;
   // Goals and results are variable-sized (object point sets, grasps): grow buffers as needed.
   qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.data_sharing().off();  // no shared memory (action_topics.cc)
   return qos;
 }
 
@@ -143,6 +144,7 @@ fdds::DataWriterQos discovery_info_qos() {
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  qos.data_sharing().off();
   return qos;
 }
 

@@ -32,7 +32,7 @@ from pathlib import Path
 LEASE_S = 3.0
 FREEZE_S = 10.0  # longer than the lease: the peers and clients give the frozen server up
 LONG = 260000  # generations of population 100 on the 300-point torus: about 8 s on one core
-MEDIUM = 80000  # about 2.5 s
+MEDIUM = 40000  # about 1.2 s
 
 
 class ScenarioFailed(Exception):
@@ -280,7 +280,8 @@ def freeze_then_kill(run: Run) -> dict:
     run.server()
     run.server()
     time.sleep(1.2)
-    request = Request(run, "goal", 8, 3 * LONG)  # still running on B when B is killed
+    # B takes it over 3 s into A's 10 s stop and is killed 1 s after A resumes: still running.
+    request = Request(run, "goal", 8, 3 * LONG // 2)
     a = run.server_running(request.goal_id())
     b = run.servers[1] if a is run.servers[0] else run.servers[0]  # takes the goal over
     time.sleep(0.5)

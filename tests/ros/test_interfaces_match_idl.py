@@ -91,7 +91,9 @@ def test_every_unkeyed_graspga_struct_is_in_the_ros_package():
     # The keyed structs are graspga's vendor-neutral contract, not ROS 2 messages.
     keyed = {n.split("::")[-1] for n, s in ours.items() if s.keys}
     assert keyed == {"ServerState_", "GoalEvent_", "CancelReply_", "PlanGrasps_ResultMessage_"}
-    missing = unkeyed - set(ros) - {"graspga_interfaces::msg::dds_::CancelRequest_"}
+    # The cancel request and the claims a server's state lists are of the keyed contract too.
+    contract_only = {"graspga_interfaces::msg::dds_::CancelRequest_", "graspga_interfaces::msg::dds_::GoalClaim_"}
+    missing = unkeyed - set(ros) - contract_only
     assert missing == set()
 
 
