@@ -14,6 +14,8 @@ add_library(graspga_fleet_simulation STATIC fleet_simulation.cc)
 target_link_libraries(graspga_fleet_simulation PUBLIC graspga_fleet_rules)
 graspga_test_binary(fleet_rules_tests LABEL unit
   SOURCES
+    delivery_machine_test.cc
+    fleet_machine_test.cc
     fleet_simulation_test.cc
   LIBS graspga_fleet_simulation)
 add_executable(graspga-fleet-sim fleet_sim_main.cc)

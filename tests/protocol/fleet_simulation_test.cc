@@ -77,9 +77,27 @@ std::uint64_t first_failing_seed(const SimOptions& base, std::uint64_t limit,
   return 0;
 }
 
-// The freeze the issue tried by hand: the frozen server resumes, never withdraws, and both it
-// and the server that took the goal over finish it.
-TEST(FleetSimulation, WithoutFencingAFrozenServerAndItsSuccessorBothFinishAGoal) {
+// The freeze the issue tried by hand, found by the simulation before its fix and pinned: seed 68
+// stops a server for 9.6 s while it runs a goal; its client moves the goal to another server,
+// which finishes it; the stopped one resumes and, without fencing and the hold after a stall,
+// publishes its result too. With them, it gives the goal up.
+constexpr std::uint64_t kFreezeSeed = 68;
+
+TEST(FleetSimulation, PinnedAFrozenServerAndItsSuccessorBothFinishAGoalWithoutFencing) {
+  SimOptions unfenced;
+  unfenced.seed = kFreezeSeed;
+  unfenced.server_rules.fencing = false;
+  unfenced.server_rules.hold_after_stall = false;
+  const SimReport broken = simulate(unfenced);
+  EXPECT_THAT(broken.scenario, ::testing::HasSubstr("freeze a server 9.61"));
+  EXPECT_THAT(broken.violations,
+              ::testing::Contains(::testing::HasSubstr("two servers published a result")));
+  SimOptions fenced;
+  fenced.seed = kFreezeSeed;
+  EXPECT_THAT(simulate(fenced).violations, ::testing::IsEmpty());
+}
+
+TEST(FleetSimulation, WithoutFencingSomeSeedRunsAGoalToTheEndOnTwoServers) {
   SimOptions unfenced;
   unfenced.server_rules.fencing = false;
   unfenced.server_rules.hold_after_stall = false;
