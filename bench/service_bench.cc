@@ -123,6 +123,37 @@ void submit_to_accepted(int domain, Eigen::Index points, const std::string& prof
       payload_mb);
 }
 
+/// The first goal of a new client: from the moment wait_for_server() returns to the acceptance,
+/// for `clients` clients, each a new participant, against one server that is already serving.
+/// The server makes a client's own writers when it finds the client's participant, so this is
+/// the same as for a later goal (docs/dds-contract.md, "Semantics").
+void first_goal(int domain, int clients) {
+  graspga::testing::ServerProcess server(domain, {"--workers", "1"}, GRASPGA_SERVER_BIN);
+  const auto object = ellipsoid(1200);
+  std::vector<double> found_to_accepted, created_to_accepted;
+  for (int i = 0; i < clients; ++i) {
+    const auto created = Clock::now();
+    Client client(domain);
+    if (!client.wait_for_server(10s)) throw std::runtime_error("no server");
+    const auto start = Clock::now();
+    const auto handle = client.submit(goal_for(object, 2, 1));
+    if (handle->wait_accepted(60s) != graspga::client::Acceptance::kAccepted) {
+      throw std::runtime_error("goal not accepted");
+    }
+    found_to_accepted.push_back(ms_since(start));
+    created_to_accepted.push_back(ms_since(created));
+    handle->wait_result(60s);
+  }
+  for (const auto& [what, times] : {std::make_pair("server found", found_to_accepted),
+                                    std::make_pair("client made", created_to_accepted)}) {
+    const Stats s = stats(times);
+    std::printf(
+        "| first goal of a new client, 1200 points, %s to accepted (%d clients) | %8.2f ms | "
+        "%8.2f ms | %8.2f ms | |\n",
+        what, clients, s.median, s.p95, s.max);
+  }
+}
+
 /// Submit-to-result time of a small goal (1200 points, 4 x 10), with the identities in
 /// `pki` (make-test-pki.sh's server and client) or, if empty, unsecured; default transports.
 void submit_to_result(int domain, const std::string& pki, int repeats) {
@@ -407,6 +438,7 @@ int main(int argc, char** argv) {
   std::printf("| measure | median | p95 | max | |\n|---|---|---|---|---|\n");
   if (single) {
     isolated([&] { submit_to_accepted(domain, 1200, "", 20); });
+    isolated([&] { first_goal(domain + 12, 20); });
     isolated([&] { submit_to_accepted(domain + 1, 100000, "", 10); });
     isolated([&] { submit_to_accepted(domain + 2, 100000, large, 10); });
     isolated([&] { submit_to_accepted(domain + 3, 100000, udp, 10); });

@@ -33,8 +33,10 @@ Client::Impl::Impl(int domain, const std::string& action_name,
       topics_(dds::action_topics(action_name)),
       participant_(std::make_unique<dds::Participant>(domain, "graspga_client", options)),
       // The goal-event and result readers match a server's writers for this client's
-      // partition: they do not say whether a server is there.
-      event_listener_([this](wire::GoalEvent_&& e) { enqueue(std::move(e)); }),
+      // partition: they do not say whether a server is there, but wait_for_server() waits a
+      // little for them, so that the first goal's answer need not wait for their discovery.
+      event_listener_([this](wire::GoalEvent_&& e) { enqueue(std::move(e)); },
+                      own_writers(own_event_writers_)),
       feedback_listener_([this](wire_action::PlanGrasps_FeedbackMessage_&& f,
                                 const fdds::SampleInfo& info) { on_feedback(std::move(f), info); },
                          matched(kFeedback)),
@@ -42,7 +44,8 @@ Client::Impl::Impl(int domain, const std::string& action_name,
                               const fdds::SampleInfo& info) { on_status(s, info); },
                        matched(kStatus)),
       result_listener_(
-          [this](wire_action::PlanGrasps_ResultMessage_&& r) { enqueue(std::move(r)); }),
+          [this](wire_action::PlanGrasps_ResultMessage_&& r) { enqueue(std::move(r)); },
+          own_writers(own_result_writers_)),
       cancel_reply_listener_([this](wire::CancelReply_&& r) { on_cancel_reply(std::move(r)); },
                              matched(kCancelReply)),
       goal_writer_listener_([this](int count) {
@@ -106,9 +109,21 @@ bool Client::Impl::wait_for_server(std::chrono::milliseconds timeout) {
   const auto left =
       timeout - std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
   changed_.wait_for(lock, std::min<Clock::duration>(left, std::chrono::seconds(1)), [this] {
-    return directory_.servers().size() >= static_cast<std::size_t>(matched_[kStatus]);
+    const int servers = static_cast<int>(directory_.servers().size());
+    return servers >= matched_[kStatus] && own_event_writers_ >= servers &&
+           own_result_writers_ >= servers;
   });
   return true;
+}
+
+std::function<void(int)> Client::Impl::own_writers(int& count) {
+  return [this, &count](int writers) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      count = writers;
+    }
+    changed_.notify_all();
+  };
 }
 
 bool Client::Impl::server_available() const {

@@ -118,6 +118,8 @@ class Client::Impl {
   std::shared_ptr<State> find(const Uuid& id);
   bool all_matched_locked() const;
   std::function<void(int)> matched(Endpoint endpoint);
+  /// Keeps a count of matched writers of this client's own partition in `count`.
+  std::function<void(int)> own_writers(int& count);
   void publish_goal(const SendGoalRequest& request);
 
   int domain_;
@@ -143,6 +145,8 @@ class Client::Impl {
   std::condition_variable changed_;
   dds::DeliveryMachine delivery_;
   int matched_[kEndpoints] = {};
+  int own_event_writers_ = 0;  ///< Servers' writers of this client's partition, matched.
+  int own_result_writers_ = 0;
   bool ever_matched_ = false;
   /// When the last server was lost (steady nanoseconds); 0 while one is matched.
   std::atomic<std::int64_t> lost_since_ns_{0};

@@ -1,5 +1,6 @@
 graspga_test_binary(dds_tests LABEL dds
   SOURCES
+    delivery_test.cc
     fleet_test.cc
     grasp_service_test.cc
     graspga_request_test.cc

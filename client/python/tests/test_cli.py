@@ -135,6 +135,30 @@ def test_ctrl_c_cancels_even_when_sigint_was_ignored_at_start(server, db):
         assert recorder.get_run(1)["status"] == "canceled"
 
 
+def test_a_result_that_does_not_come_in_time_ends_the_run_and_exits_seven(server, db):
+    """--result-timeout bounds the whole wait: the goal is canceled on its server, the run is
+    recorded aborted with the reason, and the exit code is 7."""
+    process = start_torus_plan(server, db, 1000000, "--result-timeout", "2", capture=True)
+    _, stderr = process.communicate(timeout=30)
+    assert process.returncode == 7, stderr
+    assert "within 2 s (its result timeout)" in stderr
+    assert "was asked to cancel it" in stderr
+    with graspga.Recorder(db) as recorder:
+        run = recorder.get_run(1)
+        assert run["status"] == "aborted"
+        assert "its result timeout" in run["message"]
+
+
+def test_the_python_client_raises_result_timeout(server):
+    duck = graspga.load_object("torus", 300, seed=3)
+    with graspga.Client(server.domain) as client:
+        client.require_server()
+        with pytest.raises(graspga.ResultTimeout, match="within 1 s"):
+            client.plan(duck.positions, duck.normals, generations=1000000, population=20, result_timeout=1)
+        with pytest.raises(ValueError, match="result_timeout must be >= 0"):
+            client.submit(duck.positions, duck.normals, result_timeout=-1)
+
+
 def test_a_killed_client_leaves_an_interrupted_run_with_its_generations(server, db):
     process = start_torus_plan(server, db, 100000)
     assert wait_until(lambda: generations_recorded(db) >= 3)
