@@ -99,15 +99,14 @@ void DeliveryMachine::send(const Uuid& id, Goal& goal, const Uuid& server, doubl
   actions.emplace_back(DeliveryAction::kSend, id, server, goal.epoch);
 }
 
-void DeliveryMachine::taken_by(const Uuid& id, Goal& goal, const Uuid& server,
-                               std::uint32_t epoch, double now,
-                               std::vector<DeliveryAction>& actions) {
+void DeliveryMachine::taken_by(const Uuid& id, Goal& goal, const Uuid& server, std::uint32_t epoch,
+                               double now, std::vector<DeliveryAction>& actions) {
   // The servers moved it: off a lost holder, or at a higher epoch (a takeover). At one epoch two
   // servers only raced to take it.
   const Uuid from = goal.moving_from ? *goal.moving_from : goal.holder;
-  const bool moved = goal.moving_from ? server != *goal.moving_from
-                                      : epoch > goal.epoch && !is_zero(goal.holder) &&
-                                            goal.holder != server;
+  const bool moved = goal.moving_from
+                         ? server != *goal.moving_from
+                         : epoch > goal.epoch && !is_zero(goal.holder) && goal.holder != server;
   if (moved) {
     DeliveryAction failover(DeliveryAction::kFailover, id, server, epoch);
     failover.from = from;
