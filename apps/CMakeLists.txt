@@ -1,7 +1,7 @@
-add_library(graspga_app_options command_line.cc offline_options.cc optimum_options.cc
-  grasp_table.cc)
-target_include_directories(graspga_app_options PUBLIC ${PROJECT_SOURCE_DIR}/server)
-target_link_libraries(graspga_app_options PUBLIC graspga_core)
+# The offline programs: graspga-offline (one run in this process) and graspga-optimum (the
+# exhaustive optimum), over the engine and the readers.
+add_library(graspga_app_options offline_options.cc optimum_options.cc)
+target_link_libraries(graspga_app_options PUBLIC graspga_cli)
 
 add_executable(graspga-offline graspga_offline.cc)
 target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json)

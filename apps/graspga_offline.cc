@@ -9,11 +9,11 @@
 #include <utility>
 #include <vector>
 
-#include "app/grasp_table.h"
-#include "app/offline_options.h"
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/planner.h"
+#include "cli/grasp_table.h"
+#include "apps/offline_options.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/planner.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
 #include "io/run_json.h"
@@ -37,6 +37,8 @@ int run(const graspga::OfflineOptions& options) {
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
                object.normals_origin.c_str());
+  for (const std::string& warning : object.warnings)
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
   if (!options.points_out_path.empty()) {
     graspga::write_ply(options.points_out_path, object.points);
     std::fprintf(stderr, "wrote %s\n", options.points_out_path.c_str());

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "app/grasp_table.h"
-#include "app/optimum_options.h"
-#include "core/exhaustive_search.h"
-#include "core/search_progress.h"
+#include "cli/grasp_table.h"
+#include "apps/optimum_options.h"
+#include "core/search/exhaustive_search.h"
+#include "core/search/search_progress.h"
 #include "io/object_source.h"
 
 namespace {
@@ -72,6 +72,8 @@ int run(const graspga::OptimumOptions& options) {
   const graspga::PlanParameters& p = options.parameters;
   graspga::Random sampling_rng(graspga::derive_seed(p.search.seed, graspga::kSamplingStream));
   const graspga::LoadedObject object = graspga::load_object(options.object, p.points, sampling_rng);
+  for (const std::string& warning : object.warnings)
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
   const graspga::GraspProblem problem(object.points, p.contact_model);
   graspga::ExhaustiveParameters parameters;
   parameters.fingers = p.search.fingers;

@@ -1,4 +1,4 @@
-#include "app/offline_options.h"
+#include "apps/offline_options.h"
 
 namespace graspga {
 namespace {

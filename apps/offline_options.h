@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "app/command_line.h"
-#include "core/plan_parameters.h"
+#include "cli/command_line.h"
+#include "core/request/plan_parameters.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "app/optimum_options.h"
+#include "apps/optimum_options.h"
 
 namespace graspga {
 namespace {

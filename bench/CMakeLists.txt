@@ -2,7 +2,7 @@
 
 # graspga-service-bench: the DDS service's latency, throughput and memory (docs/performance.md).
 add_executable(graspga-service-bench service_bench.cc)
-target_include_directories(graspga-service-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
+target_include_directories(graspga-service-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/server)
 target_link_libraries(graspga-service-bench PRIVATE graspga_client graspga_io)
 target_compile_definitions(graspga-service-bench PRIVATE
   GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>"
@@ -61,8 +61,8 @@ endif()
 
 # graspga-soak: many goals from many concurrent clients against one server process; goals lost,
 # rejections by reason, the server's RSS and descriptors over the run (docs/performance.md).
-add_executable(graspga-soak soak.cc)
-target_include_directories(graspga-soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/dds)
+add_executable(graspga-soak soak.cc soak_plan.cc)
+target_include_directories(graspga-soak PRIVATE ${PROJECT_SOURCE_DIR}/tests/server ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(graspga-soak PRIVATE graspga_client graspga_io Threads::Threads)
 target_compile_definitions(graspga-soak PRIVATE GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>")
 add_dependencies(graspga-soak graspga-server)

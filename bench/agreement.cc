@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/genetic_algorithm.h"
-#include "core/random_search.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/search/genetic_algorithm.h"
+#include "core/search/random_search.h"
 #include "io/object_source.h"
 
 namespace {

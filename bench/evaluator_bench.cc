@@ -17,9 +17,9 @@
 #include <tuple>
 #include <vector>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/grasp_measures.h"
-#include "core/random_search.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/quality/grasp_measures.h"
+#include "core/search/random_search.h"
 #include "io/object_source.h"
 
 namespace graspga {

@@ -23,10 +23,10 @@
 #include <thread>
 #include <vector>
 
-#include "app/offline_options.h"
-#include "core/evaluator_factory.h"
-#include "core/search.h"
-#include "core/search_progress.h"
+#include "apps/offline_options.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/search/search.h"
+#include "core/search/search_progress.h"
 #include "io/object_source.h"
 
 namespace graspga {

@@ -36,8 +36,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/evaluator_factory.h"
-#include "core/search.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/search/search.h"
 #include "io/object_source.h"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/plan_parameters.h"
+#include "core/request/plan_parameters.h"
 
 namespace graspga {
 

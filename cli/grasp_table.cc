@@ -1,4 +1,4 @@
-#include "app/grasp_table.h"
+#include "cli/grasp_table.h"
 
 namespace graspga {
 

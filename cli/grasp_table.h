@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/grasp.h"
-#include "core/run_record.h"
+#include "core/quality/grasp.h"
+#include "core/request/run_record.h"
 
 namespace graspga {
 

@@ -1,7 +1,7 @@
 # Install-tree layout and the helper that puts a library into the exported package
 # (graspgaConfig.cmake, `find_package(graspga)`). Every public header goes under
 # include/graspga with the layout the sources include it by ("graspga_client.h",
-# "protocol/goal_conversion.h", "core/plan_parameters.h", the IDL's "graspga.h").
+# "protocol/goal_conversion.h", "core/request/plan_parameters.h", the IDL's "graspga.h").
 include(GNUInstallDirs)
 set(GRASPGA_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/graspga)
 set(GRASPGA_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/graspga)

@@ -29,5 +29,6 @@ target_link_libraries(goal_seeds PRIVATE graspga_protocol)
 
 # What scripts/sanitize.sh smoke builds: the fuzz targets and the unit-test binaries.
 add_custom_target(graspga_fuzz_smoke DEPENDS point_file_fuzzer mesh_file_fuzzer
-  goal_conversion_fuzzer command_line_fuzzer run_json_fuzzer goal_seeds core_tests io_tests protocol_tests
-  app_tests)
+  goal_conversion_fuzzer command_line_fuzzer run_json_fuzzer goal_seeds
+  core_common_tests core_geometry_tests core_quality_tests core_search_tests core_request_tests
+  io_tests protocol_tests fleet_rules_tests app_tests)

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "app/offline_options.h"
-#include "dds/server_options.h"
+#include "apps/offline_options.h"
+#include "server/server_options.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -8,9 +8,9 @@
 #include <iostream>
 #include <string>
 
-#include "core/random.h"
-#include "core/shapes.h"
-#include "core/triangle_mesh.h"
+#include "core/common/random.h"
+#include "core/geometry/shapes.h"
+#include "core/geometry/triangle_mesh.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/goal_conversion.h"
 

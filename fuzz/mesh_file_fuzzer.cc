@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/random.h"
+#include "core/common/random.h"
 #include "io/object_source.h"
 
 namespace {

@@ -15,8 +15,8 @@
 #include <tuple>
 #include <vector>
 
-#include "core/normal_estimation.h"
-#include "core/point_set.h"
+#include "core/geometry/normal_estimation.h"
+#include "core/geometry/point_set.h"
 
 namespace graspga {
 namespace {

@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
+#include <assimp/MemoryIOWrapper.h>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "io/child_process.h"
+#include "io/file_bytes.h"
 #include "io/point_file.h"
 
 namespace graspga {
@@ -26,11 +29,6 @@ namespace {
 
 std::string quoted(const std::string& path) { return "mesh file '" + path + "'"; }
 
-// The file's bytes (read_scene_checks() has made sure it is a regular file).
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 // The formats graspga hands to assimp: their readers are checked (tests, fuzzing) not to
 // allocate for what a file declares but does not hold, once the headers below are checked.
@@ -57,9 +55,8 @@ std::string mesh_extension_list() {
 // Line by line: the keyword ((ST)(C)(N)OFF; the counts may follow it on its line), the counts
 // "V F E", V vertex lines (x y z first; colours, normals and texture coordinates after them
 // are skipped), F face lines "K i1 ... iK" (a colour may follow). Faces are fan-triangulated.
-TriangleMesh read_off(const std::string& path) {
+TriangleMesh read_off(const std::string& text, const std::string& path) {
   const std::string what = "OFF file '" + path + "'";
-  const std::string text = file_bytes(path);
   std::istringstream lines(text);
   std::size_t number = 0;
   // The words of the next line that has any ('#' starts a comment), or none at the end.
@@ -173,8 +170,8 @@ TriangleMesh read_off(const std::string& path) {
 // reader on it: the JSON must be an object nested at most kMaxJsonDepth deep.
 constexpr int kMaxJsonDepth = 64;
 
-void check_gltf_json(const std::string& path, bool binary) {
-  std::string text = file_bytes(path);
+void check_gltf_json(const std::string& bytes, const std::string& path, bool binary) {
+  std::string text = bytes;
   if (binary) {
     // glb: a 12-byte header, then the JSON chunk (length, type "JSON", bytes).
     if (text.size() < 20 || text.compare(0, 4, "glTF") != 0 || text.compare(16, 4, "JSON") != 0) {
@@ -216,8 +213,16 @@ void check_gltf_json(const std::string& path, bool binary) {
   }
 }
 
-// What graspga checks before assimp reads the file.
-void check_before_assimp(const std::string& path) {
+// What graspga checks before assimp reads the file, on its bytes; returns what was skipped.
+std::vector<std::string> check_before_assimp(const std::string& bytes, const std::string& path) {
+  const std::string extension = lowercase_extension(path);
+  if (extension == ".ply") return parse_ply_counts(bytes, path).warnings;
+  if (extension == ".gltf" || extension == ".glb") check_gltf_json(bytes, path, extension == ".glb");
+  return {};
+}
+
+// The file's format is one graspga reads (told by its extension).
+void check_mesh_extension(const std::string& path) {
   const std::string extension = lowercase_extension(path);
   if (std::find(kMeshExtensions.begin(), kMeshExtensions.end(), extension) ==
       kMeshExtensions.end()) {
@@ -227,11 +232,9 @@ void check_before_assimp(const std::string& path) {
         " is not read; graspga reads meshes in " + mesh_extension_list() +
         " (convert others, e.g. with 'assimp export IN OUT.obj')");
   }
-  if (extension == ".ply") read_ply_counts(path);
-  if (extension == ".gltf" || extension == ".glb") check_gltf_json(path, extension == ".glb");
 }
 
-// The file exists, is a regular file, and its format is one graspga reads.
+// The file exists, is a regular file, and its format is one graspga reads (no byte read yet).
 void read_scene_checks(const std::string& path) {
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) {
@@ -240,8 +243,32 @@ void read_scene_checks(const std::string& path) {
     }
     throw std::invalid_argument(quoted(path) + " does not exist");
   }
-  check_before_assimp(path);
+  check_mesh_extension(path);
 }
+
+// assimp's file system for one read: the mesh file itself comes from the bytes already read
+// (assimp opens it several times: to see that it exists, to let each importer peek at it, to
+// read it), any other file (an OBJ's materials, a glTF's buffers) from the disk.
+class OneFileIOSystem final : public Assimp::DefaultIOSystem {
+ public:
+  OneFileIOSystem(const std::string& bytes, const std::string& path) : bytes_(bytes), path_(path) {}
+
+  bool Exists(const char* file) const override {
+    return file == path_ || Assimp::DefaultIOSystem::Exists(file);
+  }
+
+  Assimp::IOStream* Open(const char* file, const char* mode) override {
+    if (file == path_ && mode != nullptr && mode[0] == 'r') {
+      return new Assimp::MemoryIOStream(reinterpret_cast<const std::uint8_t*>(bytes_.data()),
+                                        bytes_.size());
+    }
+    return Assimp::DefaultIOSystem::Open(file, mode);
+  }
+
+ private:
+  const std::string& bytes_;
+  std::string path_;
+};
 
 // Reads the file with `flags` (read_scene_checks() has passed); the importer owns the scene.
 const aiScene* read_scene(Assimp::Importer& importer, const std::string& path, unsigned flags) {
@@ -285,20 +312,19 @@ const aiScene* post_process(Assimp::Importer& importer, const std::string& path,
 
 // What assimp may use in its reader process: a runaway is stopped at these, well above what
 // the formats need (docs/robustness.md measures 64 MB + 20 x the file size at most).
-ChildLimits assimp_limits(const std::string& path) {
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  const std::uintmax_t megabytes = error ? 0 : (size >> 20) + 1;
+ChildLimits assimp_limits(std::size_t size) {
+  const std::size_t megabytes = (size >> 20) + 1;
   ChildLimits limits;
-  limits.cpu_seconds = static_cast<int>(std::min<std::uintmax_t>(5 + 2 * megabytes, 3600));
-  limits.extra_address_space_bytes = (std::size_t{256} << 20) + 32 * (error ? 0 : size);
+  limits.cpu_seconds = static_cast<int>(std::min<std::size_t>(5 + 2 * megabytes, 3600));
+  limits.extra_address_space_bytes = (std::size_t{256} << 20) + 32 * size;
   return limits;
 }
 
 // The mesh as assimp gives it, in the reader process: V and F (8 bytes each), then V x 3
 // doubles, then F x 3 ints. Only this runs assimp; validation is the caller's.
-std::string read_with_assimp(const std::string& path) {
+std::string read_with_assimp(const std::string& file, const std::string& path) {
   Assimp::Importer importer;
+  importer.SetIOHandler(new OneFileIOSystem(file, path));  // the importer owns it
   const aiScene* scene = read_scene(importer, path, 0);
   // Checked before validating and pre-transforming: assimp calls a scene of bare points
   // invalid ("contains no faces") or refuses it ("all meshes are orphaned"), which would hide
@@ -367,25 +393,41 @@ TriangleMesh decode_mesh(const std::string& bytes, const std::string& path) {
 // assimp is not graspga's: fuzzing has found files that crash it (a null read in one of its
 // importers) after every check above. It reads in a child process, so such a file is refused
 // with a message and the caller lives on.
-TriangleMesh load_mesh(const std::string& path) {
+TriangleMesh load_mesh(const std::string& path) { return read_mesh_file(path).mesh; }
+
+MeshFile read_mesh_file(const std::string& path) {
   read_scene_checks(path);
-  if (lowercase_extension(path) == ".off") return read_off(path);
-  TriangleMesh result = decode_mesh(run_in_child_process([&path] { return read_with_assimp(path); },
-                                                         assimp_limits(path), quoted(path)),
-                                    path);
-  validate_mesh(result, quoted(path));
+  return parse_mesh_file(read_file_bytes(path, "mesh file"), path);
+}
+
+MeshFile parse_mesh_file(const std::string& bytes, const std::string& path) {
+  check_mesh_extension(path);
+  MeshFile result;
+  result.warnings = check_before_assimp(bytes, path);
+  if (lowercase_extension(path) == ".off") {
+    result.mesh = read_off(bytes, path);
+    return result;
+  }
+  result.mesh = decode_mesh(
+      run_in_child_process([&] { return read_with_assimp(bytes, path); },
+                           assimp_limits(bytes.size()), quoted(path)),
+      path);
+  validate_mesh(result.mesh, quoted(path));
   return result;
 }
 
 bool mesh_file_has_faces(const std::string& path) {
   read_scene_checks(path);
-  if (lowercase_extension(path) == ".off") return read_off(path).faces.cols() > 0;
+  const std::string bytes = read_file_bytes(path, "mesh file");
+  check_before_assimp(bytes, path);
+  if (lowercase_extension(path) == ".off") return read_off(bytes, path).faces.cols() > 0;
   const std::string answer = run_in_child_process(
-      [&path] {
+      [&] {
         Assimp::Importer importer;
+        importer.SetIOHandler(new OneFileIOSystem(bytes, path));
         return std::string(has_polygons(*read_scene(importer, path, 0)) ? "1" : "0");
       },
-      assimp_limits(path), quoted(path));
+      assimp_limits(bytes.size()), quoted(path));
   return answer == "1";
 }
 

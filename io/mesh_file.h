@@ -4,8 +4,9 @@
 /// OBJ, STL, PLY, OFF, COLLADA (.dae) and glTF (.gltf, .glb).
 
 #include <string>
+#include <vector>
 
-#include "core/triangle_mesh.h"
+#include "core/geometry/triangle_mesh.h"
 
 namespace graspga {
 
@@ -22,6 +23,22 @@ namespace graspga {
 ///         crashes or exceeds its limits on it, it
 ///         has no triangle faces, or validate_mesh() fails.
 TriangleMesh load_mesh(const std::string& path);
+
+/// A mesh and what its reader skipped (as PointFile::warnings: a PLY header line that is not
+/// a PLY keyword).
+struct MeshFile {
+  TriangleMesh mesh;
+  std::vector<std::string> warnings;
+};
+
+/// As load_mesh(), with the warnings. The file is opened once: every check and assimp itself
+/// read the same bytes (assimp opens only the files the mesh refers to: an OBJ's materials, a
+/// glTF's buffers).
+MeshFile read_mesh_file(const std::string& path);
+
+/// As read_mesh_file(), on the file's bytes, read by the caller (`path` names the format by
+/// its extension, the file in messages, and the folder of the files it refers to).
+MeshFile parse_mesh_file(const std::string& bytes, const std::string& path);
 
 /// Whether assimp reads the file and finds at least one face with 3 or more corners. A PLY
 /// point cloud (no `face` element) reads fine and has none.

@@ -5,18 +5,16 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "core/normal_estimation.h"
-#include "core/shapes.h"
-#include "core/triangle_mesh.h"
+#include "core/geometry/normal_estimation.h"
+#include "core/geometry/shapes.h"
+#include "core/geometry/triangle_mesh.h"
+#include "io/builtin_meshes.h"
+#include "io/file_bytes.h"
 #include "io/mesh_file.h"
 #include "io/point_file.h"
 
 namespace graspga {
 namespace {
-
-// The COLLADA duck of Debian's assimp-testmodels. The file is in centimetres with a
-// <unit meter="0.01">, which assimp applies: the loaded duck is in metres.
-const char* const kDuckPath = GRASPGA_ASSIMP_MODELS_DIR "/Collada/duck.dae";
 
 const char* const kEstimatedNormals = "estimated (PCA + MST orientation, inward)";
 
@@ -39,15 +37,15 @@ LoadedObject from_mesh(const TriangleMesh& mesh, std::string name, std::string s
   return object;
 }
 
-LoadedObject from_point_file(const std::string& path, std::string name, std::string source,
+LoadedObject from_point_file(PointFile file, std::string name, std::string source,
                              const std::string& what) {
-  PointFile file = read_point_file(path);
   validate_positions(file.positions, what);
   validate_distinct_positions(file.positions, what);
   LoadedObject object;
   object.name = std::move(name);
   object.source = std::move(source);
   object.points.positions = std::move(file.positions);
+  object.warnings = std::move(file.warnings);
   if (file.has_normals) {
     object.points.normals = normalized_normals(file.normals, what);
     // Scanners and MeshLab store outward normals, graspga wants inward ones: when most normals
@@ -74,7 +72,7 @@ LoadedObject from_point_file(const std::string& path, std::string name, std::str
 
 // The mesh of a built-in object, by one of builtin_object_names().
 TriangleMesh builtin_mesh(const std::string& name) {
-  if (name == "duck") return load_mesh(kDuckPath);
+  if (name == "duck") return builtin_duck_mesh();  // embedded: no file read
   if (name == "ellipsoid42") return make_ellipsoid42();
   return make_torus();
 }
@@ -121,13 +119,17 @@ LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Ra
   const std::string name = path.stem().string();
   const std::string what = "object file '" + name_or_path + "'";
 
+  // The file is read once here; every check and parse below works on these bytes.
+  const std::string bytes = read_file_bytes(name_or_path, "object file");
   LoadedObject object;
-  if (has_text_points_extension(path)) {
-    object = from_point_file(name_or_path, name, "points:" + absolute, what);
-  } else if (is_ply_file(name_or_path) && read_ply_counts(name_or_path).faces == 0) {
-    object = from_point_file(name_or_path, name, "points:" + absolute, what);
+  if (has_text_points_extension(path) ||
+      (has_ply_magic(bytes) && parse_ply_counts(bytes, name_or_path).faces == 0)) {
+    object = from_point_file(parse_point_file(bytes, name_or_path), name, "points:" + absolute,
+                             what);
   } else {
-    object = from_mesh(load_mesh(name_or_path), name, "mesh:" + absolute, count, rng, what);
+    MeshFile mesh = parse_mesh_file(bytes, name_or_path);
+    object = from_mesh(mesh.mesh, name, "mesh:" + absolute, count, rng, what);
+    object.warnings = std::move(mesh.warnings);
   }
   validate_point_set(object.points, what);
   return object;

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/point_set.h"
-#include "core/random.h"
-#include "core/triangle_mesh.h"
+#include "core/geometry/point_set.h"
+#include "core/common/random.h"
+#include "core/geometry/triangle_mesh.h"
 
 namespace graspga {
 
@@ -20,12 +20,15 @@ struct LoadedObject {
   PointSet points;     ///< Unit inward normals.
   std::string normals_origin;  ///< "mesh faces", "mesh faces (winding flipped)", "file",
                                ///< "estimated (PCA + MST orientation, inward)".
+  /// What the readers skipped, one sentence each naming the file (PointFile::warnings); the
+  /// programs print them as warnings.
+  std::vector<std::string> warnings;
 };
 
 /// Names of the built-in objects: "duck", "ellipsoid42", "torus".
 std::vector<std::string> builtin_object_names();
 
-/// Loads a built-in object or a file.
+/// Loads a built-in object or a file, reading a file once.
 /// - A built-in name: its mesh sampled with `count` points.
 /// - A mesh file assimp reads (a file with faces): its surface sampled with `count` points.
 /// - A point file (PLY without faces, or text `x y z [nx ny nz]` lines, .xyz/.txt/.pts): its

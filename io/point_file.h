@@ -6,8 +6,9 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
-#include "core/point_set.h"
+#include "core/geometry/point_set.h"
 
 namespace graspga {
 
@@ -16,6 +17,9 @@ struct PointFile {
   Eigen::Matrix3Xd positions;  ///< 3 x N point coordinates.
   Eigen::Matrix3Xd normals;    ///< 3 x N normals as written (not normalized), 3 x 0 if absent.
   bool has_normals = false;    ///< Whether the file gives normals.
+  /// What the reader skipped, one sentence each naming the file and line (a PLY header line
+  /// that is not a PLY keyword); empty for most files.
+  std::vector<std::string> warnings;
 };
 
 /// Reads a point file. The format is told by the content, not the name:
@@ -23,7 +27,8 @@ struct PointFile {
 ///   `binary_big_endian 1.0`; the `vertex` element must have scalar properties `x y z` and may
 ///   have `nx ny nz` (all three or none), of any PLY numeric type; other vertex properties are
 ///   skipped, as are elements other than `vertex` (a mesh's faces too). In ascii every element
-///   row must be on one line.
+///   row must be on one line. A header line whose keyword is not PLY's (Blender 2.4 writes
+///   "Created by Blender3D ...") is skipped with a warning, as assimp skips it.
 /// - Text otherwise: one point per line, `x y z` or `x y z nx ny nz` separated by spaces or
 ///   tabs, the same column count on every line; `#` starts a comment, blank lines are skipped.
 /// Values are parsed, not checked: NaN, infinities and the number of points are left to
@@ -40,6 +45,7 @@ PointFile parse_point_file(std::string_view bytes, const std::string& path);
 struct PlyCounts {
   std::uint64_t vertices = 0;  ///< Rows of the `vertex` element (0 if absent).
   std::uint64_t faces = 0;     ///< Rows of the `face` element (0 if absent).
+  std::vector<std::string> warnings;  ///< Header lines skipped, as in PointFile::warnings.
 };
 
 /// Reads a PLY header and checks that the data can hold every element it declares, at the
@@ -48,6 +54,12 @@ struct PlyCounts {
 /// @throws std::invalid_argument for a header error, or "element 'E' declares N rows, at least
 ///         B bytes, but the data has only S bytes".
 PlyCounts read_ply_counts(const std::string& path);
+
+/// As read_ply_counts(), on the file's bytes (a caller that reads the file once).
+PlyCounts parse_ply_counts(std::string_view bytes, const std::string& path);
+
+/// Whether the bytes start with the PLY magic line `ply`.
+bool has_ply_magic(std::string_view bytes);
 
 /// Whether the file starts with the PLY magic line `ply`.
 /// @throws std::invalid_argument if the file does not exist or cannot be opened.

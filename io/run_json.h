@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/run_record.h"
+#include "core/request/run_record.h"
 
 namespace graspga {
 

@@ -35,7 +35,7 @@ add_library(graspga_protocol
 )
 target_include_directories(graspga_protocol PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${wire_fields_dir})
-target_link_libraries(graspga_protocol PUBLIC graspga_fleet_rules graspga_core graspga_idl fastrtps)
+target_link_libraries(graspga_protocol PUBLIC graspga_fleet_rules graspga_request graspga_idl fastrtps)
 set_target_properties(graspga_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Installation: graspga::protocol and its headers (the client's header includes them).

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/plan_parameters.h"
-#include "core/point_set.h"
-#include "core/run_record.h"
+#include "core/request/plan_parameters.h"
+#include "core/geometry/point_set.h"
+#include "core/request/run_record.h"
 #include "graspga.h"
 #include "protocol/status.h"
 #include "protocol/uuid.h"

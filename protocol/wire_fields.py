@@ -116,7 +116,7 @@ def header(members: list[tuple[str, str]], source: str) -> str:
 #include <string>
 #include <vector>
 
-#include "core/plan_parameters.h"
+#include "core/request/plan_parameters.h"
 #include "graspga.h"
 
 namespace graspga::dds::generated {{

@@ -3,12 +3,15 @@ add_library(graspga_dds_server
   goal_book.cc
   goal_runner.cc
   grasp_server.cc
+  grasp_server_fleet.cc
+  grasp_server_goals.cc
+  grasp_server_ros.cc
   keyed_endpoints.cc
   ros_endpoints.cc
   server_options.cc
 )
-target_include_directories(graspga_dds_server PUBLIC ${PROJECT_SOURCE_DIR}/server)
-target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_app_options PRIVATE graspga_io Threads::Threads)
+target_include_directories(graspga_dds_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_cli PRIVATE graspga_io Threads::Threads)
 
 add_executable(graspga-server server_main.cc)
 target_link_libraries(graspga-server PRIVATE graspga_dds_server Threads::Threads)

@@ -1,4 +1,4 @@
-#include "dds/goal_book.h"
+#include "server/goal_book.h"
 
 #include <algorithm>
 #include <set>

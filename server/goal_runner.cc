@@ -1,10 +1,10 @@
-#include "dds/goal_runner.h"
+#include "server/goal_runner.h"
 
 #include <chrono>
 
-#include "core/grasp_evaluator.h"
-#include "core/normal_estimation.h"
-#include "core/planner.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/geometry/normal_estimation.h"
+#include "core/search/planner.h"
 
 namespace graspga::dds {
 
@@ -54,8 +54,17 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
                     }
                     return go_on;
                   });
-    const RunRecord record = make_run_record(request.object_name, request.object_source, problem,
-                                             parameters, result, elapsed());
+    // The measures (seconds a grasp for L-infinity volumes) stop on a cancel or the time limit.
+    const RunRecord record =
+        make_run_record(request.object_name, request.object_source, problem, parameters, result,
+                        elapsed(), [&] {
+                          if (goal.cancel_requested) return false;
+                          if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
+                            timed_out = true;
+                            return false;
+                          }
+                          return true;
+                        });
     auto& out = message.result();
     out.frame_id(parameters.frame_id);
     out.unit(to_string(parameters.unit));

@@ -6,8 +6,8 @@
 
 #include <functional>
 
-#include "core/evaluator_factory.h"
-#include "dds/goal_book.h"
+#include "core/quality/evaluator_factory.h"
+#include "server/goal_book.h"
 
 namespace graspga::dds {
 

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "core/evaluator_factory.h"
+#include "core/quality/evaluator_factory.h"
 #include "protocol/action_topics.h"
 #include "protocol/goal_conversion.h"
 #include "protocol/ros2_services.h"

@@ -1,4 +1,4 @@
-#include "dds/keyed_endpoints.h"
+#include "server/keyed_endpoints.h"
 
 namespace graspga::dds {
 

@@ -1,4 +1,4 @@
-#include "dds/ros_endpoints.h"
+#include "server/ros_endpoints.h"
 
 namespace graspga::dds {
 

@@ -12,8 +12,8 @@
 #include <thread>
 #include <vector>
 
-#include "dds/grasp_server.h"
-#include "dds/server_options.h"
+#include "server/grasp_server.h"
+#include "server/server_options.h"
 
 int main(int argc, char** argv) {
   bool help = false;

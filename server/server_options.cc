@@ -1,4 +1,4 @@
-#include "dds/server_options.h"
+#include "server/server_options.h"
 
 #include <algorithm>
 #include <cctype>
@@ -45,7 +45,7 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
                 action_topics(v);  // rejects a name ROS 2 would not take
                 o->action_name = v;
               })
-      .option("--profile", "FILE", "Fast DDS XML profile for transports (see server/dds/profiles/)",
+      .option("--profile", "FILE", "Fast DDS XML profile for transports (see server/profiles/)",
               [o](const std::string& v) { o->profile_file = v; })
       .option("--security", "DIR",
               "DDS-Security: this identity's certificates, governance and permissions "

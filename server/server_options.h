@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "app/command_line.h"
-#include "dds/grasp_server.h"
+#include "cli/command_line.h"
+#include "server/grasp_server.h"
 
 namespace graspga::dds {
 

@@ -10,12 +10,20 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(io)
-add_subdirectory(app)
+add_subdirectory(apps)
 add_subdirectory(protocol)
-add_subdirectory(dds)
+add_subdirectory(server)
 add_subdirectory(interop)
 add_subdirectory(chaos)
 add_subdirectory(install)
+
+# The architecture (docs/architecture.md): no library includes upward, no Python import cycle,
+# no oversized file; and the check itself, on a copy of the tree with violations planted.
+add_test(NAME architecture_check
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check-architecture.py)
+add_test(NAME architecture_check_self_test
+  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/architecture)
+set_tests_properties(architecture_check architecture_check_self_test PROPERTIES TIMEOUT 120 LABELS unit)
 
 # The reproduction and optimality reports (bench/*.py) on synthetic data; the gaps script plans
 # tiny real runs through this build's Python module; the big-objects bench runs its smoke.

@@ -32,6 +32,25 @@ namespace wire = ::graspga_interfaces::msg::dds_;
 namespace wire_action = ::graspga_interfaces::action::dds_;
 using SendGoalRequest = wire_action::PlanGrasps_SendGoal_Request_;
 
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+/// Seconds of the steady clock (the delivery rules' time).
+inline double steady_now() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+}
+/// Seconds of the wall clock (stamps written on the wire).
+inline double wall_now() { return dds::seconds_of(dds::now_stamp()); }
+
+/// The participant of the writer of a sample.
+inline Uuid writer_participant(const fdds::SampleInfo& info) {
+  std::array<std::uint8_t, 12> prefix{};
+  const auto& value = info.sample_identity.writer_guid().guidPrefix.value;
+  std::copy(std::begin(value), std::end(value), prefix.begin());
+  return dds::participant_id(prefix);
+}
+
+
 /// Keeps the matched remote readers of a writer, and so the participants they belong to (the
 /// servers whose goal reader the goal writer has matched).
 class WriterMatchListener final : public eprosima::fastdds::dds::DataWriterListener {

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "app/command_line.h"
-#include "app/grasp_table.h"
+#include "cli/command_line.h"
+#include "cli/grasp_table.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "io/run_json.h"
@@ -112,6 +112,8 @@ int run(const RequestOptions& options) {
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
                options.send_normals ? object.normals_origin.c_str() : "the server (not sent)");
+  for (const std::string& warning : object.warnings)
+    std::fprintf(stderr, "warning: %s\n", warning.c_str());
 
   graspga::client::Client client(options.domain, options.action_name, options.profile,
                                  options.security_dir);

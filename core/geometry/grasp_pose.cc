@@ -1,4 +1,4 @@
-#include "core/grasp_pose.h"
+#include "core/geometry/grasp_pose.h"
 
 #include <Eigen/Eigenvalues>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/normal_estimation.h"
+#include "core/geometry/normal_estimation.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -10,10 +10,10 @@
 #include <string>
 #include <tuple>
 
-#include "core/parallel_chunks.h"
-#include "core/point_neighbours.h"
-#include "core/point_set.h"
-#include "core/search_progress.h"
+#include "core/common/parallel_chunks.h"
+#include "core/geometry/point_neighbours.h"
+#include "core/geometry/point_set.h"
+#include "core/common/threads.h"
 
 namespace graspga {
 namespace {

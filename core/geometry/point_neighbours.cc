@@ -1,4 +1,4 @@
-#include "core/point_neighbours.h"
+#include "core/geometry/point_neighbours.h"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <string>
 #include <utility>
 
-#include "core/parallel_chunks.h"
+#include "core/common/parallel_chunks.h"
 
 namespace graspga {
 

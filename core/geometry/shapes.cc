@@ -1,4 +1,4 @@
-#include "core/shapes.h"
+#include "core/geometry/shapes.h"
 
 #include <cmath>
 #include <sstream>

@@ -2,7 +2,7 @@
 /// @file
 /// Analytic test objects as triangle meshes, wound outward.
 
-#include "core/triangle_mesh.h"
+#include "core/geometry/triangle_mesh.h"
 
 namespace graspga {
 

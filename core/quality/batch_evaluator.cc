@@ -1,4 +1,4 @@
-#include "core/batch_evaluator.h"
+#include "core/quality/batch_evaluator.h"
 
 namespace graspga {
 

@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/grasp_evaluator.h"
+#include "core/quality/grasp_evaluator.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "core/contact_model.h"
+#include "core/quality/contact_model.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/enum_names.h"
+#include "core/common/enum_names.h"
 
 namespace graspga {
 

@@ -1,9 +1,9 @@
-#include "core/evaluator_factory.h"
+#include "core/quality/evaluator_factory.h"
 
 #include <stdexcept>
 
-#include "core/enum_names.h"
-#include "core/fast_grasp_evaluator.h"
+#include "core/common/enum_names.h"
+#include "core/quality/fast_grasp_evaluator.h"
 
 namespace graspga {
 

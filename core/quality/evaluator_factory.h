@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/grasp_evaluator.h"
+#include "core/quality/grasp_evaluator.h"
 
 namespace graspga {
 

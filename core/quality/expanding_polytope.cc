@@ -1,4 +1,4 @@
-#include "core/expanding_polytope.h"
+#include "core/quality/expanding_polytope.h"
 
 #include <algorithm>
 #include <cmath>

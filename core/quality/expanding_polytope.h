@@ -24,7 +24,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/origin_containment.h"
+#include "core/quality/origin_containment.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "core/fast_grasp_evaluator.h"
+#include "core/quality/fast_grasp_evaluator.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/minkowski_support.h"
+#include "core/quality/minkowski_support.h"
 
 namespace graspga {
 

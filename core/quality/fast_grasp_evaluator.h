@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <memory>
 
-#include "core/expanding_polytope.h"
-#include "core/grasp_evaluator.h"
-#include "core/origin_containment.h"
+#include "core/quality/expanding_polytope.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/quality/origin_containment.h"
 
 namespace graspga {
 

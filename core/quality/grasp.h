@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+
+#include "core/common/random.h"
 
 namespace graspga {
 
@@ -121,5 +124,20 @@ class Grasp {
   Slots indices_{};  // beyond size_: 0
   std::uint8_t size_;
 };
+
+/// `fingers` distinct uniform indices in [0, num_points). @pre num_points >= fingers.
+inline Grasp random_distinct_grasp(int fingers, std::ptrdiff_t num_points, Random& rng) {
+  Grasp grasp = Grasp::zeros(fingers);
+  const auto n = static_cast<std::size_t>(num_points);
+  for (std::size_t i = 0; i < grasp.size(); ++i) {
+    std::int32_t candidate;
+    do {
+      candidate = static_cast<std::int32_t>(rng.uniform_index(n));
+    } while (std::find(grasp.begin(), grasp.begin() + static_cast<std::ptrdiff_t>(i), candidate) !=
+             grasp.begin() + static_cast<std::ptrdiff_t>(i));
+    grasp[i] = candidate;
+  }
+  return grasp;
+}
 
 }  // namespace graspga

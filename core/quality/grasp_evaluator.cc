@@ -1,4 +1,4 @@
-#include "core/grasp_evaluator.h"
+#include "core/quality/grasp_evaluator.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -4,9 +4,9 @@
 
 #include <memory>
 
-#include "core/contact_model.h"
-#include "core/point_set.h"
-#include "core/qhull_quality.h"
+#include "core/quality/contact_model.h"
+#include "core/geometry/point_set.h"
+#include "core/quality/qhull_quality.h"
 
 namespace graspga {
 

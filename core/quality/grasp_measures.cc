@@ -1,12 +1,12 @@
-#include "core/grasp_measures.h"
+#include "core/quality/grasp_measures.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
 
-#include "core/contact_model.h"
-#include "core/enum_names.h"
+#include "core/quality/contact_model.h"
+#include "core/common/enum_names.h"
 
 namespace graspga {
 
@@ -136,19 +136,23 @@ std::pair<double, double> RobustEpsilon::evaluate(const Grasp& grasp, int sample
 std::vector<GraspMeasures> measure_grasps(const GraspProblem& problem,
                                           const std::vector<Grasp>& grasps,
                                           const MeasureParameters& parameters, EvaluatorKind kind,
-                                          std::uint64_t seed) {
+                                          std::uint64_t seed, const KeepMeasuring& keep_going) {
   validate_measure_parameters(parameters, problem.model(),
                               grasps.empty() ? kDefaultFingers : grasps.front().fingers());
   std::vector<GraspMeasures> measures(grasps.size());
+  const auto go_on = [&] { return !keep_going || keep_going(); };
   if (parameters.wants_volume() && !grasps.empty()) {
     QhullQuality hull;
-    for (std::size_t i = 0; i < grasps.size(); ++i)
+    for (std::size_t i = 0; i < grasps.size(); ++i) {
+      if (!go_on()) return measures;
       measures[i].volume = wrench_space_volume(problem, grasps[i], hull);
+    }
   }
   if (parameters.wants_robust() && !grasps.empty()) {
     RobustEpsilon robust(problem, parameters.robust_radius, kind);
     Random rng(seed);
     for (std::size_t i = 0; i < grasps.size(); ++i) {
+      if (!go_on()) return measures;
       const auto [mean, p10] = robust.evaluate(grasps[i], parameters.robust_samples, rng);
       measures[i].robust_mean = mean;
       measures[i].robust_p10 = p10;

@@ -14,18 +14,19 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "core/contact_model.h"
-#include "core/evaluator_factory.h"
-#include "core/grasp.h"
-#include "core/grasp_evaluator.h"
-#include "core/qhull_quality.h"
-#include "core/random.h"
+#include "core/quality/contact_model.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/quality/qhull_quality.h"
+#include "core/common/random.h"
 
 namespace graspga {
 
@@ -118,11 +119,17 @@ class RobustEpsilon {
   std::vector<double> epsilons_;  // scratch
 };
 
+/// Asked before each grasp's measure: false stops the measures there (a cancel, a time limit).
+using KeepMeasuring = std::function<bool()>;
+
 /// The measures of each grasp, in order; the robust samples draw from Random(seed) in the order
-/// of the grasps, so a seed gives the same figures everywhere.
+/// of the grasps, so a seed gives the same figures everywhere. When `keep_going` says stop, the
+/// grasps not measured yet keep no measure (a volume of L-infinity wrench spaces takes seconds
+/// a grasp, so a cancel waits for one grasp's measure at most).
 std::vector<GraspMeasures> measure_grasps(const GraspProblem& problem,
                                           const std::vector<Grasp>& grasps,
                                           const MeasureParameters& parameters, EvaluatorKind kind,
-                                          std::uint64_t seed);
+                                          std::uint64_t seed,
+                                          const KeepMeasuring& keep_going = {});
 
 }  // namespace graspga

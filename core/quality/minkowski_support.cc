@@ -1,4 +1,4 @@
-#include "core/minkowski_support.h"
+#include "core/quality/minkowski_support.h"
 
 namespace graspga {
 

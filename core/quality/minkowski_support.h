@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "core/contact_model.h"
-#include "core/expanding_polytope.h"
+#include "core/quality/contact_model.h"
+#include "core/quality/expanding_polytope.h"
 
 namespace graspga {
 

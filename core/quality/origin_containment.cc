@@ -1,4 +1,4 @@
-#include "core/origin_containment.h"
+#include "core/quality/origin_containment.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/qhull_quality.h"
+#include "core/quality/qhull_quality.h"
 
 #include <Eigen/LU>
 #include <algorithm>

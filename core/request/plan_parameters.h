@@ -15,11 +15,11 @@
 #include <variant>
 #include <vector>
 
-#include "core/contact_model.h"
-#include "core/evaluator_factory.h"
-#include "core/grasp_measures.h"
-#include "core/hand_constraints.h"
-#include "core/search_types.h"
+#include "core/quality/contact_model.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_measures.h"
+#include "core/search/hand_constraints.h"
+#include "core/search/search_types.h"
 
 namespace graspga {
 

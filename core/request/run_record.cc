@@ -1,8 +1,8 @@
-#include "core/run_record.h"
+#include "core/request/run_record.h"
 
 #include <algorithm>
 
-#include "core/random.h"
+#include "core/common/random.h"
 
 namespace graspga {
 
@@ -27,13 +27,19 @@ std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
   return records;
 }
 
-void measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
-                      const PlanParameters& parameters) {
+bool measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
+                      const PlanParameters& parameters, const KeepMeasuring& keep_going) {
+  bool stopped = false;
+  const KeepMeasuring watched = [&] {
+    if (!keep_going || keep_going()) return true;
+    stopped = true;
+    return false;
+  };
   const MeasureParameters& asked = parameters.measures;
   std::vector<Grasp> indices;
   for (const GraspRecord& grasp : grasps) indices.push_back(grasp.indices);
   const auto measures = measure_grasps(problem, indices, asked, parameters.evaluator,
-                                       derive_seed(parameters.search.seed, kRobustStream));
+                                       derive_seed(parameters.search.seed, kRobustStream), watched);
   for (std::size_t i = 0; i < grasps.size(); ++i) grasps[i].measures = measures[i];
   const auto key = [&](const GraspRecord& g) {
     switch (asked.sort_by) {
@@ -54,11 +60,13 @@ void measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& prob
       return ka != kb ? ka > kb : a.epsilon > b.epsilon;
     });
   }
+  return !stopped;
 }
 
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
                           const GraspProblem& problem, const PlanParameters& parameters,
-                          const SearchResult& result, double elapsed_s) {
+                          const SearchResult& result, double elapsed_s,
+                          const KeepMeasuring& keep_going) {
   const PointSet& points = problem.points();
   RunRecord record;
   record.object_name = object_name;
@@ -74,7 +82,7 @@ RunRecord make_run_record(const std::string& object_name, const std::string& obj
   record.generations = result.generations;
   record.grasps =
       best_grasp_records(result.archive, points, static_cast<std::size_t>(parameters.top_k));
-  measure_and_sort(record.grasps, problem, parameters);
+  if (!measure_and_sort(record.grasps, problem, parameters, keep_going)) record.stopped = true;
   return record;
 }
 

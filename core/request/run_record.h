@@ -8,13 +8,13 @@
 #include <string>
 #include <vector>
 
-#include "core/archive.h"
-#include "core/contact_model.h"
-#include "core/grasp_measures.h"
-#include "core/grasp_pose.h"
-#include "core/plan_parameters.h"
-#include "core/point_set.h"
-#include "core/search_types.h"
+#include "core/search/archive.h"
+#include "core/quality/contact_model.h"
+#include "core/quality/grasp_measures.h"
+#include "core/geometry/grasp_pose.h"
+#include "core/request/plan_parameters.h"
+#include "core/geometry/point_set.h"
+#include "core/search/search_types.h"
 
 namespace graspga {
 
@@ -55,13 +55,17 @@ std::vector<GraspRecord> best_grasp_records(const ForceClosureArchive& archive,
 /// from parameters.search.seed, on their own stream) and orders the records by
 /// parameters.measures.sort_by, best first (ties: by epsilon, then as before).
 /// @throws std::invalid_argument for invalid measure parameters.
-void measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
-                      const PlanParameters& parameters);
+/// `keep_going` is asked before each grasp's measure (measure_grasps()); the order is then that
+/// of the measures taken. @return false if the measures were stopped.
+bool measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& problem,
+                      const PlanParameters& parameters, const KeepMeasuring& keep_going = {});
 
 /// A record of a finished search on the problem's points: grasps are the archive's best
-/// parameters.top_k, measured and sorted by measure_and_sort().
+/// parameters.top_k, measured and sorted by measure_and_sort(); `stopped` is also set when
+/// `keep_going` stopped the measures.
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
                           const GraspProblem& problem, const PlanParameters& parameters,
-                          const SearchResult& result, double elapsed_s);
+                          const SearchResult& result, double elapsed_s,
+                          const KeepMeasuring& keep_going = {});
 
 }  // namespace graspga

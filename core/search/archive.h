@@ -6,7 +6,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/contact_model.h"
+#include "core/quality/contact_model.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "core/climb_search.h"
+#include "core/search/climb_search.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,10 +6,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/archive.h"
-#include "core/point_neighbours.h"
-#include "core/random_search.h"
-#include "core/search_progress.h"
+#include "core/search/archive.h"
+#include "core/geometry/point_neighbours.h"
+#include "core/search/random_search.h"
+#include "core/search/search_progress.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "core/exhaustive_search.h"
+#include "core/search/exhaustive_search.h"
 
 #include <algorithm>
 #include <atomic>
@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "core/contact_model.h"
-#include "core/fast_grasp_evaluator.h"
+#include "core/quality/contact_model.h"
+#include "core/quality/fast_grasp_evaluator.h"
 
 namespace graspga {
 namespace {

@@ -1,14 +1,14 @@
-#include "core/explore_search.h"
+#include "core/search/explore_search.h"
 
 #include <algorithm>
 #include <cmath>
 #include <unordered_set>
 #include <vector>
 
-#include "core/archive.h"
-#include "core/point_neighbours.h"
-#include "core/random_search.h"
-#include "core/search_progress.h"
+#include "core/search/archive.h"
+#include "core/geometry/point_neighbours.h"
+#include "core/search/random_search.h"
+#include "core/search/search_progress.h"
 
 namespace graspga {
 

@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "core/search.h"
+#include "core/search/search.h"
 
 namespace graspga {
 

@@ -1,10 +1,10 @@
-#include "core/genetic_algorithm.h"
+#include "core/search/genetic_algorithm.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "core/search_progress.h"
+#include "core/search/search_progress.h"
 
 namespace graspga {
 

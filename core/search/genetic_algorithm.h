@@ -7,7 +7,7 @@
 
 #include <vector>
 
-#include "core/search.h"
+#include "core/search/search.h"
 
 namespace graspga {
 

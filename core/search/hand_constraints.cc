@@ -1,18 +1,18 @@
-#include "core/hand_constraints.h"
+#include "core/search/hand_constraints.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
-#include "core/plan_parameters.h"
+#include "core/common/number_text.h"
 
 namespace graspga {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string number(double value) { return format_field_value(value); }
+std::string number(double value) { return shortest_text(value); }
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 

@@ -1,9 +1,9 @@
-#include "core/planner.h"
+#include "core/search/planner.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "core/search.h"
+#include "core/search/search.h"
 
 namespace graspga {
 

@@ -4,10 +4,10 @@
 /// constraints. graspga-offline, the server and Python's plan_offline all plan through it, so a
 /// seed gives the same run everywhere.
 
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/hand_constraints.h"
-#include "core/search_types.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/hand_constraints.h"
+#include "core/search/search_types.h"
 
 namespace graspga {
 

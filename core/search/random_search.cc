@@ -1,24 +1,10 @@
-#include "core/random_search.h"
+#include "core/search/random_search.h"
 
 #include <algorithm>
 
-#include "core/search_progress.h"
+#include "core/search/search_progress.h"
 
 namespace graspga {
-
-Grasp random_distinct_grasp(int fingers, Eigen::Index num_points, Random& rng) {
-  Grasp grasp = Grasp::zeros(fingers);
-  const auto n = static_cast<std::size_t>(num_points);
-  for (std::size_t i = 0; i < grasp.size(); ++i) {
-    std::int32_t candidate;
-    do {
-      candidate = static_cast<std::int32_t>(rng.uniform_index(n));
-    } while (std::find(grasp.begin(), grasp.begin() + static_cast<std::ptrdiff_t>(i), candidate) !=
-             grasp.begin() + static_cast<std::ptrdiff_t>(i));
-    grasp[i] = candidate;
-  }
-  return grasp;
-}
 
 SearchResult run_random_search(GraspEvaluator& evaluator, Eigen::Index num_points,
                                const SearchParameters& parameters, Random& rng,

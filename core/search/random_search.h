@@ -2,12 +2,10 @@
 /// @file
 /// The paper's baseline: random grasps with the GA's evaluation budget.
 
-#include "core/search.h"
+#include "core/search/search.h"
 
 namespace graspga {
 
-/// `fingers` distinct uniform indices in [0, num_points). @pre num_points >= fingers.
-Grasp random_distinct_grasp(int fingers, Eigen::Index num_points, Random& rng);
 
 /// Evaluates population x (generations + 1) random grasps of D = parameters.fingers distinct
 /// contacts, reported as generations + 1 blocks of `population` (block 0 is "generation 0").

@@ -1,11 +1,11 @@
-#include "core/search.h"
+#include "core/search/search.h"
 
 #include <stdexcept>
 
-#include "core/climb_search.h"
-#include "core/explore_search.h"
-#include "core/genetic_algorithm.h"
-#include "core/random_search.h"
+#include "core/search/climb_search.h"
+#include "core/search/explore_search.h"
+#include "core/search/genetic_algorithm.h"
+#include "core/search/random_search.h"
 
 namespace graspga {
 

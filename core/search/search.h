@@ -2,8 +2,8 @@
 /// @file
 /// run_search(): runs the search a SearchParameters names (search_types.h has the vocabulary).
 
-#include "core/point_set.h"
-#include "core/search_types.h"
+#include "core/geometry/point_set.h"
+#include "core/search/search_types.h"
 
 namespace graspga {
 

@@ -1,4 +1,4 @@
-#include "core/search_progress.h"
+#include "core/search/search_progress.h"
 
 #include <algorithm>
 #include <numeric>
@@ -59,11 +59,6 @@ SearchResult SearchProgress::finish(const std::vector<Grasp>& last_members,
   result_.final_population_force_closure = last.size();
   result_.stopped = stopped;
   return std::move(result_);
-}
-
-int resolve_threads(int threads) {
-  if (threads > 0) return threads;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 void validate_search_inputs(Eigen::Index num_points, const SearchParameters& parameters) {

@@ -8,9 +8,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/archive.h"
-#include "core/batch_evaluator.h"
-#include "core/search.h"
+#include "core/search/archive.h"
+#include "core/quality/batch_evaluator.h"
+#include "core/common/threads.h"
+#include "core/search/search.h"
 
 namespace graspga {
 
@@ -57,9 +58,6 @@ class SearchProgress {
   double best_epsilon_ = 0.0;
   Grasp best_grasp_{};
 };
-
-/// `threads`, or every core for 0.
-int resolve_threads(int threads);
 
 /// @throws std::invalid_argument for invalid parameters or too few points.
 void validate_search_inputs(Eigen::Index num_points, const SearchParameters& parameters);

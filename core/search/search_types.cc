@@ -1,4 +1,4 @@
-#include "core/search_types.h"
+#include "core/search/search_types.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -12,7 +12,7 @@ add_dependencies(app_tests graspga-offline graspga-optimum)
 # graspga-optimum's exhaustive pass, fast evaluator against the Qhull reference.
 graspga_test_binary(optimum_agreement_tests LABEL agreement
   SOURCES graspga_optimum_agreement_test.cc
-  LIBS graspga_core nlohmann_json::nlohmann_json)
+  LIBS graspga_request nlohmann_json::nlohmann_json)
 target_compile_definitions(optimum_agreement_tests PRIVATE
   GRASPGA_OPTIMUM_BIN="$<TARGET_FILE:graspga-optimum>")
 add_dependencies(optimum_agreement_tests graspga-optimum)

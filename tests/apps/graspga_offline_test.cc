@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-#include "../common/run_command.h"
+#include "tests/common/run_command.h"
 
 namespace {
 

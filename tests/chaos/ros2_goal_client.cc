@@ -1,5 +1,5 @@
 // graspga-ros2-goal-client: the ROS 2 action protocol's client side as rclcpp over rmw_fastrtps
-// speaks it (tests/dds/ros2_action_client.h), for the fault-injection suite: waits for the
+// speaks it (tests/server/ros2_action_client.h), for the fault-injection suite: waits for the
 // action server as rclcpp's wait_for_action_server does (one server's endpoints, or --servers
 // N), sends --goals goals at once with send_goal, and asks each one's result with get_result.
 // Prints one line per goal: its acceptance, its status, and its best epsilon in full (for a
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "tests/dds/ros2_action_client.h"
-#include "tests/dds/test_goals.h"
+#include "tests/server/ros2_action_client.h"
+#include "tests/server/test_goals.h"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <memory>
 
-#include "core/grasp_evaluator.h"
+#include "core/quality/grasp_evaluator.h"
 
 namespace graspga::testing {
 

@@ -3,17 +3,22 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/inotify.h>
+#include <unistd.h>
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
-#include "../core/test_objects.h"
+#include "tests/common/test_objects.h"
+#include "io/builtin_meshes.h"
 #include "io/mesh_file.h"
 #include "io/point_file.h"
 #include "temp_dir_test.h"
@@ -255,6 +260,93 @@ TEST_F(ObjectSourceTest, RejectsUnknownName) {
       [&] { load_object("teapot", 10, rng); },
       ThrowsMessage<std::invalid_argument>(HasSubstr(
           "unknown object 'teapot': not a built-in (duck, ellipsoid42, torus) and no such file")));
+}
+
+// How many times `path` is opened, by this process or any child, while `load` runs: the
+// kernel's own count (inotify), whatever opens the file.
+int opens_during(const std::string& path, const std::function<void()>& load) {
+  const int watch = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  if (watch < 0 || ::inotify_add_watch(watch, path.c_str(), IN_OPEN) < 0) {
+    ADD_FAILURE() << "inotify on " << path;
+    return -1;
+  }
+  load();
+  int opens = 0;
+  alignas(inotify_event) char buffer[4096];
+  for (ssize_t length; (length = ::read(watch, buffer, sizeof buffer)) > 0;) {
+    for (char* at = buffer; at < buffer + length;) {
+      const auto* event = reinterpret_cast<const inotify_event*>(at);
+      opens += (event->mask & IN_OPEN) != 0;
+      at += sizeof(inotify_event) + event->len;
+    }
+  }
+  ::close(watch);
+  return opens;
+}
+
+// A load reads its file once: every check (the PLY header's sizes, glTF's JSON), the choice
+// between points and mesh, and assimp's reader (which opens a file to see that it exists, to
+// let each importer peek, then to read it) work on the same bytes. Copies are watched, so that
+// other tests reading the same models at the same time do not count.
+TEST_F(ObjectSourceTest, OpensTheFileOncePerLoad) {
+  const std::string models = "/usr/share/assimp/models/";
+  const std::string text = write("points.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n1 1 1\n");
+  struct Case {
+    std::string source;  // a model to copy, or empty for `text`
+    std::string name;
+  };
+  const std::vector<Case> cases = {
+      {models + "Collada/duck.dae", "duck.dae"},
+      {models + "OBJ/spider.obj", "spider.obj"},
+      {models + "STL/Wuson.stl", "Wuson.stl"},
+      {models + "PLY/Wuson.ply", "Wuson.ply"},
+      {models + "PLY/cube_binary.ply", "cube_binary.ply"},
+      {models + "PLY/points.ply", "points.ply"},
+      {models + "OFF/Wuson.off", "Wuson.off"},
+      {models + "glTF2/BoxTextured-glTF-Binary/BoxTextured.glb", "BoxTextured.glb"},
+      {"", "points.xyz"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = (dir_ / c.name).string();
+    if (!c.source.empty()) std::filesystem::copy_file(c.source, path);
+    Random rng(3);
+    std::optional<LoadedObject> object;
+    EXPECT_EQ(opens_during(path, [&] { object = load_object(path, 300, rng); }), 1) << c.name;
+    ASSERT_TRUE(object.has_value()) << c.name;
+    EXPECT_GE(object->points.size(), 4) << c.name;
+  }
+  EXPECT_EQ(opens_during(text, [&] { read_mesh_file((dir_ / "duck.dae").string()); }), 0);
+  EXPECT_EQ(opens_during((dir_ / "duck.dae").string(),
+                         [&] { read_mesh_file((dir_ / "duck.dae").string()); }),
+            1);
+}
+
+// Blender 2.4's PLY exporter writes a header line "Created by Blender3D 247 ...": the mesh
+// loads, with the line named in a warning.
+TEST_F(ObjectSourceTest, LoadsBlendersWusonPlyWithAWarning) {
+  const std::string path = "/usr/share/assimp/models/PLY/Wuson.ply";
+  Random rng(5);
+  const LoadedObject object = load_object(path, 500, rng);
+  EXPECT_EQ(object.points.size(), 500);
+  EXPECT_EQ(object.source, "mesh:" + path);
+  EXPECT_THAT(object.warnings,
+              ElementsAre("PLY file '" + path +
+                          "': line 3: skipped the header line 'Created by Blender3D 247 - "
+                          "www.blender.org, source file: ' (unknown keyword 'Created')"));
+}
+
+// The built-in duck's mesh is embedded when graspga is built: the same bits as the file read
+// now, so its samples (and every grasp planned on them) are those of the file.
+TEST_F(ObjectSourceTest, TheEmbeddedDuckIsTheFilesMeshToTheBit) {
+  const TriangleMesh file = load_mesh(kDuck);
+  const TriangleMesh embedded = builtin_duck_mesh();
+  ASSERT_EQ(embedded.vertices.cols(), file.vertices.cols());
+  ASSERT_EQ(embedded.faces.cols(), file.faces.cols());
+  EXPECT_TRUE((embedded.vertices.array() == file.vertices.array()).all());
+  EXPECT_TRUE((embedded.faces.array() == file.faces.array()).all());
+  const auto surface = load_object_surface("builtin:duck");
+  ASSERT_TRUE(surface.has_value());
+  EXPECT_TRUE((surface->vertices.array() == file.vertices.array()).all());
 }
 
 TEST_F(ObjectSourceTest, RejectsMissingFile) {

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "../common/test_pki.h"
+#include "tests/common/test_pki.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"

@@ -1,4 +1,4 @@
-graspga_test_binary(dds_tests LABEL dds
+graspga_test_binary(server_tests LABEL dds
   SOURCES
     delivery_test.cc
     fleet_test.cc
@@ -10,8 +10,8 @@ graspga_test_binary(dds_tests LABEL dds
     security_test.cc
     server_options_test.cc
   LIBS graspga_client graspga_dds_server graspga_io graspga_run_json nlohmann_json::nlohmann_json)
-target_compile_definitions(dds_tests PRIVATE
+target_compile_definitions(server_tests PRIVATE
   GRASPGA_SERVER_BIN="$<TARGET_FILE:graspga-server>"
   GRASPGA_REQUEST_BIN="$<TARGET_FILE:graspga-request>"
   GRASPGA_PROFILES_DIR="${CMAKE_BINARY_DIR}/share/graspga/profiles")
-add_dependencies(dds_tests graspga-server graspga-request)
+add_dependencies(server_tests graspga-server graspga-request)

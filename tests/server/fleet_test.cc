@@ -10,9 +10,9 @@
 #include <set>
 #include <thread>
 
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/search.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "observer.h"

@@ -7,9 +7,9 @@
 #include <atomic>
 #include <thread>
 
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/search.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 #include "io/run_json.h"

@@ -9,7 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../common/run_command.h"
+#include "tests/common/run_command.h"
 #include "server_process.h"
 
 namespace graspga {

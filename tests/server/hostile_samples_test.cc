@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "../common/run_command.h"
+#include "tests/common/run_command.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"

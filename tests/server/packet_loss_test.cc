@@ -10,10 +10,10 @@
 #include <set>
 #include <thread>
 
-#include "../common/run_command.h"
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "tests/common/run_command.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/search.h"
 #include "graspga_client.h"
 #include "protocol/participant.h"
 #include "server_process.h"

@@ -9,9 +9,9 @@
 #include <sstream>
 #include <thread>
 
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/search.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/search.h"
 #include "graspga_client.h"
 #include "rmw_dds_commonPubSubTypes.h"
 #include "ros2_action_client.h"

@@ -13,8 +13,8 @@
 #include <optional>
 #include <thread>
 
-#include "../common/run_command.h"
-#include "../common/test_pki.h"
+#include "tests/common/run_command.h"
+#include "tests/common/test_pki.h"
 #include "graspgaPubSubTypes.h"
 #include "observer.h"
 #include "protocol/fleet.h"

@@ -1,4 +1,4 @@
-#include "dds/server_options.h"
+#include "server/server_options.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <string>
 
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/plan_parameters.h"
-#include "core/planner.h"
-#include "core/random.h"
-#include "core/search.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/request/plan_parameters.h"
+#include "core/search/planner.h"
+#include "core/common/random.h"
+#include "core/search/search.h"
 #include "graspga_client.h"
 #include "io/object_source.h"
 

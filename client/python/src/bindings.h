@@ -4,7 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "core/plan_parameters.h"
+#include "core/request/plan_parameters.h"
 
 namespace graspga::python {
 

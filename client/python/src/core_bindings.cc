@@ -6,11 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
-#include "core/evaluator_factory.h"
-#include "core/grasp_evaluator.h"
-#include "core/grasp_pose.h"
-#include "core/plan_parameters.h"
-#include "core/planner.h"
+#include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/geometry/grasp_pose.h"
+#include "core/request/plan_parameters.h"
+#include "core/search/planner.h"
 #include "io/run_json.h"
 #include "numpy_eigen.h"
 

@@ -6,7 +6,7 @@
 #include <optional>
 
 #include "bindings.h"
-#include "core/normal_estimation.h"
+#include "core/geometry/normal_estimation.h"
 #include "io/cgal_normal_estimation.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
@@ -31,6 +31,7 @@ void bind_objects(py::module_& m) {
         out["name"] = object.name;
         out["source"] = object.source;
         out["normals_origin"] = object.normals_origin;
+        out["warnings"] = object.warnings;
         out["positions"] = to_array(object.points.positions);
         out["normals"] = to_array(object.points.normals);
         return out;
@@ -39,7 +40,8 @@ void bind_objects(py::module_& m) {
       R"(Loads a built-in object (duck, ellipsoid42, torus), a mesh file (sampled with `points`
 points, area-weighted, inward normals) or a point file (PLY or text x y z [nx ny nz]; missing
 normals are estimated). The sampling is seeded exactly as graspga-offline's --seed.
-Returns a dict: name, source, normals_origin, positions (N, 3), normals (N, 3).
+Returns a dict: name, source, normals_origin, positions (N, 3), normals (N, 3), warnings (what
+the readers skipped, one sentence each).
 Raises ValueError naming the problem.)");
 
   m.def(

@@ -1,10 +1,10 @@
-#include "core/grasp_pose.h"
+#include "core/geometry/grasp_pose.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/random.h"
+#include "core/common/random.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/normal_estimation.h"
+#include "core/geometry/normal_estimation.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "test_objects.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/point_neighbours.h"
+#include "core/geometry/point_neighbours.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/random.h"
-#include "test_objects.h"
+#include "core/common/random.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/point_set.h"
+#include "core/geometry/point_set.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

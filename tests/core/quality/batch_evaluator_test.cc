@@ -1,11 +1,11 @@
-#include "core/batch_evaluator.h"
+#include "core/quality/batch_evaluator.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/random_search.h"
-#include "fake_evaluator.h"
-#include "test_objects.h"
+#include "core/search/random_search.h"
+#include "tests/common/fake_evaluator.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/contact_model.h"
+#include "core/quality/contact_model.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,8 +6,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "core/random.h"
-#include "test_objects.h"
+#include "core/common/random.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,11 +1,11 @@
-#include "core/evaluator_factory.h"
+#include "core/quality/evaluator_factory.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/random_search.h"
-#include "test_objects.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/search/random_search.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,15 +1,15 @@
-#include "core/expanding_polytope.h"
+#include "core/quality/expanding_polytope.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
 
-#include "core/grasp_evaluator.h"
-#include "core/qhull_quality.h"
-#include "core/random.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/quality/qhull_quality.h"
+#include "core/common/random.h"
 #include "known_hulls.h"
-#include "test_objects.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/fast_grasp_evaluator.h"
+#include "core/quality/fast_grasp_evaluator.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "core/random_search.h"
-#include "core/search.h"
-#include "test_objects.h"
+#include "core/search/random_search.h"
+#include "core/search/search.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

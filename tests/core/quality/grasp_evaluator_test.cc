@@ -1,4 +1,4 @@
-#include "core/grasp_evaluator.h"
+#include "core/quality/grasp_evaluator.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/random_search.h"
-#include "test_objects.h"
+#include "core/search/random_search.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

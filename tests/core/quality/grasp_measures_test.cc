@@ -1,4 +1,4 @@
-#include "core/grasp_measures.h"
+#include "core/quality/grasp_measures.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -6,11 +6,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/random.h"
-#include "core/run_record.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/common/random.h"
 #include "known_hulls.h"
-#include "test_objects.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {
@@ -170,67 +169,41 @@ TEST(GraspMeasuresTest, AnLInfinityHullOutOfReachIsRefused) {
   EXPECT_EQ(volume_out_of_reach(model, 5),
             "the L-infinity wrench space of 5 contacts with 8 edges has 59049 points, above 6561: "
             "its hull is out of reach");
-  PlanParameters parameters;
-  parameters.contact_model = model;
-  parameters.search.fingers = 5;
-  parameters.measures.sort_by = GraspSortKey::kVolume;
-  EXPECT_THAT([&] { validate_plan_parameters(parameters); },
-              ThrowsMessage<FieldError>(HasSubstr("volume_quality: the L-infinity wrench space")));
 }
 
-TEST(GraspMeasuresTest, RecordsAreMeasuredSortedAndReproducible) {
+// The measures stop where keep_going says so: grasps measured before keep their figures, the
+// rest have none, and the figures taken are those of a run that was not stopped.
+TEST(GraspMeasuresTest, MeasuresStopWhenKeepGoingSaysSo) {
   const GraspProblem problem(testing::ellipsoid_points(300, 1.5, 1.0, 0.7, 2), ContactModel{});
   FastGraspEvaluator evaluator(problem);
-  std::vector<GraspRecord> records;
+  std::vector<Grasp> grasps;
   Random rng(3);
-  while (records.size() < 12) {
+  while (grasps.size() < 6) {
     Grasp g{static_cast<std::int32_t>(rng.uniform_index(300)),
             static_cast<std::int32_t>(rng.uniform_index(300)),
             static_cast<std::int32_t>(rng.uniform_index(300)),
             static_cast<std::int32_t>(rng.uniform_index(300))};
-    const double e = evaluator.epsilon(g);
-    if (e > 0.0) records.push_back(grasp_record(problem.points(), g, e));
+    if (evaluator.epsilon(g) > 0.0) grasps.push_back(g);
   }
-  std::sort(records.begin(), records.end(),
-            [](const GraspRecord& a, const GraspRecord& b) { return a.epsilon > b.epsilon; });
-  PlanParameters parameters;
-  parameters.measures.robust_samples = 20;
-  parameters.measures.robust_radius = 0.3;
-  for (const GraspSortKey key : {GraspSortKey::kEpsilon, GraspSortKey::kVolume,
-                                 GraspSortKey::kRobustMean, GraspSortKey::kRobustP10}) {
-    parameters.measures.sort_by = key;
-    auto sorted = records;
-    measure_and_sort(sorted, problem, parameters);
-    auto again = records;
-    measure_and_sort(again, problem, parameters);
-    for (std::size_t i = 0; i < sorted.size(); ++i) {
-      ASSERT_TRUE(sorted[i].measures.robust_mean.has_value());
-      EXPECT_EQ(sorted[i].measures.volume.has_value(), key == GraspSortKey::kVolume);
-      EXPECT_EQ(sorted[i].indices, again[i].indices);
-      EXPECT_EQ(*sorted[i].measures.robust_mean, *again[i].measures.robust_mean);
-    }
-    auto figure = [&](const GraspRecord& g) {
-      switch (key) {
-        case GraspSortKey::kVolume:
-          return *g.measures.volume;
-        case GraspSortKey::kRobustMean:
-          return *g.measures.robust_mean;
-        case GraspSortKey::kRobustP10:
-          return *g.measures.robust_p10;
-        default:
-          return g.epsilon;
-      }
-    };
-    for (std::size_t i = 1; i < sorted.size(); ++i)
-      EXPECT_GE(figure(sorted[i - 1]), figure(sorted[i])) << to_string(key) << " rank " << i;
+  MeasureParameters asked;
+  asked.volume = Toggle::kOn;
+  asked.robust_samples = 10;
+  asked.robust_radius = 0.3;
+  const auto all = measure_grasps(problem, grasps, asked, EvaluatorKind::kFast, 9);
+  int asks = 0;
+  const auto some = measure_grasps(problem, grasps, asked, EvaluatorKind::kFast, 9, [&] {
+    return ++asks <= 8;  // 6 volumes, then 2 robust figures
+  });
+  EXPECT_EQ(asks, 9);
+  for (std::size_t i = 0; i < grasps.size(); ++i) {
+    ASSERT_TRUE(some[i].volume.has_value());
+    EXPECT_EQ(*some[i].volume, *all[i].volume);
+    EXPECT_EQ(some[i].robust_mean.has_value(), i < 2) << i;
+    if (i < 2) EXPECT_EQ(*some[i].robust_mean, *all[i].robust_mean);
   }
-  // Without any measure asked for, nothing is computed and the order stays.
-  auto plain = records;
-  measure_and_sort(plain, problem, PlanParameters{});
-  for (std::size_t i = 0; i < plain.size(); ++i) {
-    EXPECT_EQ(plain[i].indices, records[i].indices);
-    EXPECT_FALSE(plain[i].measures.volume || plain[i].measures.robust_mean);
-  }
+  const auto none = measure_grasps(problem, grasps, asked, EvaluatorKind::kFast, 9,
+                                   [] { return false; });
+  for (const GraspMeasures& m : none) EXPECT_FALSE(m.volume || m.robust_mean || m.robust_p10);
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-#include "core/random.h"
+#include "core/common/random.h"
 
 namespace graspga::testing {
 

@@ -1,8 +1,8 @@
-#include "core/minkowski_support.h"
+#include "core/quality/minkowski_support.h"
 
 #include <gtest/gtest.h>
 
-#include "core/random.h"
+#include "core/common/random.h"
 
 namespace graspga {
 namespace {

@@ -1,12 +1,12 @@
-#include "core/origin_containment.h"
+#include "core/quality/origin_containment.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "core/qhull_quality.h"
-#include "core/random.h"
+#include "core/quality/qhull_quality.h"
+#include "core/common/random.h"
 #include "known_hulls.h"
 
 namespace graspga {

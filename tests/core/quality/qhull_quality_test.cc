@@ -1,10 +1,10 @@
-#include "core/qhull_quality.h"
+#include "core/quality/qhull_quality.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/random.h"
+#include "core/common/random.h"
 #include "known_hulls.h"
 
 namespace graspga {

@@ -1,4 +1,4 @@
-#include "core/archive.h"
+#include "core/search/archive.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "core/climb_search.h"
+#include "core/search/climb_search.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/fast_grasp_evaluator.h"
-#include "test_objects.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/exhaustive_search.h"
+#include "core/search/exhaustive_search.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/random.h"
-#include "test_objects.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/common/random.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

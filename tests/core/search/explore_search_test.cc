@@ -1,15 +1,15 @@
-#include "core/explore_search.h"
+#include "core/search/explore_search.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "core/archive.h"
-#include "core/fast_grasp_evaluator.h"
-#include "core/genetic_algorithm.h"
-#include "fake_evaluator.h"
-#include "test_objects.h"
+#include "core/search/archive.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/search/genetic_algorithm.h"
+#include "tests/common/fake_evaluator.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/genetic_algorithm.h"
+#include "core/search/genetic_algorithm.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <numeric>
 #include <set>
 
-#include "fake_evaluator.h"
-#include "test_objects.h"
+#include "tests/common/fake_evaluator.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

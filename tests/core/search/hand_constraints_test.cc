@@ -1,8 +1,8 @@
-#include "core/hand_constraints.h"
+#include "core/search/hand_constraints.h"
 
 #include <gtest/gtest.h>
 
-#include "test_objects.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

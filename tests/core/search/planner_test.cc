@@ -1,12 +1,12 @@
-#include "core/planner.h"
+#include "core/search/planner.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
-#include "core/fast_grasp_evaluator.h"
-#include "core/search.h"
-#include "test_objects.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "core/search/search.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

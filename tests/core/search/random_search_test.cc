@@ -1,11 +1,11 @@
-#include "core/random_search.h"
+#include "core/search/random_search.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <set>
 
-#include "fake_evaluator.h"
+#include "tests/common/fake_evaluator.h"
 
 namespace graspga {
 namespace {

@@ -1,14 +1,14 @@
 // run_search(): what both neighbourhood searches (explore, climb) promise alike: the budget spent
 // on distinct grasps, the same run for a seed on any thread count, no hang on tiny point sets, a
 // stop on request, and clear errors.
-#include "core/search.h"
+#include "core/search/search.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/fast_grasp_evaluator.h"
-#include "fake_evaluator.h"
-#include "test_objects.h"
+#include "core/quality/fast_grasp_evaluator.h"
+#include "tests/common/fake_evaluator.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {
