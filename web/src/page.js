@@ -1,4 +1,5 @@
-// What the page's modules share: DOM shortcuts and a run's surface answer as arrays to draw.
+// What the page's modules share: DOM shortcuts, the New run panel's message line and start-form
+// controls, and a run's surface answer as arrays to draw.
 
 import * as T from './transforms.js';
 
@@ -11,6 +12,19 @@ export const el = (tag, props = {}, ...children) => {
   node.append(...children);
   return node;
 };
+
+/** The New run panel's message line (#start-message): `text`, marked as an error if `error`. */
+export function setMessage(text, error = false) {
+  const message = $('#start-message');
+  message.textContent = text;
+  message.classList.toggle('error', error);
+}
+
+/** A start-form control: the control of `name` in #start-form, or null. */
+export function formControl(name) {
+  const control = $('#start-form').elements.namedItem(name);
+  return control instanceof Element ? control : null;
+}
 
 /** A surface answer as arrays to draw, or null (a point set, none on disk, or a bad answer,
  * which the surface toggle's tooltip then tells). */

@@ -1,14 +1,13 @@
 // The 3D view: the run's point cloud (BufferGeometry + PointsMaterial, as three.js's
 // webgl_buffergeometry_points), the object's surface when it is a mesh, optional normals, and
 // one grasp: its 3 to 5 contacts with their inward normals and friction cones, and its pose as
-// an RGB axis triad. Points and contacts are picked with a Raycaster. Frames are drawn on demand
-// (orbit, resize, data), not in a loop.
+// an RGB axis triad (their objects come from grasp-marks.js). Points and contacts are picked with
+// a Raycaster. Frames are drawn on demand (orbit, resize, data), not in a loop.
 
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import {
-  AXIS_COLORS, boundingSphere, contactColor, frictionCone, pickThreshold, pointSize, poseAxes,
-} from './transforms.js';
+import { addGraspMarks, GraspLooks } from './grasp-marks.js';
+import { boundingSphere, pickThreshold, pointSize } from './transforms.js';
 
 export const BACKGROUND = 0x1b1d21;
 
@@ -109,6 +108,7 @@ export class GraspScene {
       polygonOffset: true, polygonOffsetFactor: 2, polygonOffsetUnits: 2 });
     this.hoverMaterial = new THREE.PointsMaterial({ color: 0xffffff, sizeAttenuation: true,
       map: dotTexture(), alphaTest: 0.5, depthTest: false });
+    this.looks = new GraspLooks(); // the contacts' and pose axes' materials (grasp-marks.js)
     this.raycaster = new THREE.Raycaster();
     this.positions = null;
     this.pointsObject = null;
@@ -358,30 +358,10 @@ export class GraspScene {
     this.graspKey = key;
     this.clearGrasp();
     if (grasp) {
-      const r = this.sphere.radius;
-      const length = r * 0.28;
-      grasp.contacts.forEach((contact, i) => {
-        const look = this.look(i);
-        const ball = new THREE.Mesh(shared.ball, look.solid);
-        ball.scale.setScalar(r * 0.03);
-        ball.position.set(...contact);
-        ball.userData.pointIndex = grasp.indices?.[i];
-        this.grasp.add(ball);
-        this.contactCount += 1;
-        const normal = grasp.normals?.[i];
-        if (!normal) return;
-        this.grasp.add(this.arrow(contact, normal, look, length * 1.35));
-        if (halfAngleDeg > 0 && halfAngleDeg < 90) {
-          this.grasp.add(this.cone(contact, normal, look, halfAngleDeg, coneEdges, length));
-        }
-      });
-      const axes = poseAxes(grasp.pose, length * 0.8);
-      for (const [k, axis] of axes.entries()) {
-        const arrow = this.arrow(axis.from, axis.direction, this.axisLook(k), length * 0.8);
-        arrow.traverse((part) => { part.renderOrder = 1; }); // after the cloud, over it
-        this.grasp.add(arrow);
-      }
-      this.poseShown = axes.length === 3;
+      const { contactCount, poseShown } = addGraspMarks(this.grasp, grasp, { halfAngleDeg, coneEdges },
+        { radius: this.sphere.radius, looks: this.looks, showCones: this.showCones });
+      this.contactCount = contactCount;
+      this.poseShown = poseShown;
     }
     this.requestRender();
   }
@@ -392,80 +372,4 @@ export class GraspScene {
     this.contactCount = 0;
     this.poseShown = false;
   }
-
-  /** The materials of pose axis k (x, y, z), made once; drawn over the cloud so the triad at
-   * the contacts' centre stays visible inside the object. */
-  axisLook(k) {
-    this.axisLooks ??= AXIS_COLORS.map((hex) => {
-      const color = new THREE.Color(hex);
-      return {
-        solid: new THREE.MeshBasicMaterial({ color, depthTest: false }),
-        line: new THREE.LineBasicMaterial({ color, depthTest: false }),
-      };
-    });
-    return this.axisLooks[k];
-  }
-
-  /** The materials of contact i, made once. */
-  look(i) {
-    this.looks ??= [];
-    if (!this.looks[i]) {
-      const color = new THREE.Color(contactColor(i));
-      this.looks[i] = {
-        solid: new THREE.MeshStandardMaterial({ color, roughness: 0.45, emissive: color,
-          emissiveIntensity: 0.25 }),
-        face: new THREE.MeshBasicMaterial({ color, transparent: true, opacity: 0.2,
-          side: THREE.DoubleSide, depthWrite: false }),
-        line: new THREE.LineBasicMaterial({ color, transparent: true, opacity: 0.85 }),
-      };
-    }
-    return this.looks[i];
-  }
-
-  /** The inward normal: a shaft from the contact and a cone head at its end. */
-  arrow(contact, normal, look, length) {
-    const n = new THREE.Vector3(...normal).normalize();
-    const start = new THREE.Vector3(...contact);
-    const headLength = length * 0.16;
-    const tip = start.clone().addScaledVector(n, length);
-    const shaft = new THREE.BufferGeometry().setFromPoints([start,
-      start.clone().addScaledVector(n, length - headLength)]);
-    const group = new THREE.Group();
-    group.add(new THREE.Line(shaft, look.line));
-    const head = new THREE.Mesh(shared.head, look.solid);
-    head.scale.set(headLength * 0.4, headLength, headLength * 0.4);
-    head.quaternion.setFromUnitVectors(new THREE.Vector3(0, 1, 0), n);
-    head.position.copy(tip).addScaledVector(n, -headLength / 2);
-    group.add(head);
-    return group;
-  }
-
-  cone(contact, normal, look, halfAngleDeg, coneEdges, length) {
-    const { apex, rim, pyramid } = frictionCone(contact, normal, halfAngleDeg, coneEdges, length);
-    const group = new THREE.Group();
-    group.userData.cone = true;
-    group.visible = this.showCones;
-    const faces = [];
-    const edges = [];
-    rim.forEach((point, j) => {
-      const next = rim[(j + 1) % rim.length];
-      faces.push(...apex, ...point, ...next);
-      edges.push(...point, ...next);
-      if (pyramid || j % 12 === 0) edges.push(...apex, ...point); // smooth: a few generators
-    });
-    const surface = new THREE.BufferGeometry();
-    surface.setAttribute('position', new THREE.Float32BufferAttribute(faces, 3));
-    group.add(new THREE.Mesh(surface, look.face));
-    const outline = new THREE.BufferGeometry();
-    outline.setAttribute('position', new THREE.Float32BufferAttribute(edges, 3));
-    group.add(new THREE.LineSegments(outline, look.line));
-    return group;
-  }
 }
-
-/** Unit geometries every grasp reuses (scaled per use). */
-const shared = {
-  ball: new THREE.SphereGeometry(1, 24, 16),
-  head: new THREE.ConeGeometry(1, 1, 16),
-};
-for (const geometry of Object.values(shared)) geometry.userData.shared = true;
