@@ -14,10 +14,11 @@ Offline (no server): :func:`plan_offline` and :func:`epsilon`. The request field
 end takes, with defaults and ranges: :func:`schema`.
 """
 
-from ._native import ResultTimeout, SecurityError, ServerLost, builtin_objects, estimate_normals, write_ply
-from .client import Client, GoalRejected, GraspgaError, Run, ServerNotFound, epsilon, load_object, plan_offline
+from ._native import builtin_objects, estimate_normals, write_ply
+from .client import Client, Run, epsilon, load_object, plan_offline
+from .errors import GoalRejected, GraspgaError, RecorderError, ResultTimeout, SecurityError, ServerLost, ServerNotFound
 from .fields import schema
-from .recorder import Recorder, RecorderError
+from .recorder import Recorder
 
 __all__ = [
     "Client",

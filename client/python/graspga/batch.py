@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from . import fields
+from .errors import EXIT_FAILURE, EXIT_NO_SERVER, EXIT_OK, EXIT_USAGE, BatchUsageError, fail
 
 #: Suffixes of the files a directory batch takes: point files (PLY, text) and the mesh formats
 #: assimp reads that are common for parts and scans. Other files are left out (and counted).
@@ -33,10 +34,6 @@ MESH_SUFFIXES = {
     ".nff", ".ac", ".3mf", ".amf", ".x3d", ".blend", ".ifc", ".smd", ".md2", ".md3", ".md5mesh",
 }  # fmt: skip
 READABLE_SUFFIXES = POINT_SUFFIXES | MESH_SUFFIXES
-
-
-class BatchUsageError(Exception):
-    """A batch that cannot start: a bad directory, manifest or flag (exit status 2)."""
 
 
 @dataclass
@@ -233,13 +230,12 @@ def run_batch(args: argparse.Namespace) -> int:
     reported), 2 bad command line, directory or manifest, 3 no server."""
     from tqdm import tqdm
 
-    from .cli import EXIT_FAILURE, EXIT_NO_SERVER, EXIT_OK, EXIT_USAGE, _fail
     from .recorder import Recorder
 
     try:
         items, left_out, options, batch_input = _prepare(args)
     except BatchUsageError as error:
-        return _fail(str(error), EXIT_USAGE)
+        return fail(str(error), EXIT_USAGE)
     out = Path(args.out or f"{Path(batch_input).stem or 'batch'}.jsonl")
     service = (
         None
@@ -265,7 +261,7 @@ def run_batch(args: argparse.Namespace) -> int:
             ]
             if batch["offline"] != args.offline:
                 differences.append(f"{'with' if batch['offline'] else 'without'} --offline")
-            return _fail(
+            return fail(
                 f"batch {batch['id']} of '{batch_input}' was planned with other flags: {', '.join(differences)}; "
                 f"resume it with the same ones (or start a new batch without --resume)",
                 EXIT_USAGE,
@@ -356,7 +352,7 @@ def run_batch(args: argparse.Namespace) -> int:
     for key, message in {**failed, **not_succeeded}.items():
         log(f"  {key}: {message}")
     if no_server is not None:
-        return _fail(no_server, EXIT_NO_SERVER)
+        return fail(no_server, EXIT_NO_SERVER)
     return EXIT_FAILURE if failed or not_succeeded else EXIT_OK
 
 

@@ -10,20 +10,9 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from . import _native
+from .errors import GoalRejected, GraspgaError, ServerNotFound  # noqa: F401 (GraspgaError is re-exported)
 
 FeedbackCallback = Callable[[Mapping[str, Any]], Any]
-
-
-class GraspgaError(Exception):
-    """Base of the errors graspga raises on purpose."""
-
-
-class ServerNotFound(GraspgaError):
-    """No graspga server answered on the domain and action name."""
-
-
-class GoalRejected(GraspgaError):
-    """The server rejected the goal; the message is its reason."""
 
 
 @dataclass

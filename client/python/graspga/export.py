@@ -12,6 +12,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from .errors import ExportError
 from .recorder import GRASP_MEASURES
 
 FORMATS = ("json", "csv", "ply", "yaml")
@@ -26,10 +27,6 @@ WORST_COLOUR = (255, 0, 0)
 
 #: Length units of ``frame.unit`` and their factor to metres (ROS, REP 103).
 METRES_PER_UNIT = {"m": 1.0, "mm": 0.001}
-
-
-class ExportError(Exception):
-    """A record that cannot be written in the format asked for."""
 
 
 def export(record: Mapping[str, Any], fmt: str) -> str:

@@ -8,6 +8,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
+from .errors import GoalRejected, ResultTimeout, ServerNotFound
 from .recorder import Recorder
 
 
@@ -69,9 +70,6 @@ def wait_accepted(goal: Any, timeout: float | None, recording: GoalRecording | N
     """Waits for the server's answer to the goal (``timeout`` None: as long as its result
     timeout allows); a rejection (GoalRejected), no answer (ServerNotFound) or the result
     timeout (ResultTimeout) is recorded as the run's end and raised."""
-    from ._native import ResultTimeout
-    from .client import GoalRejected, ServerNotFound
-
     try:
         goal.wait_accepted(timeout)
     except (GoalRejected, ServerNotFound, ResultTimeout) as error:
@@ -154,8 +152,6 @@ def follow_goal(
         check_failovers()
     except BaseException as error:
         if recording is not None:
-            from ._native import ResultTimeout
-
             reason = "stopped waiting for the canceled goal" if isinstance(error, KeyboardInterrupt) else str(error)
             # Past its result timeout the client gave the goal up (and asked its server to stop).
             recording.finish("aborted" if isinstance(error, ResultTimeout) else "interrupted", reason, None)

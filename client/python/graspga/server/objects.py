@@ -18,7 +18,9 @@ from pathlib import Path, PurePath
 from typing import Any, Callable, TypeVar
 
 from .. import _native
-from ..recorder import Recorder, RecorderError
+from ..errors import RecorderError
+from ..recorder import Recorder
+from .limits import MAX_STORED_STEM, UPLOAD_CHECK_POINTS
 
 #: Mesh formats (read with assimp) and point formats (PLY without faces, text x y z [nx ny nz]).
 MESH_EXTENSIONS = (".obj", ".stl", ".ply", ".off", ".dae", ".gltf", ".glb")
@@ -27,11 +29,6 @@ EXTENSIONS = MESH_EXTENSIONS + POINT_EXTENSIONS
 
 #: The prefix of an uploaded object's name in POST /api/runs.
 REFERENCE_PREFIX = "upload:"
-
-#: Points sampled from a mesh to check it; the run samples its own count.
-_CHECK_POINTS = 64
-_MAX_STEM = 64
-
 
 T = TypeVar("T")
 #: Runs a query on the run database: ``lambda query: query(recorder)``, or one that takes a lock.
@@ -58,7 +55,7 @@ def safe_stem(file_name: str) -> str:
     reduced to [A-Za-z0-9_.-], at most 64 characters, "object" if nothing is left."""
     last = PurePath(file_name.replace("\\", "/")).name
     stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", os.path.splitext(last)[0]).strip("._")
-    return stem[:_MAX_STEM] or "object"
+    return stem[:MAX_STORED_STEM] or "object"
 
 
 def extension_of(file_name: str) -> str:
@@ -165,7 +162,7 @@ class ObjectStore:
         """What the readers find in the file: kind, counts and where its normals come from.
         :raises UploadError: with their message, the stored path replaced by ``file_name``."""
         try:
-            loaded = _native.load_object(str(path), points=_CHECK_POINTS, seed=1)
+            loaded = _native.load_object(str(path), points=UPLOAD_CHECK_POINTS, seed=1)
             kind = "mesh" if loaded["source"].startswith("mesh:") else "points"
             surface = _native.object_surface(loaded["source"]) if kind == "mesh" else None
         except (ValueError, RuntimeError) as error:
