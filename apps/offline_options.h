@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Command line of graspga-offline: the request fields it takes (core/plan_parameters.h) and
+/// Command line of graspga-offline: the request fields it takes (core/request/plan_parameters.h) and
 /// its own options (the object, outputs, progress).
 
 #include <string>

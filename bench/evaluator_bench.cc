@@ -169,7 +169,7 @@ void fast_evaluation(benchmark::State& state, const std::string& object, int edg
   }
 }
 
-/// The quality measures beyond epsilon (core/grasp_measures.h) on force-closure grasps: the
+/// The quality measures beyond epsilon (core/quality/grasp_measures.h) on force-closure grasps: the
 /// wrench-space volume (one triangulated Qhull hull a grasp), and one robust-epsilon sample
 /// (every contact moved within `radius` of it, then an epsilon), per iteration.
 void wrench_volume(benchmark::State& state, const std::string& object, int edges,

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The command lines of graspga-offline, graspga-request and graspga-server: the request fields
-/// a program takes come from the table (core/plan_parameters.h), with their flags, aliases,
+/// a program takes come from the table (core/request/plan_parameters.h), with their flags, aliases,
 /// validation and help; each program adds options of its own.
 
 #include <functional>

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Inward normals for a bare point cloud by CGAL's point set processing: the reference that
-/// estimate_inward_normals() (core/normal_estimation.h), which serves every caller, is
+/// estimate_inward_normals() (core/geometry/normal_estimation.h), which serves every caller, is
 /// checked and measured against (graspga's normals before it, and 8-10 times slower).
 
 #include <Eigen/Core>

@@ -3,7 +3,7 @@
 /// Translation between the IDL types of the wire contract and the core's types, with the
 /// validation that decides whether a goal is accepted (every rejection names its reason). The
 /// request parameters are read and written field by field from the table of
-/// core/plan_parameters.h, through accessors generated from the IDL.
+/// core/request/plan_parameters.h, through accessors generated from the IDL.
 
 #include <cstdint>
 #include <string>

@@ -1,6 +1,6 @@
 // graspga-request: submits one planning goal to a running graspga-server over DDS, prints its
 // progress and best grasps, and writes the graspga.run/1 record. Takes the request fields of
-// the table (core/plan_parameters.h) plus its own object and DDS options.
+// the table (core/request/plan_parameters.h) plus its own object and DDS options.
 
 #include <atomic>
 #include <chrono>

@@ -1,6 +1,6 @@
 // The request-field table against the IDL: every member of the goal's parameter groups is a
 // field of the table and every field that travels is a member, of a type that holds its range.
-// Adding a member to idl/graspga.idl without a row in core/plan_parameters.cc fails here.
+// Adding a member to idl/graspga.idl without a row in core/request/request_table.cc fails here.
 
 #include "wire_fields.h"
 
@@ -31,7 +31,7 @@ TEST(WireFieldsTest, EveryWireMemberOfTheIdlIsATableField) {
   for (const auto& member : generated::kWireMembers) {
     EXPECT_TRUE(table.count(member.path))
         << "idl/graspga.idl has " << member.path << " (" << member.idl_type
-        << "), which no row of the request-field table (core/plan_parameters.cc) names";
+        << "), which no row of the request-field table (core/request/request_table.cc) names";
   }
 }
 

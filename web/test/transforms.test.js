@@ -12,7 +12,7 @@ import * as T from '../src/transforms.js';
 
 const fixture = JSON.parse(readFileSync(new URL('./fixtures/api-duck-ga.json', import.meta.url)));
 const { record, points } = fixture;
-// GET /api/schema as the server answers it (written from core/plan_parameters.cc's table).
+// GET /api/schema as the server answers it (written from core/request/request_table.cc's table).
 const schema = JSON.parse(readFileSync(new URL('./fixtures/api-schema.json', import.meta.url)));
 // GET /api/objects, /api/domain and /api/runs/<id>/surface, written from the API's contract
 // (issue #20); the end-to-end test checks the live answers have their keys.

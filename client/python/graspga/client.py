@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import time
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping
 
@@ -24,14 +25,23 @@ class LoadedObject:
     positions: np.ndarray  #: (N, 3)
     normals: np.ndarray  #: (N, 3), unit, inward
     normals_origin: str
+    warnings: tuple[str, ...] = ()  #: what the reader skipped, e.g. a PLY header line it does not know
 
 
 def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedObject:
     """A built-in object (duck, ellipsoid42, torus), a mesh file sampled with ``points`` points,
-    or a point file; sampled exactly as ``graspga-offline --seed`` samples it."""
+    or a point file; sampled exactly as ``graspga-offline --seed`` samples it. What the reader
+    skipped is in ``warnings`` and is also issued as a ``UserWarning``."""
     loaded = _native.load_object(str(name_or_path), points, seed)
+    for message in loaded["warnings"]:
+        warnings.warn(message, UserWarning, stacklevel=2)
     return LoadedObject(
-        loaded["name"], loaded["source"], loaded["positions"], loaded["normals"], loaded["normals_origin"]
+        loaded["name"],
+        loaded["source"],
+        loaded["positions"],
+        loaded["normals"],
+        loaded["normals_origin"],
+        tuple(loaded["warnings"]),
     )
 
 

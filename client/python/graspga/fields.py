@@ -1,4 +1,4 @@
-"""The request fields, from the one table in C++ (``core/plan_parameters.h``).
+"""The request fields, from the one table in C++ (``core/request/plan_parameters.h``).
 
 Every front end of graspga names, defaults and checks the parameters of a planning request from
 this table: the ``graspga`` CLI's flags, the Python API's keyword options, the recorder's
@@ -67,7 +67,7 @@ def record_parameters(record: Mapping[str, Any]) -> dict[str, Any]:
     return values
 
 
-#: The characters a text field takes (plan_parameters.cc checks them; its message names them too).
+#: The characters a text field takes (core/request/plan_parameters.cc checks them; its message names them too).
 TEXT_ALPHABET = "A-Z a-z 0-9 _ / . -"
 
 

@@ -1,4 +1,4 @@
-// The request-field table (core/plan_parameters.h): graspga.schema(), and checking one value
+// The request-field table (core/request/plan_parameters.h): graspga.schema(), and checking one value
 // the way every graspga front end checks it.
 
 #include <pybind11/stl.h>

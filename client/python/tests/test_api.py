@@ -21,6 +21,15 @@ def test_load_object_and_epsilon_are_numpy():
     assert eps[0] == pytest.approx(best["epsilon"], rel=1e-12) and eps[1] == 0.0
 
 
+def test_a_header_line_the_reader_skips_is_a_warning_and_kept_with_the_object():
+    wuson = "/usr/share/assimp/models/PLY/Wuson.ply"  # Blender's exporter writes "Created by ..."
+    with pytest.warns(UserWarning, match=r"line 3: skipped the header line 'Created by Blender3D") as caught:
+        loaded = graspga.load_object(wuson, 300, seed=1)
+    assert len(caught) == 1 and wuson in str(caught[0].message)
+    assert loaded.positions.shape == (300, 3) and loaded.warnings == (str(caught[0].message),)
+    assert graspga.load_object("torus", 50).warnings == ()
+
+
 def test_bad_inputs_raise_clear_errors():
     with pytest.raises(ValueError, match="unknown object 'teapot'"):
         graspga.load_object("teapot")

@@ -103,6 +103,16 @@ def test_a_point_file_upload_keeps_its_points(serve):
     assert (entry["kind"], entry["points"], entry["faces"], entry["normals_origin"]) == ("points", 200, None, "file")
 
 
+def test_an_upload_the_reader_loads_with_a_warning_is_stored_and_answers_the_warning(serve, db):
+    api = serve()
+    status, entry = upload(api, "Wuson.ply", Path("/usr/share/assimp/models/PLY/Wuson.ply").read_bytes())
+    assert status == 201, entry
+    assert entry["kind"] == "mesh" and len(entry["warnings"]) == 1, entry
+    assert entry["warnings"][0].startswith("PLY file 'Wuson.ply': line 3: skipped the header line"), entry
+    assert str(db[0].parent) not in entry["warnings"][0]
+    assert [row["file_name"] for row in api.get("/api/objects")["uploaded"]] == ["Wuson.ply"]
+
+
 def test_a_bad_file_gets_the_readers_message_naming_it(serve, db):
     api = serve()
     status, answer = upload(api, "broken.obj", b"this is not a mesh\n")

@@ -74,7 +74,8 @@ class ObjectStore:
 
     def save(self, using: Using, file_name: str, data: bytes) -> tuple[dict[str, Any], bool]:
         """Checks ``data`` (uploaded as ``file_name``) with the project's readers and stores it.
-        Returns (its entry, whether it is new); the same bytes again give the stored entry.
+        Returns (its entry, whether it is new); the same bytes again give the stored entry. A new
+        entry carries the readers' ``warnings`` (e.g. a skipped PLY header line), if any.
         ``using`` runs each (short) database query; the readers run outside it, since a big point
         file's normals take seconds.
 
@@ -97,6 +98,7 @@ class ObjectStore:
             incoming.write_bytes(data)
             found = self._check(incoming, file_name)
             os.replace(incoming, target)
+            warnings = found.pop("warnings")
         finally:
             incoming.unlink(missing_ok=True)
         entry = dict(
@@ -107,7 +109,8 @@ class ObjectStore:
             bytes=len(data),
             **found,
         )
-        return using(lambda recorder: self._record(recorder, entry))
+        recorded, new = using(lambda recorder: self._record(recorder, entry))
+        return ({**recorded, "warnings": warnings} if warnings else recorded), new
 
     def _record(self, recorder: Recorder, entry: dict[str, Any]) -> tuple[dict[str, Any], bool]:
         object_id, new = recorder.add_object(**entry)
@@ -174,4 +177,5 @@ class ObjectStore:
             "faces": None if surface is None else len(surface["faces"]),
             "points": len(loaded["positions"]) if kind == "points" else None,
             "normals_origin": loaded["normals_origin"],
+            "warnings": [warning.replace(str(path), file_name) for warning in loaded["warnings"]],
         }
