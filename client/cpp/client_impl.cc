@@ -68,19 +68,22 @@ Client::Impl::Impl(int domain, const std::string& action_name,
 }
 
 Client::Impl::~Impl() {
-  // Entities first: deleting them waits for callbacks in flight, which use the listeners and
-  // the state below.
-  {
-    std::lock_guard<std::mutex> lock(attach_mutex_);
-    attach_participant_.reset();
-  }
-  participant_.reset();
+  // The dispatcher first: it writes goals and cancels on the entities (a resend, a failover),
+  // so they must outlive it. Listener callbacks still in flight only queue inputs under
+  // mutex_, which stays valid until the entities are deleted below.
   {
     std::lock_guard<std::mutex> lock(mutex_);
     closing_ = true;
   }
   changed_.notify_all();
   dispatcher_.join();
+  // Deleting the entities waits for the callbacks in flight, which use the listeners and the
+  // state below.
+  {
+    std::lock_guard<std::mutex> lock(attach_mutex_);
+    attach_participant_.reset();
+  }
+  participant_.reset();
 }
 
 bool Client::Impl::wait_for_server(std::chrono::milliseconds timeout) {
@@ -213,14 +216,14 @@ void Client::Impl::dispatch() {
     std::deque<std::shared_ptr<State>> callbacks;
     callbacks.swap(callback_queue_);
     lock.unlock();
-    for (Input& input : arrived) handle(input);
+    for (Input& input : arrived) handle_on_dispatcher([&] { handle(input); });
     if (Clock::now() >= next_tick) {
       std::vector<dds::DeliveryAction> actions;
       {
         std::lock_guard<std::mutex> guard(mutex_);
         actions = delivery_.on_tick(steady_now(), wall_now());
       }
-      carry_out(actions);
+      handle_on_dispatcher([&] { carry_out(actions); });
       next_tick = Clock::now() + std::chrono::milliseconds(100);
     }
     if (!arrived.empty()) notify_all_goals();

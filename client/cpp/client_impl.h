@@ -119,6 +119,16 @@ class Client::Impl {
 
   void enqueue(Input&& input);
   void dispatch();
+  /// Runs `work` (an input's handling, or the delivery machine's actions) on the dispatcher
+  /// thread, which nothing may leave by an exception: a goal whose write failed there is as
+  /// good as lost on the wire, and the delivery machine sends it again until a server answers.
+  template <typename Work>
+  static void handle_on_dispatcher(Work&& work) noexcept {
+    try {
+      work();
+    } catch (const std::exception&) {
+    }
+  }
   void handle(Input& input);
   /// Carries out what the delivery rules decided (never under mutex_).
   void carry_out(const std::vector<dds::DeliveryAction>& actions);

@@ -281,6 +281,25 @@ TEST(GraspServiceTest, AnEndedGoalIsForgottenWithItsLastHandle) {
   EXPECT_TRUE(tracked_goals_become(client, 0u, 10s));
 }
 
+TEST(GraspServiceTest, AClientClosedWithAGoalInFlightEndsCleanly) {
+  // Closing while the dispatcher thread sends or resends a goal: its writer must outlive that
+  // thread, and a write that fails there must not end the process (it aborted about once in
+  // eight closes before).
+  const int domain = 119;
+  testing::ServerProcess server(domain, {"--workers", "1"});
+  const LoadedObject torus = object("torus", 100, 3);
+  for (int round = 0; round < 40; ++round) {
+    Client client(domain);
+    ASSERT_TRUE(client.wait_for_server(10s)) << "round " << round;
+    auto goal = client.submit(goal_for(torus, small_search(3, 4, 1)));
+    ASSERT_NE(goal, nullptr);
+  }
+  Client last(domain);
+  ASSERT_TRUE(last.wait_for_server(10s));
+  auto goal = last.submit(goal_for(torus, small_search(3, 4, 1)));
+  EXPECT_TRUE(goal->wait_result(10s).has_value());  // and the server serves on
+}
+
 TEST(GraspServiceTest, CancelOfAQueuedGoalAndBeforeAcceptanceAndOfAnUnknownGoal) {
   const int domain = 105;
   testing::ServerProcess server(domain, {"--workers", "1"});
