@@ -14,7 +14,7 @@ import json
 import os
 import sqlite3
 from pathlib import Path
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable, Mapping, Sequence
 
 import numpy as np
 
@@ -170,26 +170,38 @@ class Recorder:
 
     def add_generation(self, run_id: int, generation: Mapping[str, Any]) -> None:
         """Records one generation's progress (idempotent: a generation is stored once)."""
+        self.add_generations(run_id, [generation])
+
+    def add_generations(self, run_id: int, generations: Sequence[Mapping[str, Any]]) -> None:
+        """Records generations' progress in one transaction (idempotent, as add_generation): a
+        client that records feedback in batches keeps up with a server that sends faster than
+        one commit per generation allows."""
+        if not generations:
+            return
         with self._transaction():
-            self._db.execute(
+            self._db.executemany(
                 """INSERT OR REPLACE INTO generations VALUES (?, ?, ?, ?, ?, ?, ?)""",
-                (
-                    run_id,
-                    int(generation["generation"]),
-                    int(generation["evaluations"]),
-                    float(generation["best_epsilon"]),
-                    float(generation["mean_fitness"]),
-                    int(generation["unique_force_closure"]),
-                    json.dumps(list(map(int, generation["best_grasp"]))),
-                ),
+                [
+                    (
+                        run_id,
+                        int(generation["generation"]),
+                        int(generation["evaluations"]),
+                        float(generation["best_epsilon"]),
+                        float(generation["mean_fitness"]),
+                        int(generation["unique_force_closure"]),
+                        json.dumps(list(map(int, generation["best_grasp"]))),
+                    )
+                    for generation in generations
+                ],
             )
+            last = generations[-1]
             self._db.execute(
                 """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
                        best_epsilon = MAX(COALESCE(best_epsilon, 0), ?) WHERE id = ?""",
                 (
-                    int(generation["evaluations"]),
-                    int(generation["unique_force_closure"]),
-                    float(generation["best_epsilon"]),
+                    int(last["evaluations"]),
+                    int(last["unique_force_closure"]),
+                    max(float(generation["best_epsilon"]) for generation in generations),
                     run_id,
                 ),
             )

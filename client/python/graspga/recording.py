@@ -4,7 +4,8 @@ and result become a recorded run. ``graspga plan``, ``graspga demo``, ``graspga 
 
 from __future__ import annotations
 
-from typing import Any, Callable, Mapping
+import time
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
@@ -48,7 +49,13 @@ class GoalRecording:
 
     def feedback(self, item: Mapping[str, Any]) -> None:
         """One feedback dict as the client gives it (``best_grasp`` with its indices)."""
-        self.recorder.add_generation(self.run_id, {**item, "best_grasp": item["best_grasp"]["indices"]})
+        self.feedback_batch([item])
+
+    def feedback_batch(self, items: Sequence[Mapping[str, Any]]) -> None:
+        """Feedback dicts as the client gives them, recorded in one transaction."""
+        self.recorder.add_generations(
+            self.run_id, [{**item, "best_grasp": item["best_grasp"]["indices"]} for item in items]
+        )
 
     def note(self, text: str) -> None:
         """A line in the run's notes (a failover, a resumed recording)."""
@@ -109,15 +116,23 @@ def follow_goal(
     """
     feedback: list[dict[str, Any]] = []
 
-    def drain(first_timeout: float) -> None:
+    def drain(first_timeout: float, everything: bool = False) -> None:
+        # The feedback that is there (the first waited for up to first_timeout), recorded in one
+        # transaction. Unless ``everything``, for at most about poll_s: feedback can come faster
+        # than it is recorded, and the result (or its timeout) is looked at between batches.
+        batch: list[dict[str, Any]] = []
         item = goal.next_feedback(first_timeout)
+        deadline = time.monotonic() + poll_s
         while item is not None:
-            feedback.append(item)
-            if recording is not None:
-                recording.feedback(item)
+            batch.append(item)
             if on_feedback is not None:
                 on_feedback(item)
+            if not everything and time.monotonic() >= deadline:
+                break
             item = goal.next_feedback(0.0)
+        feedback.extend(batch)
+        if recording is not None and batch:
+            recording.feedback_batch(batch)
 
     failovers_seen = 0
 
@@ -148,7 +163,7 @@ def follow_goal(
                 canceled = True
                 goal.cancel(5.0)
                 on_interrupt()
-        drain(0.0)  # feedback that arrived with the result
+        drain(0.0, everything=True)  # feedback that arrived with the result
         check_failovers()
     except BaseException as error:
         if recording is not None:
