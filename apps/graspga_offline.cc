@@ -9,8 +9,8 @@
 #include <utility>
 #include <vector>
 
-#include "cli/grasp_table.h"
 #include "apps/offline_options.h"
+#include "cli/grasp_table.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/search/planner.h"

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/grasp_table.h"
 #include "apps/optimum_options.h"
+#include "cli/grasp_table.h"
 #include "core/search/exhaustive_search.h"
 #include "core/search/search_progress.h"
 #include "io/object_source.h"

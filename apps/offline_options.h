@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// Command line of graspga-offline: the request fields it takes (core/request/plan_parameters.h) and
-/// its own options (the object, outputs, progress).
+/// Command line of graspga-offline: the request fields it takes (core/request/plan_parameters.h)
+/// and its own options (the object, outputs, progress).
 
 #include <string>
 #include <vector>

@@ -19,8 +19,7 @@ std::string read_file_bytes(const std::string& path, const std::string& noun) {
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw std::invalid_argument("cannot open " + noun + " '" + path + "': " +
-                                std::strerror(errno));
+    throw std::invalid_argument("cannot open " + noun + " '" + path + "': " + std::strerror(errno));
   }
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }

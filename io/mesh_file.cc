@@ -1,13 +1,13 @@
 #include "io/mesh_file.h"
 
+#include <assimp/DefaultIOSystem.h>
+#include <assimp/MemoryIOWrapper.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
 #include <array>
-#include <assimp/DefaultIOSystem.h>
 #include <assimp/Importer.hpp>
-#include <assimp/MemoryIOWrapper.h>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -28,7 +28,6 @@ namespace graspga {
 namespace {
 
 std::string quoted(const std::string& path) { return "mesh file '" + path + "'"; }
-
 
 // The formats graspga hands to assimp: their readers are checked (tests, fuzzing) not to
 // allocate for what a file declares but does not hold, once the headers below are checked.
@@ -217,7 +216,8 @@ void check_gltf_json(const std::string& bytes, const std::string& path, bool bin
 std::vector<std::string> check_before_assimp(const std::string& bytes, const std::string& path) {
   const std::string extension = lowercase_extension(path);
   if (extension == ".ply") return parse_ply_counts(bytes, path).warnings;
-  if (extension == ".gltf" || extension == ".glb") check_gltf_json(bytes, path, extension == ".glb");
+  if (extension == ".gltf" || extension == ".glb")
+    check_gltf_json(bytes, path, extension == ".glb");
   return {};
 }
 
@@ -408,10 +408,9 @@ MeshFile parse_mesh_file(const std::string& bytes, const std::string& path) {
     result.mesh = read_off(bytes, path);
     return result;
   }
-  result.mesh = decode_mesh(
-      run_in_child_process([&] { return read_with_assimp(bytes, path); },
-                           assimp_limits(bytes.size()), quoted(path)),
-      path);
+  result.mesh = decode_mesh(run_in_child_process([&] { return read_with_assimp(bytes, path); },
+                                                 assimp_limits(bytes.size()), quoted(path)),
+                            path);
   validate_mesh(result.mesh, quoted(path));
   return result;
 }

@@ -124,8 +124,8 @@ LoadedObject load_object(const std::string& name_or_path, Eigen::Index count, Ra
   LoadedObject object;
   if (has_text_points_extension(path) ||
       (has_ply_magic(bytes) && parse_ply_counts(bytes, name_or_path).faces == 0)) {
-    object = from_point_file(parse_point_file(bytes, name_or_path), name, "points:" + absolute,
-                             what);
+    object =
+        from_point_file(parse_point_file(bytes, name_or_path), name, "points:" + absolute, what);
   } else {
     MeshFile mesh = parse_mesh_file(bytes, name_or_path);
     object = from_mesh(mesh.mesh, name, "mesh:" + absolute, count, rng, what);

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry/point_set.h"
 #include "core/common/random.h"
+#include "core/geometry/point_set.h"
 #include "core/geometry/triangle_mesh.h"
 
 namespace graspga {

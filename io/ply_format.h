@@ -35,8 +35,8 @@ struct PlyElement {
 struct PlyHeader {
   PlyFormat format = PlyFormat::kAscii;
   std::vector<PlyElement> elements;
-  std::size_t data_offset = 0;  // first byte after end_header's line
-  std::size_t data_line = 0;    // number of the first data line (ascii)
+  std::size_t data_offset = 0;        // first byte after end_header's line
+  std::size_t data_line = 0;          // number of the first data line (ascii)
   std::vector<std::string> warnings;  // header lines skipped, as "WHAT: line N: ..."
 };
 

@@ -43,8 +43,8 @@ PointFile parse_point_file(std::string_view bytes, const std::string& path);
 
 /// The element counts a PLY header declares.
 struct PlyCounts {
-  std::uint64_t vertices = 0;  ///< Rows of the `vertex` element (0 if absent).
-  std::uint64_t faces = 0;     ///< Rows of the `face` element (0 if absent).
+  std::uint64_t vertices = 0;         ///< Rows of the `vertex` element (0 if absent).
+  std::uint64_t faces = 0;            ///< Rows of the `face` element (0 if absent).
   std::vector<std::string> warnings;  ///< Header lines skipped, as in PointFile::warnings.
 };
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/request/plan_parameters.h"
 #include "core/geometry/point_set.h"
+#include "core/request/plan_parameters.h"
 #include "core/request/run_record.h"
 #include "graspga.h"
 #include "protocol/status.h"

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "core/quality/grasp_evaluator.h"
 #include "core/geometry/normal_estimation.h"
+#include "core/quality/grasp_evaluator.h"
 #include "core/search/planner.h"
 
 namespace graspga::dds {
@@ -55,16 +55,15 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
                     return go_on;
                   });
     // The measures (seconds a grasp for L-infinity volumes) stop on a cancel or the time limit.
-    const RunRecord record =
-        make_run_record(request.object_name, request.object_source, problem, parameters, result,
-                        elapsed(), [&] {
-                          if (goal.cancel_requested) return false;
-                          if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
-                            timed_out = true;
-                            return false;
-                          }
-                          return true;
-                        });
+    const RunRecord record = make_run_record(
+        request.object_name, request.object_source, problem, parameters, result, elapsed(), [&] {
+          if (goal.cancel_requested) return false;
+          if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
+            timed_out = true;
+            return false;
+          }
+          return true;
+        });
     auto& out = message.result();
     out.frame_id(parameters.frame_id);
     out.unit(to_string(parameters.unit));

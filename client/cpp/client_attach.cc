@@ -1,10 +1,10 @@
 // Attached goals: following goals another client submitted, from every client's events and
 // results.
-#include "client_impl.h"
-
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "client_impl.h"
 
 namespace graspga::client {
 

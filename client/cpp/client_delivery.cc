@@ -1,10 +1,10 @@
 // Delivery: handing goals and cancels to the fleet's delivery rules and carrying out what they
 // decide (send, send again, move to another server on failover, end).
-#include "client_impl.h"
-
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "client_impl.h"
 
 namespace graspga::client {
 

@@ -6,8 +6,6 @@
 
 namespace graspga::client {
 
-
-
 Client::Impl::Impl(int domain, const std::string& action_name,
                    const dds::ParticipantOptions& options)
     : domain_(domain),

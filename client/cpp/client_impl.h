@@ -50,7 +50,6 @@ inline Uuid writer_participant(const fdds::SampleInfo& info) {
   return dds::participant_id(prefix);
 }
 
-
 /// Keeps the matched remote readers of a writer, and so the participants they belong to (the
 /// servers whose goal reader the goal writer has matched).
 class WriterMatchListener final : public eprosima::fastdds::dds::DataWriterListener {

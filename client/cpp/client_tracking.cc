@@ -1,10 +1,10 @@
 // Goal tracking: what arrives for a goal (acceptance, feedback, status, result, cancel replies)
 // and the goals this client follows.
-#include "client_impl.h"
-
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "client_impl.h"
 
 namespace graspga::client {
 

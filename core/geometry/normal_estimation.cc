@@ -11,9 +11,9 @@
 #include <tuple>
 
 #include "core/common/parallel_chunks.h"
+#include "core/common/threads.h"
 #include "core/geometry/point_neighbours.h"
 #include "core/geometry/point_set.h"
-#include "core/common/threads.h"
 
 namespace graspga {
 namespace {

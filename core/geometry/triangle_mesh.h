@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 #include <string>
 
-#include "core/geometry/point_set.h"
 #include "core/common/random.h"
+#include "core/geometry/point_set.h"
 
 namespace graspga {
 

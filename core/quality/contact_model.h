@@ -10,8 +10,8 @@
 #include <string>
 #include <string_view>
 
-#include "core/quality/grasp.h"
 #include "core/geometry/point_set.h"
+#include "core/quality/grasp.h"
 
 namespace graspga {
 

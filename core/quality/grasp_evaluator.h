@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "core/quality/contact_model.h"
 #include "core/geometry/point_set.h"
+#include "core/quality/contact_model.h"
 #include "core/quality/qhull_quality.h"
 
 namespace graspga {

@@ -5,8 +5,8 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "core/quality/contact_model.h"
 #include "core/common/enum_names.h"
+#include "core/quality/contact_model.h"
 
 namespace graspga {
 

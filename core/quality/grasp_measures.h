@@ -21,12 +21,12 @@
 #include <string_view>
 #include <vector>
 
+#include "core/common/random.h"
 #include "core/quality/contact_model.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/quality/qhull_quality.h"
-#include "core/common/random.h"
 
 namespace graspga {
 
@@ -129,7 +129,6 @@ using KeepMeasuring = std::function<bool()>;
 std::vector<GraspMeasures> measure_grasps(const GraspProblem& problem,
                                           const std::vector<Grasp>& grasps,
                                           const MeasureParameters& parameters, EvaluatorKind kind,
-                                          std::uint64_t seed,
-                                          const KeepMeasuring& keep_going = {});
+                                          std::uint64_t seed, const KeepMeasuring& keep_going = {});
 
 }  // namespace graspga

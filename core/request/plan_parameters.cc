@@ -1,4 +1,3 @@
-#include "core/common/number_text.h"
 #include "core/request/plan_parameters.h"
 
 #include <cerrno>
@@ -7,6 +6,8 @@
 #include <cstdlib>
 #include <limits>
 #include <type_traits>
+
+#include "core/common/number_text.h"
 
 namespace graspga {
 namespace {
@@ -175,7 +176,8 @@ FieldValue check_field_value(const RequestField& field, FieldValue value) {
                      field.syntax + ", got " + std::to_string(t.size()));
         }
         for (const double x : t) {
-          if (!std::isfinite(x)) throw fail(which + "expected finite numbers, got " + shortest_text(x));
+          if (!std::isfinite(x))
+            throw fail(which + "expected finite numbers, got " + shortest_text(x));
         }
         if (field.check_tuple) {
           const std::string problem = field.check_tuple(t);
@@ -250,7 +252,6 @@ std::string format_field_value(const FieldValue& value) {
   }
   return shortest_text(std::get<double>(value));
 }
-
 
 double metres_per_unit(LengthUnit unit) { return unit == LengthUnit::kMillimetre ? 1e-3 : 1.0; }
 

@@ -128,7 +128,6 @@ constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
 constexpr double kMaxLength = 1e9;
 constexpr std::size_t kMaxRegions = 64;
 
-
 /// Checks of one tuple: a direction that is not zero, a box with its corners in order, an
 /// approach angle in (0, 180].
 std::string nonzero_direction(const std::vector<double>& t, const char* what) {

@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "core/search/archive.h"
+#include "core/geometry/grasp_pose.h"
+#include "core/geometry/point_set.h"
 #include "core/quality/contact_model.h"
 #include "core/quality/grasp_measures.h"
-#include "core/geometry/grasp_pose.h"
 #include "core/request/plan_parameters.h"
-#include "core/geometry/point_set.h"
+#include "core/search/archive.h"
 #include "core/search/search_types.h"
 
 namespace graspga {

@@ -8,10 +8,10 @@
 #include <functional>
 #include <vector>
 
-#include "core/search/archive.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp.h"
 #include "core/quality/grasp_evaluator.h"
+#include "core/search/archive.h"
 
 namespace graspga {
 

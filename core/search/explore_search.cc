@@ -5,8 +5,8 @@
 #include <unordered_set>
 #include <vector>
 
-#include "core/search/archive.h"
 #include "core/geometry/point_neighbours.h"
+#include "core/search/archive.h"
 #include "core/search/random_search.h"
 #include "core/search/search_progress.h"
 

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/quality/grasp.h"
 #include "core/geometry/point_set.h"
+#include "core/quality/grasp.h"
 
 namespace graspga {
 

@@ -6,7 +6,6 @@
 
 namespace graspga {
 
-
 /// Evaluates population x (generations + 1) random grasps of D = parameters.fingers distinct
 /// contacts, reported as generations + 1 blocks of `population` (block 0 is "generation 0").
 /// @throws std::invalid_argument for invalid parameters or num_points < parameters.fingers.

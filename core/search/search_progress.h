@@ -8,9 +8,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "core/search/archive.h"
-#include "core/quality/batch_evaluator.h"
 #include "core/common/threads.h"
+#include "core/quality/batch_evaluator.h"
+#include "core/search/archive.h"
 #include "core/search/search.h"
 
 namespace graspga {

@@ -11,10 +11,10 @@
 #include <string_view>
 #include <vector>
 
-#include "core/search/archive.h"
 #include "core/common/enum_names.h"
-#include "core/quality/grasp_evaluator.h"
 #include "core/common/random.h"
+#include "core/quality/grasp_evaluator.h"
+#include "core/search/archive.h"
 
 namespace graspga {
 

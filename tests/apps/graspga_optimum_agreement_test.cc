@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "tests/common/run_command.h"
 #include "core/search/exhaustive_search.h"
+#include "tests/common/run_command.h"
 
 namespace {
 

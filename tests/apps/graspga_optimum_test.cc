@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "tests/common/run_command.h"
 #include "apps/optimum_options.h"
+#include "tests/common/run_command.h"
 
 namespace {
 

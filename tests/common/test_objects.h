@@ -4,8 +4,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "core/geometry/point_set.h"
 #include "core/common/random.h"
+#include "core/geometry/point_set.h"
 
 namespace graspga::testing {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry/normal_estimation.h"
 #include "core/common/random.h"
+#include "core/geometry/normal_estimation.h"
 #include "io/object_source.h"
 
 namespace graspga {

@@ -2,7 +2,6 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
 #include <sys/inotify.h>
 #include <unistd.h>
 
@@ -17,11 +16,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "tests/common/test_objects.h"
 #include "io/builtin_meshes.h"
 #include "io/mesh_file.h"
 #include "io/point_file.h"
 #include "temp_dir_test.h"
+#include "tests/common/test_objects.h"
 
 namespace graspga {
 namespace {

@@ -248,28 +248,27 @@ TEST_F(PointFileTest, RejectsBadPlyHeaders) {
 // writes "Created by Blender3D 247 ..."), as assimp skips it; it declares nothing, so every
 // bound of the size check holds as before.
 TEST_F(PointFileTest, SkipsHeaderLinesThatAreNoPlyKeywordWithAWarning) {
-  const std::string path = write(
-      "blender.ply",
-      "ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: \n"
-      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nfrobnicate 3\n"
-      "end_header\n1 2 3\n");
+  const std::string path =
+      write("blender.ply",
+            "ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: \n"
+            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nfrobnicate 3\n"
+            "end_header\n1 2 3\n");
   const PointFile file = read_point_file(path);
   ASSERT_EQ(file.positions.cols(), 1);
   EXPECT_EQ(file.positions(2, 0), 3.0);
   const std::string what = "PLY file '" + path + "': ";
   EXPECT_THAT(file.warnings,
-              ElementsAre(what +
-                              "line 3: skipped the header line 'Created by Blender3D 247 - "
-                              "www.blender.org, source file: ' (unknown keyword 'Created')",
+              ElementsAre(what + "line 3: skipped the header line 'Created by Blender3D 247 - "
+                                 "www.blender.org, source file: ' (unknown keyword 'Created')",
                           what + "line 8: skipped the header line 'frobnicate 3' (unknown "
                                  "keyword 'frobnicate')"));
-  EXPECT_THAT(read_ply_counts(path).warnings, ElementsAre(HasSubstr("line 3: skipped"),
-                                                          HasSubstr("line 8: skipped")));
+  EXPECT_THAT(read_ply_counts(path).warnings,
+              ElementsAre(HasSubstr("line 3: skipped"), HasSubstr("line 8: skipped")));
 
-  const std::string short_data = write(
-      "short.ply",
-      "ply\nformat ascii 1.0\nCreated by somebody\nelement vertex 100\nproperty float x\n"
-      "property float y\nproperty float z\nend_header\n0 0 0\n");
+  const std::string short_data =
+      write("short.ply",
+            "ply\nformat ascii 1.0\nCreated by somebody\nelement vertex 100\nproperty float x\n"
+            "property float y\nproperty float z\nend_header\n0 0 0\n");
   const std::string declares =
       "element 'vertex' declares 100 rows, at least 600 bytes, but the data has only 6 bytes";
   EXPECT_THAT([&] { read_point_file(short_data); },
@@ -278,8 +277,9 @@ TEST_F(PointFileTest, SkipsHeaderLinesThatAreNoPlyKeywordWithAWarning) {
               ThrowsMessage<std::invalid_argument>(HasSubstr(declares)));
   // Keywords PLY has keep their strict checks.
   const std::string bad_element = write("bad.ply", "ply\nformat ascii 1.0\nelement vertex\n");
-  EXPECT_THAT([&] { read_point_file(bad_element); },
-              ThrowsMessage<std::invalid_argument>(HasSubstr("line 3: expected 'element <name> <count>'")));
+  EXPECT_THAT(
+      [&] { read_point_file(bad_element); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("line 3: expected 'element <name> <count>'")));
 }
 
 TEST_F(PointFileTest, RejectsBadAsciiPlyData) {

@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "tests/common/test_pki.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"
+#include "tests/common/test_pki.h"
 
 namespace graspga::dds {
 namespace {

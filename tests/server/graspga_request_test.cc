@@ -9,8 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "tests/common/run_command.h"
 #include "server_process.h"
+#include "tests/common/run_command.h"
 
 namespace graspga {
 namespace {

@@ -12,11 +12,11 @@
 #include <thread>
 #include <vector>
 
-#include "tests/common/run_command.h"
 #include "graspgaPubSubTypes.h"
 #include "protocol/action_topics.h"
 #include "protocol/participant.h"
 #include "server_process.h"
+#include "tests/common/run_command.h"
 
 namespace graspga {
 namespace {

@@ -10,7 +10,6 @@
 #include <set>
 #include <thread>
 
-#include "tests/common/run_command.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/search/search.h"
@@ -18,6 +17,7 @@
 #include "protocol/participant.h"
 #include "server_process.h"
 #include "test_goals.h"
+#include "tests/common/run_command.h"
 
 namespace graspga {
 namespace {

@@ -13,8 +13,6 @@
 #include <optional>
 #include <thread>
 
-#include "tests/common/run_command.h"
-#include "tests/common/test_pki.h"
 #include "graspgaPubSubTypes.h"
 #include "observer.h"
 #include "protocol/fleet.h"
@@ -24,6 +22,8 @@
 #include "protocol/uuid.h"
 #include "server_process.h"
 #include "test_goals.h"
+#include "tests/common/run_command.h"
+#include "tests/common/test_pki.h"
 
 namespace graspga {
 namespace {

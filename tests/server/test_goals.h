@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <string>
 
+#include "core/common/random.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/request/plan_parameters.h"
 #include "core/search/planner.h"
-#include "core/common/random.h"
 #include "core/search/search.h"
 #include "graspga_client.h"
 #include "io/object_source.h"

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
+#include "core/geometry/grasp_pose.h"
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp_evaluator.h"
-#include "core/geometry/grasp_pose.h"
 #include "core/request/plan_parameters.h"
 #include "core/search/planner.h"
 #include "io/run_json.h"

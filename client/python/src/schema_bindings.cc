@@ -1,5 +1,5 @@
-// The request-field table (core/request/plan_parameters.h): graspga.schema(), and checking one value
-// the way every graspga front end checks it.
+// The request-field table (core/request/plan_parameters.h): graspga.schema(), and checking one
+// value the way every graspga front end checks it.
 
 #include <pybind11/stl.h>
 

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <string>
 
+#include "core/common/random.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/quality/qhull_quality.h"
-#include "core/common/random.h"
 #include "known_hulls.h"
 #include "tests/common/test_objects.h"
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/quality/fast_grasp_evaluator.h"
 #include "core/common/random.h"
+#include "core/quality/fast_grasp_evaluator.h"
 #include "known_hulls.h"
 #include "tests/common/test_objects.h"
 
@@ -201,8 +201,8 @@ TEST(GraspMeasuresTest, MeasuresStopWhenKeepGoingSaysSo) {
     EXPECT_EQ(some[i].robust_mean.has_value(), i < 2) << i;
     if (i < 2) EXPECT_EQ(*some[i].robust_mean, *all[i].robust_mean);
   }
-  const auto none = measure_grasps(problem, grasps, asked, EvaluatorKind::kFast, 9,
-                                   [] { return false; });
+  const auto none =
+      measure_grasps(problem, grasps, asked, EvaluatorKind::kFast, 9, [] { return false; });
   for (const GraspMeasures& m : none) EXPECT_FALSE(m.volume || m.robust_mean || m.robust_p10);
 }
 

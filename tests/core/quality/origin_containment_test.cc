@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "core/quality/qhull_quality.h"
 #include "core/common/random.h"
+#include "core/quality/qhull_quality.h"
 #include "known_hulls.h"
 
 namespace graspga {

@@ -6,7 +6,6 @@
 
 #include "core/request/plan_parameters.h"
 
-
 namespace graspga {
 namespace {
 
@@ -45,14 +44,14 @@ TEST(RequestTableTest, EveryDefaultIsValidAndRoundTripsThroughItsText) {
     EXPECT_EQ(check_field_value(f, f.default_value), f.default_value) << f.name;
     EXPECT_EQ(f.get(defaults), f.default_value) << f.name;
     if (f.type == FieldType::kTuples) continue;  // "none": no tuple to parse
-    EXPECT_EQ(parse_field_text(f, format_field_value(f.default_value)), f.default_value)
-        << f.name;
+    EXPECT_EQ(parse_field_text(f, format_field_value(f.default_value)), f.default_value) << f.name;
   }
   EXPECT_NO_THROW(validate_plan_parameters(defaults));
 }
 
 TEST(RequestTableTest, FindsAFieldByNameFlagOrAlias) {
-  EXPECT_EQ(find_request_field("mutation_probability"), find_request_field("--mutation-probability"));
+  EXPECT_EQ(find_request_field("mutation_probability"),
+            find_request_field("--mutation-probability"));
   EXPECT_EQ(find_request_field("mutation"), find_request_field("mutation_probability"));
   EXPECT_EQ(find_request_field("half-angle"), find_request_field("friction_half_angle_deg"));
   EXPECT_EQ(find_request_field("no_such_field"), nullptr);
@@ -67,8 +66,9 @@ TEST(RequestTableTest, BadValuesAreRefusedNamingTheFieldAndTheRange) {
             "crossover_probability: expected a finite number, got 'nan'");
   EXPECT_EQ(error_of(field("exclude_halfspace"), "0,0,-1"),
             "exclude_halfspace: expected 4 numbers NX,NY,NZ,D, got 3");
-  EXPECT_EQ(error_of(field("exclude_halfspace"), "0,0,x,1"),
-            "exclude_halfspace: expected NX,NY,NZ,D (4 numbers separated by commas), got '0,0,x,1'");
+  EXPECT_EQ(
+      error_of(field("exclude_halfspace"), "0,0,x,1"),
+      "exclude_halfspace: expected NX,NY,NZ,D (4 numbers separated by commas), got '0,0,x,1'");
   EXPECT_EQ(error_of(field("method"), "GA"), "(accepted)");
   EXPECT_EQ(std::get<std::string>(parse_field_text(field("method"), "GA")), "ga");
 }
@@ -82,7 +82,8 @@ TEST(RequestTableTest, LimitsSetTogetherAreCheckedTogether) {
     FAIL() << "min_separation above max_span was accepted";
   } catch (const FieldError& error) {
     EXPECT_EQ(error.field(), "min_separation");
-    EXPECT_EQ(std::string(error.what()), "min_separation: 0.6 is above max_span 0.5: no two contacts could keep both");
+    EXPECT_EQ(std::string(error.what()),
+              "min_separation: 0.6 is above max_span 0.5: no two contacts could keep both");
   }
 }
 

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 
-#include "core/quality/fast_grasp_evaluator.h"
 #include "core/common/random.h"
+#include "core/quality/fast_grasp_evaluator.h"
 #include "tests/common/test_objects.h"
 
 namespace graspga {

@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/quality/fast_grasp_evaluator.h"
 #include "core/common/random.h"
+#include "core/quality/fast_grasp_evaluator.h"
 #include "tests/common/test_objects.h"
 
 namespace graspga {

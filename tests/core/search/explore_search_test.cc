@@ -5,8 +5,8 @@
 
 #include <set>
 
-#include "core/search/archive.h"
 #include "core/quality/fast_grasp_evaluator.h"
+#include "core/search/archive.h"
 #include "core/search/genetic_algorithm.h"
 #include "tests/common/fake_evaluator.h"
 #include "tests/common/test_objects.h"

@@ -8,10 +8,10 @@
 #include <exception>
 #include <string>
 
-#include "core/request/plan_parameters.h"
 #include "core/common/random.h"
 #include "core/geometry/shapes.h"
 #include "core/geometry/triangle_mesh.h"
+#include "core/request/plan_parameters.h"
 #include "graspga_client.h"
 #include "protocol/goal_conversion.h"
 #include "protocol/status.h"
