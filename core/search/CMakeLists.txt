@@ -9,6 +9,7 @@ add_library(graspga_search
   random_search.cc
   explore_search.cc
   climb_search.cc
+  local_optima.cc
   exhaustive_search.cc
   hand_constraints.cc
   planner.cc

@@ -6,8 +6,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/search/archive.h"
 #include "core/geometry/point_neighbours.h"
+#include "core/search/archive.h"
+#include "core/search/local_optima.h"
 #include "core/search/random_search.h"
 #include "core/search/search_progress.h"
 
@@ -28,6 +29,8 @@ struct Walker {
   double epsilon = 0.0;
   std::vector<Move> moves;  // in a seeded random order
   std::size_t next_move = 0;
+  bool kicked = false;  // started at a kick of `kicked_from`, not at a uniform grasp
+  Grasp kicked_from{};
   // This generation's best move (tried now, or remembered from before).
   Grasp best_move{};
   double best_move_epsilon = 0.0;
@@ -127,8 +130,6 @@ class ClimbSearch {
       } else {
         consider(walkers_[static_cast<std::size_t>(owner[i])], block[i], fitness[i]);
       }
-      if (fitness[i] > best_.epsilon)
-        best_ = {ForceClosureArchive::canonical(block[i]), fitness[i]};
     }
     for (Walker& walker : walkers_) {
       if (walker.active && walker.best_move_epsilon > walker.epsilon) {
@@ -152,27 +153,23 @@ class ClimbSearch {
     walker.next_move = 0;
   }
 
-  /// A walker on a local optimum (or idle) starts again: a kick of the best grasp, or the best
+  /// A walker on a local optimum (or idle) starts again: a kick of an elite optimum, or the best
   /// uniform force-closure grasp not climbed from yet; it stays idle when there is neither.
   void restart(Walker& walker) {
+    if (walker.active && walker.epsilon > 0.0) {
+      const ArchivedGrasp optimum{ForceClosureArchive::canonical(walker.grasp), walker.epsilon};
+      optima_.add(optimum, walker.kicked ? &walker.kicked_from : nullptr);
+    }
     walker.active = false;
-    if (best_.epsilon > 0.0 && rng_.flip(kClimbKickShare)) {
-      Grasp kicked = best_.indices;
-      const auto reach = static_cast<std::size_t>(std::min(kClimbKickNeighbours, neighbours_.k()));
-      for (int moved = 0; moved < 2; ++moved) {
-        const std::size_t finger = rng_.uniform_index(kicked.size());
-        for (int attempt = 0; attempt < 8; ++attempt) {
-          const auto to =
-              neighbours_.neighbour(kicked[finger], static_cast<int>(rng_.uniform_index(reach)));
-          if (std::find(kicked.begin(), kicked.end(), to) == kicked.end()) {
-            kicked[finger] = to;
-            break;
-          }
-        }
-      }
+    walker.kicked = false;
+    const auto& elite = optima_.elite();
+    if (!elite.empty() && rng_.flip(kClimbKickShare)) {
+      const Grasp& from = elite[rng_.uniform_index(elite.size())].indices;
       // The kick's own epsilon is unknown: it becomes the walker's grasp at epsilon 0, so the
       // first move that is force closure is taken, and the climb goes on from there.
-      settle(walker, kicked, 0.0);
+      settle(walker, kick(from), 0.0);
+      walker.kicked = true;
+      walker.kicked_from = from;
       return;
     }
     if (starts_.empty()) return;
@@ -184,6 +181,23 @@ class ClimbSearch {
     starts_.pop_back();
   }
 
+  /// `grasp` with two contacts moved, each to one of its kClimbKickNeighbours nearest points.
+  Grasp kick(Grasp grasp) {
+    const auto reach = static_cast<std::size_t>(std::min(kClimbKickNeighbours, neighbours_.k()));
+    for (int moved = 0; moved < 2; ++moved) {
+      const std::size_t finger = rng_.uniform_index(grasp.size());
+      for (int attempt = 0; attempt < 8; ++attempt) {
+        const auto to =
+            neighbours_.neighbour(grasp[finger], static_cast<int>(rng_.uniform_index(reach)));
+        if (std::find(grasp.begin(), grasp.end(), to) == grasp.end()) {
+          grasp[finger] = to;
+          break;
+        }
+      }
+    }
+    return grasp;
+  }
+
   const SearchParameters& parameters_;
   Random& rng_;
   Eigen::Index num_points_;
@@ -193,7 +207,7 @@ class ClimbSearch {
   std::size_t moves_per_walker_ = 1;
   std::vector<Walker> walkers_;
   std::vector<ArchivedGrasp> starts_;  // uniform force-closure grasps not climbed from yet
-  ArchivedGrasp best_{};
+  LocalOptima optima_{kClimbElite, kClimbTabuReturns};
   std::unordered_set<Grasp, GraspHash> this_generation_;
 };
 

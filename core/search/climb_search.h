@@ -11,9 +11,12 @@
 ///     A walker moves to the best of the moves tried in a generation when it beats its grasp
 ///     (and tries every move of the new grasp).
 ///   - A walker that has tried every move of its grasp without improvement stands on a local
-///     optimum. It restarts at a "kick" of the best grasp found (two contacts moved to points
-///     among their kClimbKickNeighbours nearest) with probability kClimbKickShare, and
-///     otherwise at the best force-closure grasp among the uniform ones not yet climbed from.
+///     optimum (LocalOptima keeps the kClimbElite best distinct ones). It restarts at a "kick"
+///     of an elite optimum drawn uniformly (two contacts moved to points among their
+///     kClimbKickNeighbours nearest) with probability kClimbKickShare, and otherwise at the best
+///     force-closure grasp among the uniform ones not yet climbed from. An optimum whose kicks
+///     have climbed back to optima found before kClimbTabuReturns times is retired: kicking the
+///     best grasp alone stalled runs at one optimum once its kicks all led back to it.
 ///   - The rest of each generation (at least kClimbUniformShare) is uniform grasps: new
 ///     regions, and restart points.
 /// Grasps evaluated before are never evaluated again (their fitness is remembered), so the
@@ -30,7 +33,9 @@ inline constexpr int kClimbNeighbours = 16;        ///< Nearest points a contact
 inline constexpr int kClimbWalkers = 4;            ///< Climbs in progress at once.
 inline constexpr double kClimbUniformShare = 0.2;  ///< Least share of uniform grasps a generation.
 inline constexpr int kClimbKickNeighbours = 48;    ///< Reach of a restart's two moved contacts.
-inline constexpr double kClimbKickShare = 0.5;     ///< Restarts that kick the best grasp.
+inline constexpr double kClimbKickShare = 0.5;     ///< Restarts that kick an elite optimum.
+inline constexpr int kClimbElite = 8;              ///< Best distinct local optima kicked from.
+inline constexpr int kClimbTabuReturns = 4;        ///< Returns to known optima that retire one.
 
 /// Runs the climb search on the evaluator's point set.
 /// @param positions  3 x N positions of the evaluator's points (N >= D).

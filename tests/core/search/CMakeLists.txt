@@ -5,6 +5,7 @@ graspga_test_binary(core_search_tests LABEL unit
     random_search_test.cc
     explore_search_test.cc
     climb_search_test.cc
+    local_optima_test.cc
     exhaustive_search_test.cc
     search_test.cc
     hand_constraints_test.cc
