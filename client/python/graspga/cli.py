@@ -209,7 +209,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             args.domain = _native.default_domain_id()
         except ValueError as error:
-            return _fail(f"ROS_DOMAIN_ID: {error}", EXIT_USAGE)
+            return _fail(str(error), EXIT_USAGE)  # it names ROS_DOMAIN_ID
 
     try:
         return args.func(args)

@@ -421,7 +421,7 @@ def test_schema_command_lists_every_field(db):
 def test_bad_ros_domain_id_is_refused(db):
     result = run_cli("ping", env={**os.environ, "ROS_DOMAIN_ID": "banana"})
     assert result.returncode == 2
-    assert "ROS_DOMAIN_ID" in result.stderr and "banana" in result.stderr
+    assert result.stderr.strip() == "graspga: ROS_DOMAIN_ID: domain id 'banana' is not an integer in [0, 232]"
 
 
 def offline_run_files(tmp_path):
