@@ -412,3 +412,20 @@ def test_a_data_directory_that_cannot_be_written_is_a_500_naming_it(serve, tmp_p
     status, answer = upload(api, "cube.obj", CUBE_OBJ)
     assert status == 500
     assert answer["error"] == "cannot store cube.obj: Not a directory"
+
+
+def test_a_client_that_leaves_before_the_refusal_leaves_no_traceback(serve, capfd):
+    import socket
+    import struct
+
+    api = serve()
+    for _ in range(20):
+        with socket.create_connection((api.host, api.port), timeout=10) as connection:
+            connection.sendall(
+                b"POST /api/objects?name=big.obj HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                b"Content-Type: application/octet-stream\r\nContent-Length: 999999999999\r\n\r\n"
+            )
+            # Closed at once with a reset: the server's answer (413) finds no one to read it.
+            connection.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
+    assert api.get("/api/objects")["uploaded"] == []  # and the server serves on
+    assert "Traceback" not in capfd.readouterr().err

@@ -91,7 +91,10 @@ class Handler(ApiRequestHandler):
         except RequestError as error:
             if not self._body_read and self.headers.get("Content-Length", "0").strip() not in ("", "0"):
                 self.close_connection = True  # its unread body must not be taken for the next request
-            self.send_json({"error": error.message, **error.extra}, error.status)
+            try:
+                self.send_json({"error": error.message, **error.extra}, error.status)
+            except (BrokenPipeError, ConnectionResetError, TimeoutError):
+                self.close_connection = True  # the client left before the answer (an aborted upload)
         except (BrokenPipeError, ConnectionResetError, TimeoutError):
             self.close_connection = True
 
