@@ -127,8 +127,7 @@ bool is_ply_file(const std::string& path) {
   }
   std::string first_line;
   std::getline(in, first_line);
-  if (!first_line.empty() && first_line.back() == '\r') first_line.pop_back();
-  return first_line == "ply";
+  return has_ply_magic(first_line);
 }
 
 void write_ply(const std::string& path, const PointSet& points) {
