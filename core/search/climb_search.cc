@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -29,8 +30,7 @@ struct Walker {
   double epsilon = 0.0;
   std::vector<Move> moves;  // in a seeded random order
   std::size_t next_move = 0;
-  bool kicked = false;  // started at a kick of `kicked_from`, not at a uniform grasp
-  Grasp kicked_from{};
+  std::optional<Grasp> kicked_from;  // the optimum it was kicked from; none for a uniform start
   // This generation's best move (tried now, or remembered from before).
   Grasp best_move{};
   double best_move_epsilon = 0.0;
@@ -158,17 +158,16 @@ class ClimbSearch {
   void restart(Walker& walker) {
     if (walker.active && walker.epsilon > 0.0) {
       const ArchivedGrasp optimum{ForceClosureArchive::canonical(walker.grasp), walker.epsilon};
-      optima_.add(optimum, walker.kicked ? &walker.kicked_from : nullptr);
+      optima_.add(optimum, walker.kicked_from ? &*walker.kicked_from : nullptr);
     }
     walker.active = false;
-    walker.kicked = false;
+    walker.kicked_from.reset();
     const auto& elite = optima_.elite();
     if (!elite.empty() && rng_.flip(kClimbKickShare)) {
       const Grasp& from = elite[rng_.uniform_index(elite.size())].indices;
       // The kick's own epsilon is unknown: it becomes the walker's grasp at epsilon 0, so the
       // first move that is force closure is taken, and the climb goes on from there.
       settle(walker, kick(from), 0.0);
-      walker.kicked = true;
       walker.kicked_from = from;
       return;
     }
