@@ -30,14 +30,26 @@ LIBRARIES: dict[str, set[str]] = {
     "core/quality": {"core/common", "core/geometry"},
     "core/search": {"core/common", "core/geometry", "core/quality"},
     "core/request": {"core/common", "core/geometry", "core/quality", "core/search"},
-    "io": {"core/*"},
+    "hand/model": set(),  # hands as data: URDF, KDL chains, the description's YAML
+    "hand/fitting": {"core/*", "hand/model"},
+    "io": {"core/*", "hand/model", "hand/fitting"},
     "cli": {"core/*"},
-    "apps": {"core/*", "io", "cli"},
+    "apps": {"core/*", "hand/model", "hand/fitting", "io", "cli"},
     "protocol/fleet": set(),  # the fleet's pure state machines: no DDS, no engine
     "protocol": {"core/*", "idl", "protocol/fleet"},
-    "server": {"core/*", "io", "cli", "protocol", "protocol/fleet", "idl"},
-    "client/cpp": {"core/*", "io", "cli", "protocol", "protocol/fleet", "idl"},
-    "client/python/src": {"core/*", "io", "cli", "protocol", "protocol/fleet", "idl", "client/cpp"},
+    "server": {"core/*", "hand/model", "hand/fitting", "io", "cli", "protocol", "protocol/fleet", "idl"},
+    "client/cpp": {"core/*", "hand/model", "hand/fitting", "io", "cli", "protocol", "protocol/fleet", "idl"},
+    "client/python/src": {
+        "core/*",
+        "hand/model",
+        "hand/fitting",
+        "io",
+        "cli",
+        "protocol",
+        "protocol/fleet",
+        "idl",
+        "client/cpp",
+    },
 }
 # Files of protocol/ that form the pure fleet library (graspga_fleet_rules).
 FLEET_FILES = {"fleet_rules", "fleet_machine", "delivery_machine", "uuid"}
@@ -52,6 +64,12 @@ THIRD_PARTY: dict[str, set[str]] = {
     "nlohmann": {"io", "apps", "server", "client/cpp", "client/python/src"},
     "libqhull_r": {"core/quality"},
     "pybind11": {"client/python/src"},
+    "kdl": {"hand/model", "hand/fitting"},
+    "urdf_model": {"hand/model"},
+    "console_bridge": {"hand/model"},
+    "urdf_parser": {"hand/model"},
+    "yaml-cpp": {"hand/model"},
+    "fcl": {"hand/fitting"},
 }
 # Generated at build time: fastddsgen's headers of each idl/*.idl, and protocol's wire fields.
 GENERATED_SUFFIXES = ("", "PubSubTypes", "CdrAux")

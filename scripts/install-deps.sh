@@ -13,6 +13,7 @@ build_packages=(
   build-essential cmake ninja-build pkg-config git ca-certificates
   libeigen3-dev libqhull-dev libcgal-dev libassimp-dev assimp-testmodels
   nlohmann-json3-dev libfastrtps-dev libfastcdr-dev fastddsgen default-jre-headless
+  liburdfdom-dev liborocos-kdl-dev libfcl-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   python3-dev python3-venv python3-pip python3-setuptools python3-wheel
   python3-pybind11 pybind11-dev python3-numpy python3-tqdm python3-yaml
@@ -32,6 +33,7 @@ dev_packages=(
 )
 runtime_packages=(
   libqhull-r8.0 libassimp5 assimp-testmodels libfastrtps2.9 libfastcdr1 libgmp10 libmpfr6
+  liburdfdom-model3.0 liborocos-kdl1.5 libfcl0.7 libyaml-cpp0.7
   python3 python3-venv python3-numpy python3-tqdm python3-yaml ca-certificates
   fastdds-tools
 )

@@ -9,6 +9,7 @@ function(graspga_test_binary name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(hand)
 add_subdirectory(io)
 add_subdirectory(apps)
 add_subdirectory(protocol)

@@ -1,0 +1,179 @@
+// Collision checks of a placed hand: exact point distances to primitives, FCL for shape pairs.
+#include "hand/fitting/hand_collision.h"
+
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/halfspace.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+
+#include <limits>
+
+namespace graspga::hand {
+namespace {
+
+/// Signed distance to the 2-D or 3-D slab box of half-sizes `half` at the origin.
+template <int N>
+double box_distance(const Eigen::Matrix<double, N, 1>& q, const Eigen::Matrix<double, N, 1>& half) {
+  const Eigen::Matrix<double, N, 1> d = q.cwiseAbs() - half;
+  return d.cwiseMax(0.0).norm() + std::min(d.maxCoeff(), 0.0);
+}
+
+std::shared_ptr<fcl::CollisionGeometryd> fcl_shape(const CollisionShape& shape) {
+  switch (shape.kind) {
+    case CollisionShape::Kind::kBox:
+      return std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+    case CollisionShape::Kind::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(shape.size.x(), shape.size.y());
+    case CollisionShape::Kind::kSphere:
+      break;
+  }
+  return std::make_shared<fcl::Sphered>(shape.size.x());
+}
+
+/// The radius of a sphere about the shape's origin that holds the shape.
+double bounding_radius(const CollisionShape& shape) {
+  switch (shape.kind) {
+    case CollisionShape::Kind::kBox:
+      return 0.5 * shape.size.norm();
+    case CollisionShape::Kind::kCylinder:
+      return std::hypot(shape.size.x(), 0.5 * shape.size.y());
+    case CollisionShape::Kind::kSphere:
+      break;
+  }
+  return shape.size.x();
+}
+
+}  // namespace
+
+double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point) {
+  switch (shape.kind) {
+    case CollisionShape::Kind::kBox:
+      return box_distance<3>(point, 0.5 * shape.size);
+    case CollisionShape::Kind::kCylinder:
+      return box_distance<2>(Eigen::Vector2d(std::hypot(point.x(), point.y()), point.z()),
+                             Eigen::Vector2d(shape.size.x(), 0.5 * shape.size.y()));
+    case CollisionShape::Kind::kSphere:
+      break;
+  }
+  return point.norm() - shape.size.x();
+}
+
+struct HandCollision::Placed {
+  const CollisionShape* shape;
+  int link;
+  int finger;
+  double radius;
+  Eigen::Isometry3d pose;  // shape frame in the object's frame
+  std::unique_ptr<fcl::CollisionObjectd> object;
+};
+
+struct HandCollision::Region {
+  std::string name;
+  std::unique_ptr<fcl::CollisionObjectd> object;
+};
+
+HandCollision::HandCollision(const HandModel& model, const HandConstraints& scene) : model_(model) {
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    const HandLink& link = model.links()[l];
+    for (const CollisionShape& shape : link.shapes) {
+      shapes_.push_back({&shape, static_cast<int>(l), link.finger, bounding_radius(shape),
+                         Eigen::Isometry3d::Identity(),
+                         std::make_unique<fcl::CollisionObjectd>(fcl_shape(shape))});
+    }
+  }
+  for (std::size_t i = 0; i < scene.excluded_halfspaces.size(); ++i) {
+    // Excluded: n . p > d, the solid half-space -n . p <= -d that FCL's Halfspace(-n, -d) is.
+    const ExcludedHalfspace& h = scene.excluded_halfspaces[i];
+    const double length = h.normal.norm();
+    auto solid = std::make_shared<fcl::Halfspaced>(-h.normal / length, -h.offset / length);
+    regions_.push_back({"excluded half-space " + std::to_string(i),
+                        std::make_unique<fcl::CollisionObjectd>(solid)});
+  }
+  for (std::size_t i = 0; i < scene.excluded_boxes.size(); ++i) {
+    const ExcludedBox& b = scene.excluded_boxes[i];
+    const Eigen::Vector3d size = (b.max - b.min).cwiseMax(1e-12);
+    auto box = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = 0.5 * (b.min + b.max);
+    regions_.push_back(
+        {"excluded box " + std::to_string(i), std::make_unique<fcl::CollisionObjectd>(box, pose)});
+  }
+}
+
+HandCollision::~HandCollision() = default;
+
+void HandCollision::place(const Eigen::Isometry3d& palm,
+                          const std::vector<Eigen::Isometry3d>& frames) {
+  for (Placed& placed : shapes_) {
+    placed.pose = palm * frames[static_cast<std::size_t>(placed.link)] * placed.shape->origin;
+    placed.object->setTransform(placed.pose);
+    placed.object->computeAABB();
+  }
+}
+
+double HandCollision::clearance(const Eigen::Matrix3Xd& points, std::string* link) const {
+  double least = std::numeric_limits<double>::infinity();
+  for (const Placed& placed : shapes_) {
+    const Eigen::Vector3d centre = placed.pose.translation();
+    const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const Eigen::Vector3d offset = points.col(i) - centre;
+      // The bounding sphere bounds the distance from below: skip points it puts past `least`.
+      if (offset.norm() - placed.radius >= least) continue;
+      const double distance = signed_distance(*placed.shape, to_shape * offset);
+      if (distance < least) {
+        least = distance;
+        if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
+      }
+    }
+  }
+  return least;
+}
+
+std::string HandCollision::finger_collision() const {
+  const fcl::CollisionRequestd request;
+  for (std::size_t a = 0; a < shapes_.size(); ++a) {
+    for (std::size_t b = a + 1; b < shapes_.size(); ++b) {
+      if (shapes_[a].finger < 0 || shapes_[b].finger < 0 ||
+          shapes_[a].finger == shapes_[b].finger) {
+        continue;
+      }
+      const double reach = shapes_[a].radius + shapes_[b].radius;
+      if ((shapes_[a].pose.translation() - shapes_[b].pose.translation()).squaredNorm() >
+          reach * reach) {
+        continue;
+      }
+      fcl::CollisionResultd result;
+      if (fcl::collide(shapes_[a].object.get(), shapes_[b].object.get(), request, result) > 0) {
+        return model_.links()[static_cast<std::size_t>(shapes_[a].link)].name + " and " +
+               model_.links()[static_cast<std::size_t>(shapes_[b].link)].name;
+      }
+    }
+  }
+  return "";
+}
+
+std::string HandCollision::scene_collision(double tolerance) const {
+  fcl::CollisionRequestd request;
+  request.enable_contact = true;
+  request.num_max_contacts = 8;
+  for (const Region& region : regions_) {
+    for (const Placed& placed : shapes_) {
+      fcl::CollisionResultd result;
+      if (fcl::collide(placed.object.get(), region.object.get(), request, result) == 0) continue;
+      double depth = 0.0;
+      for (std::size_t c = 0; c < result.numContacts(); ++c) {
+        depth = std::max(depth, result.getContact(c).penetration_depth);
+      }
+      if (depth > tolerance) {
+        return model_.links()[static_cast<std::size_t>(placed.link)].name + " enters " +
+               region.name;
+      }
+    }
+  }
+  return "";
+}
+
+}  // namespace graspga::hand

@@ -1,0 +1,55 @@
+#pragma once
+/// @file
+/// The hand's collision checks at a configuration (docs/hands.md, "The accept rule"): object
+/// points inside links (exact signed distances to boxes, cylinders and spheres), links of
+/// different fingers against each other, and links against excluded half-spaces and boxes of the
+/// scene (both with FCL).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/search/hand_constraints.h"
+#include "hand/model/hand_model.h"
+
+namespace graspga::hand {
+
+/// Signed distance from `point` (in the shape's frame) to the shape: below 0 inside.
+double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point);
+
+/// A hand's shapes placed in the object's frame, checked against the object and the scene.
+class HandCollision {
+ public:
+  /// @param scene  its excluded half-spaces and boxes, in metres in the object's frame.
+  HandCollision(const HandModel& model, const HandConstraints& scene);
+  ~HandCollision();
+  HandCollision(const HandCollision&) = delete;
+  HandCollision& operator=(const HandCollision&) = delete;
+
+  /// Places every shape: `frames` as HandKinematics::link_frames() gives them, `palm` the
+  /// palm's pose in the object's frame.
+  void place(const Eigen::Isometry3d& palm, const std::vector<Eigen::Isometry3d>& frames);
+
+  /// The least signed distance of any placed shape to the points (metres), and the shape's link
+  /// in `link` when asked; +infinity without points.
+  double clearance(const Eigen::Matrix3Xd& points, std::string* link = nullptr) const;
+
+  /// The first pair of links of different fingers that touch, "index_link_3 and middle_link_3",
+  /// or empty.
+  std::string finger_collision() const;
+
+  /// The first link that enters an excluded region deeper than `tolerance` (metres),
+  /// "palm enters excluded half-space 0", or empty.
+  std::string scene_collision(double tolerance) const;
+
+ private:
+  struct Placed;
+  const HandModel& model_;
+  std::vector<Placed> shapes_;
+  struct Region;
+  std::vector<Region> regions_;
+};
+
+}  // namespace graspga::hand

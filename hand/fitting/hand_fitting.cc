@@ -1,0 +1,310 @@
+// Hand fitting: finger assignments ranked by rigid alignment, then a bounded Levenberg-Marquardt
+// over the palm pose and the joints, then the accept rule.
+#include "hand/fitting/hand_fitting.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace graspga::hand {
+namespace {
+
+constexpr double kHandScale = 0.05;    // metres: a finger's reach, to weigh turns against shifts
+constexpr double kConverged = 1e-10;   // metres: a tip error below this ends the iterations
+constexpr double kRotationStep = 0.6;  // radians between the starts about the opposition axis
+
+HandConstraints scene_in_metres(HandConstraints scene, double metres_per_unit) {
+  for (ExcludedHalfspace& h : scene.excluded_halfspaces) h.offset *= metres_per_unit;
+  for (ExcludedBox& b : scene.excluded_boxes) {
+    b.min *= metres_per_unit;
+    b.max *= metres_per_unit;
+  }
+  return scene;
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+std::string millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2f mm", metres * 1e3);
+  return text;
+}
+
+}  // namespace
+
+Eigen::Isometry3d rigid_alignment(const std::vector<Eigen::Vector3d>& from,
+                                  const std::vector<Eigen::Vector3d>& to) {
+  Eigen::Vector3d mean_from = Eigen::Vector3d::Zero(), mean_to = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    mean_from += from[i];
+    mean_to += to[i];
+  }
+  mean_from /= static_cast<double>(from.size());
+  mean_to /= static_cast<double>(to.size());
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    covariance += (to[i] - mean_to) * (from[i] - mean_from).transpose();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
+  if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) sign(2, 2) = -1.0;
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() = svd.matrixU() * sign * svd.matrixV().transpose();
+  result.translation() = mean_to - result.linear() * mean_from;
+  return result;
+}
+
+HandFitter::HandFitter(const HandModel& model, const Eigen::Matrix3Xd& object_points,
+                       FitSettings settings)
+    : model_(model),
+      kinematics_(model),
+      collision_(model, scene_in_metres(settings.scene, settings.metres_per_unit)),
+      points_m_(object_points * settings.metres_per_unit),
+      settings_(std::move(settings)) {
+  const Eigen::VectorXd middle = model.middle_pose();
+  for (std::size_t f = 0; f < model.fingers().size(); ++f) {
+    canonical_tips_.push_back(kinematics_.tip_in_palm(static_cast<int>(f), middle));
+  }
+}
+
+std::vector<Eigen::Vector3d> HandFitter::tips(const HandState& state) {
+  std::vector<Eigen::Vector3d> result;
+  for (std::size_t f = 0; f < model_.fingers().size(); ++f) {
+    result.push_back(state.palm * kinematics_.tip_in_palm(static_cast<int>(f), state.joints));
+  }
+  return result;
+}
+
+double HandFitter::cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state) {
+  double sum = 0.0;
+  const std::vector<Eigen::Vector3d> at = tips(state);
+  for (std::size_t f = 0; f < at.size(); ++f) sum += (at[f] - targets[f]).squaredNorm();
+  return sum;
+}
+
+HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandState state,
+                            double* largest_error) {
+  const auto fingers = static_cast<Eigen::Index>(model_.fingers().size());
+  const auto joints = static_cast<Eigen::Index>(model_.joints().size());
+  const Eigen::Index unknowns = 6 + joints;
+  state.joints = model_.clamp(state.joints);
+  Eigen::VectorXd residual(3 * fingers);
+  Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(3 * fingers, unknowns);
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(unknowns, kHandScale * kHandScale);
+  weights.head<3>().setOnes();
+  double damping = 1e-3;
+  double current = cost(targets, state);
+  Eigen::Matrix3Xd finger_jacobian;
+  for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
+    jacobian.setZero();
+    double worst = 0.0;
+    for (Eigen::Index f = 0; f < fingers; ++f) {
+      const Eigen::Vector3d in_palm =
+          kinematics_.tip_in_palm(static_cast<int>(f), state.joints, &finger_jacobian);
+      const Eigen::Vector3d turned = state.palm.linear() * in_palm;
+      const Eigen::Vector3d error = turned + state.palm.translation() - targets[f];
+      worst = std::max(worst, error.norm());
+      residual.segment<3>(3 * f) = error;
+      jacobian.block<3, 3>(3 * f, 0).setIdentity();
+      jacobian.block<3, 3>(3 * f, 3) = -skew(turned);
+      const Finger& finger = model_.fingers()[static_cast<std::size_t>(f)];
+      for (std::size_t j = 0; j < finger.joints.size(); ++j) {
+        jacobian.block<3, 1>(3 * f, 6 + finger.joints[j]) =
+            state.palm.linear() * finger_jacobian.col(static_cast<Eigen::Index>(j));
+      }
+    }
+    if (worst < kConverged) break;
+    // Joints held at a limit that the gradient presses them against are left out of the step
+    // (an active set), so the others converge instead of being clamped back each time.
+    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
+    for (Eigen::Index j = 0; j < joints; ++j) {
+      const HandJoint& joint = model_.joints()[static_cast<std::size_t>(j)];
+      const double q = state.joints[j];
+      if ((q <= joint.lower && gradient[6 + j] > 0.0) ||
+          (q >= joint.upper && gradient[6 + j] < 0.0)) {
+        jacobian.col(6 + j).setZero();
+      }
+    }
+    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+    const Eigen::VectorXd free_gradient = jacobian.transpose() * residual;
+    bool improved = false;
+    while (damping < 1e10) {
+      Eigen::MatrixXd damped = normal;
+      damped.diagonal() += damping * weights;
+      const Eigen::VectorXd step = damped.ldlt().solve(-free_gradient);
+      HandState trial = state;
+      trial.palm.translation() += step.head<3>();
+      const Eigen::Vector3d turn = step.segment<3>(3);
+      if (turn.norm() > 0.0) {
+        trial.palm.linear() =
+            (Eigen::AngleAxisd(turn.norm(), turn.normalized()) * trial.palm.linear()).eval();
+      }
+      trial.joints = model_.clamp(trial.joints + step.tail(joints));
+      const double trial_cost = cost(targets, trial);
+      if (trial_cost < current) {
+        state = std::move(trial);
+        current = trial_cost;
+        damping = std::max(damping * 0.3, 1e-12);
+        improved = true;
+        break;
+      }
+      damping *= 5.0;
+    }
+    if (!improved) break;
+  }
+  if (largest_error) {
+    double worst = 0.0;
+    const std::vector<Eigen::Vector3d> at = tips(state);
+    for (std::size_t f = 0; f < at.size(); ++f)
+      worst = std::max(worst, (at[f] - targets[f]).norm());
+    *largest_error = worst;
+  }
+  return state;
+}
+
+std::string HandFitter::violation(const std::vector<Eigen::Vector3d>& targets,
+                                  const HandState& state, double* clearance) {
+  const std::vector<Eigen::Vector3d> at = tips(state);
+  for (std::size_t f = 0; f < at.size(); ++f) {
+    const double distance = (at[f] - targets[f]).norm();
+    if (distance > settings_.tip_tolerance) {
+      return model_.fingers()[f].description.tip + " is " + millimetres(distance) +
+             " from its target";
+    }
+  }
+  for (std::size_t j = 0; j < model_.joints().size(); ++j) {
+    const HandJoint& joint = model_.joints()[j];
+    const double q = state.joints[static_cast<Eigen::Index>(j)];
+    if (!(q >= joint.lower && q <= joint.upper)) return joint.name + " is outside its limits";
+  }
+  kinematics_.link_frames(state.joints, frames_);
+  collision_.place(state.palm, frames_);
+  std::string link;
+  *clearance = collision_.clearance(points_m_, &link);
+  if (*clearance < -settings_.penetration_tolerance) {
+    return "an object point lies " + millimetres(-*clearance) + " inside " + link;
+  }
+  if (std::string pair = collision_.finger_collision(); !pair.empty()) return pair + " collide";
+  return collision_.scene_collision(settings_.penetration_tolerance);
+}
+
+std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector3d>& contacts,
+                                                 const std::vector<Eigen::Vector3d>& normals,
+                                                 FitOutcome* outcome) {
+  const std::size_t fingers = model_.fingers().size();
+  if (contacts.size() != fingers || normals.size() != fingers) {
+    throw std::invalid_argument("hand " + model_.name() + " has " + std::to_string(fingers) +
+                                " fingers; the grasp has " + std::to_string(contacts.size()) +
+                                " contacts");
+  }
+  FitOutcome local;
+  FitOutcome& report = outcome ? *outcome : local;
+  report = FitOutcome{};
+  const double unit = settings_.metres_per_unit;
+
+  // Every assignment: finger_of[k] is the finger at contact k. Targets per finger.
+  struct Candidate {
+    std::vector<int> finger_of;
+    std::vector<Eigen::Vector3d> targets;  // by finger
+    Eigen::Isometry3d start;
+    double residual;
+  };
+  std::vector<Candidate> candidates;
+  std::vector<int> finger_of(fingers);
+  std::iota(finger_of.begin(), finger_of.end(), 0);
+  do {
+    Candidate candidate{finger_of, std::vector<Eigen::Vector3d>(fingers), {}, 0.0};
+    for (std::size_t k = 0; k < fingers; ++k) {
+      const auto f = static_cast<std::size_t>(finger_of[k]);
+      // The sphere touches the contact from outside: its centre lies r along the outward normal.
+      candidate.targets[f] =
+          contacts[k] * unit - model_.fingers()[f].description.radius * normals[k].normalized();
+    }
+    candidate.start = rigid_alignment(canonical_tips_, candidate.targets);
+    for (std::size_t f = 0; f < fingers; ++f) {
+      candidate.residual +=
+          (candidate.start * canonical_tips_[f] - candidate.targets[f]).squaredNorm();
+    }
+    candidates.push_back(std::move(candidate));
+  } while (std::next_permutation(finger_of.begin(), finger_of.end()));
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.residual < b.residual; });
+
+  double closest = std::numeric_limits<double>::infinity();
+  for (const Candidate& candidate : candidates) {
+    ++report.assignments;
+    // The opposition axis: from the thumb's target to the others' centroid, through the targets'.
+    Eigen::Vector3d others = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
+    for (std::size_t f = 0; f < fingers; ++f) {
+      centre += candidate.targets[f];
+      if (static_cast<int>(f) != model_.thumb()) others += candidate.targets[f];
+    }
+    centre /= static_cast<double>(fingers);
+    others /= static_cast<double>(fingers - 1);
+    Eigen::Vector3d axis = others - candidate.targets[static_cast<std::size_t>(model_.thumb())];
+    if (axis.norm() == 0.0) axis = Eigen::Vector3d::UnitZ();
+    axis.normalize();
+    for (int r = 0; r < settings_.palm_rotations; ++r) {
+      // Starts 0, +step, -step, +2 step, ...
+      const double angle = kRotationStep * ((r + 1) / 2) * (r % 2 == 1 ? 1.0 : -1.0);
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear() = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+      turn.translation() = centre - turn.linear() * centre;
+      HandState start{turn * candidate.start, model_.middle_pose()};
+      ++report.solves;
+      double error = 0.0;
+      const HandState state = solve(candidate.targets, start, &error);
+      if (error > settings_.tip_tolerance) {
+        if (error < closest) {
+          closest = error;
+          report.rejection = "the closest fingertip is " + millimetres(error) + " from its target";
+        }
+        continue;
+      }
+      double clearance = 0.0;
+      const std::string problem = violation(candidate.targets, state, &clearance);
+      if (!problem.empty()) {
+        if (closest > 0.0) {
+          closest = 0.0;
+          report.rejection = problem;
+        }
+        continue;
+      }
+      HandConfiguration configuration;
+      configuration.hand = model_.name();
+      configuration.palm.position = state.palm.translation() / unit;
+      Eigen::Quaterniond q(state.palm.linear());
+      if (q.w() < 0.0) q.coeffs() *= -1.0;
+      configuration.palm.orientation = q.normalized();
+      const Eigen::VectorXd pre =
+          model_.clamp(state.joints + model_.description().pre_grasp_opening *
+                                          (model_.open_pose() - state.joints));
+      for (std::size_t j = 0; j < model_.joints().size(); ++j) {
+        configuration.joint_names.push_back(model_.joints()[j].name);
+        configuration.joint_positions.push_back(state.joints[static_cast<Eigen::Index>(j)]);
+        configuration.pre_grasp_positions.push_back(pre[static_cast<Eigen::Index>(j)]);
+      }
+      const std::vector<Eigen::Vector3d> at = tips(state);
+      for (std::size_t k = 0; k < fingers; ++k) {
+        const auto f = static_cast<std::size_t>(candidate.finger_of[k]);
+        configuration.fingers.push_back(model_.fingers()[f].description.name);
+        configuration.tip_centres.push_back(at[f] / unit);
+        configuration.tip_distances.push_back((at[f] - candidate.targets[f]).norm() / unit);
+      }
+      configuration.clearance = clearance / unit;
+      report.rejection.clear();
+      return configuration;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace graspga::hand

@@ -1,0 +1,16 @@
+# Writes OUTPUT, a C++ file holding each hand of HANDS (names of hand/data/NAME.yaml and
+# NAME.urdf, comma-separated) as text: bundled_hands.cc reads them from kEmbeddedHands.
+set(body "// Generated from hand/data/ by hand/model/embed_hands.cmake; not committed.\n")
+string(APPEND body "namespace graspga::hand {\nstruct EmbeddedHand { const char* name; const char* description_yaml; const char* urdf; };\n")
+string(APPEND body "extern const EmbeddedHand kEmbeddedHands[];\nextern const int kEmbeddedHandCount;\n")
+string(APPEND body "const EmbeddedHand kEmbeddedHands[] = {\n")
+set(count 0)
+string(REPLACE "," ";" HANDS "${HANDS}")
+foreach(hand IN LISTS HANDS)
+  file(READ ${DATA_DIR}/${hand}.yaml yaml)
+  file(READ ${DATA_DIR}/${hand}.urdf urdf)
+  string(APPEND body "  {\"${hand}\", R\"graspga(${yaml})graspga\", R\"graspga(${urdf})graspga\"},\n")
+  math(EXPR count "${count} + 1")
+endforeach()
+string(APPEND body "};\nconst int kEmbeddedHandCount = ${count};\n}  // namespace graspga::hand\n")
+file(WRITE ${OUTPUT} "${body}")

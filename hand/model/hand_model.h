@@ -1,0 +1,115 @@
+#pragma once
+/// @file
+/// A robot hand as data (docs/hands.md): its URDF's kinematic tree from the palm to each
+/// fingertip as Orocos KDL chains, its joints' limits, its links' collision geometry, and what
+/// the URDF cannot say (a hand description: which link is each fingertip, the fingertip's contact
+/// sphere radius, which finger is the thumb, the pre-grasp opening). Parsing only: no file is read
+/// here (io/hand_file.h reads a description and its URDF from disk).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <kdl/chain.hpp>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace graspga::hand {
+
+/// One finger of a hand description.
+struct FingerDescription {
+  std::string name;     ///< "index"; unique in the hand.
+  std::string tip;      ///< The fingertip link; its origin is the contact sphere's centre.
+  double radius = 0.0;  ///< The contact sphere's radius, in metres (> 0).
+  bool thumb = false;   ///< The finger that opposes the others (exactly one per hand).
+};
+
+/// What a hand's URDF does not say (docs/hands.md, "The description").
+struct HandDescription {
+  std::string name;  ///< "allegro4": the name requests use.
+  std::string urdf;  ///< The URDF file, relative to the description's folder.
+  std::string palm;  ///< The link whose frame is the palm pose; an ancestor of every tip.
+  std::vector<FingerDescription> fingers;  ///< 2 to 5, one of them the thumb.
+  double pre_grasp_opening = 0.5;  ///< In [0, 1]: pre-grasp = grasp + opening (open - grasp).
+  std::map<std::string, double> open_pose;  ///< Joints not named: 0, clamped into their limits.
+};
+
+/// A description or URDF the model cannot use; what() names the file's problem.
+class HandModelError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Parses a hand description's YAML text (hand/data/allegro4.yaml shows every key).
+/// @throws HandModelError naming the key: a missing or unknown key, a radius <= 0, no thumb or
+///         two, fewer than 2 or more than 5 fingers, an opening outside [0, 1].
+HandDescription parse_hand_description(const std::string& yaml_text);
+
+/// A collision primitive of a link, in the link's frame.
+struct CollisionShape {
+  enum class Kind { kBox, kCylinder, kSphere };
+  Kind kind = Kind::kSphere;
+  /// Box: the full sizes along x, y, z. Cylinder: radius, length (along z). Sphere: radius.
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< Shape frame in the link frame.
+};
+
+/// A link of the hand below the palm, with its collision geometry.
+struct HandLink {
+  std::string name;
+  int finger = -1;   ///< The finger whose chain holds it; -1: rigid with the palm.
+  int segment = -1;  ///< With a finger: the chain segment its frame is rigid with.
+  /// The link's frame in its reference frame: the palm's (finger -1) or the segment's tip frame.
+  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
+  std::vector<CollisionShape> shapes;  ///< Origins in the reference frame, `offset` applied.
+};
+
+/// A moving joint of the hand, in the order of the hand's joint vector.
+struct HandJoint {
+  std::string name;
+  double lower = 0.0, upper = 0.0;  ///< Radians; lower <= upper.
+  int finger = 0;
+};
+
+/// A finger: its KDL chain from the palm frame to its tip link's frame.
+struct Finger {
+  FingerDescription description;
+  KDL::Chain chain;
+  std::vector<int> joints;  ///< Indices in HandModel::joints(), in chain order.
+};
+
+/// A hand: fingers as chains, joints with limits, links with collision geometry.
+class HandModel {
+ public:
+  /// @param urdf_text  the URDF's XML (only its kinematic and collision elements are used).
+  /// @throws HandModelError naming the link or joint: a URDF urdfdom cannot parse, a palm or tip
+  ///         link it lacks, a tip below no palm, a joint neither revolute, prismatic nor fixed, a
+  ///         revolute joint without limits, a mesh or capsule collision geometry.
+  HandModel(const std::string& urdf_text, HandDescription description);
+
+  const std::string& name() const { return description_.name; }
+  const HandDescription& description() const { return description_; }
+  const std::vector<Finger>& fingers() const { return fingers_; }
+  const std::vector<HandJoint>& joints() const { return joints_; }
+  const std::vector<HandLink>& links() const { return links_; }
+  int thumb() const { return thumb_; }
+  /// The open pose of the description, clamped into the limits, one value a joint.
+  const Eigen::VectorXd& open_pose() const { return open_pose_; }
+  /// Each joint in the middle of its limits.
+  Eigen::VectorXd middle_pose() const;
+  /// The joint angles clamped into their limits.
+  Eigen::VectorXd clamp(const Eigen::VectorXd& joints) const;
+  /// The URDF text the model was made from (the viewer draws the hand from it).
+  const std::string& urdf_text() const { return urdf_text_; }
+
+ private:
+  HandDescription description_;
+  std::string urdf_text_;
+  std::vector<Finger> fingers_;
+  std::vector<HandJoint> joints_;
+  std::vector<HandLink> links_;
+  Eigen::VectorXd open_pose_;
+  int thumb_ = 0;
+};
+
+}  // namespace graspga::hand
