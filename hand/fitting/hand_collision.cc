@@ -132,6 +132,31 @@ double HandCollision::clearance(const Eigen::Matrix3Xd& points, std::string* lin
   return least;
 }
 
+void HandCollision::penetrations(const Eigen::Matrix3Xd& points,
+                                 std::vector<Penetration>& found) const {
+  found.clear();
+  constexpr double kStep = 1e-7;  // metres: the central differences of the gradient
+  for (const Placed& placed : shapes_) {
+    const Eigen::Vector3d centre = placed.pose.translation();
+    const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const Eigen::Vector3d offset = points.col(i) - centre;
+      if (offset.squaredNorm() >= placed.radius * placed.radius) continue;
+      const Eigen::Vector3d local = to_shape * offset;
+      const double distance = signed_distance(*placed.shape, local);
+      if (distance >= 0.0) continue;
+      Eigen::Vector3d gradient;
+      for (int axis = 0; axis < 3; ++axis) {
+        const Eigen::Vector3d step = Eigen::Vector3d::Unit(axis) * kStep;
+        gradient[axis] = (signed_distance(*placed.shape, local + step) -
+                          signed_distance(*placed.shape, local - step)) /
+                         (2.0 * kStep);
+      }
+      found.push_back({placed.link, points.col(i), placed.pose.linear() * gradient, distance});
+    }
+  }
+}
+
 std::string HandCollision::finger_collision() const {
   const fcl::CollisionRequestd request;
   for (std::size_t a = 0; a < shapes_.size(); ++a) {

@@ -36,6 +36,16 @@ class HandCollision {
   /// in `link` when asked; +infinity without points.
   double clearance(const Eigen::Matrix3Xd& points, std::string* link = nullptr) const;
 
+  /// An object point inside a placed shape.
+  struct Penetration {
+    int link = 0;             ///< Index in the model's links().
+    Eigen::Vector3d point;    ///< The object point, object frame.
+    Eigen::Vector3d outward;  ///< The distance's gradient at the point, object frame.
+    double distance = 0.0;    ///< Signed distance, below 0.
+  };
+  /// Every (shape, point) pair with the point inside the shape.
+  void penetrations(const Eigen::Matrix3Xd& points, std::vector<Penetration>& found) const;
+
   /// The first pair of links of different fingers that touch, "index_link_3 and middle_link_3",
   /// or empty.
   std::string finger_collision() const;

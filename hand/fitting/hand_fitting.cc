@@ -90,6 +90,54 @@ double HandFitter::cost(const std::vector<Eigen::Vector3d>& targets, const HandS
   return sum;
 }
 
+void HandFitter::hold_limits(const HandState& state, const Eigen::VectorXd& residual,
+                             Eigen::MatrixXd& jacobian) const {
+  // Joints held at a limit that the gradient presses them against are left out of the step
+  // (an active set), so the others converge instead of being clamped back each time.
+  const Eigen::VectorXd gradient = jacobian.transpose() * residual;
+  for (std::size_t j = 0; j < model_.joints().size(); ++j) {
+    const HandJoint& joint = model_.joints()[j];
+    const auto c = static_cast<Eigen::Index>(6 + j);
+    const double q = state.joints[static_cast<Eigen::Index>(j)];
+    if ((q <= joint.lower && gradient[c] > 0.0) || (q >= joint.upper && gradient[c] < 0.0)) {
+      jacobian.col(c).setZero();
+    }
+  }
+}
+
+template <typename Objective>
+std::optional<HandState> HandFitter::damped_step(const HandState& state,
+                                                 const Eigen::MatrixXd& jacobian,
+                                                 const Eigen::VectorXd& residual, double& damping,
+                                                 double& current, const Objective& objective) {
+  const auto joints = static_cast<Eigen::Index>(model_.joints().size());
+  Eigen::VectorXd weights = Eigen::VectorXd::Constant(6 + joints, kHandScale * kHandScale);
+  weights.head<3>().setOnes();
+  const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
+  const Eigen::VectorXd gradient = jacobian.transpose() * residual;
+  while (damping < 1e10) {
+    Eigen::MatrixXd damped = normal;
+    damped.diagonal() += damping * weights;
+    const Eigen::VectorXd step = damped.ldlt().solve(-gradient);
+    HandState trial = state;
+    trial.palm.translation() += step.head<3>();
+    const Eigen::Vector3d turn = step.segment<3>(3);
+    if (turn.norm() > 0.0) {
+      trial.palm.linear() =
+          (Eigen::AngleAxisd(turn.norm(), turn.normalized()) * trial.palm.linear()).eval();
+    }
+    trial.joints = model_.clamp(trial.joints + step.tail(joints));
+    const double trial_cost = objective(trial);
+    if (trial_cost < current) {
+      current = trial_cost;
+      damping = std::max(damping * 0.3, 1e-12);
+      return trial;
+    }
+    damping *= 5.0;
+  }
+  return std::nullopt;
+}
+
 HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandState state,
                             double* largest_error) {
   const auto fingers = static_cast<Eigen::Index>(model_.fingers().size());
@@ -98,8 +146,6 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
   state.joints = model_.clamp(state.joints);
   Eigen::VectorXd residual(3 * fingers);
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(3 * fingers, unknowns);
-  Eigen::VectorXd weights = Eigen::VectorXd::Constant(unknowns, kHandScale * kHandScale);
-  weights.head<3>().setOnes();
   double damping = 1e-3;
   double current = cost(targets, state);
   Eigen::Matrix3Xd finger_jacobian;
@@ -122,43 +168,12 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
       }
     }
     if (worst < kConverged) break;
-    // Joints held at a limit that the gradient presses them against are left out of the step
-    // (an active set), so the others converge instead of being clamped back each time.
-    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
-    for (Eigen::Index j = 0; j < joints; ++j) {
-      const HandJoint& joint = model_.joints()[static_cast<std::size_t>(j)];
-      const double q = state.joints[j];
-      if ((q <= joint.lower && gradient[6 + j] > 0.0) ||
-          (q >= joint.upper && gradient[6 + j] < 0.0)) {
-        jacobian.col(6 + j).setZero();
-      }
-    }
-    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-    const Eigen::VectorXd free_gradient = jacobian.transpose() * residual;
-    bool improved = false;
-    while (damping < 1e10) {
-      Eigen::MatrixXd damped = normal;
-      damped.diagonal() += damping * weights;
-      const Eigen::VectorXd step = damped.ldlt().solve(-free_gradient);
-      HandState trial = state;
-      trial.palm.translation() += step.head<3>();
-      const Eigen::Vector3d turn = step.segment<3>(3);
-      if (turn.norm() > 0.0) {
-        trial.palm.linear() =
-            (Eigen::AngleAxisd(turn.norm(), turn.normalized()) * trial.palm.linear()).eval();
-      }
-      trial.joints = model_.clamp(trial.joints + step.tail(joints));
-      const double trial_cost = cost(targets, trial);
-      if (trial_cost < current) {
-        state = std::move(trial);
-        current = trial_cost;
-        damping = std::max(damping * 0.3, 1e-12);
-        improved = true;
-        break;
-      }
-      damping *= 5.0;
-    }
-    if (!improved) break;
+    hold_limits(state, residual, jacobian);
+    std::optional<HandState> next =
+        damped_step(state, jacobian, residual, damping, current,
+                    [this, &targets](const HandState& trial) { return cost(targets, trial); });
+    if (!next) break;
+    state = std::move(*next);
   }
   if (largest_error) {
     double worst = 0.0;
@@ -166,6 +181,78 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
     for (std::size_t f = 0; f < at.size(); ++f)
       worst = std::max(worst, (at[f] - targets[f]).norm());
     *largest_error = worst;
+  }
+  return state;
+}
+
+double HandFitter::separation_cost(const std::vector<Eigen::Vector3d>& targets,
+                                   const HandState& state) {
+  kinematics_.link_frames(state.joints, frames_);
+  collision_.place(state.palm, frames_);
+  collision_.penetrations(points_m_, penetrations_);
+  double sum = cost(targets, state);
+  for (const auto& p : penetrations_) sum += p.distance * p.distance;
+  return sum;
+}
+
+HandState HandFitter::separate(const std::vector<Eigen::Vector3d>& targets, HandState state) {
+  const auto fingers = static_cast<Eigen::Index>(model_.fingers().size());
+  const auto joints = static_cast<Eigen::Index>(model_.joints().size());
+  double damping = 1e-3;
+  double current = separation_cost(targets, state);
+  Eigen::Matrix3Xd finger_jacobian;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> segment_jacobian;
+  for (int iteration = 0; iteration < settings_.separation_iterations && !penetrations_.empty();
+       ++iteration) {
+    // separation_cost() left the state's frames and penetrations in frames_, penetrations_.
+    const std::vector<HandCollision::Penetration> inside = penetrations_;
+    const std::vector<Eigen::Isometry3d> frames = frames_;
+    const Eigen::Index rows = 3 * fingers + static_cast<Eigen::Index>(inside.size());
+    Eigen::VectorXd residual(rows);
+    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(rows, 6 + joints);
+    const Eigen::Matrix3d& turn = state.palm.linear();
+    for (Eigen::Index f = 0; f < fingers; ++f) {
+      const Eigen::Vector3d in_palm =
+          kinematics_.tip_in_palm(static_cast<int>(f), state.joints, &finger_jacobian);
+      residual.segment<3>(3 * f) = turn * in_palm + state.palm.translation() - targets[f];
+      jacobian.block<3, 3>(3 * f, 0).setIdentity();
+      jacobian.block<3, 3>(3 * f, 3) = -skew(turn * in_palm);
+      const Finger& finger = model_.fingers()[static_cast<std::size_t>(f)];
+      for (std::size_t j = 0; j < finger.joints.size(); ++j) {
+        jacobian.block<3, 1>(3 * f, 6 + finger.joints[j]) =
+            turn * finger_jacobian.col(static_cast<Eigen::Index>(j));
+      }
+    }
+    // A point at depth d inside a link: residual d. Moving the link's material point at p by v
+    // changes the depth by n . v (n the distance's outward gradient), so its row is n . dv/dx.
+    for (std::size_t k = 0; k < inside.size(); ++k) {
+      const auto row = 3 * fingers + static_cast<Eigen::Index>(k);
+      const HandCollision::Penetration& p = inside[k];
+      residual[row] = -p.distance;
+      const Eigen::Vector3d arm = p.point - state.palm.translation();
+      jacobian.block<1, 3>(row, 0) = p.outward.transpose();
+      jacobian.block<1, 3>(row, 3) = arm.cross(p.outward).transpose();
+      const HandLink& link = model_.links()[static_cast<std::size_t>(p.link)];
+      if (link.finger < 0) continue;
+      kinematics_.segment_jacobian(link.finger, state.joints, link.segment, segment_jacobian);
+      const Eigen::Vector3d in_palm = turn.transpose() * arm;
+      const Eigen::Vector3d lever =
+          in_palm - frames[static_cast<std::size_t>(p.link)].translation();
+      const Finger& finger = model_.fingers()[static_cast<std::size_t>(link.finger)];
+      for (std::size_t j = 0; j < finger.joints.size(); ++j) {
+        const auto c = static_cast<Eigen::Index>(j);
+        const Eigen::Vector3d velocity =
+            segment_jacobian.block<3, 1>(0, c) + segment_jacobian.block<3, 1>(3, c).cross(lever);
+        jacobian(row, 6 + finger.joints[j]) = p.outward.dot(turn * velocity);
+      }
+    }
+    hold_limits(state, residual, jacobian);
+    std::optional<HandState> next = damped_step(
+        state, jacobian, residual, damping, current,
+        [this, &targets](const HandState& trial) { return separation_cost(targets, trial); });
+    if (!next) break;
+    state = std::move(*next);
+    separation_cost(targets, state);  // frames_ and penetrations_ of the state taken
   }
   return state;
 }
@@ -239,6 +326,7 @@ std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector
                    [](const Candidate& a, const Candidate& b) { return a.residual < b.residual; });
 
   double closest = std::numeric_limits<double>::infinity();
+  int separations = 0;
   for (const Candidate& candidate : candidates) {
     ++report.assignments;
     // The opposition axis: from the thumb's target to the others' centroid, through the targets'.
@@ -261,7 +349,7 @@ std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector
       HandState start{turn * candidate.start, model_.middle_pose()};
       ++report.solves;
       double error = 0.0;
-      const HandState state = solve(candidate.targets, start, &error);
+      HandState state = solve(candidate.targets, start, &error);
       if (error > settings_.tip_tolerance) {
         if (error < closest) {
           closest = error;
@@ -270,7 +358,14 @@ std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector
         continue;
       }
       double clearance = 0.0;
-      const std::string problem = violation(candidate.targets, state, &clearance);
+      std::string problem = violation(candidate.targets, state, &clearance);
+      if (!problem.empty() && clearance < -settings_.penetration_tolerance &&
+          separations < settings_.separations) {
+        // The tips are on their targets but the hand is in the object: push it out.
+        ++separations;
+        state = separate(candidate.targets, state);
+        problem = violation(candidate.targets, state, &clearance);
+      }
       if (!problem.empty()) {
         if (closest > 0.0) {
           closest = 0.0;

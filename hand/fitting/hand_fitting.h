@@ -23,10 +23,12 @@ struct FitSettings {
   double metres_per_unit = 1.0;  ///< The object's length unit (0.001 for mm).
   double tip_tolerance = 1e-3;   ///< Most distance of a fingertip from its target.
   double penetration_tolerance =
-      1e-3;                  ///< Deepest object point inside a link, or link in a region.
-  int max_iterations = 200;  ///< Levenberg-Marquardt iterations per start.
-  int palm_rotations = 3;    ///< Starts per assignment: turns about the opposition axis.
-  HandConstraints scene;     ///< Its excluded half-spaces and boxes, in the object's unit.
+      1e-3;                        ///< Deepest object point inside a link, or link in a region.
+  int max_iterations = 200;        ///< Levenberg-Marquardt iterations per start.
+  int separation_iterations = 15;  ///< Iterations that push a hand out of the object.
+  int separations = 4;             ///< Starts per fit that may be pushed out of the object.
+  int palm_rotations = 3;          ///< Starts per assignment: turns about the opposition axis.
+  HandConstraints scene;           ///< Its excluded half-spaces and boxes, in the object's unit.
 };
 
 /// What one fit tried.
@@ -61,11 +63,26 @@ class HandFitter {
   HandState solve(const std::vector<Eigen::Vector3d>& targets, HandState start,
                   double* largest_error = nullptr);
 
+  /// Least squares from `state` with the object's points inside links as residuals too: moves
+  /// the hand out of the object while its tips stay on their targets (metres).
+  HandState separate(const std::vector<Eigen::Vector3d>& targets, HandState state);
+
   /// The fingertip centres (metres, object frame) of a state, in finger order.
   std::vector<Eigen::Vector3d> tips(const HandState& state);
 
  private:
   double cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state);
+  /// cost() plus the squared depth of every object point inside a link.
+  double separation_cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state);
+  /// Zeroes the columns of joints at a limit that the step would push past it.
+  void hold_limits(const HandState& state, const Eigen::VectorXd& residual,
+                   Eigen::MatrixXd& jacobian) const;
+  /// One damped step of the rows in `jacobian` and `residual`: the state it leads to if it
+  /// lowers `objective` below `current` (which it then updates), else nullopt.
+  template <typename Objective>
+  std::optional<HandState> damped_step(const HandState& state, const Eigen::MatrixXd& jacobian,
+                                       const Eigen::VectorXd& residual, double& damping,
+                                       double& current, const Objective& objective);
   /// Why the state breaks the accept rule (empty: it passes).
   std::string violation(const std::vector<Eigen::Vector3d>& targets, const HandState& state,
                         double* clearance);
@@ -77,6 +94,7 @@ class HandFitter {
   FitSettings settings_;
   std::vector<Eigen::Vector3d> canonical_tips_;  ///< At the middle pose, palm frame.
   std::vector<Eigen::Isometry3d> frames_;
+  std::vector<HandCollision::Penetration> penetrations_;
 };
 
 /// The rigid motion T minimising sum |T a_i - b_i|^2 (Kabsch; no reflection).

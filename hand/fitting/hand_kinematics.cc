@@ -51,6 +51,18 @@ Eigen::Vector3d HandKinematics::tip_in_palm(int finger, const Eigen::VectorXd& j
   return Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z());
 }
 
+void HandKinematics::segment_jacobian(int finger, const Eigen::VectorXd& joints, int segment,
+                                      Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian) {
+  const Finger& f = model_.fingers()[static_cast<std::size_t>(finger)];
+  const KDL::JntArray q = finger_joints(f, joints);
+  KDL::Jacobian full(q.rows());
+  jacobian_solvers_[static_cast<std::size_t>(finger)]->JntToJac(q, full, segment + 1);
+  jacobian.resize(6, static_cast<Eigen::Index>(q.rows()));
+  for (unsigned c = 0; c < q.rows(); ++c) {
+    for (int r = 0; r < 6; ++r) jacobian(r, c) = full(static_cast<unsigned>(r), c);
+  }
+}
+
 void HandKinematics::link_frames(const Eigen::VectorXd& joints,
                                  std::vector<Eigen::Isometry3d>& frames) {
   for (std::size_t f = 0; f < model_.fingers().size(); ++f) {

@@ -24,6 +24,11 @@ class HandKinematics {
   Eigen::Vector3d tip_in_palm(int finger, const Eigen::VectorXd& joints,
                               Eigen::Matrix3Xd* jacobian = nullptr);
 
+  /// The 6 x (finger's joints) Jacobian of finger f's segment `segment` tip frame (rows: linear
+  /// velocity of the tip frame's origin, then angular velocity), in the palm frame.
+  void segment_jacobian(int finger, const Eigen::VectorXd& joints, int segment,
+                        Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian);
+
   /// Each link's reference frame in the palm frame (HandLink: the palm's or its segment's), in
   /// the order of model.links(); a link's shapes are placed by frames[i] * shape.origin.
   void link_frames(const Eigen::VectorXd& joints, std::vector<Eigen::Isometry3d>& frames);

@@ -131,7 +131,9 @@ TEST(HandFitterTest, AnObjectFillingTheHandsSpaceLeavesNoFit) {
   HandFitter fitter(hand, points, FitSettings{});
   FitOutcome outcome;
   EXPECT_FALSE(fitter.fit(grasp.contacts, grasp.normals, &outcome));
-  EXPECT_THAT(outcome.rejection, HasSubstr("an object point lies"));
+  // Pushed out of the block, the hand leaves its targets: either is the reason given.
+  EXPECT_THAT(outcome.rejection,
+              ::testing::AnyOf(HasSubstr("an object point lies"), HasSubstr("from its target")));
 }
 
 TEST(HandFitterTest, ATablePlaneThroughThePalmLeavesNoFitAndNamesIt) {
