@@ -4,7 +4,8 @@ add_library(graspga_app_options offline_options.cc optimum_options.cc)
 target_link_libraries(graspga_app_options PUBLIC graspga_cli)
 
 add_executable(graspga-offline graspga_offline.cc)
-target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json)
+target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json
+                                              graspga_hand_fitting)
 
 add_executable(graspga-optimum graspga_optimum.cc)
 target_link_libraries(graspga-optimum PRIVATE graspga_app_options graspga_io

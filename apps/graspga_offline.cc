@@ -14,6 +14,8 @@
 #include "core/quality/evaluator_factory.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/search/planner.h"
+#include "hand/fitting/grasp_hand_fit.h"
+#include "io/hand_file.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
 #include "io/run_json.h"
@@ -39,17 +41,29 @@ int run(const graspga::OfflineOptions& options) {
                object.normals_origin.c_str());
   for (const std::string& warning : object.warnings)
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
+  const graspga::PlanParameters& parameters = options.parameters;
+  const double scale =
+      graspga::size_factor(object.points.positions, parameters.scale, parameters.fit_size);
+  if (scale != 1.0) {
+    object.points.positions *= scale;
+    std::fprintf(stderr, "object scaled by %.6g\n", scale);
+  }
+  // The hand is loaded before the search, so that a wrong name or file fails at once.
+  std::shared_ptr<const graspga::hand::HandModel> hand;
+  if (parameters.hand_name != "none") hand = graspga::load_hand(parameters.hand_name);
   if (!options.points_out_path.empty()) {
     graspga::write_ply(options.points_out_path, object.points);
     std::fprintf(stderr, "wrote %s\n", options.points_out_path.c_str());
   }
 
-  const graspga::PlanParameters& parameters = options.parameters;
   // The problem owns the points from here: a 10^6-point object is not held twice.
   const graspga::GraspProblem problem(std::move(object.points), parameters.contact_model);
   graspga::Random search_rng(parameters.search.seed);
   const int generations = parameters.search.generations;
   const auto start = Clock::now();
+  const graspga::HandFit fit_hand =
+      hand ? graspga::hand::grasp_hand_fit(*hand, problem.points(), parameters)
+           : graspga::HandFit{};
   const graspga::SearchResult result =
       graspga::plan_search(problem, parameters.search, parameters.hand, parameters.evaluator,
                            search_rng, [&](const GenerationReport& g) {
@@ -66,8 +80,15 @@ int run(const graspga::OfflineOptions& options) {
                graspga::to_string(parameters.search.method).c_str(), object.name.c_str(),
                static_cast<long long>(result.evaluations), elapsed, result.archive.size(),
                result.final_population_force_closure);
-  const graspga::RunRecord record =
-      graspga::make_run_record(object.name, object.source, problem, parameters, result, elapsed);
+  graspga::RunRecord record =
+      graspga::make_run_record(object.name, object.source, problem, parameters, result, elapsed, {},
+                               fit_hand, hand ? hand->name() : "");
+  record.object_scale = scale;
+  if (record.hand_fits) {
+    std::fprintf(summary, "hand %s: tried on %lld grasps, fitted %lld\n",
+                 record.hand_fits->hand.c_str(), static_cast<long long>(record.hand_fits->tried),
+                 static_cast<long long>(record.hand_fits->fitted));
+  }
   graspga::print_grasp_table(summary, record.grasps);
 
   if (!options.json_path.empty()) {

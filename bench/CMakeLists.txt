@@ -71,3 +71,12 @@ if(GRASPGA_BUILD_TESTS)
   add_test(NAME soak_short COMMAND graspga-soak --goals 100 --clients 2 --domain 171)
   set_tests_properties(soak_short PROPERTIES LABELS soak TIMEOUT 120)
 endif()
+
+# graspga-hand-bench: the share of force-closure grasps each bundled hand can make on each
+# bundled object, and the time of a fit (docs/hands.md). CI runs its quick mode.
+add_executable(graspga-hand-bench hand_bench.cc)
+target_link_libraries(graspga-hand-bench PRIVATE graspga_io graspga_hand_fitting)
+if(GRASPGA_BUILD_TESTS)
+  add_test(NAME hand_bench_quick COMMAND graspga-hand-bench --quick)
+  set_tests_properties(hand_bench_quick PROPERTIES LABELS unit TIMEOUT 300)
+endif()

@@ -29,9 +29,10 @@ add_custom_command(
   COMMENT "Embedding the built-in duck's mesh from Collada/duck.dae"
   VERBATIM)
 
-# graspga_io: object names and files turned into core PointSets.
-add_library(graspga_io object_source.cc ${builtin_duck})
-target_link_libraries(graspga_io PUBLIC graspga_io_readers)
+# graspga_io: object names and files turned into core PointSets, hand names and files into
+# hand models.
+add_library(graspga_io object_source.cc hand_file.cc ${builtin_duck})
+target_link_libraries(graspga_io PUBLIC graspga_io_readers graspga_hand_model)
 set_target_properties(graspga_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The graspga.run/1 JSON record (docs/run-schema.md), shared by every program that writes runs.

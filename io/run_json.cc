@@ -26,6 +26,22 @@ nlohmann::json pose_json(const GraspPose& pose) {
   return {{"position", vector3(pose.position)}, {"orientation", {q.x(), q.y(), q.z(), q.w()}}};
 }
 
+/// A hand at a grasp (docs/run-schema.md, "Hands"); clearance null without object points.
+nlohmann::json hand_json(const HandConfiguration& hand) {
+  nlohmann::json tips = nlohmann::json::array();
+  for (const Eigen::Vector3d& tip : hand.tip_centres) tips.push_back(vector3(tip));
+  nlohmann::json entry = {{"hand", hand.hand},
+                          {"palm", pose_json(hand.palm)},
+                          {"joint_names", hand.joint_names},
+                          {"joint_positions", hand.joint_positions},
+                          {"pre_grasp_positions", hand.pre_grasp_positions},
+                          {"fingers", hand.fingers},
+                          {"tip_centres", std::move(tips)},
+                          {"tip_distances", hand.tip_distances}};
+  entry["clearance"] = std::isfinite(hand.clearance) ? nlohmann::json(hand.clearance) : nullptr;
+  return entry;
+}
+
 // Reads members of a parsed record, naming the path of whatever is wrong.
 class RecordReader {
  public:
@@ -309,9 +325,16 @@ nlohmann::json run_to_json(const RunRecord& record) {
     if (grasp.measures.volume) entry["volume"] = *grasp.measures.volume;
     if (grasp.measures.robust_mean) entry["robust_mean"] = *grasp.measures.robust_mean;
     if (grasp.measures.robust_p10) entry["robust_p10"] = *grasp.measures.robust_p10;
+    if (grasp.hand) entry["hand"] = hand_json(*grasp.hand);
     grasps.push_back(std::move(entry));
   }
   run["grasps"] = std::move(grasps);
+  if (record.object_scale != 1.0) run["object"]["scale"] = record.object_scale;
+  if (record.hand_fits) {
+    run["hand_fits"] = {{"hand", record.hand_fits->hand},
+                        {"tried", record.hand_fits->tried},
+                        {"fitted", record.hand_fits->fitted}};
+  }
   return run;
 }
 

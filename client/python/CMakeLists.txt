@@ -10,7 +10,8 @@ pybind11_add_module(_native NO_EXTRAS
   src/core_bindings.cc
   src/client_bindings.cc
   src/schema_bindings.cc)
-target_link_libraries(_native PRIVATE graspga_client graspga_io graspga_run_json)
+target_link_libraries(_native PRIVATE graspga_client graspga_io graspga_run_json
+                                      graspga_hand_fitting)
 set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRASPGA_PYTHON_STAGE}/graspga)
 
 # Stage the pure-Python sources next to the extension on every build.

@@ -131,4 +131,16 @@ Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals, const std::string&
   return normals;
 }
 
+double size_factor(const Eigen::Matrix3Xd& positions, double scale, double fit_size) {
+  if (!(fit_size > 0.0)) return scale;
+  const double diagonal =
+      positions.cols() == 0
+          ? 0.0
+          : (positions.rowwise().maxCoeff() - positions.rowwise().minCoeff()).norm();
+  if (!(diagonal > 0.0)) {
+    throw std::invalid_argument("fit_size: the object's points all coincide; it has no size");
+  }
+  return fit_size / diagonal;
+}
+
 }  // namespace graspga

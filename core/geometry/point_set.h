@@ -46,4 +46,9 @@ void validate_point_set(const PointSet& points, const std::string& what = "point
 Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals,
                                     const std::string& what = "point set");
 
+/// The factor that makes an object the size asked for: `fit_size` over the diagonal of the
+/// positions' bounding box when fit_size > 0, else `scale`.
+/// @throws std::invalid_argument when fit_size > 0 and every position coincides.
+double size_factor(const Eigen::Matrix3Xd& positions, double scale, double fit_size);
+
 }  // namespace graspga

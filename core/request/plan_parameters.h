@@ -51,6 +51,12 @@ struct PlanParameters {
   MeasureParameters measures;  ///< Quality measures of the reported grasps, and their order.
   std::int64_t feedback_every = 1;  ///< Feedback every N generations (the last always).
   double time_limit_s = 0.0;        ///< 0: none; else the server stops the search after this long.
+  /// The robot hand fitted to the best grasps (docs/hands.md): a bundled hand's name or a hand
+  /// description file; "none": contacts only.
+  std::string hand_name = "none";
+  std::int64_t hand_candidates = 300;  ///< Best distinct grasps the hand is tried on, in order.
+  double scale = 1.0;                  ///< Factor on the object's coordinates as loaded.
+  double fit_size = 0.0;  ///< > 0: the object is scaled so that its bounding-box diagonal is this.
 };
 
 /// The kind of a field's values.

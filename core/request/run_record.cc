@@ -66,7 +66,8 @@ bool measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& prob
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
                           const GraspProblem& problem, const PlanParameters& parameters,
                           const SearchResult& result, double elapsed_s,
-                          const KeepMeasuring& keep_going) {
+                          const KeepMeasuring& keep_going, const HandFit& fit_hand,
+                          const std::string& hand) {
   const PointSet& points = problem.points();
   RunRecord record;
   record.object_name = object_name;
@@ -80,8 +81,22 @@ RunRecord make_run_record(const std::string& object_name, const std::string& obj
   record.stopped = result.stopped;
   record.elapsed_s = elapsed_s;
   record.generations = result.generations;
-  record.grasps =
-      best_grasp_records(result.archive, points, static_cast<std::size_t>(parameters.top_k));
+  if (fit_hand) {
+    HandFitCounts counts{hand, 0, 0};
+    const auto top_k = static_cast<std::size_t>(parameters.top_k);
+    for (GraspRecord& grasp : best_grasp_records(
+             result.archive, points, static_cast<std::size_t>(parameters.hand_candidates))) {
+      if (record.grasps.size() >= top_k || (keep_going && !keep_going())) break;
+      ++counts.tried;
+      grasp.hand = fit_hand(grasp);
+      if (grasp.hand) record.grasps.push_back(std::move(grasp));
+    }
+    counts.fitted = static_cast<std::int64_t>(record.grasps.size());
+    record.hand_fits = counts;
+  } else {
+    record.grasps =
+        best_grasp_records(result.archive, points, static_cast<std::size_t>(parameters.top_k));
+  }
   if (!measure_and_sort(record.grasps, problem, parameters, keep_going)) record.stopped = true;
   return record;
 }

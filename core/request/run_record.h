@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,7 @@
 #include "core/geometry/point_set.h"
 #include "core/quality/contact_model.h"
 #include "core/quality/grasp_measures.h"
+#include "core/request/hand_configuration.h"
 #include "core/request/plan_parameters.h"
 #include "core/search/archive.h"
 #include "core/search/search_types.h"
@@ -26,6 +29,14 @@ struct GraspRecord {
   double epsilon = 0.0;
   GraspPose pose;          ///< grasp_pose() of the contacts, in the object's frame and unit.
   GraspMeasures measures;  ///< Those the request asked for (grasp_measures.h).
+  std::optional<HandConfiguration> hand;  ///< With a hand: its configuration at the grasp.
+};
+
+/// How many of the best grasps a hand was tried on and how many it fitted.
+struct HandFitCounts {
+  std::string hand;
+  std::int64_t tried = 0;
+  std::int64_t fitted = 0;
 };
 
 /// Everything a run record holds.
@@ -41,8 +52,13 @@ struct RunRecord {
   bool stopped = false;
   double elapsed_s = 0.0;
   std::vector<GenerationReport> generations;
-  std::vector<GraspRecord> grasps;  ///< Best first.
+  std::vector<GraspRecord> grasps;         ///< Best first.
+  double object_scale = 1.0;               ///< The factor the object's coordinates were scaled by.
+  std::optional<HandFitCounts> hand_fits;  ///< With a hand.
 };
+
+/// Fits a robot hand to a grasp (hand/fitting implements it): its configuration, or nullopt.
+using HandFit = std::function<std::optional<HandConfiguration>(const GraspRecord&)>;
 
 /// A grasp with its contacts and normals looked up in `points`, and its pose.
 GraspRecord grasp_record(const PointSet& points, const Grasp& grasp, double epsilon);
@@ -62,10 +78,13 @@ bool measure_and_sort(std::vector<GraspRecord>& grasps, const GraspProblem& prob
 
 /// A record of a finished search on the problem's points: grasps are the archive's best
 /// parameters.top_k, measured and sorted by measure_and_sort(); `stopped` is also set when
-/// `keep_going` stopped the measures.
+/// `keep_going` stopped the measures. With `fit_hand` (named `hand`), the hand is tried on the
+/// archive's best parameters.hand_candidates grasps in order, and the first top_k it fits are
+/// the grasps, each with its configuration; hand_fits counts them.
 RunRecord make_run_record(const std::string& object_name, const std::string& object_source,
                           const GraspProblem& problem, const PlanParameters& parameters,
                           const SearchResult& result, double elapsed_s,
-                          const KeepMeasuring& keep_going = {});
+                          const KeepMeasuring& keep_going = {}, const HandFit& fit_hand = {},
+                          const std::string& hand = "");
 
 }  // namespace graspga

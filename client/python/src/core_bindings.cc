@@ -3,6 +3,7 @@
 #include <pybind11/functional.h>
 
 #include <chrono>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "bindings.h"
@@ -11,6 +12,8 @@
 #include "core/quality/grasp_evaluator.h"
 #include "core/request/plan_parameters.h"
 #include "core/search/planner.h"
+#include "hand/fitting/grasp_hand_fit.h"
+#include "io/hand_file.h"
 #include "io/run_json.h"
 #include "numpy_eigen.h"
 
@@ -94,7 +97,12 @@ point index: ((x, y, z), (qx, qy, qz, qw)), the rule of docs/contact-model.md, "
         PointSet set{to_matrix(positions, "positions"), to_matrix(normals, "normals")};
         set.normals = normalized_normals(set.normals, "normals");
         const PlanParameters parameters = parameters_from_options(options, kUseOffline, "plan");
+        // The hand is loaded before the search, so that a wrong name or file fails at once.
+        std::shared_ptr<const hand::HandModel> hand;
+        if (parameters.hand_name != "none") hand = load_hand(parameters.hand_name);
         const GraspProblem problem(std::move(set), parameters.contact_model);
+        const HandFit fit_hand =
+            hand ? hand::grasp_hand_fit(*hand, problem.points(), parameters) : HandFit{};
         Random rng(parameters.search.seed);
         const auto start = std::chrono::steady_clock::now();
         SearchResult result;
@@ -120,8 +128,13 @@ point index: ((x, y, z), (qx, qy, qz, qw)), the rule of docs/contact-model.md, "
         }
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        return run_to_json(make_run_record(name, source, problem, parameters, result, elapsed))
-            .dump();
+        RunRecord record;
+        {
+          py::gil_scoped_release release;
+          record = make_run_record(name, source, problem, parameters, result, elapsed, {}, fit_hand,
+                                   hand ? hand->name() : "");
+        }
+        return run_to_json(record).dump();
       },
       py::arg("positions"), py::arg("normals"), py::arg("name") = "object",
       py::arg("source") = "python", py::arg("options") = py::dict(),
