@@ -84,11 +84,7 @@ int run(const graspga::OfflineOptions& options) {
       graspga::make_run_record(object.name, object.source, problem, parameters, result, elapsed, {},
                                fit_hand, hand ? hand->name() : "");
   record.object_scale = scale;
-  if (record.hand_fits) {
-    std::fprintf(summary, "hand %s: tried on %lld grasps, fitted %lld\n",
-                 record.hand_fits->hand.c_str(), static_cast<long long>(record.hand_fits->tried),
-                 static_cast<long long>(record.hand_fits->fitted));
-  }
+  graspga::print_hand_fits(summary, record);
   graspga::print_grasp_table(summary, record.grasps);
 
   if (!options.json_path.empty()) {

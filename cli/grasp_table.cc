@@ -35,4 +35,11 @@ void print_grasp_table(std::FILE* out, const std::vector<GraspRecord>& grasps) {
   }
 }
 
+void print_hand_fits(FILE* out, const RunRecord& record) {
+  if (!record.hand_fits) return;
+  std::fprintf(out, "hand %s: tried on %lld grasps, fitted %lld\n", record.hand_fits->hand.c_str(),
+               static_cast<long long>(record.hand_fits->tried),
+               static_cast<long long>(record.hand_fits->fitted));
+}
+
 }  // namespace graspga

@@ -21,4 +21,7 @@ std::string format_grasp(const std::vector<std::int32_t>& indices);
 /// when the first grasp has them (a run's grasps all have the same measures).
 void print_grasp_table(std::FILE* out, const std::vector<GraspRecord>& grasps);
 
+/// "hand allegro4: tried on 90 grasps, fitted 20", when the record has a hand; else nothing.
+void print_hand_fits(FILE* out, const RunRecord& record);
+
 }  // namespace graspga

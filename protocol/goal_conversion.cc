@@ -178,6 +178,70 @@ wire_action::PlanGrasps_Goal_ make_goal(const std::string& object_name,
   return goal;
 }
 
+namespace {
+
+void to_wire_pose(const GraspPose& pose, geometry_msgs::msg::dds_::Pose_& out) {
+  out.position().x(pose.position.x());
+  out.position().y(pose.position.y());
+  out.position().z(pose.position.z());
+  out.orientation().x(pose.orientation.x());
+  out.orientation().y(pose.orientation.y());
+  out.orientation().z(pose.orientation.z());
+  out.orientation().w(pose.orientation.w());
+}
+
+GraspPose from_wire_pose(const geometry_msgs::msg::dds_::Pose_& pose) {
+  const auto& p = pose.position();
+  const auto& q = pose.orientation();
+  return {Eigen::Vector3d(p.x(), p.y(), p.z()), Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z())};
+}
+
+wire::HandConfiguration_ to_wire_hand(const HandConfiguration& hand) {
+  wire::HandConfiguration_ out;
+  out.hand(hand.hand);
+  to_wire_pose(hand.palm, out.palm());
+  out.joint_names(hand.joint_names);
+  out.joint_positions(hand.joint_positions);
+  out.pre_grasp_positions(hand.pre_grasp_positions);
+  out.fingers(hand.fingers);
+  for (const Eigen::Vector3d& tip : hand.tip_centres) {
+    for (Eigen::Index k = 0; k < 3; ++k) out.tip_centres().push_back(tip[k]);
+  }
+  out.tip_distances(hand.tip_distances);
+  out.clearance(hand.clearance);
+  return out;
+}
+
+/// A wire hand of a grasp of D contacts. @throws std::invalid_argument for lists of other sizes.
+HandConfiguration from_wire_hand(const wire::HandConfiguration_& hand, std::size_t d) {
+  const std::size_t joints = hand.joint_names().size();
+  if (hand.joint_positions().size() != joints || hand.pre_grasp_positions().size() != joints ||
+      hand.fingers().size() != d || hand.tip_centres().size() != 3 * d ||
+      hand.tip_distances().size() != d) {
+    reject("the hand of a grasp of " + std::to_string(d) + " contacts has " +
+           std::to_string(joints) + " joint names, " +
+           std::to_string(hand.joint_positions().size()) + " positions, " +
+           std::to_string(hand.pre_grasp_positions().size()) + " pre-grasp positions and " +
+           std::to_string(hand.fingers().size()) + " fingers");
+  }
+  HandConfiguration out;
+  out.hand = hand.hand();
+  out.palm = from_wire_pose(hand.palm());
+  out.joint_names = hand.joint_names();
+  out.joint_positions = hand.joint_positions();
+  out.pre_grasp_positions = hand.pre_grasp_positions();
+  out.fingers = hand.fingers();
+  for (std::size_t i = 0; i < d; ++i) {
+    out.tip_centres.emplace_back(hand.tip_centres()[3 * i], hand.tip_centres()[3 * i + 1],
+                                 hand.tip_centres()[3 * i + 2]);
+  }
+  out.tip_distances = hand.tip_distances();
+  out.clearance = hand.clearance();
+  return out;
+}
+
+}  // namespace
+
 wire::Grasp_ to_wire_grasp(const GraspRecord& grasp) {
   wire::Grasp_ out;
   for (std::size_t i = 0; i < grasp.indices.size(); ++i) {
@@ -188,18 +252,11 @@ wire::Grasp_ to_wire_grasp(const GraspRecord& grasp) {
     }
   }
   out.epsilon(grasp.epsilon);
-  const Eigen::Vector3d& p = grasp.pose.position;
-  const Eigen::Quaterniond& q = grasp.pose.orientation;
-  out.pose().position().x(p.x());
-  out.pose().position().y(p.y());
-  out.pose().position().z(p.z());
-  out.pose().orientation().x(q.x());
-  out.pose().orientation().y(q.y());
-  out.pose().orientation().z(q.z());
-  out.pose().orientation().w(q.w());
+  to_wire_pose(grasp.pose, out.pose());
   out.volume(grasp.measures.volume.value_or(0.0));
   out.robust_mean(grasp.measures.robust_mean.value_or(0.0));
   out.robust_p10(grasp.measures.robust_p10.value_or(0.0));
+  if (grasp.hand) out.hand(to_wire_hand(*grasp.hand));
   return out;
 }
 
@@ -236,10 +293,8 @@ GraspRecord from_wire_grasp(const wire::Grasp_& grasp, const MeasureParameters& 
                              grasp.normals()[3 * i + 2]);
   }
   out.epsilon = grasp.epsilon();
-  const auto& p = grasp.pose().position();
-  const auto& q = grasp.pose().orientation();
-  out.pose.position = Eigen::Vector3d(p.x(), p.y(), p.z());
-  out.pose.orientation = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  out.pose = from_wire_pose(grasp.pose());
+  if (!grasp.hand().hand().empty()) out.hand = from_wire_hand(grasp.hand(), d);
   if (asked.wants_volume()) out.measures.volume = grasp.volume();
   if (asked.wants_robust()) {
     out.measures.robust_mean = grasp.robust_mean();
@@ -326,6 +381,10 @@ RunRecord run_record_from_result(const GoalSummary& goal,
   }
   if (!result.unit().empty())
     set_field(record.parameters, *find_request_field("unit"), result.unit());
+  if (record.parameters.hand_name != "none") {
+    record.hand_fits =
+        HandFitCounts{record.parameters.hand_name, result.hand_tried(), result.hand_fitted()};
+  }
   return record;
 }
 

@@ -11,7 +11,8 @@ add_library(graspga_dds_server
   server_options.cc
 )
 target_include_directories(graspga_dds_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_cli PRIVATE graspga_io Threads::Threads)
+target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_cli PRIVATE graspga_io
+                      graspga_hand_fitting Threads::Threads)
 
 add_executable(graspga-server server_main.cc)
 target_link_libraries(graspga-server PRIVATE graspga_dds_server Threads::Threads)

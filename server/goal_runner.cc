@@ -5,10 +5,28 @@
 #include "core/geometry/normal_estimation.h"
 #include "core/quality/grasp_evaluator.h"
 #include "core/search/planner.h"
+#include "hand/fitting/grasp_hand_fit.h"
+#include "hand/model/bundled_hands.h"
 
 namespace graspga::dds {
 
 namespace wire_action = ::graspga_interfaces::action::dds_;
+
+const hand::HandModel* goal_hand(const PlanParameters& parameters) {
+  if (parameters.hand_name == "none") return nullptr;
+  const std::string& name = parameters.hand_name;
+  if (name.find('/') != std::string::npos || name.find('.') != std::string::npos) {
+    throw FieldError("hand", "'" + name + "' is a file; a server takes bundled hands only");
+  }
+  const hand::HandModel* model = nullptr;
+  try {
+    model = &hand::bundled_hand(name);
+  } catch (const hand::HandModelError& error) {
+    throw FieldError("hand", error.what());
+  }
+  hand::check_hand_fingers(*model, parameters);
+  return model;
+}
 
 wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind evaluator,
                                                 const FeedbackSink& send_feedback,
@@ -27,6 +45,9 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
     PointSet points = std::move(request.points);
     if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
     const GraspProblem problem(std::move(points), parameters.contact_model);
+    const hand::HandModel* hand_model = goal_hand(parameters);
+    const HandFit fit_hand =
+        hand_model ? hand::grasp_hand_fit(*hand_model, problem.points(), parameters) : HandFit{};
     Random rng(search.seed);
     bool timed_out = false;
     wire_action::PlanGrasps_FeedbackMessage_ feedback;
@@ -56,14 +77,16 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
                   });
     // The measures (seconds a grasp for L-infinity volumes) stop on a cancel or the time limit.
     const RunRecord record = make_run_record(
-        request.object_name, request.object_source, problem, parameters, result, elapsed(), [&] {
+        request.object_name, request.object_source, problem, parameters, result, elapsed(),
+        [&] {
           if (goal.cancel_requested) return false;
           if (parameters.time_limit_s > 0.0 && elapsed() >= parameters.time_limit_s) {
             timed_out = true;
             return false;
           }
           return true;
-        });
+        },
+        fit_hand, hand_model ? hand_model->name() : "");
     auto& out = message.result();
     out.frame_id(parameters.frame_id);
     out.unit(to_string(parameters.unit));
@@ -78,6 +101,10 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
     out.centroid(
         {problem.frame().centroid.x(), problem.frame().centroid.y(), problem.frame().centroid.z()});
     out.torque_scale(problem.frame().torque_scale);
+    if (record.hand_fits) {
+      out.hand_tried(static_cast<std::int32_t>(record.hand_fits->tried));
+      out.hand_fitted(static_cast<std::int32_t>(record.hand_fits->fitted));
+    }
     if (!request.normals_given) {
       const auto& n = problem.points().normals;
       out.estimated_normals(std::vector<double>(n.data(), n.data() + n.size()));

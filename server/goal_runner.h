@@ -7,12 +7,20 @@
 #include <functional>
 
 #include "core/quality/evaluator_factory.h"
+#include "core/request/plan_parameters.h"
+#include "hand/model/hand_model.h"
 #include "server/goal_book.h"
 
 namespace graspga::dds {
 
 using FeedbackSink =
     std::function<void(const graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_&)>;
+
+/// The bundled hand a goal asks for (hand_model), or nullptr for none; checked when the goal
+/// arrives, so that a wrong hand is refused rather than run.
+/// @throws FieldError "hand: ..." for a hand file (a server reads no client's files), a name of
+///         no bundled hand, or a hand whose fingers are not the goal's.
+const hand::HandModel* goal_hand(const PlanParameters& parameters);
 
 /// Runs `goal` (its request is consumed) and returns its result: succeeded; canceled once
 /// goal.cancel_requested is set (with `cancel_reason()`'s words and what was found so far);

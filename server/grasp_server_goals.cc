@@ -1,3 +1,4 @@
+#include "server/goal_runner.h"
 #include "server/grasp_server_impl.h"
 
 namespace graspga::dds {
@@ -127,6 +128,7 @@ void GraspServer::Impl::accept_locked(IncomingGoal& incoming, std::uint32_t epoc
     // The sample's points are freed as they are converted: accepted or not, the goal does
     // not need them again.
     goal->request = to_plan_request(std::move(message.goal()), options_.limits);
+    goal_hand(goal->request.parameters);  // a wrong hand is refused now, not run
   } catch (const std::exception& error) {
     return refuse(error.what());
   }

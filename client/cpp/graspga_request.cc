@@ -107,8 +107,13 @@ std::string usage() {
 int run(const RequestOptions& options) {
   const graspga::PlanParameters& parameters = options.parameters;
   graspga::Random sampling(graspga::derive_seed(parameters.search.seed, graspga::kSamplingStream));
-  const graspga::LoadedObject object =
-      graspga::load_object(options.object, parameters.points, sampling);
+  graspga::LoadedObject object = graspga::load_object(options.object, parameters.points, sampling);
+  const double scale =
+      graspga::size_factor(object.points.positions, parameters.scale, parameters.fit_size);
+  if (scale != 1.0) {
+    object.points.positions *= scale;
+    std::fprintf(stderr, "object scaled by %.6g\n", scale);
+  }
   std::fprintf(stderr, "object %s (%s): %lld points, normals from %s\n", object.name.c_str(),
                object.source.c_str(), static_cast<long long>(object.points.size()),
                options.send_normals ? object.normals_origin.c_str() : "the server (not sent)");
@@ -175,8 +180,10 @@ int run(const RequestOptions& options) {
   const auto& r = result->result();
   FILE* summary = options.json_path == "-" ? stderr : stdout;
   std::fprintf(summary, "%s\n", r.message().c_str());
-  const graspga::RunRecord record = graspga::dds::run_record_from_result(
+  graspga::RunRecord record = graspga::dds::run_record_from_result(
       goal, r, result->status() == graspga::dds::kStatusCanceled);
+  record.object_scale = scale;
+  graspga::print_hand_fits(summary, record);
   graspga::print_grasp_table(summary, record.grasps);
   if (!options.json_path.empty()) graspga::write_run_json(record, options.json_path);
   switch (result->status()) {

@@ -54,7 +54,8 @@ struct PlanParameters {
   /// The robot hand fitted to the best grasps (docs/hands.md): a bundled hand's name or a hand
   /// description file; "none": contacts only.
   std::string hand_name = "none";
-  std::int64_t hand_candidates = 300;  ///< Best distinct grasps the hand is tried on, in order.
+  std::int64_t hand_candidates = 300;  ///< Best distinct grasps the hand is tried on, in order;
+                                       ///< 0 (a ROS 2 client's default): 300.
   double scale = 1.0;                  ///< Factor on the object's coordinates as loaded.
   double fit_size = 0.0;  ///< > 0: the object is scaled so that its bounding-box diagonal is this.
 };

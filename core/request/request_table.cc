@@ -339,25 +339,25 @@ std::vector<RequestField> make_table() {
           .bind([](auto& p) -> auto& { return p.points; }));
   add(Row("hand",
           "robot hand fitted to the best grasps: allegro4, barrett3 or a hand description "
-          "FILE.yaml (docs/hands.md); none: contacts only")
+          "FILE.yaml (docs/hands.md; a server takes bundled hands only); none: contacts only")
+          .wire("hand.hand_model")
           .text("none", 256)
-          .only(kUseOffline)
           .bind([](auto& p) -> auto& { return p.hand_name; }));
   add(Row("hand_candidates",
-          "best distinct force-closure grasps the hand is tried on, in order; the top_k that fit "
-          "are reported")
-          .integer(300, 1, 1'000'000)
-          .only(kUseOffline)
+          "best distinct force-closure grasps the hand is tried on, in order (0: 300); the top_k "
+          "that fit are reported")
+          .wire("hand.hand_candidates")
+          .integer(300, 0, 1'000'000)
           .bind([](auto& p) -> auto& { return p.hand_candidates; }));
   add(Row("scale", "factor on the object's coordinates as loaded (not point arrays)")
           .real(1.0, 0.0, kMaxLength, true)
-          .only(kUseOffline | kUseSampling)
+          .only(kUseOffline | kUseService | kUseSampling)
           .bind([](auto& p) -> auto& { return p.scale; }));
   add(Row("fit_size",
           "scale the object so that its bounding-box diagonal is this long, in the object's "
           "unit; 0: keep its size (not point arrays)")
           .real(0.0, 0.0, kMaxLength)
-          .only(kUseOffline | kUseSampling)
+          .only(kUseOffline | kUseService | kUseSampling)
           .bind([](auto& p) -> auto& { return p.fit_size; }));
   add(Row("threads", "evaluation threads, 0: every core; the results do not change")
           .integer(0, 0, 1024)

@@ -85,7 +85,9 @@ RunRecord make_run_record(const std::string& object_name, const std::string& obj
     HandFitCounts counts{hand, 0, 0};
     const auto top_k = static_cast<std::size_t>(parameters.top_k);
     for (GraspRecord& grasp : best_grasp_records(
-             result.archive, points, static_cast<std::size_t>(parameters.hand_candidates))) {
+             result.archive, points,
+             static_cast<std::size_t>(parameters.hand_candidates > 0 ? parameters.hand_candidates
+                                                                     : kDefaultHandCandidates))) {
       if (record.grasps.size() >= top_k || (keep_going && !keep_going())) break;
       ++counts.tried;
       grasp.hand = fit_hand(grasp);

@@ -57,6 +57,9 @@ struct RunRecord {
   std::optional<HandFitCounts> hand_fits;  ///< With a hand.
 };
 
+/// The candidates a hand is tried on when a request says 0 (a ROS 2 client's default).
+inline constexpr std::int64_t kDefaultHandCandidates = 300;
+
 /// Fits a robot hand to a grasp (hand/fitting implements it): its configuration, or nullopt.
 using HandFit = std::function<std::optional<HandConfiguration>(const GraspRecord&)>;
 

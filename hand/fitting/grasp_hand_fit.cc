@@ -7,8 +7,7 @@
 
 namespace graspga::hand {
 
-HandFit grasp_hand_fit(const HandModel& model, const PointSet& points,
-                       const PlanParameters& parameters) {
+void check_hand_fingers(const HandModel& model, const PlanParameters& parameters) {
   const auto fingers = static_cast<int>(model.fingers().size());
   if (fingers != parameters.search.fingers) {
     throw FieldError("hand", model.name() + " has " + std::to_string(fingers) +
@@ -16,6 +15,11 @@ HandFit grasp_hand_fit(const HandModel& model, const PointSet& points,
                                  std::to_string(parameters.search.fingers) + " (set fingers to " +
                                  std::to_string(fingers) + ")");
   }
+}
+
+HandFit grasp_hand_fit(const HandModel& model, const PointSet& points,
+                       const PlanParameters& parameters) {
+  check_hand_fingers(model, parameters);
   FitSettings settings;
   settings.metres_per_unit = metres_per_unit(parameters.unit);
   settings.scene.excluded_halfspaces = parameters.hand.excluded_halfspaces;

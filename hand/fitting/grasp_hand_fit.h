@@ -10,6 +10,10 @@
 
 namespace graspga::hand {
 
+/// @throws FieldError "hand: allegro4 has 4 fingers, the request 3 (set fingers to 4)" when the
+///         hand's fingers are not the request's.
+void check_hand_fingers(const HandModel& model, const PlanParameters& parameters);
+
 /// Fits `model` to grasps on `points` under the request's scene (its excluded half-spaces and
 /// boxes) and length unit. `model` and `points` must outlive the function.
 /// @throws FieldError "hand: ..." when the hand's fingers are not the request's.

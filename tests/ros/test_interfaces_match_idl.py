@@ -78,8 +78,8 @@ def upstream_structs(definitions):
 def test_the_ros_package_is_the_idl_field_by_field():
     ros = structs_of_package(PACKAGE)
     assert differences(ros, parse_idl_directory(ROOT / "idl")) == []
-    # The action's eight structs and the seven messages, nothing left out.
-    assert len(ros) == 15
+    # The action's eight structs and the eight messages, nothing left out.
+    assert len(ros) == 16
     assert "graspga_interfaces::action::dds_::PlanGrasps_SendGoal_Request_" in ros
 
 

@@ -14,6 +14,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ObjectPoints.msg"
   "msg/ContactModel.msg"
   "msg/SearchParameters.msg"
+  "msg/HandConfiguration.msg"
   "msg/Grasp.msg"
   "msg/GenerationStats.msg"
   "msg/HandConstraints.msg"

@@ -13,3 +13,5 @@ float64 volume
 float64 robust_mean
 # Robust epsilon's 10th percentile, likewise.
 float64 robust_p10
+# With hand.hand_model.
+HandConfiguration hand

@@ -12,3 +12,7 @@ float64[] exclude_halfspace
 float64[] exclude_box
 # Empty, or dx dy dz deg: contacts only where the inward normal is within deg of (dx, dy, dz).
 float64[<=4] approach
+# A bundled hand fitted to the best grasps (docs/hands.md); empty: none.
+string hand_model
+# Best grasps the hand is tried on; 0: 300.
+int32 hand_candidates
