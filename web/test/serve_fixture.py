@@ -26,14 +26,27 @@ from graspga.recorder import Recorder, import_record  # noqa: E402
 from graspga.server.http import make_server  # noqa: E402
 from offline_runs import offline_run  # noqa: E402
 
-#: The recorded runs: GA and random search on one duck (to compare), and a torus with the paper's
-#: 4-edge pyramids at a wider cone.
+#: The recorded runs: GA and random search on one duck (to compare), a torus with the paper's
+#: 4-edge pyramids at a wider cone, and a rubber-duck-sized duck with the Allegro hand fitted.
 RUNS = {
     "duck-ga": ("duck", dict(method="ga", points=300, population=20, generations=5)),
     "duck-random": ("duck", dict(method="random", points=300, population=20, generations=5)),
     "torus-ga": (
         "torus",
         dict(method="ga", points=500, population=30, generations=12, seed=3, half_angle=15.0, cone_edges=4),
+    ),
+    "duck-hand": (
+        "duck",
+        dict(
+            method="climb",
+            points=1200,
+            population=100,
+            generations=30,
+            fit_size=0.08,
+            hand="allegro4",
+            hand_candidates=60,
+            top_k=3,
+        ),
     ),
 }
 

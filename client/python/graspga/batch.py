@@ -131,9 +131,9 @@ def plan_item(path: str, options: Mapping[str, Any], service: Mapping[str, Any] 
     import graspga
 
     options = dict(options)
-    points = options.pop("points")
+    points, scale, fit_size = options.pop("points"), options.pop("scale", 1.0), options.pop("fit_size", 0.0)
     try:
-        loaded = graspga.load_object(path, points, options["seed"])
+        loaded = graspga.load_object(path, points, options["seed"], scale, fit_size)
     except (ValueError, RuntimeError) as error:
         return {"error": str(error)}
     result = {"positions": loaded.positions, "normals": loaded.normals, "estimated_normals": None, "goal_id": None}

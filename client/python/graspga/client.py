@@ -26,13 +26,19 @@ class LoadedObject:
     normals: np.ndarray  #: (N, 3), unit, inward
     normals_origin: str
     warnings: tuple[str, ...] = ()  #: what the reader skipped, e.g. a PLY header line it does not know
+    scale: float = 1.0  #: the factor its coordinates were scaled by
 
 
-def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedObject:
+def load_object(
+    name_or_path: str, points: int = 1200, seed: int = 1, scale: float = 1.0, fit_size: float = 0.0
+) -> LoadedObject:
     """A built-in object (duck, ellipsoid42, torus), a mesh file sampled with ``points`` points,
-    or a point file; sampled exactly as ``graspga-offline --seed`` samples it. What the reader
+    or a point file; sampled exactly as ``graspga-offline --seed`` samples it, and sized as its
+    ``--scale`` or ``--fit-size`` (the bounding-box diagonal; docs/hands.md). What the reader
     skipped is in ``warnings`` and is also issued as a ``UserWarning``."""
-    loaded = _native.load_object(str(name_or_path), points, seed)
+    if fit_size > 0.0 and scale != 1.0:
+        raise ValueError(f"fit_size: set with scale {scale:g}; give one of them")
+    loaded = _native.load_object(str(name_or_path), points, seed, scale, fit_size)
     for message in loaded["warnings"]:
         warnings.warn(message, UserWarning, stacklevel=2)
     return LoadedObject(
@@ -42,6 +48,7 @@ def load_object(name_or_path: str, points: int = 1200, seed: int = 1) -> LoadedO
         loaded["normals"],
         loaded["normals_origin"],
         tuple(loaded["warnings"]),
+        loaded["scale"],
     )
 
 

@@ -93,46 +93,75 @@ def measures(record: Mapping[str, Any]) -> list[str]:
     return [m for m in MEASURES if grasps and all(m in g for g in grasps)]
 
 
-def csv_header(count: int, extra: Sequence[str] = ()) -> list[str]:
-    """The CSV columns of a run of ``count`` fingers, with the measures ``extra`` last."""
+def hand_joints(record: Mapping[str, Any]) -> list[str]:
+    """The joint names of the run's hand (docs/hands.md), or [] when its grasps carry none."""
+    grasps = record.get("grasps", [])
+    return list(grasps[0]["hand"]["joint_names"]) if grasps and all("hand" in g for g in grasps) else []
+
+
+def csv_header(count: int, extra: Sequence[str] = (), joints: Sequence[str] = ()) -> list[str]:
+    """The CSV columns of a run of ``count`` fingers, the measures ``extra``, then with a hand of
+    ``joints`` its palm pose, joint angles, each contact's finger and tip distance, and clearance."""
     columns = ["rank", "epsilon"]
     for f in range(count):
         columns += [f"index_{f}"]
         columns += [f"contact_{f}_{axis}" for axis in "xyz"]
         columns += [f"normal_{f}_{axis}" for axis in "xyz"]
     columns += [f"position_{axis}" for axis in "xyz"] + [f"orientation_{axis}" for axis in "xyzw"]
-    return columns + ["frame_id", "unit", *extra]
+    columns += ["frame_id", "unit", *extra]
+    if joints:
+        columns += ["hand"] + [f"palm_position_{a}" for a in "xyz"] + [f"palm_orientation_{a}" for a in "xyzw"]
+        columns += [f"joint_{name}" for name in joints] + [f"pre_grasp_{name}" for name in joints]
+        columns += [f"finger_{f}" for f in range(count)] + [f"tip_distance_{f}" for f in range(count)]
+        columns += ["clearance"]
+    return columns
+
+
+def _hand_cells(hand: Mapping[str, Any]) -> list[Any]:
+    """A grasp's hand as the CSV columns csv_header() names for it."""
+    palm = hand["palm"]
+    numbers = [*palm["position"], *palm["orientation"], *hand["joint_positions"], *hand["pre_grasp_positions"]]
+    clearance = "" if hand.get("clearance") is None else repr(float(hand["clearance"]))
+    return [hand["hand"], *(repr(float(v)) for v in numbers), *hand["fingers"]] + [
+        *(repr(float(v)) for v in hand["tip_distances"]),
+        clearance,
+    ]
 
 
 def to_csv(record: Mapping[str, Any]) -> str:
     """One row per grasp, in the run's order: rank, epsilon, each finger's index, contact and
     normal, the grasp's pose (empty when unknown), the object's frame and unit, then the
-    measures the run asked for (volume, robust_mean, robust_p10)."""
+    measures the run asked for (volume, robust_mean, robust_p10), then the hand if it had one."""
     count = fingers(record)
     extra = measures(record)
+    joints = hand_joints(record)
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    writer.writerow(csv_header(count, extra))
+    writer.writerow(csv_header(count, extra, joints))
     for rank, grasp in enumerate(record.get("grasps", []), 1):
         row: list[Any] = [rank, repr(float(grasp["epsilon"]))]
         for index, contact, normal in zip(grasp["indices"], grasp["contacts"], grasp["normals"]):
             row += [int(index), *(repr(float(v)) for v in contact), *(repr(float(v)) for v in normal)]
         pose = grasp_pose(grasp)
         row += [""] * 7 if pose is None else [repr(float(v)) for v in (*pose["position"], *pose["orientation"])]
-        writer.writerow(row + [frame_id(record), unit(record) or ""] + [repr(float(grasp[m])) for m in extra])
+        row += [frame_id(record), unit(record) or ""] + [repr(float(grasp[m])) for m in extra]
+        writer.writerow(row + (_hand_cells(grasp["hand"]) if joints else []))
     return out.getvalue()
 
 
 def to_ply(record: Mapping[str, Any]) -> str:
     """ASCII PLY: one vertex per contact of every grasp (x y z nx ny nz double, red green blue
-    uchar by rank, int rank from 1, uchar finger from 0), no faces."""
+    uchar by rank, int rank from 1, uchar finger from 0; with a hand also the fingertip sphere's
+    centre tip_x tip_y tip_z double), no faces."""
     grasps = record.get("grasps", [])
+    with_hand = bool(hand_joints(record))
     vertices = []
     for rank, grasp in enumerate(grasps, 1):
         colour = " ".join(map(str, rank_colour(rank, len(grasps))))
         for finger, (contact, normal) in enumerate(zip(grasp["contacts"], grasp["normals"])):
             values = " ".join(repr(float(v)) for v in (*contact, *normal))
-            vertices.append(f"{values} {colour} {rank} {finger}")
+            tip = " " + " ".join(repr(float(v)) for v in grasp["hand"]["tip_centres"][finger]) if with_hand else ""
+            vertices.append(f"{values} {colour} {rank} {finger}{tip}")
     header = [
         "ply",
         "format ascii 1.0",
@@ -144,22 +173,32 @@ def to_ply(record: Mapping[str, Any]) -> str:
         *(f"property uchar {name}" for name in ("red", "green", "blue")),
         "property int rank",
         "property uchar finger",
+        *(f"property double {name}" for name in (("tip_x", "tip_y", "tip_z") if with_hand else ())),
         "end_header",
     ]
     return "\n".join(header + vertices) + "\n"
 
 
+def joint_trajectory(names: Sequence[str], positions: Sequence[float]) -> dict[str, Any]:
+    """A trajectory_msgs/JointTrajectory of one point: the hand's posture (moveit_msgs/Grasp)."""
+    point = {"positions": [float(v) for v in positions], "time_from_start": {"sec": 1, "nanosec": 0}}
+    return {"joint_names": list(names), "points": [point]}
+
+
 def moveit_grasps(record: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The grasps as moveit_msgs/Grasp dicts: id, grasp_pose (header.frame_id and pose, the
-    position in metres) and grasp_quality (epsilon). :raises ExportError: for a grasp without a
-    pose that this build cannot compute, or a unit other than m and mm."""
+    position in metres) and grasp_quality (epsilon). With a hand (docs/hands.md) the grasp_pose
+    is the palm's, and grasp_posture and pre_grasp_posture hold its joints.
+    :raises ExportError: for a grasp without a pose that this build cannot compute, or a unit
+    other than m and mm."""
     length_unit = unit(record)
     if length_unit is not None and length_unit not in METRES_PER_UNIT:
         raise ExportError(f"object unit '{length_unit}' is neither m nor mm: cannot give positions in metres")
     scale = METRES_PER_UNIT.get(length_unit or "m")
     grasps = []
     for rank, grasp in enumerate(record.get("grasps", []), 1):
-        pose = grasp_pose(grasp)
+        hand = grasp.get("hand")
+        pose = hand["palm"] if hand else grasp_pose(grasp)
         if pose is None:
             raise ExportError(
                 f"grasp {rank} of run {record.get('id', '?')} has no pose, and this graspga's native module "
@@ -167,6 +206,12 @@ def moveit_grasps(record: Mapping[str, Any]) -> list[dict[str, Any]]:
             )
         x, y, z = (float(v) * scale if scale != 1.0 else float(v) for v in pose["position"])
         qx, qy, qz, qw = (float(v) for v in pose["orientation"])
+        postures = {}
+        if hand:
+            postures = {
+                "pre_grasp_posture": joint_trajectory(hand["joint_names"], hand["pre_grasp_positions"]),
+                "grasp_posture": joint_trajectory(hand["joint_names"], hand["joint_positions"]),
+            }
         grasps.append(
             {
                 "id": f"grasp_{rank}",
@@ -178,6 +223,7 @@ def moveit_grasps(record: Mapping[str, Any]) -> list[dict[str, Any]]:
                     },
                 },
                 "grasp_quality": float(grasp["epsilon"]),
+                **postures,
             }
         )
     return grasps

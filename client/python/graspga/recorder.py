@@ -20,16 +20,22 @@ import numpy as np
 
 from . import fields
 from .errors import RecorderError
-from .recorder_schema import MIGRATIONS, column_value, migrate, tuples_names  # noqa: F401 (MIGRATIONS is re-exported)
+from .recorder_schema import (  # noqa: F401 (MIGRATIONS is re-exported)
+    GRASP_COLUMNS,
+    GRASP_MEASURES,
+    MIGRATIONS,
+    column_value,
+    grasp_from_row,
+    grasp_row,
+    migrate,
+    tuples_names,
+)
 
 #: Where runs are recorded unless ``--db`` says otherwise.
 DEFAULT_DB = Path(os.environ.get("XDG_DATA_HOME", Path.home() / ".local" / "share")) / "graspga" / "runs.sqlite"
 
 #: Statuses a run can have. ``running`` until the result arrives.
 STATUSES = ("running", "succeeded", "canceled", "aborted", "rejected", "interrupted")
-
-#: The quality measures a grasp may carry (graspga.run/1 grasps[]; docs/search.md).
-GRASP_MEASURES = ("volume", "robust_mean", "robust_p10")
 
 
 def _now() -> str:
@@ -277,21 +283,9 @@ class Recorder:
                     ),
                 )
             self._db.execute("DELETE FROM grasps WHERE run_id = ?", (run_id,))
+            insert = f"INSERT INTO grasps ({', '.join(GRASP_COLUMNS)}) VALUES ({', '.join('?' * len(GRASP_COLUMNS))})"
             for rank, grasp in enumerate(record.get("grasps", [])):
-                self._db.execute(
-                    "INSERT INTO grasps (run_id, rank, indices, contacts, normals, epsilon, pose, "
-                    "volume, robust_mean, robust_p10) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                    (
-                        run_id,
-                        rank,
-                        json.dumps(grasp["indices"]),
-                        json.dumps(grasp["contacts"]),
-                        json.dumps(grasp["normals"]),
-                        grasp["epsilon"],
-                        json.dumps(grasp["pose"]) if grasp.get("pose") is not None else None,
-                        *(grasp.get(measure) for measure in GRASP_MEASURES),
-                    ),
-                )
+                self._db.execute(insert, grasp_row(run_id, rank, grasp))
             grasps = record.get("grasps", [])
             generations = record.get("generations", [])
             # The best epsilon, wherever sort_by put it.
@@ -304,7 +298,7 @@ class Recorder:
             self._db.execute(
                 """UPDATE runs SET evaluations = ?, unique_force_closure = ?,
                        final_population_force_closure = ?, best_epsilon = ?, elapsed_s = ?,
-                       centroid = ?, torque_scale = ? WHERE id = ?""",
+                       centroid = ?, torque_scale = ?, hand_fits = ?, object_scale = ? WHERE id = ?""",
                 (
                     record.get("evaluations"),
                     record.get("unique_force_closure"),
@@ -313,6 +307,8 @@ class Recorder:
                     record.get("elapsed_s"),
                     json.dumps(obj.get("centroid")) if obj.get("centroid") is not None else None,
                     obj.get("torque_scale"),
+                    json.dumps(record["hand_fits"]) if record.get("hand_fits") else None,
+                    obj.get("scale"),
                     run_id,
                 ),
             )
@@ -500,17 +496,7 @@ class Recorder:
 
     def grasps(self, run_id: int) -> list[dict[str, Any]]:
         rows = self._db.execute("SELECT * FROM grasps WHERE run_id = ? ORDER BY rank", (run_id,))
-        return [
-            {
-                "indices": json.loads(r["indices"]),
-                "contacts": json.loads(r["contacts"]),
-                "normals": json.loads(r["normals"]),
-                "epsilon": r["epsilon"],
-                **({"pose": json.loads(r["pose"])} if r["pose"] is not None else {}),
-                **{m: r[m] for m in GRASP_MEASURES if r[m] is not None},
-            }
-            for r in rows
-        ]
+        return [grasp_from_row(r) for r in rows]
 
     def points(self, run_id: int) -> tuple[np.ndarray, np.ndarray | None]:
         """The run's positions and normals as N x 3 float64 arrays (normals None if unknown)."""
@@ -543,8 +529,10 @@ class Recorder:
                 "num_points": run["num_points"],
                 "centroid": run["centroid"],
                 "torque_scale": run["torque_scale"],
+                **({"scale": run["object_scale"]} if run["object_scale"] is not None else {}),
             },
             **groups,
+            **({"hand_fits": json.loads(run["hand_fits"])} if run["hand_fits"] else {}),
             "evaluations": run["evaluations"] or 0,
             "unique_force_closure": run["unique_force_closure"] or 0,
             "final_population_force_closure": run["final_population_force_closure"],

@@ -8,7 +8,7 @@ from __future__ import annotations
 import json
 import sqlite3
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
 from . import fields
 from .errors import RecorderError
@@ -151,7 +151,49 @@ MIGRATIONS: list[str] = [
     ALTER TABLE grasps ADD COLUMN robust_mean REAL;
     ALTER TABLE grasps ADD COLUMN robust_p10 REAL;
     """,
+    # 7: robot hands (issue #29, docs/hands.md). The request fields get their columns here so
+    # that runs recorded before say they had none; a grasp's hand is JSON as the run record has
+    # it, NULL without one; the run's hand_fits likewise, and the factor its object was scaled by.
+    """
+    ALTER TABLE runs ADD COLUMN hand TEXT;
+    ALTER TABLE runs ADD COLUMN hand_candidates INTEGER;
+    UPDATE runs SET hand = 'none', hand_candidates = 300;
+    ALTER TABLE runs ADD COLUMN hand_fits TEXT;          -- JSON {"hand", "tried", "fitted"}
+    ALTER TABLE runs ADD COLUMN object_scale REAL;
+    ALTER TABLE grasps ADD COLUMN hand TEXT;             -- JSON, as grasps[].hand
+    """,
 ]
+
+#: The measures a grasp row holds beside epsilon (NULL where the run did not ask for them).
+GRASP_MEASURES = ("volume", "robust_mean", "robust_p10")
+
+
+def grasp_row(run_id: int, rank: int, grasp: Mapping[str, Any]) -> tuple:
+    """The grasps table's row of a record's grasp, in the order of GRASP_COLUMNS."""
+    optional_json = [json.dumps(grasp[key]) if grasp.get(key) is not None else None for key in ("pose", "hand")]
+    return (
+        run_id,
+        rank,
+        json.dumps(grasp["indices"]),
+        json.dumps(grasp["contacts"]),
+        json.dumps(grasp["normals"]),
+        grasp["epsilon"],
+        *optional_json,
+        *(grasp.get(measure) for measure in GRASP_MEASURES),
+    )
+
+
+GRASP_COLUMNS = ("run_id", "rank", "indices", "contacts", "normals", "epsilon", "pose", "hand", *GRASP_MEASURES)
+
+
+def grasp_from_row(row: sqlite3.Row) -> dict[str, Any]:
+    """A record's grasp from its row: pose, hand and measures only where the row has them."""
+    grasp = {key: json.loads(row[key]) for key in ("indices", "contacts", "normals")}
+    grasp["epsilon"] = row["epsilon"]
+    grasp.update({key: json.loads(row[key]) for key in ("pose", "hand") if row[key] is not None})
+    grasp.update({m: row[m] for m in GRASP_MEASURES if row[m] is not None})
+    return grasp
+
 
 #: SQL column types of the request fields' types; a tuples field is stored as JSON text.
 _COLUMN_TYPES = {"integer": "INTEGER", "real": "REAL", "choice": "TEXT", "text": "TEXT", "tuples": "TEXT"}

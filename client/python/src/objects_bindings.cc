@@ -7,7 +7,9 @@
 
 #include "bindings.h"
 #include "core/geometry/normal_estimation.h"
+#include "hand/model/bundled_hands.h"
 #include "io/cgal_normal_estimation.h"
+#include "io/hand_file.h"
 #include "io/object_source.h"
 #include "io/point_file.h"
 #include "io/run_json.h"
@@ -20,12 +22,17 @@ void bind_objects(py::module_& m) {
 
   m.def(
       "load_object",
-      [](const std::string& name_or_path, long points, std::uint64_t seed) {
+      [](const std::string& name_or_path, long points, std::uint64_t seed, double scale,
+         double fit_size) {
         Random rng(derive_seed(seed, kSamplingStream));
         LoadedObject object;
+        double factor = 1.0;
         {
           py::gil_scoped_release release;
           object = load_object(name_or_path, points, rng);
+          // As graspga-offline sizes it, so that a seed gives the same points everywhere.
+          factor = size_factor(object.points.positions, scale, fit_size);
+          if (factor != 1.0) object.points.positions *= factor;
         }
         py::dict out;
         out["name"] = object.name;
@@ -34,15 +41,47 @@ void bind_objects(py::module_& m) {
         out["warnings"] = object.warnings;
         out["positions"] = to_array(object.points.positions);
         out["normals"] = to_array(object.points.normals);
+        out["scale"] = factor;
         return out;
       },
       py::arg("name_or_path"), py::arg("points") = 1200, py::arg("seed") = 1,
+      py::arg("scale") = 1.0, py::arg("fit_size") = 0.0,
       R"(Loads a built-in object (duck, ellipsoid42, torus), a mesh file (sampled with `points`
 points, area-weighted, inward normals) or a point file (PLY or text x y z [nx ny nz]; missing
-normals are estimated). The sampling is seeded exactly as graspga-offline's --seed.
+normals are estimated). The sampling is seeded exactly as graspga-offline's --seed; `scale` or
+`fit_size` (the bounding-box diagonal) size it as graspga-offline's --scale and --fit-size.
 Returns a dict: name, source, normals_origin, positions (N, 3), normals (N, 3), warnings (what
-the readers skipped, one sentence each).
+the readers skipped, one sentence each), scale (the factor applied).
 Raises ValueError naming the problem.)");
+
+  m.def(
+      "hand_model",
+      [](const std::string& name_or_path) {
+        const std::shared_ptr<const hand::HandModel> hand = load_hand(name_or_path);
+        py::dict out;
+        out["name"] = hand->name();
+        out["palm"] = hand->description().palm;
+        out["urdf"] = hand->urdf_text();
+        std::vector<std::string> joints, fingers, tips;
+        for (const hand::HandJoint& joint : hand->joints()) joints.push_back(joint.name);
+        for (const hand::Finger& finger : hand->fingers()) {
+          fingers.push_back(finger.description.name);
+          tips.push_back(finger.description.tip);
+        }
+        out["joint_names"] = joints;
+        out["fingers"] = fingers;
+        out["tips"] = tips;
+        return out;
+      },
+      py::arg("name_or_path"),
+      R"(A hand (docs/hands.md): a bundled hand's name (allegro4, barrett3) or a hand description
+file. Returns a dict: name, palm (the palm link), urdf (its text), joint_names, fingers and
+tips (each finger's tip link).
+Raises ValueError naming the problem.)");
+
+  m.def(
+      "bundled_hands", [] { return hand::bundled_hand_names(); },
+      "The names of the bundled hands (allegro4, barrett3).");
 
   m.def(
       "object_surface",

@@ -170,7 +170,7 @@ def test_server_that_never_answers_raises_server_not_found(domain):
 
 def test_recorder_schema_is_versioned(tmp_path):
     with graspga.Recorder(tmp_path / "r.sqlite") as recorder:
-        assert recorder.schema_version == 6
+        assert recorder.schema_version == 7
     (tmp_path / "junk.sqlite").write_text("not a database")
     with pytest.raises(graspga.RecorderError, match="is not a graspga run database"):
         graspga.Recorder(tmp_path / "junk.sqlite")

@@ -187,6 +187,6 @@ def test_a_version_3_database_is_upgraded_in_place(tmp_path):
     path = database_at_version(tmp_path / "old.sqlite", 3)
     run_id, record = _recorded(path, poses=False, unit=None, frame=None)
     with Recorder(path) as recorder:
-        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 6
+        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 7
     assert "pose" not in record["grasps"][0] and record["frame"] == {"frame_id": None, "unit": None}
     assert len(list(csv.DictReader(io.StringIO(_export(path, run_id, "csv"))))) == len(record["grasps"])

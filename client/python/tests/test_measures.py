@@ -114,7 +114,7 @@ def test_a_version_5_database_is_upgraded_and_its_runs_say_they_had_no_measures(
             "VALUES ('2026-12-01T00:00:00Z', 'offline', 'duck', 40, 'ga', 'succeeded')"
         )
     with Recorder(path) as recorder:
-        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 6
+        assert recorder.schema_version == len(recorder_module.MIGRATIONS) == 7
         row = recorder.get_run(1)
     assert (row["volume_quality"], row["robust_samples"], row["robust_radius"], row["sort_by"]) == (
         "off",

@@ -381,7 +381,7 @@ def test_monitor_json_does_not_record():
 
 def test_a_version_4_database_gets_the_objects_table(tmp_path):
     with Recorder(database_at_version(tmp_path / "old.sqlite", 4)) as recorder:
-        assert recorder.schema_version == 6 and recorder.list_objects() == []
+        assert recorder.schema_version == 7 and recorder.list_objects() == []
         from graspga.server.objects import ObjectStore
 
         entry, new = ObjectStore(tmp_path / "objects").save(lambda query: query(recorder), "cube.obj", CUBE_OBJ)

@@ -46,9 +46,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from ..recording import GoalRecording, failover_note, follow_goal, wait_accepted
 
     options = fields.with_defaults(fields.options_from_args(args, fields.service_fields()), fields.service_fields())
-    points = options.pop("points")
+    points, scale, fit_size = options.pop("points"), options.pop("scale", 1.0), options.pop("fit_size", 0.0)
     try:
-        loaded = graspga.load_object(args.object, points, options["seed"])
+        loaded = graspga.load_object(args.object, points, options["seed"], scale, fit_size)
     except (ValueError, RuntimeError) as error:
         return fail(str(error))
     normals = None if args.no_normals else loaded.normals

@@ -18,6 +18,7 @@ API (JSON; errors are {"error": message} with a 4xx status, or 503 past HttpLimi
                                       "face_count", "vertices": [x, y, z, ...], "faces": [i, j, k, ...]}
     GET  /api/runs/<id>/export?format=json|csv|ply|yaml
                                       the bytes `graspga export --format F` prints, as a download
+    GET  /api/hands/<name>            a bundled hand: {"name", "palm", "urdf", "joint_names", "fingers", "tips"}
     GET  /api/objects                 {"builtin", "uploaded": [entry, ...], "max_upload_bytes", "extensions"}
     POST /api/objects?name=FILE       the file's bytes -> 201 entry (200 if already there); 400 with the
                                       reader's message, 413 over the limit, 415 for an unknown type
@@ -36,7 +37,7 @@ from http import HTTPStatus
 from typing import Callable
 from urllib.parse import parse_qs, urlsplit
 
-from . import routes_domain, routes_objects, routes_runs, routes_schema, routes_static
+from . import routes_domain, routes_hands, routes_objects, routes_runs, routes_schema, routes_static
 from .common import RequestError
 from .request import ApiRequestHandler
 
@@ -52,6 +53,7 @@ ROUTES: list[tuple[str, re.Pattern[str], Callable[..., None]]] = [
     ("GET", re.compile(_RUN + "/surface"), routes_runs.run_surface),
     ("GET", re.compile(_RUN + "/export"), routes_runs.run_export),
     ("POST", re.compile(_RUN + "/cancel"), routes_runs.cancel_run),
+    ("GET", re.compile(r"/api/hands/([^/]+)"), routes_hands.hand),
     ("GET", re.compile(r"/api/objects"), routes_objects.list_objects),
     ("POST", re.compile(r"/api/objects"), routes_objects.upload_object),
     ("GET", re.compile(r"/api/server"), routes_domain.server_status),
