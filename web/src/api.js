@@ -50,6 +50,7 @@ export const api = {
   server: () => request('GET', '/api/server'),
   schema: () => request('GET', '/api/schema'),
   objects: () => request('GET', '/api/objects'),
+  hand: (name) => request('GET', `/api/hands/${encodeURIComponent(name)}`),
   /** -> {status: 201 (new) or 200 (the same bytes were uploaded before), data: the entry}. */
   uploadObject: (file) => send('POST', `/api/objects?name=${encodeURIComponent(file.name)}`, file),
   domain: () => request('GET', '/api/domain'),

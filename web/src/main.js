@@ -113,6 +113,7 @@ function main() {
   $('#run-filter').addEventListener('input', runList.renderRunList);
   $('#show-normals').addEventListener('change', (e) => view.views().forEach((v) => v.setNormalsVisible(e.target.checked)));
   $('#show-cones').addEventListener('change', (e) => view.views().forEach((v) => v.setConesVisible(e.target.checked)));
+  $('#show-pre-grasp').addEventListener('change', () => selectedRun.renderGrasp());
   $('#show-surface').addEventListener('change', (e) => {
     view.views().forEach((v) => v.setSurfaceVisible(e.target.checked));
     view.updateSceneDebug();

@@ -366,6 +366,14 @@ export class GraspScene {
     this.requestRender();
   }
 
+  /** Shows `robot` (hand-model.js: a hand at the shown grasp), or none. */
+  setHand(robot) {
+    if (this.hand) this.scene.remove(this.hand);
+    this.hand = robot;
+    if (robot) this.scene.add(robot);
+    this.requestRender();
+  }
+
   clearGrasp() {
     disposeGeometries(this.grasp);
     this.grasp.clear();

@@ -3,6 +3,7 @@
 // view, the timeline, the charts and the details.
 
 import { api, followRun } from './api.js';
+import { handOf } from './hand-model.js';
 import { noSurface, setMessage } from './page.js';
 import * as T from './transforms.js';
 
@@ -139,6 +140,7 @@ export function createSelectedRun({ state, debug, view, timeline, details, compa
       scene.setGrasp(grasp, { halfAngleDeg: model.friction_half_angle_deg, coneEdges: model.cone_edges });
       debug.contactCount = scene.contactCount;
       debug.poseShown = scene.poseShown;
+      renderHand(scene, grasp);
     }
     debug.grasp = grasp && { indices: grasp.indices, epsilon: grasp.epsilon, rank: grasp.rank,
       generation: grasp.generation, pose: grasp.pose };
@@ -148,6 +150,29 @@ export function createSelectedRun({ state, debug, view, timeline, details, compa
     for (const item of document.querySelectorAll('#grasp-list li')) {
       item.classList.toggle('selected', state.view?.kind === 'grasp' &&
         Number(item.dataset.rank) === state.view.rank);
+    }
+  }
+
+  /** Draws the grasp's hand (none without one) at the grasp, or at the pre-grasp when
+   * #show-pre-grasp is checked; the newest call wins over hands still loading. */
+  let handToken = 0;
+  async function renderHand(scene, grasp) {
+    const token = ++handToken;
+    const hand = grasp?.hand;
+    if (!hand) {
+      scene.setHand(null);
+      Object.assign(debug, { handJoints: 0, handPreGrasp: false });
+      return;
+    }
+    const preGrasp = document.querySelector('#show-pre-grasp')?.checked ?? false;
+    const metresPerUnit = state.record?.frame?.unit === 'mm' ? 0.001 : 1;
+    try {
+      const { robot, joints, tipError } = await handOf(hand, { preGrasp, metresPerUnit });
+      if (token !== handToken) return;
+      scene.setHand(robot);
+      Object.assign(debug, { handJoints: joints, handPreGrasp: preGrasp, handName: hand.hand, handTipError: tipError });
+    } catch (error) {
+      if (token === handToken) setMessage(`hand ${hand.hand}: ${error.message}`);
     }
   }
 

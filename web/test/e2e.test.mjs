@@ -143,9 +143,9 @@ after(async () => {
 test('the page loads without console errors and lists the recorded runs', async () => {
   const { page, errors } = browser;
   const rows = await page.locator('#run-list tbody tr').allTextContents();
-  assert.equal(rows.length, 3);
+  assert.equal(rows.length, 4);
   assert.match(rows.find((r) => r.startsWith(String(main.runs['duck-random']))), /duck\s*random\s*succeeded/);
-  assert.equal((await state(page)).runCount, 3);
+  assert.equal((await state(page)).runCount, 4);
   assert.equal(await page.locator('#empty-hint').isHidden(), true);
   await waitState(page, () => window.__graspga.serverAvailable === true);
   await waitState(page, () => window.__graspga.servers === 1);
@@ -334,7 +334,7 @@ test('the run list filters', async () => {
   await page.fill('#run-filter', 'torus');
   assert.equal(await page.locator('#run-list tbody tr').count(), 1);
   await page.fill('#run-filter', '');
-  assert.equal(await page.locator('#run-list tbody tr').count(), 3);
+  assert.equal(await page.locator('#run-list tbody tr').count(), 4);
   assert.deepEqual(errors, []);
 });
 
@@ -803,6 +803,38 @@ test('the export links download exactly what graspga export prints', async () =>
     assert.ok(bytes.equals(cli.stdout), `${format}: the download (${bytes.length} bytes) is not what graspga ` +
       `export prints (${cli.stdout.length} bytes)`);
   }
+  assert.deepEqual(errors, []);
+});
+
+test("a run with a hand draws the Allegro hand at the grasp from its URDF, and its pre-grasp", async () => {
+  const { page, errors } = browser;
+  const id = main.runs['duck-hand'];
+  const record = await getJson(main, `/api/runs/${id}`);
+  assert.equal(record.grasps[0].hand.hand, 'allegro4');
+  const hand = await getJson(main, '/api/hands/allegro4');
+  assert.equal(hand.palm, 'palm');
+  assert.match(hand.urdf, /<robot name="allegro4">/);
+  await page.click(`#run-list tr[data-run-id="${id}"]`);
+  await page.waitForSelector(`#view[data-rendered="${id}"]`, { timeout: STEP_MS });
+  await waitState(page, () => window.__graspga.handJoints === 16);
+  const shown = await state(page);
+  assert.deepEqual([shown.handName, shown.handPreGrasp, shown.contactCount], ['allegro4', false, 4]);
+  // urdf-loader's kinematics of the URDF put each fingertip where the record says.
+  assert.ok(shown.handTipError < 1e-6, `a fingertip is ${shown.handTipError} from its reported centre`);
+  const before = await screenshot(page, '03-duck-hand', '#view');
+  await page.check('#show-pre-grasp');
+  await waitState(page, () => window.__graspga.handPreGrasp === true);
+  const after = await screenshot(page, '03-duck-hand-pre-grasp', '#view');
+  assert.notDeepEqual(before, after, 'the pre-grasp looks like the grasp');
+  await page.uncheck('#show-pre-grasp');
+  await waitState(page, () => window.__graspga.handPreGrasp === false);
+  // A run without a hand shows none.
+  await page.click(`#run-list tr[data-run-id="${main.runs['duck-ga']}"]`);
+  await page.waitForSelector(`#view[data-rendered="${main.runs['duck-ga']}"]`, { timeout: STEP_MS });
+  await waitState(page, () => window.__graspga.handJoints === 0);
+  const missing = await fetch(new URL('/api/hands/shadow', main.url));
+  assert.equal(missing.status, 404);
+  assert.match((await missing.json()).error, /no bundled hand 'shadow' \(allegro4 or barrett3\)/);
   assert.deepEqual(errors, []);
 });
 

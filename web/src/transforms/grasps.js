@@ -11,7 +11,7 @@ export function graspOfRank(record, rank) {
   return { indices: grasp.indices, contacts: grasp.contacts, normals: grasp.normals,
     epsilon: grasp.epsilon, pose: grasp.pose ?? null, rank, generation: null,
     volume: grasp.volume ?? null, robust_mean: grasp.robust_mean ?? null,
-    robust_p10: grasp.robust_p10 ?? null };
+    robust_p10: grasp.robust_p10 ?? null, hand: grasp.hand ?? null };
 }
 
 /** The rank of the best top grasp of a record that uses point `index`, or null if none does
