@@ -44,6 +44,7 @@ struct Constraint {
 struct Figures {
   std::size_t candidates = 0, fitted = 0;
   std::vector<double> fit_ms;
+  double iterations = 0.0;  // Levenberg-Marquardt iterations, all fits
 };
 
 double percentile(std::vector<double> values, double p) {
@@ -72,9 +73,11 @@ Figures measure(const graspga::PointSet& points, const graspga::hand::HandModel&
   for (const graspga::GraspRecord& grasp :
        graspga::best_grasp_records(result.archive, problem.points(), candidates)) {
     const auto start = Clock::now();
-    const bool fitted = fitter.fit(grasp.contacts, grasp.normals).has_value();
+    graspga::hand::FitOutcome outcome;
+    const bool fitted = fitter.fit(grasp.contacts, grasp.normals, &outcome).has_value();
     figures.fit_ms.push_back(
         std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    figures.iterations += outcome.iterations;
     ++figures.candidates;
     figures.fitted += fitted ? 1 : 0;
   }
@@ -103,7 +106,7 @@ int main(int argc, char** argv) {
       {"none", 0.0, false}, {"max_span 0.1 m", 0.1, false}, {"approach 0,0,-1,90", 0.0, true}};
   std::printf(
       "| object | size (m) | hand | constraint | candidates | fitted | share | fit median (ms) | "
-      "p95 (ms) | max (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "p95 (ms) | max (ms) | iterations a fit |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const ObjectSize& object : objects) {
     graspga::Random sampling(graspga::derive_seed(1, graspga::kSamplingStream));
     graspga::LoadedObject loaded = graspga::load_object(object.name, 1200, sampling);
@@ -113,11 +116,12 @@ int main(int argc, char** argv) {
       for (const Constraint& constraint : constraints) {
         const Figures f = measure(loaded.points, hand, constraint, candidates);
         std::printf(
-            "| %s | %.2f | %s | %s | %zu | %zu | %.1f %% | %.2f | %.2f | %.2f |\n", object.name,
-            object.size, name.c_str(), constraint.label, f.candidates, f.fitted,
+            "| %s | %.2f | %s | %s | %zu | %zu | %.1f %% | %.2f | %.2f | %.2f | %.0f |\n",
+            object.name, object.size, name.c_str(), constraint.label, f.candidates, f.fitted,
             f.candidates ? 100.0 * static_cast<double>(f.fitted) / static_cast<double>(f.candidates)
                          : 0.0,
-            percentile(f.fit_ms, 0.5), percentile(f.fit_ms, 0.95), percentile(f.fit_ms, 1.0));
+            percentile(f.fit_ms, 0.5), percentile(f.fit_ms, 0.95), percentile(f.fit_ms, 1.0),
+            f.candidates ? f.iterations / static_cast<double>(f.candidates) : 0.0);
         std::fflush(stdout);
       }
     }

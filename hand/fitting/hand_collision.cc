@@ -8,6 +8,8 @@
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
+#include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace graspga::hand {
@@ -58,6 +60,41 @@ double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point
       break;
   }
   return point.norm() - shape.size.x();
+}
+
+ChunkedPoints::ChunkedPoints(const Eigen::Matrix3Xd& points) {
+  const Eigen::Index n = points.cols();
+  points_.resize(3, n);
+  const Eigen::Index chunks = (n + kChunk - 1) / kChunk;
+  lower_.resize(3, chunks);
+  upper_.resize(3, chunks);
+  if (n == 0) return;
+  // Morton codes of the points quantised to 2^10 cells an axis of their bounding box.
+  const Eigen::Vector3d low = points.rowwise().minCoeff();
+  const Eigen::Vector3d extent = (points.rowwise().maxCoeff() - low).cwiseMax(1e-12);
+  std::vector<std::pair<std::uint32_t, Eigen::Index>> order(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    std::uint32_t code = 0;
+    const Eigen::Vector3d cell = (points.col(i) - low).cwiseQuotient(extent) * 1023.0;
+    for (int bit = 9; bit >= 0; --bit) {
+      for (int axis = 0; axis < 3; ++axis) {
+        code = (code << 1) | ((static_cast<std::uint32_t>(cell[axis]) >> bit) & 1u);
+      }
+    }
+    order[static_cast<std::size_t>(i)] = {code, i};
+  }
+  std::sort(order.begin(), order.end());
+  for (Eigen::Index i = 0; i < n; ++i)
+    points_.col(i) = points.col(order[static_cast<std::size_t>(i)].second);
+  for (Eigen::Index c = 0; c < chunks; ++c) {
+    const auto block = points_.middleCols(begin(c), end(c) - begin(c));
+    lower_.col(c) = block.rowwise().minCoeff();
+    upper_.col(c) = block.rowwise().maxCoeff();
+  }
+}
+
+double ChunkedPoints::squared_distance(Eigen::Index c, const Eigen::Vector3d& p) const {
+  return (lower_.col(c) - p).cwiseMax(p - upper_.col(c)).cwiseMax(0.0).squaredNorm();
 }
 
 struct HandCollision::Placed {
@@ -113,33 +150,71 @@ void HandCollision::place(const Eigen::Isometry3d& palm,
   }
 }
 
-double HandCollision::clearance(const Eigen::Matrix3Xd& points, std::string* link) const {
+double HandCollision::clearance(const ChunkedPoints& object, std::string* link) const {
   double least = std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3Xd& points = object.points();
   for (const Placed& placed : shapes_) {
     const Eigen::Vector3d centre = placed.pose.translation();
     const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
-    for (Eigen::Index i = 0; i < points.cols(); ++i) {
-      const Eigen::Vector3d offset = points.col(i) - centre;
-      // The bounding sphere bounds the distance from below: skip points it puts past `least`.
-      if (offset.norm() - placed.radius >= least) continue;
-      const double distance = signed_distance(*placed.shape, to_shape * offset);
-      if (distance < least) {
-        least = distance;
-        if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
+    for (Eigen::Index c = 0; c < object.chunks(); ++c) {
+      // The bounding sphere bounds the distance from below: skip chunks and points it puts
+      // past `least`.
+      if (std::sqrt(object.squared_distance(c, centre)) - placed.radius >= least) continue;
+      for (Eigen::Index i = object.begin(c); i < object.end(c); ++i) {
+        const Eigen::Vector3d offset = points.col(i) - centre;
+        if (offset.norm() - placed.radius >= least) continue;
+        const double distance = signed_distance(*placed.shape, to_shape * offset);
+        if (distance < least) {
+          least = distance;
+          if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
+        }
       }
     }
   }
   return least;
 }
 
-void HandCollision::penetrations(const Eigen::Matrix3Xd& points,
+bool HandCollision::penetrated(const ChunkedPoints& object, double depth, std::string* link,
+                               double* found) const {
+  const Eigen::Matrix3Xd& points = object.points();
+  for (const Placed& placed : shapes_) {
+    // A point deeper than `depth` is within radius - depth of the shape's origin.
+    const double reach = placed.radius - depth;
+    if (reach <= 0.0) continue;
+    const Eigen::Vector3d centre = placed.pose.translation();
+    const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
+    for (Eigen::Index c = 0; c < object.chunks(); ++c) {
+      if (object.squared_distance(c, centre) >= reach * reach) continue;
+      for (Eigen::Index i = object.begin(c); i < object.end(c); ++i) {
+        const Eigen::Vector3d offset = points.col(i) - centre;
+        if (offset.squaredNorm() >= reach * reach) continue;
+        const double distance = signed_distance(*placed.shape, to_shape * offset);
+        if (distance < -depth) {
+          if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
+          if (found) *found = -distance;
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+void HandCollision::penetrations(const ChunkedPoints& object,
                                  std::vector<Penetration>& found) const {
   found.clear();
   constexpr double kStep = 1e-7;  // metres: the central differences of the gradient
+  const Eigen::Matrix3Xd& points = object.points();
   for (const Placed& placed : shapes_) {
     const Eigen::Vector3d centre = placed.pose.translation();
     const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
     for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      if (i % ChunkedPoints::kChunk == 0 &&
+          object.squared_distance(i / ChunkedPoints::kChunk, centre) >=
+              placed.radius * placed.radius) {
+        i += ChunkedPoints::kChunk - 1;  // the whole chunk is out of reach
+        continue;
+      }
       const Eigen::Vector3d offset = points.col(i) - centre;
       if (offset.squaredNorm() >= placed.radius * placed.radius) continue;
       const Eigen::Vector3d local = to_shape * offset;

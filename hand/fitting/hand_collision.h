@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,6 +19,26 @@ namespace graspga::hand {
 
 /// Signed distance from `point` (in the shape's frame) to the shape: below 0 inside.
 double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point);
+
+/// An object's points in chunks of neighbours (in Morton order) with each chunk's bounding box,
+/// so that a shape is tested only against the points of the chunks its bounding sphere reaches.
+class ChunkedPoints {
+ public:
+  static constexpr Eigen::Index kChunk = 16;  ///< Points a chunk.
+  explicit ChunkedPoints(const Eigen::Matrix3Xd& points);
+
+  const Eigen::Matrix3Xd& points() const { return points_; }  ///< Reordered by chunk.
+  Eigen::Index chunks() const { return lower_.cols(); }
+  /// The squared distance from `p` to chunk c's bounding box (0 inside it).
+  double squared_distance(Eigen::Index c, const Eigen::Vector3d& p) const;
+  /// Chunk c's points: columns [begin(c), end(c)) of points().
+  Eigen::Index begin(Eigen::Index c) const { return c * kChunk; }
+  Eigen::Index end(Eigen::Index c) const { return std::min(points_.cols(), (c + 1) * kChunk); }
+
+ private:
+  Eigen::Matrix3Xd points_;
+  Eigen::Matrix3Xd lower_, upper_;
+};
 
 /// A hand's shapes placed in the object's frame, checked against the object and the scene.
 class HandCollision {
@@ -34,7 +55,12 @@ class HandCollision {
 
   /// The least signed distance of any placed shape to the points (metres), and the shape's link
   /// in `link` when asked; +infinity without points.
-  double clearance(const Eigen::Matrix3Xd& points, std::string* link = nullptr) const;
+  double clearance(const ChunkedPoints& points, std::string* link = nullptr) const;
+
+  /// Whether a point lies deeper than `depth` inside a placed shape: the first such point's
+  /// depth in `found` and its link in `link`, when asked.
+  bool penetrated(const ChunkedPoints& points, double depth, std::string* link = nullptr,
+                  double* found = nullptr) const;
 
   /// An object point inside a placed shape.
   struct Penetration {
@@ -44,7 +70,7 @@ class HandCollision {
     double distance = 0.0;    ///< Signed distance, below 0.
   };
   /// Every (shape, point) pair with the point inside the shape.
-  void penetrations(const Eigen::Matrix3Xd& points, std::vector<Penetration>& found) const;
+  void penetrations(const ChunkedPoints& points, std::vector<Penetration>& found) const;
 
   /// The first pair of links of different fingers that touch, "index_link_3 and middle_link_3",
   /// or empty.

@@ -15,6 +15,8 @@ namespace {
 constexpr double kHandScale = 0.05;    // metres: a finger's reach, to weigh turns against shifts
 constexpr double kConverged = 1e-10;   // metres: a tip error below this ends the iterations
 constexpr double kRotationStep = 0.6;  // radians between the starts about the opposition axis
+constexpr int kStallWindow = 10;       // iterations over which a stalled solve is recognised
+constexpr double kStallShare = 0.01;   // the share of the cost such a window must at least take
 
 HandConstraints scene_in_metres(HandConstraints scene, double metres_per_unit) {
   for (ExcludedHalfspace& h : scene.excluded_halfspaces) h.offset *= metres_per_unit;
@@ -85,8 +87,11 @@ std::vector<Eigen::Vector3d> HandFitter::tips(const HandState& state) {
 
 double HandFitter::cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state) {
   double sum = 0.0;
-  const std::vector<Eigen::Vector3d> at = tips(state);
-  for (std::size_t f = 0; f < at.size(); ++f) sum += (at[f] - targets[f]).squaredNorm();
+  for (std::size_t f = 0; f < model_.fingers().size(); ++f) {
+    const Eigen::Vector3d tip =
+        state.palm * kinematics_.tip_in_palm(static_cast<int>(f), state.joints);
+    sum += (tip - targets[f]).squaredNorm();
+  }
   return sum;
 }
 
@@ -149,7 +154,9 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
   double damping = 1e-3;
   double current = cost(targets, state);
   Eigen::Matrix3Xd finger_jacobian;
+  double checkpoint = current;
   for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
+    ++iterations_;
     jacobian.setZero();
     double worst = 0.0;
     for (Eigen::Index f = 0; f < fingers; ++f) {
@@ -168,6 +175,12 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
       }
     }
     if (worst < kConverged) break;
+    // Stalled above the tolerance (a target out of reach): 10 iterations that took less than
+    // 1 % of the cost end the solve. Converging solves lose far more than that.
+    if (iteration % kStallWindow == kStallWindow - 1) {
+      if (worst > settings_.tip_tolerance && checkpoint - current < kStallShare * checkpoint) break;
+      checkpoint = current;
+    }
     hold_limits(state, residual, jacobian);
     std::optional<HandState> next =
         damped_step(state, jacobian, residual, damping, current,
@@ -204,6 +217,7 @@ HandState HandFitter::separate(const std::vector<Eigen::Vector3d>& targets, Hand
   Eigen::Matrix<double, 6, Eigen::Dynamic> segment_jacobian;
   for (int iteration = 0; iteration < settings_.separation_iterations && !penetrations_.empty();
        ++iteration) {
+    ++iterations_;
     // separation_cost() left the state's frames and penetrations in frames_, penetrations_.
     const std::vector<HandCollision::Penetration> inside = penetrations_;
     const std::vector<Eigen::Isometry3d> frames = frames_;
@@ -275,12 +289,18 @@ std::string HandFitter::violation(const std::vector<Eigen::Vector3d>& targets,
   kinematics_.link_frames(state.joints, frames_);
   collision_.place(state.palm, frames_);
   std::string link;
-  *clearance = collision_.clearance(points_m_, &link);
-  if (*clearance < -settings_.penetration_tolerance) {
-    return "an object point lies " + millimetres(-*clearance) + " inside " + link;
+  double depth = 0.0;
+  if (collision_.penetrated(points_m_, settings_.penetration_tolerance, &link, &depth)) {
+    *clearance = -depth;
+    return "an object point lies " + millimetres(depth) + " inside " + link;
   }
   if (std::string pair = collision_.finger_collision(); !pair.empty()) return pair + " collide";
-  return collision_.scene_collision(settings_.penetration_tolerance);
+  if (std::string region = collision_.scene_collision(settings_.penetration_tolerance);
+      !region.empty()) {
+    return region;
+  }
+  *clearance = collision_.clearance(points_m_);  // only for a fit that passes
+  return "";
 }
 
 std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector3d>& contacts,
@@ -295,6 +315,7 @@ std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector
   FitOutcome local;
   FitOutcome& report = outcome ? *outcome : local;
   report = FitOutcome{};
+  iterations_ = 0;
   const double unit = settings_.metres_per_unit;
 
   // Every assignment: finger_of[k] is the finger at contact k. Targets per finger.
@@ -396,9 +417,11 @@ std::optional<HandConfiguration> HandFitter::fit(const std::vector<Eigen::Vector
       }
       configuration.clearance = clearance / unit;
       report.rejection.clear();
+      report.iterations = iterations_;
       return configuration;
     }
   }
+  report.iterations = iterations_;
   return std::nullopt;
 }
 

@@ -35,6 +35,7 @@ struct FitSettings {
 struct FitOutcome {
   int assignments = 0;    ///< Finger assignments tried.
   int solves = 0;         ///< Starts solved.
+  int iterations = 0;     ///< Levenberg-Marquardt iterations of every solve and separation.
   std::string rejection;  ///< Why the closest attempt failed ("index_tip is 3.2 mm from ..."),
                           ///< empty when it fitted.
 };
@@ -90,11 +91,12 @@ class HandFitter {
   const HandModel& model_;
   HandKinematics kinematics_;
   HandCollision collision_;
-  Eigen::Matrix3Xd points_m_;
+  ChunkedPoints points_m_;
   FitSettings settings_;
   std::vector<Eigen::Vector3d> canonical_tips_;  ///< At the middle pose, palm frame.
   std::vector<Eigen::Isometry3d> frames_;
   std::vector<HandCollision::Penetration> penetrations_;
+  int iterations_ = 0;  ///< Of the fit under way.
 };
 
 /// The rigid motion T minimising sum |T a_i - b_i|^2 (Kabsch; no reflection).

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/jacobian.hpp>
+#include <kdl/jntarray.hpp>
 #include <memory>
 #include <vector>
 
@@ -40,6 +42,8 @@ class HandKinematics {
   std::vector<std::unique_ptr<KDL::ChainFkSolverPos_recursive>> position_solvers_;
   std::vector<std::unique_ptr<KDL::ChainJntToJacSolver>> jacobian_solvers_;
   std::vector<std::vector<KDL::Frame>> segment_frames_;
+  std::vector<KDL::JntArray> finger_angles_;     ///< Scratch, one a finger: no allocation a call.
+  std::vector<KDL::Jacobian> finger_jacobians_;  ///< Likewise.
 };
 
 /// A KDL frame as an Eigen isometry.

@@ -7,6 +7,7 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "hand/fitting/hand_kinematics.h"
@@ -63,8 +64,13 @@ TEST(HandCollisionTest, APointInThePalmIsNamedAndTouchingFingersAreFound) {
   std::string link;
   Eigen::Matrix3Xd points(3, 1);
   points.col(0) = Eigen::Vector3d(-0.0093, 0.0, -0.0475);  // the palm box's centre
-  EXPECT_NEAR(collision.clearance(points, &link), -0.0204, 1e-12);
+  const ChunkedPoints chunked(points);
+  EXPECT_NEAR(collision.clearance(chunked, &link), -0.0204, 1e-12);
   EXPECT_EQ(link, "palm");
+  double depth = 0.0;
+  EXPECT_TRUE(collision.penetrated(chunked, 1e-3, &link, &depth));
+  EXPECT_NEAR(depth, 0.0204, 1e-12);
+  EXPECT_FALSE(collision.penetrated(chunked, 0.03));
   EXPECT_EQ(collision.finger_collision(), "");
   // Index and middle turned towards each other by their joint 0 and bent: they cross.
   Eigen::VectorXd crossed = Eigen::VectorXd::Zero(16);
@@ -78,6 +84,31 @@ TEST(HandCollisionTest, APointInThePalmIsNamedAndTouchingFingersAreFound) {
   kinematics.link_frames(crossed, frames);
   collision.place(Eigen::Isometry3d::Identity(), frames);
   EXPECT_NE(collision.finger_collision(), "");
+}
+
+// Chunks only skip work: the clearance and the deepest check agree with a scan of every point.
+TEST(ChunkedPointsTest, ClearanceEqualsAScanOfEveryPoint) {
+  const HandModel& hand = bundled_hand("allegro4");
+  HandKinematics kinematics(hand);
+  HandCollision collision(hand, HandConstraints{});
+  std::vector<Eigen::Isometry3d> frames;
+  kinematics.link_frames(hand.middle_pose(), frames);
+  collision.place(Eigen::Isometry3d::Identity(), frames);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> coordinate(-0.1, 0.15);
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::Matrix3Xd points(3, 100 + trial * 37);
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      points.col(i) = Eigen::Vector3d(coordinate(rng), coordinate(rng), coordinate(rng));
+    }
+    double least = std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      least = std::min(least, collision.clearance(ChunkedPoints(Eigen::Matrix3Xd(points.col(i)))));
+    }
+    const ChunkedPoints chunked(points);
+    EXPECT_EQ(collision.clearance(chunked), least) << trial;
+    EXPECT_EQ(collision.penetrated(chunked, 1e-3), least < -1e-3) << trial;
+  }
 }
 
 TEST(HandCollisionTest, ALinkThroughATableIsNamed) {
