@@ -122,6 +122,53 @@ class RecordReader {
     return grasp;
   }
 
+  /// A grasp's `hand` of D contacts (docs/run-schema.md), as hand_json() writes it.
+  HandConfiguration hand(const nlohmann::json& value, const std::string& path,
+                         std::size_t d) const {
+    const auto& entry = object(value, path);
+    auto field = [&](const char* key) -> const nlohmann::json& { return member(entry, path, key); };
+    auto texts = [&](const char* key, std::size_t size) {
+      std::vector<std::string> out;
+      const auto& list = array(field(key), join(path, key), size);
+      for (std::size_t i = 0; i < list.size(); ++i)
+        out.push_back(text(list[i], at(join(path, key), i)));
+      return out;
+    };
+    auto reals = [&](const char* key, std::size_t size) {
+      std::vector<double> out;
+      const auto& list = array(field(key), join(path, key), size);
+      for (std::size_t i = 0; i < list.size(); ++i)
+        out.push_back(real(list[i], at(join(path, key), i)));
+      return out;
+    };
+    HandConfiguration hand;
+    hand.hand = text(field("hand"), join(path, "hand"));
+    const auto& palm = object(field("palm"), join(path, "palm"));
+    hand.palm.position =
+        vector3(member(palm, join(path, "palm"), "position"), join(path, "palm.position"));
+    const std::vector<double> q = [&] {
+      std::vector<double> out;
+      const auto& list =
+          array(member(palm, join(path, "palm"), "orientation"), join(path, "palm.orientation"), 4);
+      for (std::size_t i = 0; i < 4; ++i)
+        out.push_back(real(list[i], at(join(path, "palm.orientation"), i)));
+      return out;
+    }();
+    hand.palm.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+    hand.joint_names = texts("joint_names", kAnySize);
+    hand.joint_positions = reals("joint_positions", hand.joint_names.size());
+    hand.pre_grasp_positions = reals("pre_grasp_positions", hand.joint_names.size());
+    hand.fingers = texts("fingers", d);
+    const auto& tips = array(field("tip_centres"), join(path, "tip_centres"), d);
+    for (std::size_t i = 0; i < d; ++i)
+      hand.tip_centres.push_back(vector3(tips[i], at(join(path, "tip_centres"), i)));
+    hand.tip_distances = reals("tip_distances", d);
+    const auto& clearance = field("clearance");
+    hand.clearance = clearance.is_null() ? std::numeric_limits<double>::infinity()
+                                         : real(clearance, join(path, "clearance"));
+    return hand;
+  }
+
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -275,7 +322,20 @@ RunRecord run_from_json(std::string_view text, const std::string& what) {
     } catch (const std::invalid_argument& error) {
       read.fail(path + ".contacts", error.what());
     }
+    if (entry.contains("hand")) grasp.hand = read.hand(entry.at("hand"), path + ".hand", d);
     record.grasps.push_back(grasp);
+  }
+  // With a hand (docs/hands.md): the counts, and the factor the object was scaled by.
+  if (object.contains("scale")) record.object_scale = read.real(object.at("scale"), "object.scale");
+  if (run.contains("hand_fits")) {
+    const auto& fits = read.object(run.at("hand_fits"), "hand_fits");
+    const auto count = [&](const char* key) {
+      return read.integer(read.member(fits, "hand_fits", key), std::string("hand_fits.") + key, 0,
+                          std::numeric_limits<std::int64_t>::max());
+    };
+    record.hand_fits =
+        HandFitCounts{read.text(read.member(fits, "hand_fits", "hand"), "hand_fits.hand"),
+                      count("tried"), count("fitted")};
   }
   return record;
 }

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -57,6 +58,56 @@ TEST(RunJsonTest, ReadsBackWhatItWritesBitForBit) {
   EXPECT_EQ(read.frame.centroid, record.frame.centroid);
   EXPECT_EQ(read.grasps[0].contacts[1], record.grasps[0].contacts[1]);
   EXPECT_EQ(read.parameters.search.seed, 12345678901234ULL);
+}
+
+RunRecord record_with_hand() {
+  RunRecord record = sample_record();
+  HandConfiguration hand;
+  hand.hand = "allegro4";
+  hand.palm.position = {0.25, -1.0 / 3.0, 1e-9};
+  hand.palm.orientation = Eigen::Quaterniond(0.5, 0.5, -0.5, 0.5);
+  hand.joint_names = {"a", "b"};
+  hand.joint_positions = {0.1, 1.0 / 7.0};
+  hand.pre_grasp_positions = {0.05, -0.25};
+  hand.fingers = {"thumb", "index", "middle", "ring"};
+  for (int i = 0; i < 4; ++i) hand.tip_centres.emplace_back(i, 1.0 / (i + 3.0), -i);
+  hand.tip_distances = {1e-13, 2e-13, 0.0, 4e-7};
+  hand.clearance = -2.5e-4;
+  record.grasps[0].hand = hand;
+  record.hand_fits = HandFitCounts{"allegro4", 90, 1};
+  record.object_scale = 0.0316;
+  record.parameters.hand_name = "allegro4";
+  return record;
+}
+
+TEST(RunJsonTest, ReadsBackAHandBitForBitAndNamesItsProblems) {
+  const RunRecord record = record_with_hand();
+  const RunRecord read = run_from_json(text_of(record), "run");
+  EXPECT_EQ(run_to_json(read), run_to_json(record));
+  ASSERT_TRUE(read.grasps[0].hand && read.hand_fits);
+  EXPECT_EQ(read.grasps[0].hand->joint_positions[1], 1.0 / 7.0);
+  EXPECT_EQ(read.hand_fits->tried, 90);
+  EXPECT_EQ(read.object_scale, 0.0316);
+  // Without object points the clearance is unknown: null, read back as such.
+  RunRecord unknown = record;
+  unknown.grasps[0].hand->clearance = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(run_to_json(unknown)["grasps"][0]["hand"]["clearance"].is_null());
+  EXPECT_EQ(run_to_json(run_from_json(text_of(unknown), "run")), run_to_json(unknown));
+  nlohmann::json run = run_to_json(record);
+  run["grasps"][0]["hand"]["fingers"].erase(3);
+  EXPECT_THAT([&] { run_from_json(run.dump(), "run"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("run: grasps[0].hand.fingers: expected 4 elements, got 3")));
+  run = run_to_json(record);
+  run["grasps"][0]["hand"]["joint_positions"].push_back(1.0);
+  EXPECT_THAT([&] { run_from_json(run.dump(), "run"); },
+              ThrowsMessage<std::invalid_argument>(
+                  HasSubstr("run: grasps[0].hand.joint_positions: expected 2 elements, got 3")));
+  run = run_to_json(record);
+  run["hand_fits"]["tried"] = -1;
+  EXPECT_THAT(
+      [&] { run_from_json(run.dump(), "run"); },
+      ThrowsMessage<std::invalid_argument>(HasSubstr("run: hand_fits.tried: -1 is outside")));
 }
 
 TEST(RunJsonTest, ReadsBackThreeFingersConstraintsFrameAndPose) {

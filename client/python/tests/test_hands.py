@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 
 import numpy as np
 import pytest
@@ -89,3 +90,26 @@ def test_a_database_before_hands_is_upgraded_and_says_none(tmp_path):
         (run,) = recorder.list_runs()
         assert run["hand"] == "none" and run["hand_candidates"] == 300 and run["hand_fits"] is None
         assert "hand_fits" not in recorder.run_record(run["id"])
+
+
+def test_graspga_import_keeps_an_offline_runs_hands(db, tmp_path):
+    """A graspga-offline run with a hand, imported: every grasp's hand and the counts are kept."""
+    import subprocess
+
+    from offline_runs import OFFLINE
+
+    record_path, points_path = tmp_path / "run.json", tmp_path / "points.ply"
+    subprocess.run(
+        [str(OFFLINE), "--object", "duck", "--fit-size", "0.08", "--hand", "allegro4", "--method", "climb",
+         "--generations", "30", "--top-k", "3", "--hand-candidates", "60", "--quiet",
+         "--json", str(record_path), "--points-out", str(points_path)],
+        check=True, capture_output=True, timeout=120,
+    )  # fmt: skip
+    result = run_cli("import", str(record_path), "--points", str(points_path), "--db", str(db))
+    assert result.returncode == 0, result.stderr
+    written = json.loads(record_path.read_text())
+    with Recorder(db) as recorder:
+        recorded = recorder.run_record(recorder.list_runs()[0]["id"])
+    assert recorded["hand_fits"] == written["hand_fits"]
+    assert recorded["object"]["scale"] == written["object"]["scale"]
+    assert [g["hand"] for g in recorded["grasps"]] == [g["hand"] for g in written["grasps"]]
