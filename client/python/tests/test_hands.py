@@ -6,6 +6,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import re
 
 import numpy as np
 import pytest
@@ -55,6 +56,7 @@ def test_graspga_plan_over_dds_records_and_exports_the_hand(server, db, tmp_path
         "--hand-candidates", "60",
     )  # fmt: skip
     assert result.returncode == 0, result.stderr
+    assert re.search(r"^hand allegro4: tried on \d+ grasps, fitted 3$", result.stdout, re.M), result.stdout
     with Recorder(db) as recorder:
         run_id = recorder.list_runs()[-1]["id"]
         record = recorder.run_record(run_id)

@@ -133,6 +133,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         finally:
             bar.close()
     print(f"run {recording.run_id} {run.status}: {run.message}")
+    fits = run.record.get("hand_fits")
+    if fits:
+        print(f"hand {fits['hand']}: tried on {fits['tried']} grasps, fitted {fits['fitted']}")
     print_grasps(run.grasps[: min(10, len(run.grasps))])
     if args.json:
         text = run.to_json() + "\n"
