@@ -143,6 +143,29 @@ std::optional<HandState> HandFitter::damped_step(const HandState& state,
   return std::nullopt;
 }
 
+double HandFitter::tip_rows(const std::vector<Eigen::Vector3d>& targets, const HandState& state,
+                            Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian) {
+  double worst = 0.0;
+  const Eigen::Matrix3d& turn = state.palm.linear();
+  for (std::size_t f = 0; f < model_.fingers().size(); ++f) {
+    const auto row = static_cast<Eigen::Index>(3 * f);
+    const Eigen::Vector3d in_palm =
+        kinematics_.tip_in_palm(static_cast<int>(f), state.joints, &finger_jacobian_);
+    const Eigen::Vector3d turned = turn * in_palm;
+    const Eigen::Vector3d error = turned + state.palm.translation() - targets[f];
+    worst = std::max(worst, error.norm());
+    residual.segment<3>(row) = error;
+    jacobian.block<3, 3>(row, 0).setIdentity();
+    jacobian.block<3, 3>(row, 3) = -skew(turned);
+    const Finger& finger = model_.fingers()[f];
+    for (std::size_t j = 0; j < finger.joints.size(); ++j) {
+      jacobian.block<3, 1>(row, 6 + finger.joints[j]) =
+          turn * finger_jacobian_.col(static_cast<Eigen::Index>(j));
+    }
+  }
+  return worst;
+}
+
 HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandState state,
                             double* largest_error) {
   const auto fingers = static_cast<Eigen::Index>(model_.fingers().size());
@@ -153,27 +176,11 @@ HandState HandFitter::solve(const std::vector<Eigen::Vector3d>& targets, HandSta
   Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(3 * fingers, unknowns);
   double damping = 1e-3;
   double current = cost(targets, state);
-  Eigen::Matrix3Xd finger_jacobian;
   double checkpoint = current;
   for (int iteration = 0; iteration < settings_.max_iterations; ++iteration) {
     ++iterations_;
     jacobian.setZero();
-    double worst = 0.0;
-    for (Eigen::Index f = 0; f < fingers; ++f) {
-      const Eigen::Vector3d in_palm =
-          kinematics_.tip_in_palm(static_cast<int>(f), state.joints, &finger_jacobian);
-      const Eigen::Vector3d turned = state.palm.linear() * in_palm;
-      const Eigen::Vector3d error = turned + state.palm.translation() - targets[f];
-      worst = std::max(worst, error.norm());
-      residual.segment<3>(3 * f) = error;
-      jacobian.block<3, 3>(3 * f, 0).setIdentity();
-      jacobian.block<3, 3>(3 * f, 3) = -skew(turned);
-      const Finger& finger = model_.fingers()[static_cast<std::size_t>(f)];
-      for (std::size_t j = 0; j < finger.joints.size(); ++j) {
-        jacobian.block<3, 1>(3 * f, 6 + finger.joints[j]) =
-            state.palm.linear() * finger_jacobian.col(static_cast<Eigen::Index>(j));
-      }
-    }
+    const double worst = tip_rows(targets, state, residual, jacobian);
     if (worst < kConverged) break;
     // Stalled above the tolerance (a target out of reach): 10 iterations that took less than
     // 1 % of the cost end the solve. Converging solves lose far more than that.
@@ -213,7 +220,6 @@ HandState HandFitter::separate(const std::vector<Eigen::Vector3d>& targets, Hand
   const auto joints = static_cast<Eigen::Index>(model_.joints().size());
   double damping = 1e-3;
   double current = separation_cost(targets, state);
-  Eigen::Matrix3Xd finger_jacobian;
   Eigen::Matrix<double, 6, Eigen::Dynamic> segment_jacobian;
   for (int iteration = 0; iteration < settings_.separation_iterations && !penetrations_.empty();
        ++iteration) {
@@ -225,18 +231,7 @@ HandState HandFitter::separate(const std::vector<Eigen::Vector3d>& targets, Hand
     Eigen::VectorXd residual(rows);
     Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(rows, 6 + joints);
     const Eigen::Matrix3d& turn = state.palm.linear();
-    for (Eigen::Index f = 0; f < fingers; ++f) {
-      const Eigen::Vector3d in_palm =
-          kinematics_.tip_in_palm(static_cast<int>(f), state.joints, &finger_jacobian);
-      residual.segment<3>(3 * f) = turn * in_palm + state.palm.translation() - targets[f];
-      jacobian.block<3, 3>(3 * f, 0).setIdentity();
-      jacobian.block<3, 3>(3 * f, 3) = -skew(turn * in_palm);
-      const Finger& finger = model_.fingers()[static_cast<std::size_t>(f)];
-      for (std::size_t j = 0; j < finger.joints.size(); ++j) {
-        jacobian.block<3, 1>(3 * f, 6 + finger.joints[j]) =
-            turn * finger_jacobian.col(static_cast<Eigen::Index>(j));
-      }
-    }
+    tip_rows(targets, state, residual, jacobian);
     // A point at depth d inside a link: residual d. Moving the link's material point at p by v
     // changes the depth by n . v (n the distance's outward gradient), so its row is n . dv/dx.
     for (std::size_t k = 0; k < inside.size(); ++k) {

@@ -75,6 +75,10 @@ class HandFitter {
   double cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state);
   /// cost() plus the squared depth of every object point inside a link.
   double separation_cost(const std::vector<Eigen::Vector3d>& targets, const HandState& state);
+  /// The fingertip rows of the residual and (zeroed) Jacobian: the first 3 x fingers rows, each
+  /// tip's error and its derivative in the palm shift, turn and joints. @return the worst error.
+  double tip_rows(const std::vector<Eigen::Vector3d>& targets, const HandState& state,
+                  Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian);
   /// Zeroes the columns of joints at a limit that the step would push past it.
   void hold_limits(const HandState& state, const Eigen::VectorXd& residual,
                    Eigen::MatrixXd& jacobian) const;
@@ -96,7 +100,8 @@ class HandFitter {
   std::vector<Eigen::Vector3d> canonical_tips_;  ///< At the middle pose, palm frame.
   std::vector<Eigen::Isometry3d> frames_;
   std::vector<HandCollision::Penetration> penetrations_;
-  int iterations_ = 0;  ///< Of the fit under way.
+  int iterations_ = 0;                ///< Of the fit under way.
+  Eigen::Matrix3Xd finger_jacobian_;  ///< Scratch of tip_rows().
 };
 
 /// The rigid motion T minimising sum |T a_i - b_i|^2 (Kabsch; no reflection).
