@@ -115,3 +115,12 @@ def test_graspga_import_keeps_an_offline_runs_hands(db, tmp_path):
     assert recorded["hand_fits"] == written["hand_fits"]
     assert recorded["object"]["scale"] == written["object"]["scale"]
     assert [g["hand"] for g in recorded["grasps"]] == [g["hand"] for g in written["grasps"]]
+
+
+def test_a_hand_that_fits_no_grasp_gives_an_empty_result_with_its_counts():
+    """A torus 2.8 m across is far too big for the Allegro hand: no grasp fits, none is reported."""
+    torus = graspga.load_object("torus", 200, fit_size=2.8)
+    run = graspga.plan_offline(torus.positions, torus.normals, hand="allegro4", generations=5, hand_candidates=25)
+    assert run.record["grasps"] == []
+    tried = min(25, run.record["unique_force_closure"])  # every distinct force-closure grasp, up to 25
+    assert tried > 0 and run.record["hand_fits"] == {"hand": "allegro4", "tried": tried, "fitted": 0}
