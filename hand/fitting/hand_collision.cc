@@ -91,10 +91,14 @@ ChunkedPoints::ChunkedPoints(const Eigen::Matrix3Xd& points) {
     lower_.col(c) = block.rowwise().minCoeff();
     upper_.col(c) = block.rowwise().maxCoeff();
   }
-}
-
-double ChunkedPoints::squared_distance(Eigen::Index c, const Eigen::Vector3d& p) const {
-  return (lower_.col(c) - p).cwiseMax(p - upper_.col(c)).cwiseMax(0.0).squaredNorm();
+  const Eigen::Index groups = (chunks + kGroup - 1) / kGroup;
+  groups_lower_.resize(3, groups);
+  groups_upper_.resize(3, groups);
+  for (Eigen::Index g = 0; g < groups; ++g) {
+    const Eigen::Index count = std::min(chunks, (g + 1) * kGroup) - g * kGroup;
+    groups_lower_.col(g) = lower_.middleCols(g * kGroup, count).rowwise().minCoeff();
+    groups_upper_.col(g) = upper_.middleCols(g * kGroup, count).rowwise().maxCoeff();
+  }
 }
 
 struct HandCollision::Placed {
@@ -156,20 +160,20 @@ double HandCollision::clearance(const ChunkedPoints& object, std::string* link) 
   for (const Placed& placed : shapes_) {
     const Eigen::Vector3d centre = placed.pose.translation();
     const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
-    for (Eigen::Index c = 0; c < object.chunks(); ++c) {
-      // The bounding sphere bounds the distance from below: skip chunks and points it puts
-      // past `least`.
-      if (std::sqrt(object.squared_distance(c, centre)) - placed.radius >= least) continue;
-      for (Eigen::Index i = object.begin(c); i < object.end(c); ++i) {
-        const Eigen::Vector3d offset = points.col(i) - centre;
-        if (offset.norm() - placed.radius >= least) continue;
-        const double distance = signed_distance(*placed.shape, to_shape * offset);
-        if (distance < least) {
-          least = distance;
-          if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
-        }
-      }
-    }
+    // The bounding sphere bounds the distance from below: boxes and points it puts past
+    // `least` cannot lower it.
+    object.visit_near(
+        centre, [&] { return least + placed.radius; },
+        [&](Eigen::Index i) {
+          const Eigen::Vector3d offset = points.col(i) - centre;
+          if (offset.norm() - placed.radius >= least) return false;
+          const double distance = signed_distance(*placed.shape, to_shape * offset);
+          if (distance < least) {
+            least = distance;
+            if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
+          }
+          return false;
+        });
   }
   return least;
 }
@@ -183,19 +187,18 @@ bool HandCollision::penetrated(const ChunkedPoints& object, double depth, std::s
     if (reach <= 0.0) continue;
     const Eigen::Vector3d centre = placed.pose.translation();
     const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
-    for (Eigen::Index c = 0; c < object.chunks(); ++c) {
-      if (object.squared_distance(c, centre) >= reach * reach) continue;
-      for (Eigen::Index i = object.begin(c); i < object.end(c); ++i) {
-        const Eigen::Vector3d offset = points.col(i) - centre;
-        if (offset.squaredNorm() >= reach * reach) continue;
-        const double distance = signed_distance(*placed.shape, to_shape * offset);
-        if (distance < -depth) {
+    const bool hit = object.visit_near(
+        centre, [reach] { return reach; },
+        [&](Eigen::Index i) {
+          const Eigen::Vector3d offset = points.col(i) - centre;
+          if (offset.squaredNorm() >= reach * reach) return false;
+          const double distance = signed_distance(*placed.shape, to_shape * offset);
+          if (distance >= -depth) return false;
           if (link) *link = model_.links()[static_cast<std::size_t>(placed.link)].name;
           if (found) *found = -distance;
           return true;
-        }
-      }
-    }
+        });
+    if (hit) return true;
   }
   return false;
 }
@@ -208,27 +211,24 @@ void HandCollision::penetrations(const ChunkedPoints& object,
   for (const Placed& placed : shapes_) {
     const Eigen::Vector3d centre = placed.pose.translation();
     const Eigen::Matrix3d to_shape = placed.pose.linear().transpose();
-    for (Eigen::Index i = 0; i < points.cols(); ++i) {
-      if (i % ChunkedPoints::kChunk == 0 &&
-          object.squared_distance(i / ChunkedPoints::kChunk, centre) >=
-              placed.radius * placed.radius) {
-        i += ChunkedPoints::kChunk - 1;  // the whole chunk is out of reach
-        continue;
-      }
-      const Eigen::Vector3d offset = points.col(i) - centre;
-      if (offset.squaredNorm() >= placed.radius * placed.radius) continue;
-      const Eigen::Vector3d local = to_shape * offset;
-      const double distance = signed_distance(*placed.shape, local);
-      if (distance >= 0.0) continue;
-      Eigen::Vector3d gradient;
-      for (int axis = 0; axis < 3; ++axis) {
-        const Eigen::Vector3d step = Eigen::Vector3d::Unit(axis) * kStep;
-        gradient[axis] = (signed_distance(*placed.shape, local + step) -
-                          signed_distance(*placed.shape, local - step)) /
-                         (2.0 * kStep);
-      }
-      found.push_back({placed.link, points.col(i), placed.pose.linear() * gradient, distance});
-    }
+    object.visit_near(
+        centre, [&] { return placed.radius; },
+        [&](Eigen::Index i) {
+          const Eigen::Vector3d offset = points.col(i) - centre;
+          if (offset.squaredNorm() >= placed.radius * placed.radius) return false;
+          const Eigen::Vector3d local = to_shape * offset;
+          const double distance = signed_distance(*placed.shape, local);
+          if (distance >= 0.0) return false;
+          Eigen::Vector3d gradient;
+          for (int axis = 0; axis < 3; ++axis) {
+            const Eigen::Vector3d step = Eigen::Vector3d::Unit(axis) * kStep;
+            gradient[axis] = (signed_distance(*placed.shape, local + step) -
+                              signed_distance(*placed.shape, local - step)) /
+                             (2.0 * kStep);
+          }
+          found.push_back({placed.link, points.col(i), placed.pose.linear() * gradient, distance});
+          return false;
+        });
   }
 }
 

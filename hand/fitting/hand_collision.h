@@ -25,19 +25,49 @@ double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point
 class ChunkedPoints {
  public:
   static constexpr Eigen::Index kChunk = 16;  ///< Points a chunk.
+  static constexpr Eigen::Index kGroup = 8;   ///< Chunks a group, tested before its chunks.
   explicit ChunkedPoints(const Eigen::Matrix3Xd& points);
+
+  /// Calls visit(i) for the points i (in order) of every chunk whose box is nearer to `p`
+  /// than reach(), asked anew before each group and chunk (it may shrink as points are
+  /// visited); stops when visit returns true. @return whether a visit stopped it.
+  template <typename Reach, typename Visit>
+  bool visit_near(const Eigen::Vector3d& p, const Reach& reach, const Visit& visit) const {
+    for (Eigen::Index g = 0; g < groups_lower_.cols(); ++g) {
+      const double group_reach = reach();
+      if (box_distance(groups_lower_.col(g), groups_upper_.col(g), p) >= group_reach * group_reach)
+        continue;
+      const Eigen::Index last = std::min(chunks(), (g + 1) * kGroup);
+      for (Eigen::Index c = g * kGroup; c < last; ++c) {
+        const double chunk_reach = reach();
+        if (squared_distance(c, p) >= chunk_reach * chunk_reach) continue;
+        for (Eigen::Index i = begin(c); i < end(c); ++i) {
+          if (visit(i)) return true;
+        }
+      }
+    }
+    return false;
+  }
 
   const Eigen::Matrix3Xd& points() const { return points_; }  ///< Reordered by chunk.
   Eigen::Index chunks() const { return lower_.cols(); }
   /// The squared distance from `p` to chunk c's bounding box (0 inside it).
-  double squared_distance(Eigen::Index c, const Eigen::Vector3d& p) const;
+  double squared_distance(Eigen::Index c, const Eigen::Vector3d& p) const {
+    return box_distance(lower_.col(c), upper_.col(c), p);
+  }
   /// Chunk c's points: columns [begin(c), end(c)) of points().
   Eigen::Index begin(Eigen::Index c) const { return c * kChunk; }
   Eigen::Index end(Eigen::Index c) const { return std::min(points_.cols(), (c + 1) * kChunk); }
 
  private:
+  template <typename Lower, typename Upper>
+  static double box_distance(const Lower& lower, const Upper& upper, const Eigen::Vector3d& p) {
+    return (lower - p).cwiseMax(p - upper).cwiseMax(0.0).squaredNorm();
+  }
+
   Eigen::Matrix3Xd points_;
-  Eigen::Matrix3Xd lower_, upper_;
+  Eigen::Matrix3Xd lower_, upper_;                ///< Each chunk's box.
+  Eigen::Matrix3Xd groups_lower_, groups_upper_;  ///< Each group's box.
 };
 
 /// A hand's shapes placed in the object's frame, checked against the object and the scene.

@@ -23,12 +23,12 @@ struct FitSettings {
   double metres_per_unit = 1.0;  ///< The object's length unit (0.001 for mm).
   double tip_tolerance = 1e-3;   ///< Most distance of a fingertip from its target.
   double penetration_tolerance =
-      1e-3;                        ///< Deepest object point inside a link, or link in a region.
-  int max_iterations = 200;        ///< Levenberg-Marquardt iterations per start.
-  int separation_iterations = 15;  ///< Iterations that push a hand out of the object.
-  int separations = 4;             ///< Starts per fit that may be pushed out of the object.
-  int palm_rotations = 3;          ///< Starts per assignment: turns about the opposition axis.
-  HandConstraints scene;           ///< Its excluded half-spaces and boxes, in the object's unit.
+      1e-3;                       ///< Deepest object point inside a link, or link in a region.
+  int max_iterations = 200;       ///< Levenberg-Marquardt iterations per start.
+  int separation_iterations = 8;  ///< Iterations that push a hand out of the object.
+  int separations = 4;            ///< Starts per fit that may be pushed out of the object.
+  int palm_rotations = 3;         ///< Starts per assignment: turns about the opposition axis.
+  HandConstraints scene;          ///< Its excluded half-spaces and boxes, in the object's unit.
 };
 
 /// What one fit tried.
