@@ -7,11 +7,12 @@ add_library(graspga_io_readers
   point_file.cc
   ply_format.cc
   cgal_normal_estimation.cc
+  convex_hull.cc
 )
 target_include_directories(graspga_io_readers PUBLIC ${PROJECT_SOURCE_DIR})
 # CGAL's jet fitting needs its Eigen backend (CGAL_EIGEN3_ENABLED).
 include(CGAL_Eigen3_support)
-target_link_libraries(graspga_io_readers PUBLIC graspga_request
+target_link_libraries(graspga_io_readers PUBLIC graspga_request graspga_hand_model
   PRIVATE assimp::assimp CGAL::CGAL CGAL::Eigen3_support)
 set_target_properties(graspga_io_readers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -4,9 +4,39 @@
 #include <filesystem>
 
 #include "hand/model/bundled_hands.h"
+#include "io/convex_hull.h"
 #include "io/file_bytes.h"
+#include "io/mesh_file.h"
 
 namespace graspga {
+
+namespace {
+
+/// Reads a URDF's mesh beside it (a path relative to the URDF's folder, absolute, or file://)
+/// as its convex hull, scaled.
+hand::MeshHullLoader meshes_beside(const std::filesystem::path& urdf_folder) {
+  return [urdf_folder](const std::string& filename, const Eigen::Vector3d& scale) {
+    std::string name = filename;
+    if (name.rfind("package://", 0) == 0) {
+      throw hand::HandModelError("mesh '" + filename +
+                                 "': package:// needs a ROS package path; "
+                                 "give the mesh's path relative to the URDF");
+    }
+    if (name.rfind("file://", 0) == 0) name = name.substr(7);
+    const std::filesystem::path path = std::filesystem::path(name).is_absolute()
+                                           ? std::filesystem::path(name)
+                                           : urdf_folder / name;
+    try {
+      TriangleMesh mesh = load_mesh(path.string());
+      mesh.vertices = scale.asDiagonal() * mesh.vertices;
+      return convex_hull(mesh.vertices, "mesh '" + path.string() + "'");
+    } catch (const std::invalid_argument& error) {
+      throw hand::HandModelError(error.what());
+    }
+  };
+}
+
+}  // namespace
 
 std::shared_ptr<const hand::HandModel> load_hand(const std::string& name_or_path) {
   const std::filesystem::path path(name_or_path);
@@ -35,7 +65,8 @@ std::shared_ptr<const hand::HandModel> load_hand(const std::string& name_or_path
     throw hand::HandModelError(error.what());
   }
   try {
-    return std::make_shared<const hand::HandModel>(urdf_text, std::move(description));
+    return std::make_shared<const hand::HandModel>(urdf_text, std::move(description),
+                                                   meshes_beside(urdf_path.parent_path()));
   } catch (const hand::HandModelError& error) {
     throw hand::HandModelError(urdf_path.string() + ": " + error.what());
   }

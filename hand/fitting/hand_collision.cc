@@ -2,6 +2,7 @@
 #include "hand/fitting/hand_collision.h"
 
 #include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/halfspace.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -28,6 +29,19 @@ std::shared_ptr<fcl::CollisionGeometryd> fcl_shape(const CollisionShape& shape) 
       return std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
     case CollisionShape::Kind::kCylinder:
       return std::make_shared<fcl::Cylinderd>(shape.size.x(), shape.size.y());
+    case CollisionShape::Kind::kConvex: {
+      auto vertices = std::make_shared<std::vector<fcl::Vector3d>>();
+      for (Eigen::Index v = 0; v < shape.hull.vertices.cols(); ++v) {
+        vertices->push_back(shape.hull.vertices.col(v));
+      }
+      auto faces = std::make_shared<std::vector<int>>();  // FCL's: count, then the indices
+      for (Eigen::Index f = 0; f < shape.hull.faces.cols(); ++f) {
+        faces->insert(faces->end(),
+                      {3, shape.hull.faces(0, f), shape.hull.faces(1, f), shape.hull.faces(2, f)});
+      }
+      return std::make_shared<fcl::Convexd>(vertices, static_cast<int>(shape.hull.faces.cols()),
+                                            faces);
+    }
     case CollisionShape::Kind::kSphere:
       break;
   }
@@ -41,6 +55,8 @@ double bounding_radius(const CollisionShape& shape) {
       return 0.5 * shape.size.norm();
     case CollisionShape::Kind::kCylinder:
       return std::hypot(shape.size.x(), 0.5 * shape.size.y());
+    case CollisionShape::Kind::kConvex:
+      return shape.hull.vertices.colwise().norm().maxCoeff();
     case CollisionShape::Kind::kSphere:
       break;
   }
@@ -56,6 +72,10 @@ double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point
     case CollisionShape::Kind::kCylinder:
       return box_distance<2>(Eigen::Vector2d(std::hypot(point.x(), point.y()), point.z()),
                              Eigen::Vector2d(shape.size.x(), 0.5 * shape.size.y()));
+    case CollisionShape::Kind::kConvex:
+      // The farthest face plane: inside, minus the distance to the nearest face (exact, the
+      // polytope being convex); outside, the distance to that plane, a lower bound.
+      return (shape.plane_normals.transpose() * point - shape.plane_offsets).maxCoeff();
     case CollisionShape::Kind::kSphere:
       break;
   }

@@ -17,7 +17,9 @@
 
 namespace graspga::hand {
 
-/// Signed distance from `point` (in the shape's frame) to the shape: below 0 inside.
+/// Signed distance from `point` (in the shape's frame) to the shape: below 0 inside. Exact for
+/// boxes, cylinders and spheres; for a convex hull exact inside and a lower bound outside (the
+/// distance to its farthest face plane).
 double signed_distance(const CollisionShape& shape, const Eigen::Vector3d& point);
 
 /// An object's points in chunks of neighbours (in Morton order) with each chunk's bounding box,

@@ -79,7 +79,24 @@ KDL::Segment segment_of(const urdf::Joint& joint) {
   }
 }
 
-std::vector<CollisionShape> shapes_of(const urdf::Link& link) {
+/// A hull's face planes: unit outward normals and offsets. @throws HandModelError if flat.
+void add_planes(CollisionShape& shape, const std::string& link) {
+  const ConvexHull& hull = shape.hull;
+  shape.plane_normals.resize(3, hull.faces.cols());
+  shape.plane_offsets.resize(hull.faces.cols());
+  for (Eigen::Index f = 0; f < hull.faces.cols(); ++f) {
+    const Eigen::Vector3d a = hull.vertices.col(hull.faces(0, f));
+    const Eigen::Vector3d normal =
+        (hull.vertices.col(hull.faces(1, f)) - a).cross(hull.vertices.col(hull.faces(2, f)) - a);
+    if (!(normal.norm() > 0.0)) {
+      throw HandModelError("link '" + link + "' has a mesh whose convex hull is flat");
+    }
+    shape.plane_normals.col(f) = normal.normalized();
+    shape.plane_offsets[f] = shape.plane_normals.col(f).dot(a);
+  }
+}
+
+std::vector<CollisionShape> shapes_of(const urdf::Link& link, const MeshHullLoader& meshes) {
   std::vector<CollisionShape> shapes;
   for (const auto& collision : link.collision_array) {
     if (!collision || !collision->geometry) continue;
@@ -103,10 +120,24 @@ std::vector<CollisionShape> shapes_of(const urdf::Link& link) {
         shape.kind = CollisionShape::Kind::kSphere;
         shape.size = Eigen::Vector3d(static_cast<const urdf::Sphere&>(geometry).radius, 0, 0);
         break;
+      case urdf::Geometry::MESH: {
+        if (!meshes) {
+          throw HandModelError("link " + quoted(link.name) +
+                               " has mesh collision geometry, and no mesh files can be read here "
+                               "(a bundled hand's URDF, or a hand sent to a server)");
+        }
+        const auto& mesh = static_cast<const urdf::Mesh&>(geometry);
+        shape.kind = CollisionShape::Kind::kConvex;
+        shape.hull =
+            meshes(mesh.filename, Eigen::Vector3d(mesh.scale.x, mesh.scale.y, mesh.scale.z));
+        add_planes(shape, link.name);
+        shapes.push_back(shape);
+        continue;
+      }
       default:
         throw HandModelError("link " + quoted(link.name) +
-                             " has mesh collision geometry; graspga's hands take boxes, "
-                             "cylinders and spheres (docs/hands.md, \"Adding a hand\")");
+                             " has collision geometry of a kind "
+                             "graspga does not know");
     }
     if (!(shape.size.minCoeff() >= 0.0) ||
         (shape.kind == CollisionShape::Kind::kBox && !(shape.size.minCoeff() > 0.0)) ||
@@ -120,7 +151,8 @@ std::vector<CollisionShape> shapes_of(const urdf::Link& link) {
 
 }  // namespace
 
-HandModel::HandModel(const std::string& urdf_text, HandDescription description)
+HandModel::HandModel(const std::string& urdf_text, HandDescription description,
+                     const MeshHullLoader& meshes)
     : description_(std::move(description)), urdf_text_(urdf_text) {
   std::string error;
   const urdf::ModelInterfaceSharedPtr urdf = parse_urdf(urdf_text, error);
@@ -189,7 +221,7 @@ HandModel::HandModel(const std::string& urdf_text, HandDescription description)
     link.finger = item.finger;
     link.segment = item.segment;
     link.offset = item.offset;
-    link.shapes = shapes_of(*item.link);
+    link.shapes = shapes_of(*item.link, meshes);
     for (CollisionShape& shape : link.shapes) shape.origin = item.offset * shape.origin;
     links_.push_back(std::move(link));
     for (const auto& child : item.link->child_links) {

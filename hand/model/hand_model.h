@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <kdl/chain.hpp>
 #include <map>
 #include <stdexcept>
@@ -45,13 +46,29 @@ class HandModelError : public std::invalid_argument {
 ///         two, fewer than 2 or more than 5 fingers, an opening outside [0, 1].
 HandDescription parse_hand_description(const std::string& yaml_text);
 
+/// A convex polytope: a mesh's convex hull, its triangles wound outward.
+struct ConvexHull {
+  Eigen::Matrix3Xd vertices;  ///< 3 x V.
+  Eigen::Matrix3Xi faces;     ///< 3 x F vertex indices, counter-clockwise seen from outside.
+};
+
+/// Reads a URDF mesh (its `filename` as the URDF gives it, scaled by `scale`) as its convex
+/// hull; io/hand_file.h gives one that reads files beside the URDF.
+/// @throws HandModelError naming the file.
+using MeshHullLoader =
+    std::function<ConvexHull(const std::string& filename, const Eigen::Vector3d& scale)>;
+
 /// A collision primitive of a link, in the link's frame.
 struct CollisionShape {
-  enum class Kind { kBox, kCylinder, kSphere };
+  enum class Kind { kBox, kCylinder, kSphere, kConvex };
   Kind kind = Kind::kSphere;
   /// Box: the full sizes along x, y, z. Cylinder: radius, length (along z). Sphere: radius.
+  /// Convex: unused.
   Eigen::Vector3d size = Eigen::Vector3d::Zero();
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  ///< Shape frame in the link frame.
+  ConvexHull hull;                 ///< Convex: the mesh's hull, in the shape frame.
+  Eigen::Matrix3Xd plane_normals;  ///< Convex: each face's unit outward normal n ...
+  Eigen::VectorXd plane_offsets;   ///< ... and offset d: the face's plane is n . p = d.
 };
 
 /// A link of the hand below the palm, with its collision geometry.
@@ -82,10 +99,13 @@ struct Finger {
 class HandModel {
  public:
   /// @param urdf_text  the URDF's XML (only its kinematic and collision elements are used).
+  /// @param meshes  reads mesh collision geometry as its convex hull; without it a mesh is an
+  ///                error.
   /// @throws HandModelError naming the link or joint: a URDF urdfdom cannot parse, a palm or tip
   ///         link it lacks, a tip below no palm, a joint neither revolute, prismatic nor fixed, a
-  ///         revolute joint without limits, a mesh or capsule collision geometry.
-  HandModel(const std::string& urdf_text, HandDescription description);
+  ///         revolute joint without limits, a mesh without `meshes` or whose hull is flat.
+  HandModel(const std::string& urdf_text, HandDescription description,
+            const MeshHullLoader& meshes = {});
 
   const std::string& name() const { return description_.name; }
   const HandDescription& description() const { return description_; }

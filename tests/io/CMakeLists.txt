@@ -6,4 +6,5 @@ graspga_test_binary(io_tests LABEL unit
     cgal_normal_estimation_test.cc
     object_source_test.cc
     run_json_test.cc
-  LIBS graspga_io graspga_run_json)
+    hand_file_test.cc
+  LIBS graspga_io graspga_run_json graspga_hand_fitting)

@@ -86,6 +86,28 @@ TEST_P(SyntheticFitTest, ContactsPlacedByTheHandsKinematicsFitToAMicrometre) {
 
 INSTANTIATE_TEST_SUITE_P(BundledHands, SyntheticFitTest, ::testing::Values("allegro4", "barrett3"));
 
+TEST(HandFitterTest, AnObjectInMillimetresGetsTheSameHandInMillimetres) {
+  const HandModel& hand = bundled_hand("allegro4");
+  std::mt19937_64 rng(21);
+  const PlacedGrasp grasp = place_grasp(hand, rng);
+  HandFitter metres(hand, Eigen::Matrix3Xd(3, 0), FitSettings{});
+  FitSettings in_mm;
+  in_mm.metres_per_unit = 0.001;
+  HandFitter millimetres(hand, Eigen::Matrix3Xd(3, 0), in_mm);
+  std::vector<Eigen::Vector3d> contacts_mm;
+  for (const Eigen::Vector3d& c : grasp.contacts) contacts_mm.push_back(c * 1000.0);
+  const auto a = metres.fit(grasp.contacts, grasp.normals);
+  const auto b = millimetres.fit(contacts_mm, grasp.normals);
+  ASSERT_TRUE(a && b);
+  EXPECT_LT((b->palm.position - 1000.0 * a->palm.position).norm(), 1e-6);  // mm
+  EXPECT_LT(b->palm.orientation.angularDistance(a->palm.orientation), 1e-9);
+  EXPECT_EQ(b->fingers, a->fingers);
+  for (std::size_t j = 0; j < a->joint_positions.size(); ++j) {
+    EXPECT_NEAR(b->joint_positions[j], a->joint_positions[j], 1e-9);
+  }
+  for (double distance : b->tip_distances) EXPECT_LT(distance, 1e-3);  // mm: a micrometre
+}
+
 TEST(HandFitterTest, ContactsOutOfReachDoNotFit) {
   const HandModel& hand = bundled_hand("allegro4");
   HandFitter fitter(hand, Eigen::Matrix3Xd(3, 0), FitSettings{});
