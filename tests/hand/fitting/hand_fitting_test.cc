@@ -84,7 +84,7 @@ TEST_P(SyntheticFitTest, ContactsPlacedByTheHandsKinematicsFitToAMicrometre) {
   EXPECT_EQ(fitted, 40);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledHands, SyntheticFitTest, ::testing::Values("allegro4", "barrett3"));
+INSTANTIATE_TEST_SUITE_P(BundledHands, SyntheticFitTest, ::testing::ValuesIn(bundled_hand_names()));
 
 TEST(HandFitterTest, AnObjectInMillimetresGetsTheSameHandInMillimetres) {
   const HandModel& hand = bundled_hand("allegro4");
