@@ -21,12 +21,16 @@ namespace {
 TEST(SignedDistanceTest, AgreesWithFclOutsideAndIsNegativeInside) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> coordinate(-0.06, 0.06);
+  const auto shape = [](CollisionShape::Kind kind, const Eigen::Vector3d& size) {
+    CollisionShape made;
+    made.kind = kind;
+    made.size = size;
+    return made;
+  };
   const std::vector<CollisionShape> shapes = {
-      {CollisionShape::Kind::kBox, Eigen::Vector3d(0.02, 0.03, 0.05),
-       Eigen::Isometry3d::Identity()},
-      {CollisionShape::Kind::kCylinder, Eigen::Vector3d(0.015, 0.04, 0),
-       Eigen::Isometry3d::Identity()},
-      {CollisionShape::Kind::kSphere, Eigen::Vector3d(0.012, 0, 0), Eigen::Isometry3d::Identity()}};
+      shape(CollisionShape::Kind::kBox, Eigen::Vector3d(0.02, 0.03, 0.05)),
+      shape(CollisionShape::Kind::kCylinder, Eigen::Vector3d(0.015, 0.04, 0)),
+      shape(CollisionShape::Kind::kSphere, Eigen::Vector3d(0.012, 0, 0))};
   const std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geometries = {
       std::make_shared<fcl::Boxd>(0.02, 0.03, 0.05), std::make_shared<fcl::Cylinderd>(0.015, 0.04),
       std::make_shared<fcl::Sphered>(0.012)};
