@@ -144,7 +144,7 @@ def plan_item(path: str, options: Mapping[str, Any], service: Mapping[str, Any] 
             )
         except (ValueError, TypeError, RuntimeError) as error:
             return {"error": str(error)}
-        return {**result, "record": run.record, "status": run.status, "message": run.message}
+        return {**result, "record": _sized(run.record, loaded.scale), "status": run.status, "message": run.message}
     global _client
     if _client is None:
         _client = graspga.Client(service["domain"], service["action_name"], service["profile"], service["security"])
@@ -163,12 +163,19 @@ def plan_item(path: str, options: Mapping[str, Any], service: Mapping[str, Any] 
         return {"error": str(error)}
     return {
         **result,
-        "record": run.record,
+        "record": _sized(run.record, loaded.scale),
         "status": run.status,
         "message": run.message,
         "goal_id": run.goal_id,
         "estimated_normals": run.estimated_normals,
     }
+
+
+def _sized(record: dict[str, Any], scale: float) -> dict[str, Any]:
+    """The record with the factor its object was scaled by here (``object.scale``), if not 1."""
+    if scale != 1.0:
+        record.setdefault("object", {})["scale"] = scale
+    return record
 
 
 # -- the JSONL file -----------------------------------------------------------------------------

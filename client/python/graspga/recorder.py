@@ -322,6 +322,11 @@ class Recorder:
             (status, message, _now(), run_id),
         )
 
+    def set_object_scale(self, run_id: int, scale: float) -> None:
+        """The factor the run's object was scaled by before it was sent (``object.scale``)."""
+        with self._Transaction(self._db):
+            self._db.execute("UPDATE runs SET object_scale = ? WHERE id = ?", (scale, run_id))
+
     # -- batches (graspga batch) ---------------------------------------------------------
     def start_batch(self, input_path: str, options: Mapping[str, Any], offline: bool) -> int:
         """A new batch of ``input_path`` (a directory or manifest) planned with the command

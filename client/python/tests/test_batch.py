@@ -9,9 +9,12 @@ import subprocess
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+import numpy as np
 import pytest
 from conftest import cli_command, run_cli, wait_until
 from offline_runs import OFFLINE, offline_run
+
+from graspga.recorder import Recorder
 
 #: Small objects, but enough generations that a batch of ten takes a second or two to kill.
 PLAN = {"points": 120, "population": 40, "generations": 1500, "seed": 11}
@@ -241,3 +244,19 @@ def test_batch_on_a_server_gives_the_offline_grasps(server, tmp_path, db):
     for line in lines:
         assert line["goal_id"]
         _same_as_offline(line, tmp_path / "parts" / line["batch"]["item"], generations=20)
+
+
+def test_fit_size_sizes_every_object_and_is_recorded(tmp_path, db):
+    """--fit-size: each object's bounding-box diagonal becomes 0.08, and its record says by what."""
+    _meshes(tmp_path / "parts", 2)
+    out = tmp_path / "out.jsonl"
+    result = run_cli(
+        "batch", str(tmp_path / "parts"), "--offline", "--db", str(db), "--out", str(out),
+        *_flags(generations=5, fit_size=0.08),
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    with Recorder(db) as recorder:
+        for line in _lines(out):
+            positions, _ = recorder.points(line["batch"]["run_id"])
+            assert abs(np.linalg.norm(np.ptp(positions, axis=0)) - 0.08) < 1e-12
+            assert 0.0 < line["object"]["scale"] < 1.0

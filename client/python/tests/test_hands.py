@@ -61,6 +61,7 @@ def test_graspga_plan_over_dds_records_and_exports_the_hand(server, db, tmp_path
         run_id = recorder.list_runs()[-1]["id"]
         record = recorder.run_record(run_id)
     assert record["hand"]["hand"] == "allegro4" and record["hand"]["hand_candidates"] == 60
+    assert record["object"]["scale"] == graspga.load_object("duck", 1200, 1, fit_size=0.08).scale
     assert record["hand_fits"]["hand"] == "allegro4" and record["hand_fits"]["fitted"] == len(record["grasps"]) > 0
     names = record["grasps"][0]["hand"]["joint_names"]
     assert len(names) == 16 and all(len(g["hand"]["joint_positions"]) == 16 for g in record["grasps"])

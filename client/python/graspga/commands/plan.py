@@ -132,6 +132,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
             return fail("stopped waiting; the run is recorded as interrupted", EXIT_CANCELED)
         finally:
             bar.close()
+        if loaded.scale != 1.0:  # sized here (--scale, --fit-size): the server never knew
+            recorder.set_object_scale(recording.run_id, loaded.scale)
+            run.record.setdefault("object", {})["scale"] = loaded.scale
     print(f"run {recording.run_id} {run.status}: {run.message}")
     fits = run.record.get("hand_fits")
     if fits:
