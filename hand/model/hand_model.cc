@@ -220,7 +220,6 @@ HandModel::HandModel(const std::string& urdf_text, HandDescription description,
     link.name = item.link->name;
     link.finger = item.finger;
     link.segment = item.segment;
-    link.offset = item.offset;
     link.shapes = shapes_of(*item.link, meshes);
     for (CollisionShape& shape : link.shapes) shape.origin = item.offset * shape.origin;
     links_.push_back(std::move(link));

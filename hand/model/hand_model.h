@@ -76,9 +76,9 @@ struct HandLink {
   std::string name;
   int finger = -1;   ///< The finger whose chain holds it; -1: rigid with the palm.
   int segment = -1;  ///< With a finger: the chain segment its frame is rigid with.
-  /// The link's frame in its reference frame: the palm's (finger -1) or the segment's tip frame.
-  Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();
-  std::vector<CollisionShape> shapes;  ///< Origins in the reference frame, `offset` applied.
+  /// Origins in the reference frame (the palm's, or the segment's tip frame), so that a link
+  /// rigid with another through fixed joints carries those joints' offsets in its shapes.
+  std::vector<CollisionShape> shapes;
 };
 
 /// A moving joint of the hand, in the order of the hand's joint vector.
