@@ -8,17 +8,9 @@ import URDFLoader from 'urdf-loader';
 import { api } from './api.js';
 
 const MATERIAL = new THREE.MeshNormalMaterial({ transparent: true, opacity: 0.55, depthWrite: false });
-const models = new Map(); // hand name -> Promise of {palm, urdf}
-
-/** The hand's description from the server, fetched once per name. */
-function handModel(name) {
-  if (!models.has(name)) models.set(name, api.hand(name));
-  return models.get(name);
-}
-
 /** A new three.js robot of the hand `name`, its collision shapes shown. */
 async function buildRobot(name) {
-  const { urdf, palm, fingers, tips } = await handModel(name);
+  const { urdf, palm, fingers, tips } = await api.hand(name);
   const loader = new URDFLoader();
   loader.parseVisual = false;
   loader.parseCollision = true;
