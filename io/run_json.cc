@@ -122,47 +122,50 @@ class RecordReader {
     return grasp;
   }
 
+  /// A list of `size` reals (kAnySize: any number).
+  std::vector<double> reals(const nlohmann::json& value, const std::string& path,
+                            std::size_t size) const {
+    std::vector<double> out;
+    const auto& list = array(value, path, size);
+    for (std::size_t i = 0; i < list.size(); ++i) out.push_back(real(list[i], at(path, i)));
+    return out;
+  }
+
+  /// A list of `size` strings (kAnySize: any number).
+  std::vector<std::string> texts(const nlohmann::json& value, const std::string& path,
+                                 std::size_t size) const {
+    std::vector<std::string> out;
+    const auto& list = array(value, path, size);
+    for (std::size_t i = 0; i < list.size(); ++i) out.push_back(text(list[i], at(path, i)));
+    return out;
+  }
+
   /// A grasp's `hand` of D contacts (docs/run-schema.md), as hand_json() writes it.
   HandConfiguration hand(const nlohmann::json& value, const std::string& path,
                          std::size_t d) const {
     const auto& entry = object(value, path);
-    auto field = [&](const char* key) -> const nlohmann::json& { return member(entry, path, key); };
-    auto texts = [&](const char* key, std::size_t size) {
-      std::vector<std::string> out;
-      const auto& list = array(field(key), join(path, key), size);
-      for (std::size_t i = 0; i < list.size(); ++i)
-        out.push_back(text(list[i], at(join(path, key), i)));
-      return out;
-    };
-    auto reals = [&](const char* key, std::size_t size) {
-      std::vector<double> out;
-      const auto& list = array(field(key), join(path, key), size);
-      for (std::size_t i = 0; i < list.size(); ++i)
-        out.push_back(real(list[i], at(join(path, key), i)));
-      return out;
+    const auto field = [&](const char* key) -> const nlohmann::json& {
+      return member(entry, path, key);
     };
     HandConfiguration hand;
     hand.hand = text(field("hand"), join(path, "hand"));
-    const auto& palm = object(field("palm"), join(path, "palm"));
-    hand.palm.position =
-        vector3(member(palm, join(path, "palm"), "position"), join(path, "palm.position"));
-    const std::vector<double> q = [&] {
-      std::vector<double> out;
-      const auto& list =
-          array(member(palm, join(path, "palm"), "orientation"), join(path, "palm.orientation"), 4);
-      for (std::size_t i = 0; i < 4; ++i)
-        out.push_back(real(list[i], at(join(path, "palm.orientation"), i)));
-      return out;
-    }();
+    const std::string palm_path = join(path, "palm");
+    const auto& palm = object(field("palm"), palm_path);
+    hand.palm.position = vector3(member(palm, palm_path, "position"), join(palm_path, "position"));
+    const std::vector<double> q =
+        reals(member(palm, palm_path, "orientation"), join(palm_path, "orientation"), 4);
     hand.palm.orientation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
-    hand.joint_names = texts("joint_names", kAnySize);
-    hand.joint_positions = reals("joint_positions", hand.joint_names.size());
-    hand.pre_grasp_positions = reals("pre_grasp_positions", hand.joint_names.size());
-    hand.fingers = texts("fingers", d);
+    hand.joint_names = texts(field("joint_names"), join(path, "joint_names"), kAnySize);
+    const std::size_t joints = hand.joint_names.size();
+    hand.joint_positions = reals(field("joint_positions"), join(path, "joint_positions"), joints);
+    hand.pre_grasp_positions =
+        reals(field("pre_grasp_positions"), join(path, "pre_grasp_positions"), joints);
+    hand.fingers = texts(field("fingers"), join(path, "fingers"), d);
     const auto& tips = array(field("tip_centres"), join(path, "tip_centres"), d);
-    for (std::size_t i = 0; i < d; ++i)
+    for (std::size_t i = 0; i < d; ++i) {
       hand.tip_centres.push_back(vector3(tips[i], at(join(path, "tip_centres"), i)));
-    hand.tip_distances = reals("tip_distances", d);
+    }
+    hand.tip_distances = reals(field("tip_distances"), join(path, "tip_distances"), d);
     const auto& clearance = field("clearance");
     hand.clearance = clearance.is_null() ? std::numeric_limits<double>::infinity()
                                          : real(clearance, join(path, "clearance"));
