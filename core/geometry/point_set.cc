@@ -11,6 +11,8 @@
 #include <tuple>
 #include <vector>
 
+#include "core/common/number_text.h"
+
 namespace graspga {
 namespace {
 
@@ -131,7 +133,15 @@ Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals, const std::string&
   return normals;
 }
 
+void check_size_options(double scale, double fit_size) {
+  if (fit_size > 0.0 && scale != 1.0) {
+    throw std::invalid_argument("fit_size: set with scale " + shortest_text(scale) +
+                                "; give one of them");
+  }
+}
+
 double size_factor(const Eigen::Matrix3Xd& positions, double scale, double fit_size) {
+  check_size_options(scale, fit_size);
   if (!(fit_size > 0.0)) return scale;
   const double diagonal =
       positions.cols() == 0

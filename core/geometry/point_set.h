@@ -46,9 +46,14 @@ void validate_point_set(const PointSet& points, const std::string& what = "point
 Eigen::Matrix3Xd normalized_normals(Eigen::Matrix3Xd normals,
                                     const std::string& what = "point set");
 
+/// @throws std::invalid_argument "fit_size: set with scale 2; give one of them" when both size
+///         an object (fit_size > 0 and scale not 1).
+void check_size_options(double scale, double fit_size);
+
 /// The factor that makes an object the size asked for: `fit_size` over the diagonal of the
 /// positions' bounding box when fit_size > 0, else `scale`.
-/// @throws std::invalid_argument when fit_size > 0 and every position coincides.
+/// @throws std::invalid_argument as check_size_options(), or when fit_size > 0 and every
+///         position coincides.
 double size_factor(const Eigen::Matrix3Xd& positions, double scale, double fit_size);
 
 }  // namespace graspga

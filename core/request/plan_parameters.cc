@@ -268,11 +268,8 @@ void validate_plan_parameters(const PlanParameters& parameters) {
                                            shortest_text(hand.max_span) +
                                            ": no two contacts could keep both");
   }
-  if (parameters.fit_size > 0.0 && parameters.scale != 1.0) {
-    throw FieldError("fit_size",
-                     "set with scale " + shortest_text(parameters.scale) + "; give one of them");
-  }
   try {
+    check_size_options(parameters.scale, parameters.fit_size);
     validate_measure_parameters(parameters.measures, parameters.contact_model,
                                 parameters.search.fingers);
   } catch (const std::invalid_argument& error) {  // "FIELD: DETAIL"

@@ -36,8 +36,6 @@ def load_object(
     or a point file; sampled exactly as ``graspga-offline --seed`` samples it, and sized as its
     ``--scale`` or ``--fit-size`` (the bounding-box diagonal; docs/hands.md). What the reader
     skipped is in ``warnings`` and is also issued as a ``UserWarning``."""
-    if fit_size > 0.0 and scale != 1.0:
-        raise ValueError(f"fit_size: set with scale {scale:g}; give one of them")
     loaded = _native.load_object(str(name_or_path), points, seed, scale, fit_size)
     for message in loaded["warnings"]:
         warnings.warn(message, UserWarning, stacklevel=2)
