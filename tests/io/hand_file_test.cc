@@ -9,6 +9,7 @@
 #include "hand/fitting/hand_kinematics.h"
 #include "io/convex_hull.h"
 #include "temp_dir_test.h"
+#include "tests/common/test_hands.h"
 
 namespace graspga {
 namespace {
@@ -34,28 +35,13 @@ std::string cube_stl(double h) {
   return text + "endsolid cube\n";
 }
 
-/// Two fingers side by side, each tip a mesh; `mesh` is the tips' filename.
+/// The pinch hand (tests/common/test_hands.h) with each tip the mesh `mesh`, scaled 1 1 2.
 std::string pinch_urdf(const std::string& mesh) {
-  std::string tip = "<collision><geometry><mesh filename=\"" + mesh +
-                    "\" scale=\"1 1 2\"/></geometry></collision>";
-  return R"(<robot name="pinch"><link name="palm"/>
-  <joint name="a" type="revolute"><parent link="palm"/><child link="a_tip"/>
-    <origin xyz="0 0.02 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="a_tip">)" +
-         tip + R"(</link>
-  <joint name="b" type="revolute"><parent link="palm"/><child link="b_tip"/>
-    <origin xyz="0 -0.02 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="b_tip">)" +
-         tip + R"(</link></robot>)";
+  return testing::pinch_urdf("<collision><geometry><mesh filename=\"" + mesh +
+                             "\" scale=\"1 1 2\"/></geometry></collision>");
 }
 
-const char* kPinch = R"(name: pinch
-urdf: pinch.urdf
-palm: palm
-fingers:
-  - {name: a, tip: a_tip, radius: 0.01, thumb: true}
-  - {name: b, tip: b_tip, radius: 0.01}
-)";
+const char* const kPinch = testing::kPinchDescription;
 
 class HandFileTest : public testing::TempDirTest {};
 

@@ -76,24 +76,18 @@ TEST(HandServiceTest, AHandFileOrAHandOfOtherFingersIsRefusedByName) {
   Client client(domain);
   ASSERT_TRUE(client.wait_for_server(10s)) << server.log();
   const LoadedObject torus = object("torus", 300, 1);
-  PlanParameters search = small_search(1);
-  search.hand_name = "hands/mine.yaml";
-  auto handle = client.submit(goal_for(torus, search));
-  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kRejected);
-  EXPECT_THAT(
-      handle->rejection_reason(),
-      ::testing::HasSubstr("hand: 'hands/mine.yaml' is a file; a server takes bundled hands only"));
-  search.hand_name = "barrett3";
-  handle = client.submit(goal_for(torus, search));
-  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kRejected);
-  EXPECT_THAT(
-      handle->rejection_reason(),
-      ::testing::HasSubstr("hand: barrett3 has 3 fingers, the request 4 (set fingers to 3)"));
-  search.hand_name = "shadow";
-  handle = client.submit(goal_for(torus, search));
-  ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kRejected);
-  EXPECT_THAT(handle->rejection_reason(),
-              ::testing::HasSubstr("hand: no bundled hand 'shadow' (allegro4 or barrett3)"));
+  // Each hand a goal may name wrongly, and the reason the server gives.
+  const std::vector<std::pair<std::string, std::string>> refusals = {
+      {"hands/mine.yaml", "hand: 'hands/mine.yaml' is a file; a server takes bundled hands only"},
+      {"barrett3", "hand: barrett3 has 3 fingers, the request 4 (set fingers to 3)"},
+      {"shadow", "hand: no bundled hand 'shadow' (allegro4 or barrett3)"}};
+  for (const auto& [hand, reason] : refusals) {
+    PlanParameters search = small_search(1);
+    search.hand_name = hand;
+    const auto handle = client.submit(goal_for(torus, search));
+    ASSERT_EQ(handle->wait_accepted(10s), Acceptance::kRejected) << hand;
+    EXPECT_THAT(handle->rejection_reason(), ::testing::HasSubstr(reason));
+  }
 }
 
 }  // namespace

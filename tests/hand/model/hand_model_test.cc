@@ -9,6 +9,7 @@
 
 #include "hand/fitting/hand_kinematics.h"
 #include "hand/model/bundled_hands.h"
+#include "tests/common/test_hands.h"
 
 namespace graspga::hand {
 namespace {
@@ -142,23 +143,8 @@ TEST(HandKinematicsTest, LinkFramesEndAtTheTips) {
   }
 }
 
-const char* kTwoFingers = R"(<robot name="pinch">
-  <link name="palm"/>
-  <joint name="a" type="revolute"><parent link="palm"/><child link="a_tip"/>
-    <origin xyz="0 0.02 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="a_tip"/>
-  <joint name="b" type="revolute"><parent link="palm"/><child link="b_tip"/>
-    <origin xyz="0 -0.02 0"/><axis xyz="1 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="b_tip"/>
-</robot>)";
-
-const char* kTwoFingerDescription = R"(name: pinch
-urdf: pinch.urdf
-palm: palm
-fingers:
-  - {name: a, tip: a_tip, radius: 0.01, thumb: true}
-  - {name: b, tip: b_tip, radius: 0.01}
-)";
+const std::string kTwoFingers = testing::pinch_urdf();
+const char* const kTwoFingerDescription = testing::kPinchDescription;
 
 TEST(HandModelTest, ASmallUserHandParses) {
   const HandModel hand(kTwoFingers, parse_hand_description(kTwoFingerDescription));
