@@ -5,7 +5,10 @@ find_program(FASTDDSGEN fastddsgen REQUIRED)
 set(GRASPGA_IDL_FILES
   unique_identifier_msgs
   builtin_interfaces
+  std_msgs
   geometry_msgs
+  sensor_msgs
+  visualization_msgs
   action_msgs
   graspga
   rmw_dds_common

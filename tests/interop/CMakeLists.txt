@@ -24,7 +24,7 @@ enable_language(C)
 # Plain CDR (XCDR1) as fastddsgen's types: idlc -x final. @appendable would make Cyclone write
 # XCDR2, which nothing matches.
 get_filename_component(idl_dir ${CMAKE_CURRENT_SOURCE_DIR}/../../idl ABSOLUTE)
-set(idl_names unique_identifier_msgs builtin_interfaces geometry_msgs action_msgs graspga)
+set(idl_names unique_identifier_msgs builtin_interfaces std_msgs geometry_msgs action_msgs graspga)
 set(idl_files)
 set(generated_c)
 foreach(name IN LISTS idl_names)

@@ -1,6 +1,8 @@
 """The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, is idl/'s types
 field by field, and so are the ROS 2 messages the server speaks beside it (action_msgs,
-builtin_interfaces, geometry_msgs, unique_identifier_msgs, rmw_dds_common)."""
+builtin_interfaces, geometry_msgs, unique_identifier_msgs, rmw_dds_common) and the messages it
+publishes for RViz2 and Foxglove (std_msgs, sensor_msgs, visualization_msgs: ROS 2's own .msg
+files, idl/ros/upstream)."""
 
 from pathlib import Path
 
@@ -17,6 +19,7 @@ from rosidl_rules import (
 
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "idl" / "ros" / "graspga_interfaces"
+UPSTREAM_FILES = ROOT / "idl" / "ros" / "upstream"
 
 # ROS 2's own definitions of the messages graspga's IDL mirrors, as in ros2/rcl_interfaces
 # (jazzy: builtin_interfaces, action_msgs), ros2/common_interfaces (geometry_msgs),
@@ -104,6 +107,21 @@ def test_the_ros_messages_the_server_speaks_are_rosidls():
         ("rmw_dds_common_humble",) + entry[1:] for entry in UPSTREAM[-2:]
     ])  # fmt: skip
     assert differences(humble, idl) == []
+
+
+def test_the_viz_messages_are_ros_2s_own_msg_files():
+    packages = sorted(path for path in UPSTREAM_FILES.iterdir() if path.is_dir())
+    upstream = {}
+    for package in packages:
+        upstream.update(structs_of_package(package))
+    # Each message the viz topics carry, and each message those hold, down to the primitives.
+    for name in ("PointCloud2", "PointField", "CompressedImage"):
+        assert f"sensor_msgs::msg::dds_::{name}_" in upstream
+    for name in ("Marker", "MarkerArray", "UVCoordinate", "MeshFile"):
+        assert f"visualization_msgs::msg::dds_::{name}_" in upstream
+    assert "geometry_msgs::msg::dds_::PoseArray_" in upstream
+    assert len(upstream) == 16
+    assert differences(upstream, parse_idl_directory(ROOT / "idl")) == []
 
 
 def test_rosidl_rules_give_the_documented_shapes():
