@@ -21,9 +21,10 @@ ActionTopics action_topics(const std::string& action_name) {
                                 "' is not a ROS 2 name (letters, digits, '_' and inner '/')");
   }
   const std::string base = "rt/" + action_name;
-  return {base + "/goal",       base + "/cancel",           base + "/cancel_reply",
-          base + "/goal_event", base + "/_action/feedback", base + "/_action/status",
-          base + "/result",     base + "/servers"};
+  return {base + "/goal",        base + "/cancel",           base + "/cancel_reply",
+          base + "/goal_event",  base + "/_action/feedback", base + "/_action/status",
+          base + "/result",      base + "/servers",          base + "/viz/cloud",
+          base + "/viz/markers", base + "/viz/poses",        base + "/viz/fitness"};
 }
 
 namespace {
@@ -44,6 +45,7 @@ Qos make_qos(TopicKind kind) {
       qos.history().depth = 10;
       break;
     case TopicKind::kStatus:
+    case TopicKind::kViz:
       qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = 1;

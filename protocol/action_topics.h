@@ -23,6 +23,11 @@ struct ActionTopics {
   std::string status;        ///< rt/<action>/_action/status: action_msgs GoalStatusArray_
   std::string result;        ///< rt/<action>/result: PlanGrasps_ResultMessage_ (keyed by goal id)
   std::string servers;       ///< rt/<action>/servers: ServerState_ (keyed by server id)
+  // What RViz2 and Foxglove draw (docs/ros2.md, "RViz2 and Foxglove"), in ROS 2's own types.
+  std::string viz_cloud;    ///< rt/<action>/viz/cloud: sensor_msgs PointCloud2_
+  std::string viz_markers;  ///< rt/<action>/viz/markers: visualization_msgs MarkerArray_
+  std::string viz_poses;    ///< rt/<action>/viz/poses: geometry_msgs PoseArray_
+  std::string viz_fitness;  ///< rt/<action>/viz/fitness: GenerationStats_
 };
 
 /// Topic names for an action name such as "graspga/plan_grasps".
@@ -38,6 +43,9 @@ enum class TopicKind {
   kFeedback,  ///< reliable, volatile, keep last 10 (ROS 2 action feedback).
   kStatus,    ///< reliable, transient local, keep last 1 (ROS 2 action status).
   kResult,    ///< reliable, transient local, keep last 1 per goal, kept until expiry.
+  kViz,       ///< reliable, transient local, keep last 1: RViz2's displays (reliable, keep last
+              ///< 5, volatile by default) match, and a late one set to transient local gets the
+              ///< last sample; a keep-last writer never blocks the goal that writes.
 };
 
 /// Writer QoS of a topic kind; matches reader_qos() of the same kind. Reliable writers

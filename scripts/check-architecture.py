@@ -37,7 +37,8 @@ LIBRARIES: dict[str, set[str]] = {
     "apps": {"core/*", "hand/model", "hand/fitting", "io", "cli"},
     "protocol/fleet": set(),  # the fleet's pure state machines: no DDS, no engine
     "protocol": {"core/*", "idl", "protocol/fleet"},
-    "server": {"core/*", "hand/model", "hand/fitting", "io", "cli", "protocol", "protocol/fleet", "idl"},
+    "viz": {"core/*", "hand/model", "hand/fitting", "protocol", "idl"},  # ROS 2 messages of a run
+    "server": {"core/*", "hand/model", "hand/fitting", "io", "cli", "protocol", "protocol/fleet", "idl", "viz"},
     "client/cpp": {"core/*", "hand/model", "hand/fitting", "io", "cli", "protocol", "protocol/fleet", "idl"},
     "client/python/src": {
         "core/*",
@@ -49,6 +50,7 @@ LIBRARIES: dict[str, set[str]] = {
         "protocol/fleet",
         "idl",
         "client/cpp",
+        "viz",
     },
 }
 # Files of protocol/ that form the pure fleet library (graspga_fleet_rules).
@@ -57,7 +59,7 @@ FLEET_FILES = {"fleet_rules", "fleet_machine", "delivery_machine", "uuid"}
 UNCHECKED = ("bench/", "fuzz/", "tests/", "web/", "docker/", "idl/")
 # Third-party headers by the first part of their path: who may include them.
 THIRD_PARTY: dict[str, set[str]] = {
-    "fastdds": {"protocol", "server", "client/cpp", "client/python/src"},
+    "fastdds": {"protocol", "viz", "server", "client/cpp", "client/python/src"},
     "fastrtps": {"protocol", "server", "client/cpp", "client/python/src"},
     "assimp": {"io"},
     "CGAL": {"io"},
