@@ -9,9 +9,10 @@ add_library(graspga_dds_server
   keyed_endpoints.cc
   ros_endpoints.cc
   server_options.cc
+  viz_publisher.cc
 )
 target_include_directories(graspga_dds_server PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_cli PRIVATE graspga_io
+target_link_libraries(graspga_dds_server PUBLIC graspga_protocol graspga_cli graspga_viz PRIVATE graspga_io
                       graspga_hand_fitting Threads::Threads)
 
 add_executable(graspga-server server_main.cc)

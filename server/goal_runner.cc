@@ -29,8 +29,9 @@ const hand::HandModel* goal_hand(const PlanParameters& parameters) {
 }
 
 wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind evaluator,
-                                                const FeedbackSink& send_feedback,
-                                                const std::function<std::string()>& cancel_reason) {
+                                                const GoalObserver& observer) {
+  const FeedbackSink& send_feedback = observer.feedback;
+  const auto& cancel_reason = observer.cancel_reason;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
@@ -45,6 +46,7 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
     PointSet points = std::move(request.points);
     if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
     const GraspProblem problem(std::move(points), parameters.contact_model);
+    if (observer.started) observer.started(problem.points());
     const hand::HandModel* hand_model = goal_hand(parameters);
     const HandFit fit_hand =
         hand_model ? hand::grasp_hand_fit(*hand_model, problem.points(), parameters) : HandFit{};

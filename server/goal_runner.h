@@ -16,6 +16,14 @@ namespace graspga::dds {
 using FeedbackSink =
     std::function<void(const graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_&)>;
 
+/// Where a running goal reports: its feedback, the points it runs on once their normals are
+/// known (empty: not told), and the words of a cancel.
+struct GoalObserver {
+  FeedbackSink feedback;
+  std::function<void(const PointSet&)> started;
+  std::function<std::string()> cancel_reason;
+};
+
 /// The bundled hand a goal asks for (hand_model), or nullptr for none; checked when the goal
 /// arrives, so that a wrong hand is refused rather than run.
 /// @throws FieldError "hand: ..." for a hand file (a server reads no client's files), a name of
@@ -24,10 +32,10 @@ const hand::HandModel* goal_hand(const PlanParameters& parameters);
 
 /// Runs `goal` (its request is consumed) and returns its result: succeeded; canceled once
 /// goal.cancel_requested is set (with `cancel_reason()`'s words and what was found so far);
-/// aborted at its time limit or when the search fails. Feedback goes to `feedback` every
+/// aborted at its time limit or when the search fails. Feedback goes to observer.feedback every
 /// `feedback_every` generations and at the last.
-graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_ run_goal(
-    BookGoal& goal, EvaluatorKind evaluator, const FeedbackSink& feedback,
-    const std::function<std::string()>& cancel_reason);
+graspga_interfaces::action::dds_::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal,
+                                                                     EvaluatorKind evaluator,
+                                                                     const GoalObserver& observer);
 
 }  // namespace graspga::dds

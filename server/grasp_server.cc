@@ -33,6 +33,13 @@ GraspServer::Impl::Impl(ServerOptions options)
       [this](const ServerDirectory::Change& change) {
         if (change.state.server_id().uuid() != id_) enqueue(change);
       });
+  if (options_.viz != viz::VizMode::kOff) {
+    try {
+      viz_ = std::make_unique<VizPublisher>(*participant_, topics_, options_.viz);
+    } catch (const SecurityError& error) {
+      log(std::string("viz topics off: ") + error.what());
+    }
+  }
   if (options_.ros) serve_ros_protocol();
   std::lock_guard<std::mutex> lock(mutex_);
   publish_status_locked();
@@ -46,6 +53,7 @@ GraspServer::Impl::~Impl() {
   // Entities first: deleting them waits for callbacks in flight, which use the listeners.
   participant_->detach_listeners();
   ros_.reset();
+  viz_.reset();
   endpoints_.reset();
   participant_.reset();
 }
@@ -170,18 +178,27 @@ void GraspServer::Impl::work() {
       publish_state_locked();
       log("goal " + to_string(goal->id) + " executing");
     }
-    wire_action::PlanGrasps_ResultMessage_ result = run_goal(
-        *goal, options_.evaluator,
-        [this](const wire_action::PlanGrasps_FeedbackMessage_& feedback) {
-          endpoints_->publish_feedback(
-              const_cast<wire_action::PlanGrasps_FeedbackMessage_&>(feedback));
-        },
-        [this, &goal] {
-          std::lock_guard<std::mutex> lock(mutex_);
-          return goal->cancel_reason;
-        });
+    GoalObserver observer;
+    observer.feedback = [this, &goal](const wire_action::PlanGrasps_FeedbackMessage_& feedback) {
+      endpoints_->publish_feedback(const_cast<wire_action::PlanGrasps_FeedbackMessage_&>(feedback));
+      if (viz_) viz_->feedback(goal->id, feedback.feedback());
+    };
+    if (viz_) {
+      const PlanParameters parameters = goal->request.parameters;
+      observer.started = [this, &goal, parameters](const PointSet& points) {
+        viz_->goal_started(goal->id, points, parameters);
+      };
+    }
+    observer.cancel_reason = [this, &goal] {
+      std::lock_guard<std::mutex> lock(mutex_);
+      return goal->cancel_reason;
+    };
+    wire_action::PlanGrasps_ResultMessage_ result = run_goal(*goal, options_.evaluator, observer);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (goal->withdrawn) continue;  // another server runs it
+    if (goal->withdrawn) {  // another server runs it
+      if (viz_) viz_->forget(goal->id);
+      continue;
+    }
     finish_locked(goal, std::move(result));
   }
 }

@@ -16,6 +16,7 @@
 #include "protocol/action_topics.h"
 #include "protocol/goal_conversion.h"
 #include "protocol/ros2_services.h"
+#include "viz/viz_messages.h"
 
 namespace graspga::dds {
 
@@ -49,6 +50,9 @@ struct ServerOptions {
   RosGraphLayout ros_graph = RosGraphLayout::kJazzy;  ///< ros_discovery_info's Gid layout.
   std::string ros_node_namespace = "/";
   std::string ros_node_name = "graspga_server";
+  /// What the viz topics carry for RViz2 and Foxglove (docs/ros2.md): nothing, the best grasp,
+  /// or every top_k grasp at the result.
+  viz::VizMode viz = viz::VizMode::kAll;
 };
 
 /// The running service. Create, then run() on one thread and stop() from another.

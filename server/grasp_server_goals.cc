@@ -285,6 +285,7 @@ void GraspServer::Impl::publish_result_locked(const GoalPtr& goal, std::uint32_t
   log("goal " + to_string(goal->id) + " " + status_name(goal->status) + ": " +
       goal->result->result().message());
   endpoints_->publish_result(*goal->result);
+  if (viz_) viz_->result(goal->id, goal->result->result());
   publish_status_locked();
   publish_state_locked();
   if (auto waiting = result_waiters_.find(goal->id); waiting != result_waiters_.end()) {

@@ -30,6 +30,7 @@
 #include "server/grasp_server.h"
 #include "server/keyed_endpoints.h"
 #include "server/ros_endpoints.h"
+#include "server/viz_publisher.h"
 
 namespace graspga::dds {
 
@@ -291,6 +292,7 @@ class GraspServer::Impl {
   GoalBook book_;
   std::unique_ptr<KeyedEndpoints> endpoints_;
   std::unique_ptr<RosEndpoints> ros_;
+  std::unique_ptr<VizPublisher> viz_;  ///< Null with --viz off.
   /// get_result requests for goals not finished here yet, by goal id.
   std::map<Uuid, std::vector<RosRequestId>> result_waiters_;
   std::map<Uuid, IncomingGoal> shadows_;  ///< Goals naming no server held for another server.

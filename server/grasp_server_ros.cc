@@ -14,12 +14,15 @@ void GraspServer::Impl::serve_ros_protocol() {
     enqueue(IncomingRosResult{request.goal_id().uuid(), ros_request_id(info)});
   };
   callbacks.reply_deliverable = [this] { wake_control_loop(); };
+  std::vector<fdds::DataWriter*> topic_writers{endpoints_->feedback_writer(),
+                                               endpoints_->status_writer()};
+  if (viz_) {
+    for (fdds::DataWriter* writer : viz_->writers()) topic_writers.push_back(writer);
+  }
   try {
-    ros_ = std::make_unique<RosEndpoints>(
-        *participant_, options_.action_name, options_.ros_graph, options_.ros_node_namespace,
-        options_.ros_node_name,
-        std::vector<fdds::DataWriter*>{endpoints_->feedback_writer(), endpoints_->status_writer()},
-        std::move(callbacks));
+    ros_ = std::make_unique<RosEndpoints>(*participant_, options_.action_name, options_.ros_graph,
+                                          options_.ros_node_namespace, options_.ros_node_name,
+                                          topic_writers, std::move(callbacks));
   } catch (const SecurityError& error) {
     log(std::string("ROS 2 action protocol off: ") + error.what());
   }

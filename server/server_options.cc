@@ -101,6 +101,17 @@ CommandLine server_command_line(ServerOptions* o, bool* help) {
               "the ROS 2 node the server appears as, [/namespace/]name (default "
               "/graspga_server)",
               [o](const std::string& v) { set_ros_node(*o, v); })
+      .option("--viz", "MODE",
+              "what the viz topics carry for RViz2 and Foxglove (docs/ros2.md): off, best (the "
+              "best grasp) or all (default: the best at each feedback, every top_k grasp at the "
+              "result)",
+              [o](const std::string& v) {
+                try {
+                  o->viz = viz::parse_viz_mode(v);
+                } catch (const std::invalid_argument& error) {
+                  throw UsageError(std::string("--") + error.what());
+                }
+              })
       .flag("--no-ros", "", "serve graspga's keyed topics only, not ROS 2's action services",
             [o] { o->ros = false; })
       .flag("--help", "-h", "this text", [help] { *help = true; });

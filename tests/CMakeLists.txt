@@ -16,6 +16,8 @@ add_subdirectory(protocol)
 add_subdirectory(server)
 add_subdirectory(interop)
 add_subdirectory(chaos)
+add_subdirectory(ros)
+add_subdirectory(viz)
 add_subdirectory(install)
 
 # The architecture (docs/architecture.md): no library includes upward, no Python import cycle,
@@ -32,11 +34,6 @@ add_test(NAME bench_report_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/bench)
 set_tests_properties(bench_report_tests PROPERTIES TIMEOUT 300
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRASPGA_BUILD_DIR=${CMAKE_BINARY_DIR}")
-
-# The ROS 2 package idl/ros/graspga_interfaces, converted by rosidl's rules, against idl/.
-add_test(NAME ros_interfaces_match_idl
-  COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/ros)
-set_tests_properties(ros_interfaces_match_idl PROPERTIES TIMEOUT 120 LABELS unit)
 
 # The Python front: pytest against real graspga-server processes and SQLite files. Uses the
 # installed console script (.venv/bin/graspga) when scripts/install-python.sh has made it.
