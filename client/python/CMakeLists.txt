@@ -9,9 +9,10 @@ pybind11_add_module(_native NO_EXTRAS
   src/objects_bindings.cc
   src/core_bindings.cc
   src/client_bindings.cc
-  src/schema_bindings.cc)
+  src/schema_bindings.cc
+  src/viz_bindings.cc)
 target_link_libraries(_native PRIVATE graspga_client graspga_io graspga_run_json
-                                      graspga_hand_fitting)
+                                      graspga_hand_fitting graspga_viz)
 set_target_properties(_native PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRASPGA_PYTHON_STAGE}/graspga)
 
 # Stage the pure-Python sources next to the extension on every build.

@@ -125,11 +125,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     export = sub.add_parser(
         "export",
-        help="export a recorded run: JSON (graspga.run/1), CSV, PLY of the contacts, or YAML "
-        "moveit_msgs/Grasp list (docs/run-schema.md, Exports)",
+        help="export a recorded run: JSON (graspga.run/1), CSV, PLY of the contacts, a YAML "
+        "moveit_msgs/Grasp list, or MCAP of its viz topics for Foxglove (docs/run-schema.md, Exports)",
     )
     export.add_argument("run", help="run id or goal id (prefix)")
-    export.add_argument("--format", choices=["json", "csv", "ply", "yaml"], default="json")
+    export.add_argument("--format", choices=["json", "csv", "ply", "yaml", "mcap"], default="json")
     export.add_argument("--output", "-o", help="file (default: standard output)")
     add_db(export)
     export.set_defaults(func=cmd_export)

@@ -1,7 +1,8 @@
 """A recorded run in other formats: its graspga.run/1 JSON, a CSV table of grasps, an ASCII PLY
-of every contact coloured by rank, and a YAML list in moveit_msgs/Grasp's shape
-(docs/run-schema.md, "Exports"). Every function takes the run's graspga.run/1 record and returns
-text; floats are written with repr(), so they read back exactly."""
+of every contact coloured by rank, a YAML list in moveit_msgs/Grasp's shape, and an MCAP file of
+its viz topics for Foxglove (docs/run-schema.md, "Exports"). Every text function takes the run's
+graspga.run/1 record and returns text; floats are written with repr(), so they read back
+exactly. MCAP also takes the run's points and is bytes."""
 
 from __future__ import annotations
 
@@ -15,7 +16,10 @@ import numpy as np
 from .errors import ExportError
 from .recorder import GRASP_MEASURES
 
-FORMATS = ("json", "csv", "ply", "yaml")
+FORMATS = ("json", "csv", "ply", "yaml", "mcap")
+
+#: The formats that are bytes, not text.
+BINARY_FORMATS = ("mcap",)
 
 #: The frame a record names when it has no ``frame.frame_id`` (records before it existed).
 DEFAULT_FRAME_ID = "object"
@@ -29,9 +33,21 @@ WORST_COLOUR = (255, 0, 0)
 METRES_PER_UNIT = {"m": 1.0, "mm": 0.001}
 
 
-def export(record: Mapping[str, Any], fmt: str) -> str:
-    """The record as ``fmt`` (one of :data:`FORMATS`). :raises ExportError:"""
+def export(
+    record: Mapping[str, Any], fmt: str, points: tuple[np.ndarray, np.ndarray | None] | None = None
+) -> str | bytes:
+    """The record as ``fmt`` (one of :data:`FORMATS`); ``mcap`` also needs the run's ``points``
+    (positions, normals or None) and gives bytes. :raises ExportError:"""
     writers = {"json": to_json, "csv": to_csv, "ply": to_ply, "yaml": to_yaml}
+    if fmt == "mcap":
+        if points is None:
+            raise ExportError("mcap export needs the run's points")
+        from .mcap import to_mcap
+
+        try:
+            return to_mcap(record, *points)
+        except ValueError as error:
+            raise ExportError(f"mcap: {error}") from None
     if fmt not in writers:
         raise ExportError(f"unknown export format '{fmt}' (expected {', '.join(FORMATS)})")
     return writers[fmt](record)

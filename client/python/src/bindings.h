@@ -14,6 +14,7 @@ void bind_objects(py::module_& m);
 void bind_core(py::module_& m);
 void bind_client(py::module_& m);
 void bind_schema(py::module_& m);
+void bind_viz(py::module_& m);
 
 /// A FieldValue as a Python int, float or str.
 py::object field_to_python(const FieldValue& value);

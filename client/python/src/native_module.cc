@@ -16,4 +16,5 @@ PYBIND11_MODULE(_native, m) {
   graspga::python::bind_objects(m);
   graspga::python::bind_core(m);
   graspga::python::bind_client(m);
+  graspga::python::bind_viz(m);
 }

@@ -120,16 +120,28 @@ def cmd_export(args: argparse.Namespace) -> int:
     from ..export import ExportError, export
 
     with open_recorder(args) as recorder:
-        record = recorder.run_record(recorder.find_run(args.run))
+        run_id = recorder.find_run(args.run)
+        record = recorder.run_record(run_id)
+        points = recorder.points(run_id) if args.format == "mcap" else None
     try:
-        text = export(record, args.format)
+        data = export(record, args.format, points)
     except ExportError as error:
         return fail(str(error))
     if args.output in (None, "-"):
-        sys.stdout.write(text)
+        if isinstance(data, bytes):
+            if sys.stdout.isatty():
+                return fail(f"{args.format} is binary: give --output FILE (or redirect standard output)")
+            sys.stdout.flush()
+            sys.stdout.buffer.write(data)
+            sys.stdout.buffer.flush()
+        else:
+            sys.stdout.write(data)
         return EXIT_OK
     try:
-        Path(args.output).write_text(text, encoding="utf-8")
+        if isinstance(data, bytes):
+            Path(args.output).write_bytes(data)
+        else:
+            Path(args.output).write_text(data, encoding="utf-8")
     except OSError as error:
         return fail(f"cannot write '{args.output}': {error.strerror}")
     return EXIT_OK

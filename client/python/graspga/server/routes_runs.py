@@ -62,18 +62,22 @@ def run_export(request: ApiRequestHandler, run: str) -> None:
             field="format",
         )
     record = request.server.store.read(lambda r: r.run_record(run_id))
+    points = request.server.store.read(lambda r: r.points(run_id)) if fmt == "mcap" else None
     try:
-        body = export(record, fmt).encode()  # what `graspga export` prints, byte for byte
+        data = export(record, fmt, points)  # what `graspga export` prints, byte for byte
     except ExportError as error:
         raise RequestError(HTTPStatus.CONFLICT, str(error)) from None
+    body = data if isinstance(data, bytes) else data.encode()
     types = {
         "json": "application/json",
         "csv": "text/csv",
         "ply": "application/octet-stream",
         "yaml": "application/yaml",
+        "mcap": "application/octet-stream",
     }
     request.send_response(HTTPStatus.OK)
-    request.send_header("Content-Type", types[fmt] + ("" if fmt == "ply" else "; charset=utf-8"))
+    binary = fmt in ("ply", "mcap")
+    request.send_header("Content-Type", types[fmt] + ("" if binary else "; charset=utf-8"))
     request.send_header("Content-Length", str(len(body)))
     request.send_header("Content-Disposition", f'attachment; filename="graspga-run-{run_id}.{fmt}"')
     request.send_header("Cache-Control", "no-store")
