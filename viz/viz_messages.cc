@@ -204,7 +204,8 @@ void add_hand_markers(const hand::HandModel& hand, const HandConfiguration& conf
   Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
   palm.linear() = configuration.palm.orientation.normalized().toRotationMatrix();
   palm.translation() = configuration.palm.position * frame.metres_per_unit;
-  const ColorRGBA_ grey = color(0.62f, 0.64f, 0.68f, 0.85f);
+  // See-through, so that the contacts it closes on stay in view.
+  const ColorRGBA_ grey = color(0.62f, 0.64f, 0.68f, 0.45f);
   std::int32_t id = 0;
   for (std::size_t l = 0; l < hand.links().size(); ++l) {
     for (const hand::CollisionShape& shape : hand.links()[l].shapes) {

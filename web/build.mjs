@@ -11,8 +11,9 @@ const dist = join(root, 'dist');
 await rm(dist, { recursive: true, force: true });
 await mkdir(dist, { recursive: true });
 await build({
-  entryPoints: [join(root, 'src', 'main.js')],
-  outfile: join(dist, 'main.js'),
+  // The viewer, and the MCAP page (mcap.html) with its own bundle.
+  entryPoints: { main: join(root, 'src', 'main.js'), mcap: join(root, 'src', 'mcap-main.js') },
+  outdir: dist,
   bundle: true,
   format: 'esm',
   target: 'es2022',
@@ -21,5 +22,5 @@ await build({
   legalComments: 'eof',
   logLevel: 'warning',
 });
-for (const file of ['index.html', 'style.css']) await copyFile(join(root, file), join(dist, file));
+for (const file of ['index.html', 'mcap.html', 'style.css']) await copyFile(join(root, file), join(dist, file));
 console.log(`built ${dist}`);

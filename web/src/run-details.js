@@ -53,7 +53,9 @@ export function createRunDetails({ state, debug, scene, showGrasp }) {
     box.hidden = id === null;
     box.replaceChildren(...(id === null ? [] : ['Export ', ...T.EXPORT_FORMATS.map(({ format, label, extension }) =>
       el('a', { href: exportUrl(id, format), download: T.exportFileName(id, extension), textContent: label,
-        title: `graspga export ${id} --format ${format}` }))]));
+        title: `graspga export ${id} --format ${format}` })),
+    ' · ', el('a', { href: T.mcapViewUrl(id), id: 'mcap-view-link', textContent: 'MCAP view',
+      title: 'the MCAP export drawn as Foxglove draws it: cloud, markers, poses, fitness' })]));
     $('#save-png').disabled = id === null || !scene();
   }
 

@@ -20,7 +20,7 @@ export {
   fileExtension, uploadedText, uploadLabel, uploadProblem, withUploads,
 } from './transforms/uploads.js';
 export { domainView } from './transforms/domain-view.js';
-export { EXPORT_FORMATS, exportFileName } from './transforms/export-files.js';
+export { EXPORT_FORMATS, exportFileName, mcapViewUrl } from './transforms/export-files.js';
 export {
   fieldBounds, fieldError, fieldLabel, formFields, parseTuples, rangeText, startParameters, tuplesText,
 } from './transforms/start-form.js';

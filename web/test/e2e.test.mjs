@@ -790,7 +790,7 @@ test('the PNG button saves the 3D view at its canvas pixel size', async () => {
 test('the export links download exactly what graspga export prints', async () => {
   const { page, errors } = browser;
   const id = (await state(page)).runId;
-  for (const [label, format] of [['CSV', 'csv'], ['JSON', 'json'], ['PLY', 'ply']]) {
+  for (const [label, format] of [['CSV', 'csv'], ['JSON', 'json'], ['PLY', 'ply'], ['YAML', 'yaml'], ['MCAP', 'mcap']]) {
     const link = page.locator(`#export-links a:text-is("${label}")`);
     assert.equal(await link.getAttribute('href'), `/api/runs/${id}/export?format=${format}`);
     const [download] = await Promise.all([page.waitForEvent('download', { timeout: STEP_MS }), link.click()]);
@@ -836,6 +836,61 @@ test("a run with a hand draws the Allegro hand at the grasp from its URDF, and i
   assert.equal(missing.status, 404);
   assert.match((await missing.json()).error, /no bundled hand 'shadow' \(allegro4 or barrett3\)/);
   assert.deepEqual(errors, []);
+});
+
+test("the MCAP view draws a run's export as Foxglove reads it: cloud, markers, the hand, the fitness topic",
+  async () => {
+    const { context } = browser;
+    const id = main.runs['duck-hand'];
+    const record = await getJson(main, `/api/runs/${id}`);
+    assert.equal(await browser.page.locator('#mcap-view-link').count(), 1);
+    const page = await context.newPage();
+    const errors = [];
+    page.on('console', (message) => { if (message.type() === 'error') errors.push(message.text()); });
+    page.on('pageerror', (error) => errors.push(error.message));
+    try {
+      await page.goto(new URL(T.mcapViewUrl(id), main.url).href);
+      await page.waitForFunction(() => window.__mcap.loaded || window.__mcap.error, null, { timeout: STEP_MS });
+      const mcap = await page.evaluate(() => ({ ...window.__mcap }));
+      assert.equal(mcap.error, null);
+      const viz = '/graspga/plan_grasps/viz';
+      const generations = record.generations.length;
+      assert.deepEqual(mcap.topics, { [`${viz}/cloud`]: 1, [`${viz}/markers`]: generations + 1,
+        [`${viz}/fitness`]: generations, [`${viz}/poses`]: 1 });
+      assert.equal(mcap.cloudPoints, record.object.num_points);
+      assert.equal(mcap.markerMessages, generations + 1);
+      // At the end: every grasp's 4 markers, and the best grasp's hand, one marker a shape.
+      const hand = await getJson(main, '/api/hands/allegro4');
+      assert.ok(record.grasps.length >= 1 && record.grasps[0].hand);
+      assert.ok(mcap.markersShown > 4 * record.grasps.length, `${mcap.markersShown} markers: no hand`);
+      const png = await screenshot(page, 'mcap-markers', '#mcap-view');
+      assert.ok(countPixels(png, [0xff, 0x6b, 0x14], 40).matching > 20, 'no contact sphere in the view');
+      assert.ok(countPixels(png, [0x9e, 0xa3, 0xad], 30).matching > 200, 'no hand in the view');
+      assert.ok(hand.palm);
+      // The slider replays the run: at its first marker message, the first generation's best only.
+      await page.locator('#mcap-time').fill('0');
+      await page.waitForFunction(() => window.__mcap.markersShown === 4, null, { timeout: STEP_MS });
+      assert.match(await page.locator('#mcap-at').textContent(), /generation 0 · best ε/);
+      assert.deepEqual(errors, []);
+    } finally {
+      await page.close();
+    }
+  });
+
+test('the MCAP view names a file it cannot read', async () => {
+  const page = await browser.context.newPage();
+  try {
+    await page.goto(new URL('mcap.html?src=/api/runs/999999/export%3Fformat%3Dmcap', main.url).href);
+    await page.waitForFunction(() => window.__mcap.error, null, { timeout: STEP_MS });
+    assert.match(await page.locator('#mcap-status').textContent(), /404/);
+    await page.locator('#mcap-file').setInputFiles({ name: 'junk.mcap', mimeType: 'application/octet-stream',
+      buffer: Buffer.from('not an mcap file at all') });
+    await page.waitForFunction(() => /junk\.mcap: /.test(document.querySelector('#mcap-status').textContent),
+      null, { timeout: STEP_MS });
+    assert.ok(await page.locator('#mcap-status.error').count() === 1);
+  } finally {
+    await page.close();
+  }
 });
 
 test('the compare view shows a second run beside the first, cameras linked on the same object',

@@ -656,7 +656,8 @@ describe('surface, picking and compare', () => {
   });
 
   test('exports and screenshots are saved as graspga-run-<id>.<ext>', () => {
-    assert.deepEqual(T.EXPORT_FORMATS.map((entry) => entry.format), ['json', 'csv', 'ply']);
+    assert.deepEqual(T.EXPORT_FORMATS.map((entry) => entry.format), ['json', 'csv', 'ply', 'yaml', 'mcap']);
+    assert.equal(T.mcapViewUrl(3), 'mcap.html?src=%2Fapi%2Fruns%2F3%2Fexport%3Fformat%3Dmcap');
     assert.equal(T.exportFileName(3, 'png'), 'graspga-run-3.png');
     assert.equal(T.exportFileName(12, 'csv'), 'graspga-run-12.csv');
   });

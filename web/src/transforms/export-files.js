@@ -5,7 +5,12 @@ export const EXPORT_FORMATS = [
   { format: 'json', label: 'JSON', extension: 'json' },
   { format: 'csv', label: 'CSV', extension: 'csv' },
   { format: 'ply', label: 'PLY', extension: 'ply' },
+  { format: 'yaml', label: 'YAML', extension: 'yaml' },
+  { format: 'mcap', label: 'MCAP', extension: 'mcap' },
 ];
+
+/** The MCAP page drawing a run's MCAP export, as Foxglove would. */
+export const mcapViewUrl = (runId) => `mcap.html?src=${encodeURIComponent(`/api/runs/${runId}/export?format=mcap`)}`;
 
 /** "graspga-run-3.png": the name a run's screenshot or export is saved as. */
 export const exportFileName = (runId, extension) => `graspga-run-${runId}.${extension}`;
