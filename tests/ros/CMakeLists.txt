@@ -8,7 +8,8 @@ target_link_libraries(graspga-topic-capture PRIVATE graspga_protocol)
 add_test(NAME ros_interfaces_match_idl
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
           ${CMAKE_CURRENT_SOURCE_DIR}/test_interfaces_match_idl.py
-          ${CMAKE_CURRENT_SOURCE_DIR}/test_ros_cdr.py)
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_ros_cdr.py
+          ${CMAKE_CURRENT_SOURCE_DIR}/test_rviz_config.py)
 set_tests_properties(ros_interfaces_match_idl PROPERTIES TIMEOUT 120 LABELS unit)
 
 # Real graspga-server processes on domains 194-197.
