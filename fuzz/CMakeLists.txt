@@ -31,4 +31,4 @@ target_link_libraries(goal_seeds PRIVATE graspga_protocol)
 add_custom_target(graspga_fuzz_smoke DEPENDS point_file_fuzzer mesh_file_fuzzer
   goal_conversion_fuzzer command_line_fuzzer run_json_fuzzer goal_seeds
   core_common_tests core_geometry_tests core_quality_tests core_search_tests core_request_tests
-  io_tests protocol_tests fleet_rules_tests app_tests hand_model_tests hand_fitting_tests)
+  io_tests protocol_tests fleet_rules_tests app_tests hand_model_tests hand_fitting_tests viz_tests)

@@ -64,7 +64,7 @@ case "$suite" in
   tsan)
     cmake --preset tsan
     cmake --build build-tsan --target server_tests graspga-server graspga-request \
-      graspga-cyclone-client graspga_tsan_clocklock --parallel "$jobs"
+      graspga-cyclone-client graspga-topic-capture graspga_tsan_clocklock --parallel "$jobs"
     # Every process (the tests, the servers they start) gets the clocklock shim: without it
     # ThreadSanitizer misses Fast DDS's timed-mutex locks (tests/sanitizers/tsan_clocklock.cc).
     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
