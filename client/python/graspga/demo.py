@@ -14,6 +14,11 @@ from pathlib import Path
 from . import _paths
 
 
+def mcap_view_path(run_id: int) -> str:
+    """The viewer's MCAP view of a run's MCAP export (web/src/transforms/export-files.js)."""
+    return f"mcap.html?src=%2Fapi%2Fruns%2F{run_id}%2Fexport%3Fformat%3Dmcap"
+
+
 def demo(args: argparse.Namespace, web_root: Path) -> int:
     import graspga
     from tqdm import tqdm
@@ -41,6 +46,7 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         {name: getattr(args, name) for name in ("population", "generations") if getattr(args, name) is not None},
         [fields.field("population"), fields.field("generations")],
     )
+    run_ids: list[int] = []
     try:
         duck = graspga.load_object("duck", 1200, seed=1)
         with graspga.Client(args.domain, args.action_name, args.profile) as client, Recorder(args.db) as recorder:
@@ -71,6 +77,7 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
                         )
 
                     run = follow_goal(goal, recording=recording, on_feedback=progress)
+                run_ids.append(recording.run_id)
                 print(
                     f"run {recording.run_id}: {method} {run.status}, {run.unique_force_closure} unique "
                     f"force-closure grasps, best epsilon {run.best_epsilon:.6e}"
@@ -79,6 +86,11 @@ def demo(args: argparse.Namespace, web_root: Path) -> int:
         server.send_signal(signal.SIGTERM)
         server.wait(timeout=30)
     print(f"recorded in {args.db}")
+    if run_ids:
+        print(
+            f"for Foxglove: graspga export {run_ids[0]} --format mcap -o duck-ga.mcap (or the viewer's MCAP view "
+            f"at /{mcap_view_path(run_ids[0])})"
+        )
     if args.no_serve:
         return 0
     from .server.http import serve
