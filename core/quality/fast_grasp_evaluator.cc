@@ -182,6 +182,7 @@ double FastGraspEvaluator::reference_epsilon(const Grasp& grasp) {
 
 double FastGraspEvaluator::polytope_epsilon(const Grasp& grasp) {
   ++counters_.polytope_runs;
+  last_facet_normal_.setZero();
   const SimplexFacets& facets = simplex_facets_;
   PolytopeDistance result;
   if (problem_.model().metric == QualityMetric::kL1) {
@@ -196,10 +197,12 @@ double FastGraspEvaluator::polytope_epsilon(const Grasp& grasp) {
   }
   counters_.polytope_expansions += result.expansions;
   if (!result.certified) return reference_epsilon(grasp);
+  last_facet_normal_ = result.normal;
   return result.distance > kForceClosureTolerance ? result.distance : 0.0;
 }
 
 double FastGraspEvaluator::epsilon(const Grasp& grasp) {
+  last_facet_normal_.setZero();
   double epsilon = 0.0;
   switch (classify(grasp)) {
     case Verdict::kOutside:

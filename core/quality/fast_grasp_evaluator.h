@@ -63,6 +63,11 @@ class FastGraspEvaluator final : public GraspEvaluator {
 
   std::unique_ptr<GraspEvaluator> clone() const override;
 
+  /// The unit outward normal of the nearest facet found by the last epsilon() that ran the
+  /// expanding polytope (a direction u whose support value is that epsilon); zero when the last
+  /// call did not (no force closure, or the reference evaluator decided).
+  const Wrench& last_facet_normal() const { return last_facet_normal_; }
+
   const FastEvaluatorCounters& counters() const { return counters_; }
   void reset_counters() { counters_ = FastEvaluatorCounters{}; }
 
@@ -89,6 +94,7 @@ class FastGraspEvaluator final : public GraspEvaluator {
   ExpandingPolytope polytope_;
   std::unique_ptr<QhullGraspEvaluator> reference_;
   FastEvaluatorCounters counters_;
+  Wrench last_facet_normal_ = Wrench::Zero();
 };
 
 }  // namespace graspga
