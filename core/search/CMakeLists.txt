@@ -1,5 +1,5 @@
 # graspga_search: the searches over grasps (the paper's GA, random search, explore, climb,
-# exhaustive), their archive and bookkeeping, the hand's constraints and the planner.
+# exhaustive, certify), their archive and bookkeeping, the hand's constraints and the planner.
 add_library(graspga_search
   archive.cc
   search_types.cc
@@ -11,6 +11,7 @@ add_library(graspga_search
   climb_search.cc
   local_optima.cc
   exhaustive_search.cc
+  certify_search.cc
   hand_constraints.cc
   planner.cc
 )

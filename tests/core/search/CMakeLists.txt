@@ -7,6 +7,7 @@ graspga_test_binary(core_search_tests LABEL unit
     climb_search_test.cc
     local_optima_test.cc
     exhaustive_search_test.cc
+    certify_search_test.cc
     search_test.cc
     hand_constraints_test.cc
     planner_test.cc
