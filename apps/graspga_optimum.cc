@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/optimum_certify.h"
 #include "apps/optimum_options.h"
 #include "cli/grasp_table.h"
 #include "core/search/exhaustive_search.h"
@@ -75,6 +76,7 @@ int run(const graspga::OptimumOptions& options) {
   for (const std::string& warning : object.warnings)
     std::fprintf(stderr, "warning: %s\n", warning.c_str());
   const graspga::GraspProblem problem(object.points, p.contact_model);
+  if (options.certify) return graspga::run_certify(options, object, problem);
   graspga::ExhaustiveParameters parameters;
   parameters.fingers = p.search.fingers;
   parameters.threads = graspga::resolve_threads(p.search.threads);

@@ -18,6 +18,17 @@ CommandLine optimum_command_line(OptimumOptions* o) {
             [o] { o->distribution = false; })
       .option("--json", "FILE", "write the graspga.optimum/1 record (\"-\": standard output)",
               [o](const std::string& v) { o->json_path = v; })
+      .option("--time-limit", "S",
+              "with --certify: stop after S seconds with the best grasp and a proven bound on the "
+              "rest (default: none)",
+              [o](const std::string& v) {
+                o->time_limit_s = parse_real_in("--time-limit", v, 0.0, 1e9);
+              })
+      .flag("--certify", "",
+            "certify the optimum by pruning (docs/optimality.md, \"Certify\"): what no "
+            "completion can beat is never evaluated; honours the hand constraints and "
+            "--time-limit-s",
+            [o] { o->certify = true; })
       .flag("--quiet", "-q", "no progress bar", [o] { o->quiet = true; })
       .flag("--help", "-h", "this text", [o] { o->help = true; });
   return line;
@@ -26,15 +37,33 @@ CommandLine optimum_command_line(OptimumOptions* o) {
 }  // namespace
 
 const std::vector<std::string>& optimum_fields() {
-  static const std::vector<std::string> names = {
-      "seed",     "friction_half_angle_deg", "cone_edges", "metric", "fingers", "points", "threads",
-      "evaluator"};
+  static const std::vector<std::string> names = {"seed",
+                                                 "friction_half_angle_deg",
+                                                 "cone_edges",
+                                                 "metric",
+                                                 "fingers",
+                                                 "points",
+                                                 "threads",
+                                                 "evaluator",
+                                                 "max_span",
+                                                 "min_separation",
+                                                 "exclude_halfspace",
+                                                 "exclude_box",
+                                                 "approach",
+                                                 "time_limit_s"};
   return names;
 }
 
 OptimumOptions parse_optimum_options(const std::vector<std::string>& arguments) {
   OptimumOptions o;
   optimum_command_line(&o).parse(arguments, o.parameters);
+  const HandConstraints& hand = o.parameters.hand;
+  if (!o.certify && (hand.limits_pairs() || hand.limits_points())) {
+    throw UsageError("hand constraints need --certify: the exhaustive pass evaluates every grasp");
+  }
+  if (!o.certify && o.time_limit_s > 0.0) {
+    throw UsageError("--time-limit needs --certify: the exhaustive pass runs to the end");
+  }
   return o;
 }
 

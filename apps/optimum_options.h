@@ -22,6 +22,9 @@ struct OptimumOptions {
   bool distribution = true;  ///< false: --no-distribution (no quantiles; the bound prunes).
   std::string json_path;     ///< Empty: no JSON; "-": standard output.
   bool quiet = false;        ///< No progress bar.
+  /// --certify: the certifying pass (apps/optimum_certify.h) instead of evaluating every grasp.
+  bool certify = false;
+  double time_limit_s = 0.0;  ///< --certify's time limit; 0: none.
   bool help = false;
 };
 

@@ -6,7 +6,8 @@ graspga_test_binary(app_tests LABEL unit
   LIBS graspga_app_options nlohmann_json::nlohmann_json)
 target_compile_definitions(app_tests PRIVATE
   GRASPGA_OFFLINE_BIN="$<TARGET_FILE:graspga-offline>"
-  GRASPGA_OPTIMUM_BIN="$<TARGET_FILE:graspga-optimum>")
+  GRASPGA_OPTIMUM_BIN="$<TARGET_FILE:graspga-optimum>"
+  GRASPGA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(app_tests graspga-offline graspga-optimum)
 
 # graspga-optimum's exhaustive pass, fast evaluator against the Qhull reference.

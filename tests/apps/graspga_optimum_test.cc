@@ -80,3 +80,57 @@ TEST(GraspgaOptimumTest, ReportsTheOptimumCountAndQuantiles) {
 }
 
 }  // namespace
+
+namespace {
+
+nlohmann::json committed_record(const std::string& name) {
+  std::ifstream in(std::string(GRASPGA_SOURCE_DIR) + "/docs/optimality/" + name + ".json");
+  EXPECT_TRUE(in.good()) << name;
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+// The certifying pass gives the committed exhaustive optimum of every 200-point record (the
+// 400-point ones: docs/optimality.md, "Certify", and bench/certify_report.py).
+TEST(GraspgaOptimumTest, CertifyGivesTheCommittedOptimumOfEvery200PointRecord) {
+  for (const char* object : {"duck", "ellipsoid42", "torus"}) {
+    for (const int m : {4, 8}) {
+      const std::string name = std::string(object) + "-200-m" + std::to_string(m);
+      const nlohmann::json want = committed_record(name);
+      const nlohmann::json got = optimum_json(std::string("--certify --object ") + object +
+                                                  " --points 200 --cone-edges " + std::to_string(m),
+                                              "certify-" + name);
+      EXPECT_EQ(got["schema"], "graspga.certify/1");
+      EXPECT_TRUE(got["certified"].get<bool>()) << name;
+      EXPECT_EQ(got["optimum"].get<double>(), want["optimum"].get<double>()) << name;
+      EXPECT_EQ(got["best"]["indices"], want["best"][0]["indices"]) << name;
+      EXPECT_EQ(got["grasps"], want["grasps"]);
+      EXPECT_EQ(got["closed_share"].get<double>(), 1.0);
+      EXPECT_LT(got["candidates"].get<double>(), 0.01 * want["grasps"].get<double>()) << name;
+    }
+  }
+}
+
+TEST(GraspgaOptimumTest, CertifyHonoursConstraintsAndTheTimeLimitOthersRefuseThem) {
+  const nlohmann::json spanned = optimum_json(
+      "--certify --object torus --points 80 --cone-edges 4 --max-span 0.5", "certify-span");
+  EXPECT_TRUE(spanned["certified"].get<bool>());
+  EXPECT_EQ(spanned["best"]["indices"].size(), 4u);
+  EXPECT_THAT(
+      [] {
+        graspga::parse_optimum_options({"--max-span", "0.5"});
+      },
+      ThrowsMessage<graspga::UsageError>(
+          "hand constraints need --certify: the exhaustive pass evaluates every grasp"));
+  EXPECT_THAT(
+      [] {
+        graspga::parse_optimum_options({"--time-limit", "5"});
+      },
+      ThrowsMessage<graspga::UsageError>(
+          "--time-limit needs --certify: the exhaustive pass runs to the end"));
+  const auto outcome = run_optimum("--certify --object torus --points 80 --cone-edges 4");
+  ASSERT_EQ(outcome.exit_code, 0) << outcome.output;
+  EXPECT_THAT(outcome.output, HasSubstr("certified optimum epsilon "));
+  EXPECT_THAT(outcome.output, HasSubstr("closed 100.00%"));
+}
