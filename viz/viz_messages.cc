@@ -18,7 +18,7 @@ using std_msgs::msg::dds_::ColorRGBA_;
 
 // visualization_msgs/Marker's type and action constants.
 constexpr std::int32_t kCube = 1, kSphere = 2, kCylinder = 3, kLineList = 5, kSphereList = 7;
-constexpr std::int32_t kText = 9, kTriangleList = 11, kAdd = 0;
+constexpr std::int32_t kText = 9, kTriangleList = 11, kAdd = 0, kDelete = 2;
 // sensor_msgs/PointField FLOAT32.
 constexpr std::uint8_t kFloat32 = 7;
 
@@ -272,6 +272,15 @@ MarkerArray result_markers(const std::string& goal, const std::vector<GraspRecor
   MarkerArray out;
   const std::string prefix = goal_namespace(goal);
   const std::size_t count = grasps_drawn(grasps, mode);
+  if (mode != VizMode::kOff && grasps.empty()) {
+    // No grasp at the end (none held, or the hand fitted none): the feedback's best goes.
+    for (std::int32_t id = 0; id < 4; ++id) {
+      Marker gone = new_marker(prefix + "/best", id, kSphereList, frame);
+      gone.action(kDelete);
+      out.markers().push_back(std::move(gone));
+    }
+    return out;
+  }
   for (std::size_t k = 0; k < count; ++k) {
     const int rank = static_cast<int>(k) + 1;
     add_grasp_markers(

@@ -82,7 +82,7 @@ MarkerArray progress_markers(const std::string& goal, const GraspRecord& best, i
 
 /// A result's markers: with kBest the best grasp, with kAll every grasp (rank k >= 2 in
 /// `graspga/<goal>/rank_<k>`), and the best grasp's hand when it has one and `hand` is its model
-/// (nullptr: no hand drawn).
+/// (nullptr: no hand drawn). Without grasps, DELETEs of the feedback's `best` markers.
 MarkerArray result_markers(const std::string& goal, const std::vector<GraspRecord>& grasps,
                            VizMode mode, const ContactModel& model, const hand::HandModel* hand,
                            const VizFrame& frame);

@@ -133,7 +133,13 @@ TEST(ResultMarkers, BestDrawsOneGraspAllEveryOneAndOffNothing) {
             4u);
   EXPECT_TRUE(
       result_markers("g", grasps, VizMode::kOff, {}, nullptr, VizFrame{}).markers().empty());
-  EXPECT_TRUE(result_markers("g", {}, VizMode::kAll, {}, nullptr, VizFrame{}).markers().empty());
+  const auto none = result_markers("g", {}, VizMode::kAll, {}, nullptr, VizFrame{});
+  ASSERT_EQ(none.markers().size(), 4u);  // the feedback's best is deleted
+  for (std::int32_t id = 0; id < 4; ++id) {
+    EXPECT_EQ(none.markers()[id].action(), 2);
+    EXPECT_EQ(none.markers()[id].ns(), "graspga/g/best");
+    EXPECT_EQ(none.markers()[id].id(), id);
+  }
   VizFrame mm;
   mm.metres_per_unit = 0.001;
   const PoseArray poses = result_poses(grasps, VizMode::kAll, mm);
