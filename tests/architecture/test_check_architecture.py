@@ -12,7 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "scripts" / "check-architecture.py"
-COPIED = ("core", "hand", "io", "cli", "apps", "protocol", "server", "client", "idl", "web/src", "scripts")
+COPIED = ("core", "hand", "io", "cli", "apps", "protocol", "viz", "server", "client", "idl", "web/src", "scripts")
 
 
 @pytest.fixture(scope="module")

@@ -250,7 +250,7 @@ def test_a_point_set_has_no_surface(serve, db, tmp_path):
     assert surface["kind"] == "unavailable" and "gone.obj" in surface["message"]
 
 
-@pytest.mark.parametrize("fmt", ["json", "csv", "ply", "yaml"])
+@pytest.mark.parametrize("fmt", ["json", "csv", "ply", "yaml", "mcap"])
 def test_an_export_download_is_byte_identical_to_graspga_export(serve, db, fmt):
     api = serve()
     run_id = db[1]["ga"]
@@ -269,6 +269,7 @@ def test_an_export_download_is_byte_identical_to_graspga_export(serve, db, fmt):
             "csv": "text/csv",
             "ply": "application/octet-stream",
             "yaml": "application/yaml",
+            "mcap": "application/octet-stream",
         }[fmt]
     )
 
@@ -283,7 +284,7 @@ def test_an_export_names_its_file_and_refuses_an_unknown_format(serve, db):
     assert response.getheader("Content-Disposition") == f'attachment; filename="graspga-run-{run_id}.csv"'
     connection.close()
     status, answer = api.json("GET", f"/api/runs/{run_id}/export?format=obj")
-    assert (status, answer["error"]) == (400, 'format: expected one of json, csv, ply, yaml, got "obj"')
+    assert (status, answer["error"]) == (400, 'format: expected one of json, csv, ply, yaml, mcap, got "obj"')
     status, answer = api.json("GET", f"/api/runs/{run_id}/export?format=csv&format=ply")
     assert (status, answer["error"]) == (400, "format: given 2 times")
 
