@@ -284,6 +284,14 @@ class GraspServer::Impl {
 
   ServerOptions options_;
   ActionTopics topics_;
+  // The inbox is made before the participant: the participant's listener (watch_) enqueues from
+  // Fast DDS's threads as soon as the participant exists, while the rest of this object is still
+  // being made (a server started beside others aborted locking an inbox mutex not yet made).
+  std::mutex inbox_mutex_;  ///< The inbox, stop_requested_ and wake_ only.
+  std::condition_variable inbox_changed_;
+  std::deque<Incoming> inbox_;
+  bool wake_ = false;  ///< Wakes the control loop (a state to write, a reply to flush).
+  bool stop_requested_ = false;
   ParticipantWatch watch_;
   std::unique_ptr<Participant> participant_;
   Uuid id_{};
@@ -304,15 +312,10 @@ class GraspServer::Impl {
   /// Clients whose participant was lost, and when their writers are given up.
   std::map<Uuid, Clock::time_point> gone_clients_;
 
-  std::mutex mutex_;          ///< Everything below but the inbox.
-  std::mutex inbox_mutex_;    ///< The inbox, stop_requested_ and wake_ only.
+  std::mutex mutex_;          ///< Everything below.
   bool state_dirty_ = false;  ///< The state changed since it was last written.
-  bool wake_ = false;         ///< Wakes the control loop (a state to write, a reply to flush).
-  std::condition_variable inbox_changed_;
   std::condition_variable work_available_;
-  std::deque<Incoming> inbox_;
   std::vector<std::thread> workers_;
-  bool stop_requested_ = false;
   bool workers_exit_ = false;
 };
 

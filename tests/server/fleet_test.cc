@@ -27,6 +27,7 @@ using client::Acceptance;
 using client::Client;
 using dds::Uuid;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 using testing::goal_for;
 using testing::object;
@@ -206,6 +207,22 @@ TEST(FleetTest, GoalsThatNameNoServerRunOnceAndSpread) {
     for (int s = 0; s < 3; ++s) per_server[s] += counts[s];
   }
   EXPECT_GE(std::count_if(per_server.begin(), per_server.end(), [](int n) { return n > 0; }), 2);
+}
+
+// Servers started at the same moment discover each other while each is still being made: a
+// discovery callback then reached a server's inbox before its mutex existed, and about one
+// start in ten aborted ("terminate called after throwing std::system_error").
+TEST(FleetTest, ServersStartedAtOnceAllServeAndStop) {
+  const int domain = 138;
+  for (int round = 0; round < 5; ++round) {
+    auto servers = start_servers(domain, 3);
+    for (auto& server : servers) EXPECT_TRUE(server->wait_log(" serving ", 10s)) << server->log();
+    for (auto& server : servers) server->signal(SIGTERM);
+    for (auto& server : servers) {
+      EXPECT_EQ(server->wait(10s), 0) << server->log();
+      EXPECT_THAT(server->log(), Not(HasSubstr("terminate called")));
+    }
+  }
 }
 
 TEST(FleetTest, AServerThatJoinsLateTakesNewWork) {
