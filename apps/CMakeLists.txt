@@ -7,7 +7,7 @@ add_executable(graspga-offline graspga_offline.cc)
 target_link_libraries(graspga-offline PRIVATE graspga_app_options graspga_io graspga_run_json
                                               graspga_hand_fitting)
 
-add_executable(graspga-optimum graspga_optimum.cc optimum_certify.cc)
+add_executable(graspga-optimum graspga_optimum.cc optimum_certify.cc optimum_record.cc)
 target_link_libraries(graspga-optimum PRIVATE graspga_app_options graspga_io
                                               nlohmann_json::nlohmann_json)
 

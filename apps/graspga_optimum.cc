@@ -5,7 +5,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -13,6 +12,7 @@
 
 #include "apps/optimum_certify.h"
 #include "apps/optimum_options.h"
+#include "apps/optimum_record.h"
 #include "cli/grasp_table.h"
 #include "core/search/exhaustive_search.h"
 #include "core/search/search_progress.h"
@@ -133,16 +133,8 @@ int run(const graspga::OptimumOptions& options) {
   }
 
   if (!options.json_path.empty()) {
-    nlohmann::ordered_json record;
-    record["schema"] = "graspga.optimum/1";
-    record["object"] = {{"name", object.name},
-                        {"source", object.source},
-                        {"points", problem.size()},
-                        {"normals_origin", object.normals_origin}};
-    record["sampling_seed"] = p.search.seed;
-    record["contact_model"] = {{"friction_half_angle_deg", p.contact_model.friction_half_angle_deg},
-                               {"cone_edges", p.contact_model.cone_edges},
-                               {"metric", graspga::to_string(p.contact_model.metric)}};
+    nlohmann::ordered_json record =
+        graspga::optimum_record("graspga.optimum/1", object, problem, p);
     record["fingers"] = parameters.fingers;
     record["evaluator"] = graspga::to_string(parameters.evaluator);
     record["grasps"] = result.grasps;
@@ -159,13 +151,7 @@ int run(const graspga::OptimumOptions& options) {
                       {"epsilon", grasp.epsilon}});
     }
     record["best"] = best;
-    const std::string text = record.dump(1) + "\n";
-    if (options.json_path == "-") {
-      std::cout << text << std::flush;
-    } else {
-      std::ofstream out(options.json_path);
-      if (!(out << text)) throw std::runtime_error("cannot write '" + options.json_path + "'");
-    }
+    graspga::write_optimum_record(record, options.json_path);
   }
   return 0;
 }

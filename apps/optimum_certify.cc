@@ -4,10 +4,9 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/optimum_record.h"
 #include "cli/grasp_table.h"
 #include "core/common/threads.h"
 #include "core/search/certify_search.h"
@@ -94,16 +93,7 @@ int run_certify(const OptimumOptions& options, const LoadedObject& object,
                      : 100.0);
   }
   if (!options.json_path.empty()) {
-    nlohmann::ordered_json record;
-    record["schema"] = "graspga.certify/1";
-    record["object"] = {{"name", object.name},
-                        {"source", object.source},
-                        {"points", problem.size()},
-                        {"normals_origin", object.normals_origin}};
-    record["sampling_seed"] = p.search.seed;
-    record["contact_model"] = {{"friction_half_angle_deg", p.contact_model.friction_half_angle_deg},
-                               {"cone_edges", p.contact_model.cone_edges},
-                               {"metric", to_string(p.contact_model.metric)}};
+    nlohmann::ordered_json record = optimum_record("graspga.certify/1", object, problem, p);
     record["fingers"] = parameters.fingers;
     record["threads"] = parameters.threads;
     record["directions"] = parameters.directions;
@@ -120,13 +110,7 @@ int run_certify(const OptimumOptions& options, const LoadedObject& object,
         {"indices", std::vector<int>(result.best.indices.begin(), result.best.indices.end())},
         {"epsilon", result.best.epsilon}};
     record["upper_bound"] = result.upper_bound;
-    const std::string text = record.dump(1) + "\n";
-    if (options.json_path == "-") {
-      std::cout << text << std::flush;
-    } else {
-      std::ofstream out(options.json_path);
-      if (!(out << text)) throw std::runtime_error("cannot write '" + options.json_path + "'");
-    }
+    write_optimum_record(record, options.json_path);
   }
   return 0;
 }
