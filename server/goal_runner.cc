@@ -46,7 +46,7 @@ wire_action::PlanGrasps_ResultMessage_ run_goal(BookGoal& goal, EvaluatorKind ev
     PointSet points = std::move(request.points);
     if (!request.normals_given) points.normals = estimate_inward_normals(points.positions);
     const GraspProblem problem(std::move(points), parameters.contact_model);
-    if (observer.started) observer.started(problem.points());
+    if (observer.started) observer.started(problem);
     const hand::HandModel* hand_model = goal_hand(parameters);
     const HandFit fit_hand =
         hand_model ? hand::grasp_hand_fit(*hand_model, problem.points(), parameters) : HandFit{};

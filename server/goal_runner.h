@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "core/quality/evaluator_factory.h"
+#include "core/quality/grasp_evaluator.h"
 #include "core/request/plan_parameters.h"
 #include "hand/model/hand_model.h"
 #include "server/goal_book.h"
@@ -16,11 +17,11 @@ namespace graspga::dds {
 using FeedbackSink =
     std::function<void(const graspga_interfaces::action::dds_::PlanGrasps_FeedbackMessage_&)>;
 
-/// Where a running goal reports: its feedback, the points it runs on once their normals are
-/// known (empty: not told), and the words of a cancel.
+/// Where a running goal reports: its feedback, the problem it runs on once its points' normals
+/// are known (empty: not told), and the words of a cancel.
 struct GoalObserver {
   FeedbackSink feedback;
-  std::function<void(const PointSet&)> started;
+  std::function<void(const GraspProblem&)> started;
   std::function<std::string()> cancel_reason;
 };
 

@@ -185,8 +185,8 @@ void GraspServer::Impl::work() {
     };
     if (viz_) {
       const PlanParameters parameters = goal->request.parameters;
-      observer.started = [this, &goal, parameters](const PointSet& points) {
-        viz_->goal_started(goal->id, points, parameters);
+      observer.started = [this, &goal, parameters](const GraspProblem& problem) {
+        viz_->goal_started(goal->id, problem, parameters);
       };
     }
     observer.cancel_reason = [this, &goal] {

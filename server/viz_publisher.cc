@@ -41,15 +41,15 @@ std::vector<eprosima::fastdds::dds::DataWriter*> VizPublisher::writers() const {
   return {cloud_, markers_, poses_, fitness_};
 }
 
-void VizPublisher::goal_started(const Uuid& goal, const PointSet& points,
+void VizPublisher::goal_started(const Uuid& goal, const GraspProblem& problem,
                                 const PlanParameters& parameters) {
   GoalView view;
   view.frame.frame_id = parameters.frame_id.empty() ? "object" : parameters.frame_id;
   view.frame.metres_per_unit = metres_per_unit(parameters.unit);
-  view.frame.object_size = make_wrench_frame(points.positions).torque_scale;
+  view.frame.object_size = problem.frame().torque_scale;
   view.frame.stamp = now_stamp();
   view.model = parameters.contact_model;
-  viz::PointCloud2 cloud = viz::point_cloud(points, view.frame);
+  viz::PointCloud2 cloud = viz::point_cloud(problem.points(), view.frame);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     goals_[goal] = view;

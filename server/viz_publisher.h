@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/quality/grasp_evaluator.h"
 #include "core/request/plan_parameters.h"
 #include "graspga.h"
 #include "protocol/action_topics.h"
@@ -28,9 +29,10 @@ class VizPublisher {
   /// The cloud, markers, poses and fitness writers (the ROS 2 node lists them).
   std::vector<eprosima::fastdds::dds::DataWriter*> writers() const;
 
-  /// A goal starts running on `points` (with their normals, estimated or given): publishes its
-  /// cloud and keeps what its markers need.
-  void goal_started(const Uuid& goal, const PointSet& points, const PlanParameters& parameters);
+  /// A goal starts running on `problem` (its points with their normals, estimated or given):
+  /// publishes its cloud and keeps what its markers need (the object's size is its torque scale).
+  void goal_started(const Uuid& goal, const GraspProblem& problem,
+                    const PlanParameters& parameters);
 
   /// A goal's feedback: its best grasp's markers and its stats, unless the goal published less
   /// than 0.1 s ago.
