@@ -18,9 +18,6 @@ from .recorder import GRASP_MEASURES
 
 FORMATS = ("json", "csv", "ply", "yaml", "mcap")
 
-#: The formats that are bytes, not text.
-BINARY_FORMATS = ("mcap",)
-
 #: The frame a record names when it has no ``frame.frame_id`` (records before it existed).
 DEFAULT_FRAME_ID = "object"
 

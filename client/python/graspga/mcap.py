@@ -81,7 +81,6 @@ def write_mcap(messages: Iterable[tuple[str, str, int, bytes]], schemas: Mapping
     out += _record(OP_HEADER, _string(PROFILE) + _string(LIBRARY))
     schema_ids: dict[str, int] = {}
     channel_ids: dict[str, int] = {}
-    channel_schema: dict[int, int] = {}
     definitions = bytearray()  # schemas and channels, written before the chunk that uses them
     counts: dict[int, int] = {}
     chunks: list[tuple[_Chunk, int, int, dict[int, int], int]] = []
@@ -119,7 +118,6 @@ def write_mcap(messages: Iterable[tuple[str, str, int, bytes]], schemas: Mapping
             definitions.extend(record)
         if topic not in channel_ids:
             channel_ids[topic] = len(channel_ids)
-            channel_schema[channel_ids[topic]] = schema_ids[type_name]
             record = _channel(channel_ids[topic], schema_ids[type_name], topic)
             channel_records.append(record)
             definitions.extend(record)
