@@ -81,21 +81,11 @@ double size_in_metres(const VizFrame& frame) { return frame.object_size * frame.
 
 }  // namespace
 
-std::string to_string(VizMode mode) {
-  switch (mode) {
-    case VizMode::kOff:
-      return "off";
-    case VizMode::kBest:
-      return "best";
-    case VizMode::kAll:
-      return "all";
-  }
-  return "all";
-}
+std::string to_string(VizMode mode) { return enum_name(mode, kVizModeNames); }
 
 VizMode parse_viz_mode(const std::string& text) {
-  for (VizMode mode : {VizMode::kOff, VizMode::kBest, VizMode::kAll}) {
-    if (text == to_string(mode)) return mode;
+  for (std::size_t i = 0; i < kVizModeNames.size(); ++i) {
+    if (text == kVizModeNames[i]) return static_cast<VizMode>(i);
   }
   throw std::invalid_argument("viz: '" + text + "' is not one of off, best, all");
 }

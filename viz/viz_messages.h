@@ -11,12 +11,15 @@
 /// frame_id. A goal's markers are in the namespaces `graspga/<goal>/best`,
 /// `graspga/<goal>/rank_<k>` (k >= 2) and `graspga/<goal>/hand`.
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "builtin_interfaces.h"
+#include "core/common/enum_names.h"
 #include "core/geometry/point_set.h"
 #include "core/quality/contact_model.h"
 #include "core/request/run_record.h"
@@ -38,6 +41,9 @@ using Stamp = builtin_interfaces::msg::dds_::Time_;
 /// What a server publishes for its goals: nothing; the best grasp (at each feedback, and the
 /// best at the result); or the best at each feedback and every top_k grasp at the result.
 enum class VizMode { kOff, kBest, kAll };
+
+/// Names of the modes, in enumerator order.
+inline constexpr std::array<std::string_view, 3> kVizModeNames = {"off", "best", "all"};
 
 /// "off", "best", "all".
 std::string to_string(VizMode mode);
